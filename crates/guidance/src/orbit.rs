@@ -1,0 +1,126 @@
+//! Orbit following about a centre that may move (Beard & McLain's orbit
+//! law, re-centred every evaluation).
+//!
+//! The commanded course is χ_c = λ + d(π/2 + atan(k_orbit (ρ − R)/R)), with
+//! λ the bearing of the UAV from the centre; the course rate is
+//! ψ̇ = k_χ wrap(χ_c − χ) + d V_g/R (the circle's turn rate as
+//! feed-forward), turned into a bank by the coordinated-turn relation.
+//!
+//! It serves two roles: the onboard lost-comm loiter of the simulated
+//! autopilot, and a rival law for comparisons.
+//!
+//! # References
+//!
+//! - R. W. Beard, T. W. McLain, "Small Unmanned Aircraft: Theory and
+//!   Practice", Princeton University Press, 2012, §10.2 (orbit following).
+
+use core::f64::consts::FRAC_PI_2;
+
+use crate::angle::wrap_pi;
+use crate::error::{GuidanceError, positive};
+use crate::law::{
+    Direction, Guard, Guards, STANDARD_GRAVITY_MPS2, TrackingInput, TrackingLaw, TurnCommand,
+    check_bank_limit, coordinated_bank,
+};
+use crate::moving_path::{GroundSpeedModel, guard_limits};
+
+/// Parameters of [`OrbitFollower`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct OrbitParams {
+    /// Orbit radius R, m (> 0).
+    pub radius_m: f64,
+    /// Orbit direction.
+    pub direction: Direction,
+    /// Transition gain k_orbit (> 0, dimensionless): how sharply the
+    /// commanded course turns from radial (far away) to tangent (on the
+    /// circle). Beard & McLain use values of order 1–4.
+    pub k_orbit: f64,
+    /// Course-error gain k_χ, 1/s (> 0). Keep well below the inverse of the
+    /// loop delay.
+    pub k_course_rps: f64,
+    /// Bank limit, rad, in (0, π/2).
+    pub bank_limit_rad: f64,
+    /// Gravitational acceleration, m/s² (> 0).
+    pub gravity_mps2: f64,
+}
+
+impl OrbitParams {
+    /// Defaults for an 18 m/s UAV: k_orbit = 2, k_χ = 0.3 s⁻¹, 25° bank.
+    pub fn new(radius_m: f64, direction: Direction) -> Self {
+        Self {
+            radius_m,
+            direction,
+            k_orbit: 2.0,
+            k_course_rps: 0.3,
+            bank_limit_rad: 25.0_f64.to_radians(),
+            gravity_mps2: STANDARD_GRAVITY_MPS2,
+        }
+    }
+}
+
+/// An orbit follower about [`TrackingInput::target`]'s position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitFollower {
+    params: OrbitParams,
+}
+
+impl OrbitFollower {
+    /// Validates the parameters.
+    pub fn new(params: OrbitParams) -> Result<Self, GuidanceError> {
+        positive("radius_m", params.radius_m)?;
+        positive("k_orbit", params.k_orbit)?;
+        positive("k_course_rps", params.k_course_rps)?;
+        positive("gravity_mps2", params.gravity_mps2)?;
+        check_bank_limit(params.bank_limit_rad)?;
+        Ok(Self { params })
+    }
+
+    /// The validated parameters.
+    pub fn params(&self) -> &OrbitParams {
+        &self.params
+    }
+}
+
+impl TrackingLaw for OrbitFollower {
+    fn name(&self) -> &'static str {
+        "orbit"
+    }
+
+    fn command(&self, input: &TrackingInput) -> Result<TurnCommand, GuidanceError> {
+        input.validate()?;
+        let p = &self.params;
+        let d = p.direction.sign();
+        let mut guards = Guards::NONE;
+        let dx = input.uav_n_m - input.target.n_m;
+        let dy = input.uav_e_m - input.target.e_m;
+        let rho = libm::hypot(dx, dy);
+        let lambda = if rho < guard_limits::OVER_TARGET_FRACTION * p.radius_m {
+            guards.insert(Guard::OverTarget);
+            input.course_rad - d * FRAC_PI_2
+        } else {
+            libm::atan2(dy, dx)
+        };
+        let chi_c =
+            lambda + d * (FRAC_PI_2 + libm::atan(p.k_orbit * (rho - p.radius_m) / p.radius_m));
+        let (v_g, _, feasible) = GroundSpeedModel::WindTriangle.ground_speed(
+            input.course_rad,
+            input.airspeed_mps,
+            input.wind_n_mps,
+            input.wind_e_mps,
+        );
+        if !feasible || v_g < guard_limits::MIN_GROUND_SPEED_MPS {
+            guards.insert(Guard::GroundSpeed);
+        }
+        let v_g = v_g.max(guard_limits::MIN_GROUND_SPEED_MPS);
+        let psidot = p.k_course_rps * wrap_pi(chi_c - input.course_rad) + d * v_g / p.radius_m;
+        let (bank, saturated) =
+            coordinated_bank(psidot, input.airspeed_mps, p.gravity_mps2, p.bank_limit_rad);
+        Ok(TurnCommand {
+            psidot_cmd_rps: psidot,
+            bank_cmd_rad: bank,
+            bank_saturated: saturated,
+            guards,
+        })
+    }
+}
