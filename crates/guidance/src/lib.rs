@@ -43,5 +43,7 @@ pub use error::GuidanceError;
 pub use law::{
     Direction, Guard, Guards, TargetKinematics, TrackingInput, TrackingLaw, TurnCommand,
 };
-pub use moving_path::{GroundSpeedModel, MovingPathLaw, MovingPathParams, MovingPathTerms};
+pub use moving_path::{
+    GroundSpeedModel, MovingPathLaw, MovingPathParams, MovingPathTerms, TurnConversion,
+};
 pub use orbit::{OrbitFollower, OrbitParams};

@@ -81,6 +81,22 @@ impl GroundSpeedModel {
     }
 }
 
+/// How the commanded course rate becomes a bank reference.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum TurnConversion {
+    /// The seed's Eq. 46 applied to the course rate: φ = atan(χ̇ U₀/g). In
+    /// wind the bank turns the heading, not the course, so the achieved
+    /// course rate is off by the factor U₀(U₀ + w_h)/V_g².
+    #[default]
+    Seed,
+    /// Converts the course rate to the heading rate that produces it,
+    /// ḣ = χ̇ V_g²/(U₀(U₀ + w_h)) (w_h: wind along the heading, V_g: the
+    /// wind-triangle ground speed), then φ = atan(ḣ U₀/g).
+    HeadingRate,
+}
+
 /// Parameters of the moving-path law. Build a law with
 /// [`MovingPathLaw::new`], which validates them.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -103,6 +119,8 @@ pub struct MovingPathParams {
     pub bank_limit_rad: f64,
     /// Ground-speed model (the seed's, or the exact wind triangle).
     pub ground_speed: GroundSpeedModel,
+    /// Course-rate to bank conversion (the seed's, or via the heading rate).
+    pub turn: TurnConversion,
     /// Gravitational acceleration g, m/s² (> 0).
     pub gravity_mps2: f64,
 }
@@ -129,6 +147,7 @@ impl MovingPathParams {
             g2: Self::DEFAULT_G2,
             bank_limit_rad: 25.0_f64.to_radians(),
             ground_speed: GroundSpeedModel::Seed,
+            turn: TurnConversion::Seed,
             gravity_mps2: STANDARD_GRAVITY_MPS2,
         }
     }
@@ -183,6 +202,9 @@ pub struct MovingPathTerms {
     pub gamma: f64,
     /// Commanded course rate ψ̇ (Eq. 43), rad/s.
     pub psidot_cmd_rps: f64,
+    /// The turn rate the bank is computed from: ψ̇ itself (seed) or the
+    /// heading rate that achieves it, rad/s.
+    pub bank_turn_rate_rps: f64,
     /// Bank reference (Eq. 46, clamped), rad.
     pub bank_cmd_rad: f64,
     /// Whether the bank limit clipped the bank reference.
@@ -315,9 +337,23 @@ impl MovingPathLaw {
             - p.g2 * v_t * y1 * libm::cos(psibar_d) * sin_over_x(psi_tilde);
         let psidot_cmd = numer / denom;
 
-        // Eq. 46.
+        // Eq. 46, on the course rate or the heading rate that achieves it.
+        let bank_turn_rate = match p.turn {
+            TurnConversion::Seed => psidot_cmd,
+            TurnConversion::HeadingRate => heading_rate_for_course_rate(
+                psidot_cmd,
+                psi,
+                u0,
+                input.wind_n_mps,
+                input.wind_e_mps,
+            )
+            .unwrap_or_else(|| {
+                guards.insert(Guard::GroundSpeed);
+                psidot_cmd
+            }),
+        };
         let (bank_cmd, bank_saturated) =
-            coordinated_bank(psidot_cmd, u0, p.gravity_mps2, p.bank_limit_rad);
+            coordinated_bank(bank_turn_rate, u0, p.gravity_mps2, p.bank_limit_rad);
 
         Ok(MovingPathTerms {
             rho_m: rho_raw,
@@ -336,6 +372,7 @@ impl MovingPathLaw {
             p: p_term,
             gamma,
             psidot_cmd_rps: psidot_cmd,
+            bank_turn_rate_rps: bank_turn_rate,
             bank_cmd_rad: bank_cmd,
             bank_saturated,
             guards,
@@ -347,6 +384,38 @@ impl MovingPathLaw {
     pub fn lyapunov(&self, terms: &MovingPathTerms) -> f64 {
         0.5 * (terms.y1_m * terms.y1_m + terms.psi_tilde_rad * terms.psi_tilde_rad / self.params.g2)
     }
+}
+
+/// The heading rate that turns the course at `course_rate_rps`: with air
+/// velocity U₀ along the heading h plus a constant wind w, the course χ of
+/// the ground velocity V_g obeys χ̇ = ḣ U₀(U₀ + w_h)/V_g², w_h = w·(cos h,
+/// sin h). `None` where the wind triangle has no solution or U₀ + w_h is
+/// not positive.
+pub fn heading_rate_for_course_rate(
+    course_rate_rps: f64,
+    course_rad: f64,
+    airspeed_mps: f64,
+    wind_n_mps: f64,
+    wind_e_mps: f64,
+) -> Option<f64> {
+    let (v_g, _, feasible) = GroundSpeedModel::WindTriangle.ground_speed(
+        course_rad,
+        airspeed_mps,
+        wind_n_mps,
+        wind_e_mps,
+    );
+    if !feasible || v_g <= guard_limits::MIN_GROUND_SPEED_MPS {
+        return None;
+    }
+    // Air velocity = ground velocity − wind; its direction is the heading.
+    let an = v_g * libm::cos(course_rad) - wind_n_mps;
+    let ae = v_g * libm::sin(course_rad) - wind_e_mps;
+    let w_h = (wind_n_mps * an + wind_e_mps * ae) / airspeed_mps;
+    let denom = airspeed_mps * (airspeed_mps + w_h);
+    if denom <= 0.1 * airspeed_mps * airspeed_mps {
+        return None;
+    }
+    Some(course_rate_rps * v_g * v_g / denom)
 }
 
 impl TrackingLaw for MovingPathLaw {
@@ -531,6 +600,26 @@ mod tests {
         .unwrap();
         assert!(storm.guards.contains(Guard::GroundSpeed));
         assert_eq!(storm.guards.to_string(), "ground-speed");
+    }
+
+    #[test]
+    fn heading_rate_conversion_matches_kinematics() {
+        // Turn the heading at ḣ in wind and measure the course rate by a
+        // finite difference: the conversion must invert it.
+        let (u, wn, we) = (18.0, 2.5, -4.0);
+        for k in 0..12 {
+            let h = f64::from(k) * 0.5 - 3.0;
+            let course = |h: f64| {
+                let (vn, ve) = (u * libm::cos(h) + wn, u * libm::sin(h) + we);
+                libm::atan2(ve, vn)
+            };
+            let hdot = 0.1;
+            let dt = 1e-6;
+            let chidot =
+                crate::angle::wrap_pi(course(h + hdot * dt) - course(h - hdot * dt)) / (2.0 * dt);
+            let got = heading_rate_for_course_rate(chidot, course(h), u, wn, we).unwrap();
+            assert!((got - hdot).abs() < 1e-6, "h = {h}: {got} vs {hdot}");
+        }
     }
 
     #[test]

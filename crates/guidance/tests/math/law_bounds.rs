@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 
 use gtt_guidance::{
     Direction, GroundSpeedModel, MovingPathLaw, MovingPathParams, TargetKinematics, TrackingInput,
-    TrackingLaw,
+    TrackingLaw, TurnConversion,
 };
 use proptest::prelude::*;
 
@@ -17,20 +17,28 @@ fn params() -> impl Strategy<Value = MovingPathParams> {
         1e-9..1e-1f64,
         0.01..1.5f64,
         any::<bool>(),
+        any::<bool>(),
     )
-        .prop_map(|(radius_m, cw, g1, g2, bank, exact)| MovingPathParams {
-            radius_m,
-            direction: if cw { Direction::Cw } else { Direction::Ccw },
-            g1,
-            g2,
-            bank_limit_rad: bank,
-            ground_speed: if exact {
-                GroundSpeedModel::WindTriangle
-            } else {
-                GroundSpeedModel::Seed
+        .prop_map(
+            |(radius_m, cw, g1, g2, bank, exact, heading)| MovingPathParams {
+                radius_m,
+                direction: if cw { Direction::Cw } else { Direction::Ccw },
+                g1,
+                g2,
+                bank_limit_rad: bank,
+                ground_speed: if exact {
+                    GroundSpeedModel::WindTriangle
+                } else {
+                    GroundSpeedModel::Seed
+                },
+                turn: if heading {
+                    TurnConversion::HeadingRate
+                } else {
+                    TurnConversion::Seed
+                },
+                gravity_mps2: 9.80665,
             },
-            gravity_mps2: 9.80665,
-        })
+        )
 }
 
 fn input() -> impl Strategy<Value = TrackingInput> {

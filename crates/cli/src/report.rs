@@ -1,0 +1,114 @@
+//! The short summary `gtt fly` prints.
+
+use std::fmt::Write as _;
+
+use gtt_sim::summary::{ErrorStats, Summary};
+
+fn stats_line(s: &ErrorStats) -> String {
+    format!(
+        "y1 rms {:6.2} m  p95 {:6.2} m  max {:6.2} m | psi~ rms {:5.2} deg  max {:6.2} deg | bank sat {:5.1} %",
+        s.y1_rms_m,
+        s.y1_p95_m,
+        s.y1_max_m,
+        s.psi_tilde_rms_rad.to_degrees(),
+        s.psi_tilde_max_rad.to_degrees(),
+        100.0 * s.bank_saturation_fraction
+    )
+}
+
+/// The table, as text.
+pub fn table(s: &Summary) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "scenario   {} ({} plant, seed {})",
+        s.scenario, s.plant, s.seed
+    );
+    let _ = writeln!(
+        o,
+        "simulated  {:.1} s of {:.1} s{}",
+        s.simulated_s,
+        s.duration_s,
+        s.stop_reason
+            .as_deref()
+            .map(|r| format!(" ({r})"))
+            .unwrap_or_default()
+    );
+    match s.convergence.time_s {
+        Some(t) => {
+            let _ = writeln!(o, "converged  at {t:.1} s");
+        }
+        None => {
+            let _ = writeln!(
+                o,
+                "converged  never (|y1| <= {} m and |psi~| <= {:.1} deg for {} s)",
+                s.convergence.y1_bound_m,
+                s.convergence.psi_tilde_bound_rad.to_degrees(),
+                s.convergence.hold_s
+            );
+        }
+    }
+    if let Some(a) = &s.after_convergence {
+        let _ = writeln!(o, "after      {}", stats_line(a));
+    }
+    if let Some(w) = &s.whole_run {
+        let _ = writeln!(o, "whole run  {}", stats_line(w));
+    }
+    let guards = if s.guards.is_empty() {
+        "none".to_owned()
+    } else {
+        s.guards
+            .iter()
+            .map(|(k, v)| format!("{k} {v}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let _ = writeln!(
+        o,
+        "guards     {guards} (of {} law evaluations)",
+        s.law_evaluations
+    );
+    let l = &s.link;
+    let _ = writeln!(
+        o,
+        "link       down {}/{} lost, up {}/{} lost | hold {:.1} s, lost-comm {:.1} s ({} entries)",
+        l.downlink.lost,
+        l.downlink.sent,
+        l.uplink.lost,
+        l.uplink.sent,
+        l.hold_s,
+        l.lost_comm_s,
+        l.lost_comm_entries
+    );
+    if s.legs.len() > 1 {
+        let _ = writeln!(
+            o,
+            "leg   start     end   y1 rms   y1 max  psi~ rms  bank sat   (after convergence)"
+        );
+        for leg in &s.legs {
+            match &leg.after_convergence {
+                Some(a) => {
+                    let _ = writeln!(
+                        o,
+                        "{:>3} {:7.1} {:7.1} {:7.2} m {:6.1} m {:6.2} deg {:7.1} %",
+                        leg.leg,
+                        leg.start_s,
+                        leg.end_s,
+                        a.y1_rms_m,
+                        a.y1_max_m,
+                        a.psi_tilde_rms_rad.to_degrees(),
+                        100.0 * a.bank_saturation_fraction
+                    );
+                }
+                None => {
+                    let _ = writeln!(
+                        o,
+                        "{:>3} {:7.1} {:7.1}   (before convergence)",
+                        leg.leg, leg.start_s, leg.end_s
+                    );
+                }
+            }
+        }
+    }
+    o
+}

@@ -1,0 +1,37 @@
+//! The paper's flight on the kinematic plant (DESIGN §8 goal: < 20 ms),
+//! with the log discarded and with the CSV written to memory.
+
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use std::path::Path;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use gtt_sim::log::{CsvLog, NullLog};
+use gtt_sim::plant::build_kinematic;
+use gtt_sim::runner::{RunOptions, run};
+use gtt_sim::scenario::{PlantKind, load};
+
+fn paper_flight(c: &mut Criterion) {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/paper_flight_test.toml");
+    let s = load(&script).unwrap();
+    let mut group = c.benchmark_group("paper_flight_kinematic");
+    group.sample_size(30);
+    group.bench_function("no_log", |b| {
+        b.iter(|| {
+            let mut plant = build_kinematic(PlantKind::Kinematic, &s).unwrap();
+            let mut log = NullLog::default();
+            run(&s, plant.as_mut(), &mut log, RunOptions::default()).unwrap()
+        })
+    });
+    group.bench_function("csv_in_memory", |b| {
+        b.iter(|| {
+            let mut plant = build_kinematic(PlantKind::Kinematic, &s).unwrap();
+            let mut log = CsvLog::new(Vec::with_capacity(4 << 20)).unwrap();
+            run(&s, plant.as_mut(), &mut log, RunOptions::default()).unwrap()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, paper_flight);
+criterion_main!(benches);

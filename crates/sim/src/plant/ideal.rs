@@ -1,0 +1,116 @@
+//! The seed's own kinematics (its Eq. 4 with θ = 0, Eq. 31, Eq. 46): the
+//! course turns at g tan φ_cmd / U₀ the instant the command arrives, and the
+//! ground speed is the law's ground-speed model. For proofs and tests.
+
+use gtt_guidance::GroundSpeedModel;
+use gtt_guidance::angle::wrap_pi;
+
+use super::{AutopilotCommand, Environment, Plant, PlantError, PlantState, check_finite};
+use crate::scenario::Scenario;
+
+/// Integration step, s.
+const STEP_S: f64 = 0.02;
+
+/// The ideal plant.
+#[derive(Debug, Clone)]
+pub struct IdealPlant {
+    model: GroundSpeedModel,
+    gravity: f64,
+    t_s: f64,
+    n: f64,
+    e: f64,
+    course: f64,
+    alt: f64,
+    cmd: AutopilotCommand,
+    wind: [f64; 3],
+}
+
+impl IdealPlant {
+    /// Starts at the script's initial state; the initial heading is taken
+    /// as the initial course.
+    pub fn new(s: &Scenario) -> Self {
+        let a = &s.aircraft;
+        Self {
+            model: s.guidance.ground_speed,
+            gravity: gtt_guidance::law::STANDARD_GRAVITY_MPS2,
+            t_s: 0.0,
+            n: a.north_m,
+            e: a.east_m,
+            course: wrap_pi(a.heading_deg.to_radians()),
+            alt: a.altitude_m,
+            cmd: AutopilotCommand {
+                bank_rad: 0.0,
+                airspeed_mps: a.airspeed_mps,
+                altitude_m: a.altitude_m,
+            },
+            wind: [0.0; 3],
+        }
+    }
+
+    fn ground_speed(&self, course: f64) -> f64 {
+        let (v, _, _) =
+            self.model
+                .ground_speed(course, self.cmd.airspeed_mps, self.wind[0], self.wind[1]);
+        v.max(0.0)
+    }
+}
+
+impl Plant for IdealPlant {
+    fn name(&self) -> &'static str {
+        "ideal"
+    }
+
+    fn step_s(&self) -> f64 {
+        STEP_S
+    }
+
+    fn state(&self) -> PlantState {
+        PlantState {
+            n_m: self.n,
+            e_m: self.e,
+            alt_m: self.alt,
+            course_rad: self.course,
+            heading_rad: self.course,
+            airspeed_mps: self.cmd.airspeed_mps,
+            ground_speed_mps: self.ground_speed(self.course),
+            bank_rad: self.cmd.bank_rad,
+            wind_est_ne_mps: [self.wind[0], self.wind[1]],
+            surfaces: None,
+        }
+    }
+
+    fn command(&mut self, cmd: &AutopilotCommand) {
+        self.cmd = *cmd;
+        self.alt = cmd.altitude_m;
+    }
+
+    fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError> {
+        self.wind = env.wind_ned_mps;
+        let rate = self.gravity * self.cmd.bank_rad.tan() / self.cmd.airspeed_mps;
+        for _ in 0..steps {
+            // ψ̇ constant over the step: exact arc for the course; RK4 on the
+            // position (V_t varies with ψ through the wind).
+            let h = STEP_S;
+            let f = |c: f64| {
+                let v = self.ground_speed(c);
+                (v * c.cos(), v * c.sin())
+            };
+            let c0 = self.course;
+            let (k1, k2, k3, k4) = (
+                f(c0),
+                f(c0 + 0.5 * h * rate),
+                f(c0 + 0.5 * h * rate),
+                f(c0 + h * rate),
+            );
+            self.n += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+            self.e += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+            self.course = wrap_pi(c0 + h * rate);
+            self.t_s += h;
+        }
+        check_finite(
+            "ideal",
+            self.t_s,
+            &[("north", self.n), ("east", self.e), ("course", self.course)],
+        )
+    }
+}

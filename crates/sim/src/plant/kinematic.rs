@@ -1,0 +1,220 @@
+//! A kinematic aircraft: air velocity U along the heading plus the wind,
+//! coordinated turn ψ̇ = g tan φ / U, bank following its reference as a
+//! first-order lag with a roll-rate limit, airspeed as a first-order lag,
+//! altitude held. Fast, for sweeps.
+
+use gtt_guidance::angle::wrap_pi;
+
+use super::{AutopilotCommand, Environment, Plant, PlantError, PlantState, check_finite};
+use crate::scenario::Scenario;
+
+/// Integration step, s.
+const STEP_S: f64 = 0.02;
+
+/// The kinematic plant.
+#[derive(Debug, Clone)]
+pub struct KinematicPlant {
+    gravity: f64,
+    bank_tau_s: f64,
+    roll_rate_max_rps: f64,
+    airspeed_tau_s: f64,
+    t_s: f64,
+    n: f64,
+    e: f64,
+    heading: f64,
+    bank: f64,
+    airspeed: f64,
+    alt: f64,
+    cmd: AutopilotCommand,
+    wind: [f64; 3],
+}
+
+/// The continuous state integrated by RK4.
+#[derive(Debug, Clone, Copy)]
+struct X {
+    n: f64,
+    e: f64,
+    heading: f64,
+    bank: f64,
+    airspeed: f64,
+}
+
+impl KinematicPlant {
+    /// Starts at the script's initial state, wings level, at the commanded
+    /// airspeed.
+    pub fn new(s: &Scenario) -> Self {
+        let a = &s.aircraft;
+        Self {
+            gravity: gtt_guidance::law::STANDARD_GRAVITY_MPS2,
+            bank_tau_s: a.bank_time_constant_s,
+            roll_rate_max_rps: a.max_roll_rate_deg_s.to_radians(),
+            airspeed_tau_s: a.airspeed_time_constant_s,
+            t_s: 0.0,
+            n: a.north_m,
+            e: a.east_m,
+            heading: wrap_pi(a.heading_deg.to_radians()),
+            bank: 0.0,
+            airspeed: a.airspeed_mps,
+            alt: a.altitude_m,
+            cmd: AutopilotCommand {
+                bank_rad: 0.0,
+                airspeed_mps: a.airspeed_mps,
+                altitude_m: a.altitude_m,
+            },
+            wind: [0.0; 3],
+        }
+    }
+
+    fn deriv(&self, x: &X) -> X {
+        let roll_rate = ((self.cmd.bank_rad - x.bank) / self.bank_tau_s)
+            .clamp(-self.roll_rate_max_rps, self.roll_rate_max_rps);
+        X {
+            n: x.airspeed * x.heading.cos() + self.wind[0],
+            e: x.airspeed * x.heading.sin() + self.wind[1],
+            heading: self.gravity * x.bank.tan() / x.airspeed,
+            bank: roll_rate,
+            airspeed: (self.cmd.airspeed_mps - x.airspeed) / self.airspeed_tau_s,
+        }
+    }
+
+    fn ground_velocity(&self) -> (f64, f64) {
+        (
+            self.airspeed * self.heading.cos() + self.wind[0],
+            self.airspeed * self.heading.sin() + self.wind[1],
+        )
+    }
+}
+
+fn axpy(x: &X, k: &X, h: f64) -> X {
+    X {
+        n: x.n + h * k.n,
+        e: x.e + h * k.e,
+        heading: x.heading + h * k.heading,
+        bank: x.bank + h * k.bank,
+        airspeed: x.airspeed + h * k.airspeed,
+    }
+}
+
+impl Plant for KinematicPlant {
+    fn name(&self) -> &'static str {
+        "kinematic"
+    }
+
+    fn step_s(&self) -> f64 {
+        STEP_S
+    }
+
+    fn state(&self) -> PlantState {
+        let (vn, ve) = self.ground_velocity();
+        PlantState {
+            n_m: self.n,
+            e_m: self.e,
+            alt_m: self.alt,
+            course_rad: ve.atan2(vn),
+            heading_rad: self.heading,
+            airspeed_mps: self.airspeed,
+            ground_speed_mps: vn.hypot(ve),
+            bank_rad: self.bank,
+            wind_est_ne_mps: [self.wind[0], self.wind[1]],
+            surfaces: None,
+        }
+    }
+
+    fn command(&mut self, cmd: &AutopilotCommand) {
+        self.cmd = *cmd;
+        self.alt = cmd.altitude_m;
+    }
+
+    fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError> {
+        self.wind = env.wind_ned_mps;
+        let h = STEP_S;
+        for _ in 0..steps {
+            let x = X {
+                n: self.n,
+                e: self.e,
+                heading: self.heading,
+                bank: self.bank,
+                airspeed: self.airspeed,
+            };
+            let k1 = self.deriv(&x);
+            let k2 = self.deriv(&axpy(&x, &k1, 0.5 * h));
+            let k3 = self.deriv(&axpy(&x, &k2, 0.5 * h));
+            let k4 = self.deriv(&axpy(&x, &k3, h));
+            let step = |a: f64, b: f64, c: f64, d: f64| h / 6.0 * (a + 2.0 * b + 2.0 * c + d);
+            self.n += step(k1.n, k2.n, k3.n, k4.n);
+            self.e += step(k1.e, k2.e, k3.e, k4.e);
+            self.heading =
+                wrap_pi(self.heading + step(k1.heading, k2.heading, k3.heading, k4.heading));
+            self.bank += step(k1.bank, k2.bank, k3.bank, k4.bank);
+            self.airspeed += step(k1.airspeed, k2.airspeed, k3.airspeed, k4.airspeed);
+            self.t_s += h;
+        }
+        check_finite(
+            "kinematic",
+            self.t_s,
+            &[
+                ("north", self.n),
+                ("east", self.e),
+                ("heading", self.heading),
+                ("bank", self.bank),
+                ("airspeed", self.airspeed),
+            ],
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scenario() -> Scenario {
+        crate::scenario::parse_str(
+            "duration_s = 10\n[aircraft]\nairspeed_mps = 18\naltitude_m = 200\n\
+             [target]\n[[target.leg]]\ncourse_deg = 0\nspeed_mps = 0\nduration_s = 10\n\
+             [guidance]\nradius_m = 200\n",
+            std::path::Path::new("test.toml"),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn steady_turn_matches_coordinated_turn_radius() {
+        let mut p = KinematicPlant::new(&scenario());
+        let bank = 20f64.to_radians();
+        p.command(&AutopilotCommand {
+            bank_rad: bank,
+            airspeed_mps: 18.0,
+            altitude_m: 200.0,
+        });
+        p.advance(1000, &Environment::default()).unwrap();
+        // First-order lag τ = 0.8 s: after 20 s the bank is at its reference.
+        assert!((p.state().bank_rad - bank).abs() < 1e-9);
+        let r = 18.0 * 18.0 / (9.80665 * bank.tan());
+        let period = std::f64::consts::TAU * r / 18.0;
+        let steps = (period / STEP_S).round() as u32;
+        let s0 = p.state();
+        p.advance(steps, &Environment::default()).unwrap();
+        let s1 = p.state();
+        // One full circle returns to the start (to the step's rounding).
+        assert!(
+            (s1.n_m - s0.n_m).hypot(s1.e_m - s0.e_m) < 18.0 * STEP_S,
+            "{s0:?} {s1:?}"
+        );
+    }
+
+    #[test]
+    fn wind_makes_course_differ_from_heading() {
+        let mut p = KinematicPlant::new(&scenario());
+        p.advance(
+            10,
+            &Environment {
+                wind_ned_mps: [0.0, 5.0, 0.0],
+            },
+        )
+        .unwrap();
+        let s = p.state();
+        assert!(s.heading_rad.abs() < 1e-12);
+        assert!((s.course_rad - (5f64 / 18.0).atan()).abs() < 1e-12);
+        assert!((s.ground_speed_mps - 18f64.hypot(5.0)).abs() < 1e-12);
+    }
+}

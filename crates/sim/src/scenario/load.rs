@@ -1,0 +1,151 @@
+//! Reading a script: parse, validate, and report every problem with its
+//! place in the file.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use super::Scenario;
+use super::locate::Locator;
+use super::validate::validate;
+
+/// One problem in a script, at a place in it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ScriptError {
+    /// The script.
+    pub file: PathBuf,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column (characters).
+    pub column: usize,
+    /// Dotted field path (`target.leg[1].speed_mps`), or `""` for the file
+    /// as a whole.
+    pub field: String,
+    /// What is wrong and what is allowed.
+    pub message: String,
+}
+
+impl fmt::Display for ScriptError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}:{}: ", self.file.display(), self.line, self.column)?;
+        if !self.field.is_empty() {
+            write!(f, "field `{}`: ", self.field)?;
+        }
+        f.write_str(&self.message)
+    }
+}
+
+/// Why a script could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// The file could not be read.
+    #[error("cannot read script {}: {source}", file.display())]
+    Io {
+        /// The script.
+        file: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// The file was read but is not a valid script.
+    #[error("{} has {} error{}:\n{}", file.display(), errors.len(),
+        if errors.len() == 1 { "" } else { "s" },
+        errors.iter().map(|e| format!("  {e}")).collect::<Vec<_>>().join("\n"))]
+    Invalid {
+        /// The script.
+        file: PathBuf,
+        /// Every problem found, in file order.
+        errors: Vec<ScriptError>,
+    },
+}
+
+impl LoadError {
+    /// The individual problems (empty for an I/O error).
+    pub fn errors(&self) -> &[ScriptError] {
+        match self {
+            LoadError::Io { .. } => &[],
+            LoadError::Invalid { errors, .. } => errors,
+        }
+    }
+}
+
+/// Reads and validates a script. Paths inside it (`track_csv`,
+/// `latency_csv`) are resolved against the script's folder; the scenario's
+/// name defaults to the file's stem.
+pub fn load(path: &Path) -> Result<Scenario, LoadError> {
+    let text = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
+        file: path.to_owned(),
+        source,
+    })?;
+    let mut scenario = parse_str(&text, path)?;
+    if scenario.name.is_none() {
+        scenario.name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+    }
+    Ok(scenario)
+}
+
+/// Parses and validates script text; `file` names it in errors and anchors
+/// relative paths.
+pub fn parse_str(text: &str, file: &Path) -> Result<Scenario, LoadError> {
+    let locator = Locator::new(text);
+    let at = |offset: usize, field: String, message: String| {
+        let (line, column) = locator.line_col(offset);
+        ScriptError {
+            file: file.to_owned(),
+            line,
+            column,
+            field,
+            message,
+        }
+    };
+    let mut scenario: Scenario = match toml::from_str(text) {
+        Ok(s) => s,
+        Err(e) => {
+            let offset = e.span().map_or(0, |s| s.start);
+            let message = e.message().trim().to_owned();
+            let mut field = locator.path_at(offset).unwrap_or_default();
+            // "missing field `x`" points at the enclosing table: name the
+            // field itself.
+            if let Some(name) = message
+                .strip_prefix("missing field `")
+                .and_then(|r| r.split('`').next())
+            {
+                field = if field.is_empty() {
+                    name.to_owned()
+                } else {
+                    format!("{field}.{name}")
+                };
+            }
+            return Err(LoadError::Invalid {
+                file: file.to_owned(),
+                errors: vec![at(offset, field, message)],
+            });
+        }
+    };
+    let base = file.parent().unwrap_or(Path::new(""));
+    for p in [
+        &mut scenario.target.track_csv,
+        &mut scenario.link.latency_csv,
+    ]
+    .into_iter()
+    .flatten()
+    {
+        if p.is_relative() {
+            *p = base.join(&*p);
+        }
+    }
+    let issues = validate(&scenario);
+    if issues.is_empty() {
+        return Ok(scenario);
+    }
+    let mut errors: Vec<ScriptError> = issues
+        .into_iter()
+        .map(|(field, message)| {
+            let offset = locator.span_of(&field).map_or(0, |s| s.start);
+            at(offset, field, message)
+        })
+        .collect();
+    errors.sort_by_key(|e| (e.line, e.column));
+    Err(LoadError::Invalid {
+        file: file.to_owned(),
+        errors,
+    })
+}

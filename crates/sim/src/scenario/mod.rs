@@ -1,0 +1,628 @@
+//! The flight script: one TOML file describes the aircraft and its initial
+//! state, the wind, the target, the link, the guidance law and the run.
+//!
+//! Files use the units in their field names (`_deg`, `_mps`, `_s`, …);
+//! models convert to SI radians when they are built. Unknown fields are
+//! rejected, and every error names the file, line, column, field and the
+//! accepted range ([`load`]).
+
+mod load;
+mod locate;
+mod validate;
+
+use std::path::PathBuf;
+
+use gtt_guidance::{Direction, GroundSpeedModel, TurnConversion};
+use serde::{Deserialize, Serialize};
+
+pub use load::{LoadError, ScriptError, load, parse_str};
+
+/// Which plant flies the script.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlantKind {
+    /// The seed's own kinematics: ψ̇ = g tan φ_cmd / U₀, V_t from the law's
+    /// ground-speed model. For proofs.
+    Ideal,
+    /// Wind triangle, coordinated turn, first-order bank and airspeed
+    /// response. Fast, for sweeps.
+    #[default]
+    Kinematic,
+    /// The 6-DOF JSBSim model of `aircraft/` with its FCS autopilot.
+    Jsbsim,
+}
+
+impl PlantKind {
+    /// `"ideal"`, `"kinematic"` or `"jsbsim"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PlantKind::Ideal => "ideal",
+            PlantKind::Kinematic => "kinematic",
+            PlantKind::Jsbsim => "jsbsim",
+        }
+    }
+}
+
+/// A whole flight script.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name, used in reports (defaults to the file's stem).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Free text for people reading reports.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// Length of the flight, s, in (0, 86400].
+    pub duration_s: f64,
+    /// Seed of every random process (noise, jitter, loss). Same seed, same
+    /// log, byte for byte.
+    #[serde(default)]
+    pub seed: u64,
+    /// Log rows per second, in (0, 1000]; default 10.
+    #[serde(default = "defaults::log_rate_hz")]
+    pub log_rate_hz: f64,
+    /// Plant; default `kinematic`. `gtt fly --plant` overrides it.
+    #[serde(default)]
+    pub plant: PlantKind,
+    /// Geodetic origin of the local NED frame (the ground station).
+    #[serde(default)]
+    pub origin: Origin,
+    /// The UAV.
+    pub aircraft: Aircraft,
+    /// The air mass.
+    #[serde(default)]
+    pub wind: Wind,
+    /// The ground target, its GPS and the ground station's estimator.
+    pub target: Target,
+    /// Telemetry link and the onboard watchdog.
+    #[serde(default)]
+    pub link: Link,
+    /// The tracking law and its gains.
+    pub guidance: Guidance,
+    /// How the summary judges convergence.
+    #[serde(default)]
+    pub metrics: Metrics,
+}
+
+/// Geodetic origin of the local frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Origin {
+    /// Latitude, deg, in [−89, 89].
+    pub lat_deg: f64,
+    /// Longitude, deg, in [−180, 180].
+    pub lon_deg: f64,
+    /// Ground elevation above mean sea level, m, in [−400, 8000].
+    #[serde(default)]
+    pub ground_elevation_m: f64,
+}
+
+impl Default for Origin {
+    fn default() -> Self {
+        // The Portuguese Air Force Academy, Sintra: the seed's home field.
+        Self {
+            lat_deg: 38.8306,
+            lon_deg: -9.3394,
+            ground_elevation_m: 0.0,
+        }
+    }
+}
+
+/// The UAV: model, initial state, commanded airspeed and altitude, and the
+/// kinematic plants' response constants.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Aircraft {
+    /// JSBSim model under `aircraft/` (the `jsbsim` plant only); default
+    /// `antex_x02`.
+    #[serde(default = "defaults::model")]
+    pub model: String,
+    /// Commanded (and initial) airspeed U₀, m/s, in [5, 80].
+    pub airspeed_mps: f64,
+    /// Commanded (and initial) altitude above the origin's ground, m, in
+    /// [10, 5000].
+    pub altitude_m: f64,
+    /// Initial north position, m.
+    #[serde(default)]
+    pub north_m: f64,
+    /// Initial east position, m.
+    #[serde(default)]
+    pub east_m: f64,
+    /// Initial heading, deg (any value; wrapped).
+    #[serde(default)]
+    pub heading_deg: f64,
+    /// Kinematic plant: bank response time constant, s, in (0, 10];
+    /// default 0.8.
+    #[serde(default = "defaults::bank_time_constant_s")]
+    pub bank_time_constant_s: f64,
+    /// Kinematic plant: maximum roll rate, deg/s, in (0, 360]; default 45.
+    #[serde(default = "defaults::max_roll_rate_deg_s")]
+    pub max_roll_rate_deg_s: f64,
+    /// Kinematic plant: airspeed response time constant, s, in (0, 60];
+    /// default 4.
+    #[serde(default = "defaults::airspeed_time_constant_s")]
+    pub airspeed_time_constant_s: f64,
+}
+
+/// Steady wind plus gust steps. Directions are meteorological: the
+/// direction the wind blows *from*, deg from North toward East.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Wind {
+    /// Steady wind speed, m/s, in [0, 40].
+    #[serde(default)]
+    pub speed_mps: f64,
+    /// Direction the steady wind blows from, deg.
+    #[serde(default)]
+    pub from_deg: f64,
+    /// Gust steps added to the steady wind.
+    #[serde(default)]
+    pub gust: Vec<Gust>,
+}
+
+/// A step change of wind added from `start_s` for `duration_s` (or to the
+/// end of the run).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gust {
+    /// When the step starts, s, ≥ 0.
+    pub start_s: f64,
+    /// How long it lasts, s, > 0; absent: to the end of the run.
+    #[serde(default)]
+    pub duration_s: Option<f64>,
+    /// Added wind speed, m/s, in [0, 40].
+    pub speed_mps: f64,
+    /// Direction the added wind blows from, deg.
+    pub from_deg: f64,
+    /// Added vertical wind, m/s, positive down, in [−20, 20].
+    #[serde(default)]
+    pub down_mps: f64,
+}
+
+/// The ground target: start, motion (exactly one of `leg`, `waypoint`,
+/// `track_csv`), GPS and estimator.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Target {
+    /// Start north position, m (ignored by `track_csv`).
+    #[serde(default)]
+    pub north_m: f64,
+    /// Start east position, m (ignored by `track_csv`).
+    #[serde(default)]
+    pub east_m: f64,
+    /// Start course, deg (ignored by `track_csv`).
+    #[serde(default)]
+    pub course_deg: f64,
+    /// Start speed, m/s, in [0, 60] (ignored by `track_csv`).
+    #[serde(default)]
+    pub speed_mps: f64,
+    /// Turn rate between legs and toward waypoints, deg/s, in (0, 90];
+    /// default 6 (a car's 90° turn in 15 s).
+    #[serde(default = "defaults::turn_rate_deg_s")]
+    pub turn_rate_deg_s: f64,
+    /// Acceleration and deceleration between speeds, m/s², in (0, 10];
+    /// default 0.5.
+    #[serde(default = "defaults::accel_mps2")]
+    pub accel_mps2: f64,
+    /// Legs flown in order; after the last the target keeps its last course
+    /// and speed.
+    #[serde(default)]
+    pub leg: Vec<Leg>,
+    /// Waypoints driven to in order; after the last the target stops.
+    #[serde(default)]
+    pub waypoint: Vec<Waypoint>,
+    /// Distance at which a waypoint counts as reached, m, in (0, 1000];
+    /// default 15.
+    #[serde(default = "defaults::capture_radius_m")]
+    pub capture_radius_m: f64,
+    /// A recorded track (`t_s,north_m,east_m`, optional `leg`), relative to
+    /// the script's folder.
+    #[serde(default)]
+    pub track_csv: Option<PathBuf>,
+    /// The target's GPS as the ground station receives it.
+    #[serde(default)]
+    pub gps: Gps,
+    /// How the ground station estimates the target's velocity, speed rate
+    /// and course rate.
+    #[serde(default)]
+    pub estimator: Estimator,
+}
+
+/// Which way a leg's turn goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TurnSense {
+    /// The smaller of the two turns.
+    #[default]
+    Shortest,
+    /// Turn left (course decreasing).
+    Left,
+    /// Turn right (course increasing).
+    Right,
+}
+
+/// One leg: turn to `course_deg` and change to `speed_mps` at the target's
+/// finite rates, then hold; `duration_s` counts from the leg's start.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Leg {
+    /// Course of the leg, deg.
+    pub course_deg: f64,
+    /// Speed of the leg, m/s, in [0, 60].
+    pub speed_mps: f64,
+    /// Duration including the turn and speed change, s, > 0.
+    pub duration_s: f64,
+    /// Turn direction into the leg; default `shortest`.
+    #[serde(default)]
+    pub turn: TurnSense,
+}
+
+/// A waypoint and the speed to drive toward it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Waypoint {
+    /// North, m.
+    pub north_m: f64,
+    /// East, m.
+    pub east_m: f64,
+    /// Speed toward this waypoint, m/s, in (0, 60].
+    pub speed_mps: f64,
+}
+
+/// The target's GPS fixes as they reach the ground station.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gps {
+    /// Fix rate, Hz, in (0, 100]; default 1.
+    #[serde(default = "defaults::one")]
+    pub rate_hz: f64,
+    /// Delay from fix to the ground station, s, in [0, 30]; default 0.
+    #[serde(default)]
+    pub delay_s: f64,
+    /// Horizontal noise, 1σ per axis, m, in [0, 100]; default 0.
+    #[serde(default)]
+    pub noise_m: f64,
+}
+
+impl Default for Gps {
+    fn default() -> Self {
+        Self {
+            rate_hz: 1.0,
+            delay_s: 0.0,
+            noise_m: 0.0,
+        }
+    }
+}
+
+/// Which estimate of the target the law gets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EstimatorKind {
+    /// The true target state at the law's evaluation time.
+    Truth,
+    /// A constant-acceleration Kalman filter on the GPS fixes, predicted to
+    /// the evaluation time.
+    #[default]
+    Kalman,
+}
+
+/// The target estimator.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Estimator {
+    /// `kalman` (default) or `truth`.
+    #[serde(default)]
+    pub kind: EstimatorKind,
+    /// Kalman process noise: white-jerk power spectral density, m²/s⁵, in
+    /// (0, 100]; default 0.05. Larger follows manoeuvres faster and passes
+    /// more GPS noise into the speed and course rates.
+    #[serde(default = "defaults::jerk_psd")]
+    pub jerk_psd: f64,
+}
+
+impl Default for Estimator {
+    fn default() -> Self {
+        Self {
+            kind: EstimatorKind::Kalman,
+            jerk_psd: defaults::jerk_psd(),
+        }
+    }
+}
+
+/// The telemetry link (down: UAV state to the ground station; up: commands
+/// to the UAV) and the onboard watchdog.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Link {
+    /// Telemetry and command rate, Hz, in (0, 50]; default 1 (the seed's).
+    #[serde(default = "defaults::one")]
+    pub rate_hz: f64,
+    /// One-way latency, each direction, s, in [0, 30]; default 0.2.
+    #[serde(default = "defaults::latency_s")]
+    pub latency_s: f64,
+    /// Gaussian jitter added to the latency, 1σ, s, in [0, 10]; the
+    /// latency is kept ≥ 0. Default 0.05.
+    #[serde(default = "defaults::jitter_s")]
+    pub jitter_s: f64,
+    /// A latency trace (`t_s,latency_s`, by send time, held between rows and
+    /// after the last), relative to the script's folder. Replaces
+    /// `latency_s` and `jitter_s`.
+    #[serde(default)]
+    pub latency_csv: Option<PathBuf>,
+    /// Packet loss, each direction.
+    #[serde(default)]
+    pub loss: Loss,
+    /// Windows in which every packet is lost, both directions.
+    #[serde(default)]
+    pub outage: Vec<Outage>,
+    /// Onboard: how long the last command is held after the link drops, s,
+    /// in (0, 600]; default 5 (the seed's Piccolo).
+    #[serde(default = "defaults::hold_s")]
+    pub hold_s: f64,
+    /// Onboard: consecutive packets needed to leave lost-comm, in [1, 100];
+    /// default 1.
+    #[serde(default = "defaults::recovery_packets")]
+    pub recovery_packets: u32,
+    /// Onboard: where the lost-comm loiter flies.
+    #[serde(default)]
+    pub lost_comm: LostComm,
+}
+
+impl Default for Link {
+    fn default() -> Self {
+        Self {
+            rate_hz: 1.0,
+            latency_s: defaults::latency_s(),
+            jitter_s: defaults::jitter_s(),
+            latency_csv: None,
+            loss: Loss::default(),
+            outage: Vec::new(),
+            hold_s: defaults::hold_s(),
+            recovery_packets: defaults::recovery_packets(),
+            lost_comm: LostComm::default(),
+        }
+    }
+}
+
+/// Loss model of one link direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LossModel {
+    /// No loss.
+    #[default]
+    None,
+    /// Each packet lost with `probability`.
+    Independent,
+    /// Two-state bursty loss (Gilbert–Elliott).
+    GilbertElliott,
+}
+
+/// Packet loss. `independent` uses `probability`; `gilbert-elliott` uses
+/// the four transition and loss probabilities. The stationary loss of
+/// Gilbert–Elliott is π_B·loss_bad + (1 − π_B)·loss_good with
+/// π_B = p_good_to_bad/(p_good_to_bad + p_bad_to_good); its mean burst
+/// length in the bad state is 1/p_bad_to_good packets.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Loss {
+    /// `none` (default), `independent` or `gilbert-elliott`.
+    #[serde(default)]
+    pub model: LossModel,
+    /// Independent loss probability, in [0, 1].
+    #[serde(default)]
+    pub probability: Option<f64>,
+    /// Gilbert–Elliott: probability per packet of going from good to bad,
+    /// in [0, 1].
+    #[serde(default)]
+    pub p_good_to_bad: Option<f64>,
+    /// Gilbert–Elliott: probability per packet of going from bad to good,
+    /// in (0, 1].
+    #[serde(default)]
+    pub p_bad_to_good: Option<f64>,
+    /// Gilbert–Elliott: loss probability in the good state, in [0, 1];
+    /// default 0.
+    #[serde(default)]
+    pub loss_good: Option<f64>,
+    /// Gilbert–Elliott: loss probability in the bad state, in [0, 1];
+    /// default 1.
+    #[serde(default)]
+    pub loss_bad: Option<f64>,
+}
+
+impl Default for Loss {
+    fn default() -> Self {
+        Self {
+            model: LossModel::None,
+            probability: None,
+            p_good_to_bad: None,
+            p_bad_to_good: None,
+            loss_good: None,
+            loss_bad: None,
+        }
+    }
+}
+
+/// A window in which the link carries nothing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Outage {
+    /// Start, s, ≥ 0.
+    pub start_s: f64,
+    /// Length, s, > 0.
+    pub duration_s: f64,
+}
+
+/// The onboard lost-comm loiter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LostComm {
+    /// Loiter centre north, m; default 0 (the ground station).
+    #[serde(default)]
+    pub north_m: f64,
+    /// Loiter centre east, m; default 0.
+    #[serde(default)]
+    pub east_m: f64,
+    /// Loiter radius, m, in [50, 5000]; default 150.
+    #[serde(default = "defaults::lost_comm_radius_m")]
+    pub radius_m: f64,
+    /// Loiter direction; default `cw`.
+    #[serde(default = "defaults::cw")]
+    pub direction: Direction,
+}
+
+impl Default for LostComm {
+    fn default() -> Self {
+        Self {
+            north_m: 0.0,
+            east_m: 0.0,
+            radius_m: defaults::lost_comm_radius_m(),
+            direction: Direction::Cw,
+        }
+    }
+}
+
+/// The tracking law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LawKind {
+    /// The seed's moving-path-following law (Eq. 43).
+    #[default]
+    MovingPath,
+}
+
+/// The tracking law and its gains.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Guidance {
+    /// Law; default `moving-path`.
+    #[serde(default)]
+    pub law: LawKind,
+    /// Circle radius, m, in [20, 5000].
+    pub radius_m: f64,
+    /// Orbit direction; default `cw`.
+    #[serde(default = "defaults::cw")]
+    pub direction: Direction,
+    /// g₁, 1/s, in (0, 10]; default 0.25 (see the guidance crate's docs).
+    #[serde(default = "defaults::g1")]
+    pub g1: f64,
+    /// g₂, 1/m², in (0, 1]; default 3e-5.
+    #[serde(default = "defaults::g2")]
+    pub g2: f64,
+    /// Bank limit, deg, in (0, 60]; default 25 (the seed's).
+    #[serde(default = "defaults::bank_limit_deg")]
+    pub bank_limit_deg: f64,
+    /// `seed` (V_t = U₀ + W_t, default) or `wind-triangle`.
+    #[serde(default)]
+    pub ground_speed: GroundSpeedModel,
+    /// Course rate to bank: `seed` (Eq. 46 on the course rate, default) or
+    /// `heading-rate` (the heading rate that achieves the course rate in
+    /// wind).
+    #[serde(default)]
+    pub turn: TurnConversion,
+}
+
+/// Convergence criteria of the summary: converged from the first time both
+/// |y₁| and |ψ̃| stay within bounds for `hold_s`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Metrics {
+    /// |y₁| bound, m, > 0; default 10.
+    #[serde(default = "defaults::converge_y1_m")]
+    pub converge_y1_m: f64,
+    /// |ψ̃| bound, deg, > 0; default 10.
+    #[serde(default = "defaults::converge_psi_deg")]
+    pub converge_psi_deg: f64,
+    /// How long both must hold, s, ≥ 0; default 20.
+    #[serde(default = "defaults::converge_hold_s")]
+    pub converge_hold_s: f64,
+}
+
+impl Default for Metrics {
+    fn default() -> Self {
+        Self {
+            converge_y1_m: defaults::converge_y1_m(),
+            converge_psi_deg: defaults::converge_psi_deg(),
+            converge_hold_s: defaults::converge_hold_s(),
+        }
+    }
+}
+
+impl Scenario {
+    /// The name for reports: `name`, or `"scenario"`.
+    pub fn display_name(&self) -> &str {
+        self.name.as_deref().unwrap_or("scenario")
+    }
+}
+
+/// Default values, one function each so serde can call them.
+mod defaults {
+    use gtt_guidance::{Direction, MovingPathParams};
+
+    pub fn log_rate_hz() -> f64 {
+        10.0
+    }
+    pub fn model() -> String {
+        "antex_x02".to_owned()
+    }
+    pub fn bank_time_constant_s() -> f64 {
+        0.8
+    }
+    pub fn max_roll_rate_deg_s() -> f64 {
+        45.0
+    }
+    pub fn airspeed_time_constant_s() -> f64 {
+        4.0
+    }
+    pub fn turn_rate_deg_s() -> f64 {
+        6.0
+    }
+    pub fn accel_mps2() -> f64 {
+        0.5
+    }
+    pub fn capture_radius_m() -> f64 {
+        15.0
+    }
+    pub fn one() -> f64 {
+        1.0
+    }
+    pub fn jerk_psd() -> f64 {
+        0.05
+    }
+    pub fn latency_s() -> f64 {
+        0.2
+    }
+    pub fn jitter_s() -> f64 {
+        0.05
+    }
+    pub fn hold_s() -> f64 {
+        5.0
+    }
+    pub fn recovery_packets() -> u32 {
+        1
+    }
+    pub fn lost_comm_radius_m() -> f64 {
+        150.0
+    }
+    pub fn cw() -> Direction {
+        Direction::Cw
+    }
+    pub fn g1() -> f64 {
+        MovingPathParams::DEFAULT_G1
+    }
+    pub fn g2() -> f64 {
+        MovingPathParams::DEFAULT_G2
+    }
+    pub fn bank_limit_deg() -> f64 {
+        25.0
+    }
+    pub fn converge_y1_m() -> f64 {
+        10.0
+    }
+    pub fn converge_psi_deg() -> f64 {
+        10.0
+    }
+    pub fn converge_hold_s() -> f64 {
+        20.0
+    }
+}

@@ -1,0 +1,482 @@
+//! Range and consistency checks of a parsed script. Each problem is a field
+//! path and a message that says what is allowed.
+
+use super::{LossModel, Scenario};
+
+/// An interval end.
+#[derive(Clone, Copy)]
+enum End {
+    Open(f64),
+    Closed(f64),
+    None,
+}
+
+struct Issues(Vec<(String, String)>);
+
+impl Issues {
+    fn push(&mut self, path: impl Into<String>, message: impl Into<String>) {
+        self.0.push((path.into(), message.into()));
+    }
+
+    /// Checks that `v` is finite and within (lo, hi) with the given ends.
+    fn range(&mut self, path: impl Into<String>, v: f64, lo: End, hi: End, unit: &str) {
+        let path = path.into();
+        if !v.is_finite() {
+            self.push(path, format!("must be a finite number, got {v}"));
+            return;
+        }
+        let lo_ok = match lo {
+            End::Open(l) => v > l,
+            End::Closed(l) => v >= l,
+            End::None => true,
+        };
+        let hi_ok = match hi {
+            End::Open(h) => v < h,
+            End::Closed(h) => v <= h,
+            End::None => true,
+        };
+        if !(lo_ok && hi_ok) {
+            let l = match lo {
+                End::Open(l) => format!("({l}"),
+                End::Closed(l) => format!("[{l}"),
+                End::None => "(-inf".to_owned(),
+            };
+            let h = match hi {
+                End::Open(h) => format!("{h})"),
+                End::Closed(h) => format!("{h}]"),
+                End::None => "inf)".to_owned(),
+            };
+            let unit = if unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {unit}")
+            };
+            self.push(path, format!("= {v}: must be in {l}, {h}{unit}"));
+        }
+    }
+
+    fn finite(&mut self, path: impl Into<String>, v: f64) {
+        self.range(path, v, End::None, End::None, "");
+    }
+
+    fn probability(&mut self, path: impl Into<String>, v: Option<f64>, lo: End) {
+        if let Some(v) = v {
+            self.range(path, v, lo, End::Closed(1.0), "");
+        }
+    }
+}
+
+use End::{Closed, None as Unbounded, Open};
+
+/// Every problem found in `s`, as (field path, message).
+pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
+    let mut v = Issues(Vec::new());
+    v.range("duration_s", s.duration_s, Open(0.0), Closed(86_400.0), "s");
+    v.range(
+        "log_rate_hz",
+        s.log_rate_hz,
+        Open(0.0),
+        Closed(1000.0),
+        "Hz",
+    );
+
+    v.range(
+        "origin.lat_deg",
+        s.origin.lat_deg,
+        Closed(-89.0),
+        Closed(89.0),
+        "deg",
+    );
+    v.range(
+        "origin.lon_deg",
+        s.origin.lon_deg,
+        Closed(-180.0),
+        Closed(180.0),
+        "deg",
+    );
+    v.range(
+        "origin.ground_elevation_m",
+        s.origin.ground_elevation_m,
+        Closed(-400.0),
+        Closed(8000.0),
+        "m",
+    );
+
+    let a = &s.aircraft;
+    if a.model.is_empty()
+        || !a
+            .model
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    {
+        v.push(
+            "aircraft.model",
+            format!(
+                "= {:?}: must be a folder name under aircraft/ (letters, digits, '_' and '-')",
+                a.model
+            ),
+        );
+    }
+    v.range(
+        "aircraft.airspeed_mps",
+        a.airspeed_mps,
+        Closed(5.0),
+        Closed(80.0),
+        "m/s",
+    );
+    v.range(
+        "aircraft.altitude_m",
+        a.altitude_m,
+        Closed(10.0),
+        Closed(5000.0),
+        "m",
+    );
+    v.range(
+        "aircraft.north_m",
+        a.north_m,
+        Closed(-1e6),
+        Closed(1e6),
+        "m",
+    );
+    v.range("aircraft.east_m", a.east_m, Closed(-1e6), Closed(1e6), "m");
+    v.finite("aircraft.heading_deg", a.heading_deg);
+    v.range(
+        "aircraft.bank_time_constant_s",
+        a.bank_time_constant_s,
+        Open(0.0),
+        Closed(10.0),
+        "s",
+    );
+    v.range(
+        "aircraft.max_roll_rate_deg_s",
+        a.max_roll_rate_deg_s,
+        Open(0.0),
+        Closed(360.0),
+        "deg/s",
+    );
+    v.range(
+        "aircraft.airspeed_time_constant_s",
+        a.airspeed_time_constant_s,
+        Open(0.0),
+        Closed(60.0),
+        "s",
+    );
+
+    v.range(
+        "wind.speed_mps",
+        s.wind.speed_mps,
+        Closed(0.0),
+        Closed(40.0),
+        "m/s",
+    );
+    v.finite("wind.from_deg", s.wind.from_deg);
+    for (i, g) in s.wind.gust.iter().enumerate() {
+        let p = format!("wind.gust[{i}]");
+        v.range(
+            format!("{p}.start_s"),
+            g.start_s,
+            Closed(0.0),
+            Unbounded,
+            "s",
+        );
+        if let Some(d) = g.duration_s {
+            v.range(format!("{p}.duration_s"), d, Open(0.0), Unbounded, "s");
+        }
+        v.range(
+            format!("{p}.speed_mps"),
+            g.speed_mps,
+            Closed(0.0),
+            Closed(40.0),
+            "m/s",
+        );
+        v.finite(format!("{p}.from_deg"), g.from_deg);
+        v.range(
+            format!("{p}.down_mps"),
+            g.down_mps,
+            Closed(-20.0),
+            Closed(20.0),
+            "m/s",
+        );
+    }
+
+    let t = &s.target;
+    v.range("target.north_m", t.north_m, Closed(-1e6), Closed(1e6), "m");
+    v.range("target.east_m", t.east_m, Closed(-1e6), Closed(1e6), "m");
+    v.finite("target.course_deg", t.course_deg);
+    v.range(
+        "target.speed_mps",
+        t.speed_mps,
+        Closed(0.0),
+        Closed(60.0),
+        "m/s",
+    );
+    v.range(
+        "target.turn_rate_deg_s",
+        t.turn_rate_deg_s,
+        Open(0.0),
+        Closed(90.0),
+        "deg/s",
+    );
+    v.range(
+        "target.accel_mps2",
+        t.accel_mps2,
+        Open(0.0),
+        Closed(10.0),
+        "m/s²",
+    );
+    v.range(
+        "target.capture_radius_m",
+        t.capture_radius_m,
+        Open(0.0),
+        Closed(1000.0),
+        "m",
+    );
+    let motions = [
+        !t.leg.is_empty(),
+        !t.waypoint.is_empty(),
+        t.track_csv.is_some(),
+    ];
+    if motions.iter().filter(|m| **m).count() != 1 {
+        v.push(
+            "target",
+            "needs exactly one kind of motion: [[target.leg]] tables, [[target.waypoint]] tables, or track_csv",
+        );
+    }
+    for (i, l) in t.leg.iter().enumerate() {
+        let p = format!("target.leg[{i}]");
+        v.finite(format!("{p}.course_deg"), l.course_deg);
+        v.range(
+            format!("{p}.speed_mps"),
+            l.speed_mps,
+            Closed(0.0),
+            Closed(60.0),
+            "m/s",
+        );
+        v.range(
+            format!("{p}.duration_s"),
+            l.duration_s,
+            Open(0.0),
+            Unbounded,
+            "s",
+        );
+    }
+    for (i, w) in t.waypoint.iter().enumerate() {
+        let p = format!("target.waypoint[{i}]");
+        v.range(
+            format!("{p}.north_m"),
+            w.north_m,
+            Closed(-1e6),
+            Closed(1e6),
+            "m",
+        );
+        v.range(
+            format!("{p}.east_m"),
+            w.east_m,
+            Closed(-1e6),
+            Closed(1e6),
+            "m",
+        );
+        v.range(
+            format!("{p}.speed_mps"),
+            w.speed_mps,
+            Open(0.0),
+            Closed(60.0),
+            "m/s",
+        );
+    }
+    if let Some(p) = &t.track_csv
+        && !p.is_file()
+    {
+        v.push(
+            "target.track_csv",
+            format!("file not found: {}", p.display()),
+        );
+    }
+    v.range(
+        "target.gps.rate_hz",
+        t.gps.rate_hz,
+        Open(0.0),
+        Closed(100.0),
+        "Hz",
+    );
+    v.range(
+        "target.gps.delay_s",
+        t.gps.delay_s,
+        Closed(0.0),
+        Closed(30.0),
+        "s",
+    );
+    v.range(
+        "target.gps.noise_m",
+        t.gps.noise_m,
+        Closed(0.0),
+        Closed(100.0),
+        "m",
+    );
+    v.range(
+        "target.estimator.jerk_psd",
+        t.estimator.jerk_psd,
+        Open(0.0),
+        Closed(100.0),
+        "m²/s⁵",
+    );
+
+    let l = &s.link;
+    v.range("link.rate_hz", l.rate_hz, Open(0.0), Closed(50.0), "Hz");
+    v.range(
+        "link.latency_s",
+        l.latency_s,
+        Closed(0.0),
+        Closed(30.0),
+        "s",
+    );
+    v.range("link.jitter_s", l.jitter_s, Closed(0.0), Closed(10.0), "s");
+    if let Some(p) = &l.latency_csv
+        && !p.is_file()
+    {
+        v.push(
+            "link.latency_csv",
+            format!("file not found: {}", p.display()),
+        );
+    }
+    v.range("link.hold_s", l.hold_s, Open(0.0), Closed(600.0), "s");
+    if !(1..=100).contains(&l.recovery_packets) {
+        v.push(
+            "link.recovery_packets",
+            format!("= {}: must be in [1, 100]", l.recovery_packets),
+        );
+    }
+    let lc = &l.lost_comm;
+    v.range(
+        "link.lost_comm.north_m",
+        lc.north_m,
+        Closed(-1e6),
+        Closed(1e6),
+        "m",
+    );
+    v.range(
+        "link.lost_comm.east_m",
+        lc.east_m,
+        Closed(-1e6),
+        Closed(1e6),
+        "m",
+    );
+    v.range(
+        "link.lost_comm.radius_m",
+        lc.radius_m,
+        Closed(50.0),
+        Closed(5000.0),
+        "m",
+    );
+    for (i, o) in l.outage.iter().enumerate() {
+        v.range(
+            format!("link.outage[{i}].start_s"),
+            o.start_s,
+            Closed(0.0),
+            Unbounded,
+            "s",
+        );
+        v.range(
+            format!("link.outage[{i}].duration_s"),
+            o.duration_s,
+            Open(0.0),
+            Unbounded,
+            "s",
+        );
+    }
+    let loss = &l.loss;
+    let ge_fields = [
+        ("p_good_to_bad", loss.p_good_to_bad),
+        ("p_bad_to_good", loss.p_bad_to_good),
+        ("loss_good", loss.loss_good),
+        ("loss_bad", loss.loss_bad),
+    ];
+    match loss.model {
+        LossModel::None => {
+            for (name, val) in ge_fields
+                .iter()
+                .chain([("probability", loss.probability)].iter())
+            {
+                if val.is_some() {
+                    v.push(format!("link.loss.{name}"), "is not used by model = \"none\"; set model = \"independent\" or \"gilbert-elliott\"");
+                }
+            }
+        }
+        LossModel::Independent => {
+            match loss.probability {
+                Some(p) => v.probability("link.loss.probability", Some(p), Closed(0.0)),
+                None => v.push(
+                    "link.loss",
+                    "model = \"independent\" needs `probability` in [0, 1]",
+                ),
+            }
+            for (name, val) in ge_fields {
+                if val.is_some() {
+                    v.push(
+                        format!("link.loss.{name}"),
+                        "is a gilbert-elliott parameter; not used by model = \"independent\"",
+                    );
+                }
+            }
+        }
+        LossModel::GilbertElliott => {
+            if loss.probability.is_some() {
+                v.push("link.loss.probability", "is not used by model = \"gilbert-elliott\" (use p_good_to_bad, p_bad_to_good, loss_good, loss_bad)");
+            }
+            for name in ["p_good_to_bad", "p_bad_to_good"] {
+                if ge_fields.iter().any(|(n, val)| *n == name && val.is_none()) {
+                    v.push(
+                        "link.loss",
+                        format!("model = \"gilbert-elliott\" needs `{name}`"),
+                    );
+                }
+            }
+            v.probability("link.loss.p_good_to_bad", loss.p_good_to_bad, Closed(0.0));
+            v.probability("link.loss.p_bad_to_good", loss.p_bad_to_good, Open(0.0));
+            v.probability("link.loss.loss_good", loss.loss_good, Closed(0.0));
+            v.probability("link.loss.loss_bad", loss.loss_bad, Closed(0.0));
+        }
+    }
+
+    let g = &s.guidance;
+    v.range(
+        "guidance.radius_m",
+        g.radius_m,
+        Closed(20.0),
+        Closed(5000.0),
+        "m",
+    );
+    v.range("guidance.g1", g.g1, Open(0.0), Closed(10.0), "1/s");
+    v.range("guidance.g2", g.g2, Open(0.0), Closed(1.0), "1/m²");
+    v.range(
+        "guidance.bank_limit_deg",
+        g.bank_limit_deg,
+        Open(0.0),
+        Closed(60.0),
+        "deg",
+    );
+
+    let m = &s.metrics;
+    v.range(
+        "metrics.converge_y1_m",
+        m.converge_y1_m,
+        Open(0.0),
+        Unbounded,
+        "m",
+    );
+    v.range(
+        "metrics.converge_psi_deg",
+        m.converge_psi_deg,
+        Open(0.0),
+        Closed(180.0),
+        "deg",
+    );
+    v.range(
+        "metrics.converge_hold_s",
+        m.converge_hold_s,
+        Closed(0.0),
+        Unbounded,
+        "s",
+    );
+    v.0
+}

@@ -1,0 +1,416 @@
+//! The target as the ground station knows it: GPS fixes (rate, delay,
+//! noise) and an estimator of position, velocity, speed rate and course
+//! rate, predicted to the law's evaluation time.
+
+use std::collections::VecDeque;
+
+use gtt_guidance::TargetKinematics;
+use nalgebra::{Matrix3, Vector3};
+
+use crate::rng::Rng;
+use crate::scenario::{EstimatorKind, Target as TargetSpec};
+use crate::target::TargetState;
+
+/// One GPS fix of the target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fix {
+    /// When the fix was taken, s.
+    pub t_s: f64,
+    /// When it reaches the ground station, s.
+    pub arrival_s: f64,
+    /// Measured north, m.
+    pub n_m: f64,
+    /// Measured east, m.
+    pub e_m: f64,
+}
+
+/// The target's GPS: samples the truth at its rate, adds noise, and
+/// delivers after its delay.
+#[derive(Debug, Clone)]
+pub struct TargetGps {
+    period_s: f64,
+    delay_s: f64,
+    noise_m: f64,
+    next_index: u64,
+    in_flight: VecDeque<Fix>,
+    rng: Rng,
+}
+
+impl TargetGps {
+    /// From the script's `[target.gps]` and the run's seed.
+    pub fn new(spec: &TargetSpec, seed: u64) -> Self {
+        Self {
+            period_s: 1.0 / spec.gps.rate_hz,
+            delay_s: spec.gps.delay_s,
+            noise_m: spec.gps.noise_m,
+            next_index: 0,
+            in_flight: VecDeque::new(),
+            rng: Rng::stream(seed, "target-gps"),
+        }
+    }
+
+    /// Time of the next fix, s.
+    pub fn next_sample_s(&self) -> f64 {
+        self.next_index as f64 * self.period_s
+    }
+
+    /// Takes a fix of `truth` (the target at the current time `t_s`) if one
+    /// is due.
+    pub fn sample(&mut self, t_s: f64, truth: &TargetState) {
+        if t_s + 1e-9 < self.next_sample_s() {
+            return;
+        }
+        let (dn, de) = if self.noise_m > 0.0 {
+            (
+                self.noise_m * self.rng.normal(),
+                self.noise_m * self.rng.normal(),
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        self.in_flight.push_back(Fix {
+            t_s,
+            arrival_s: t_s + self.delay_s,
+            n_m: truth.n_m + dn,
+            e_m: truth.e_m + de,
+        });
+        self.next_index += 1;
+    }
+
+    /// Time the oldest fix in flight arrives, if any.
+    pub fn next_arrival_s(&self) -> Option<f64> {
+        self.in_flight.front().map(|f| f.arrival_s)
+    }
+
+    /// Removes and returns the next fix that has arrived by `t_s`.
+    pub fn pop_arrived(&mut self, t_s: f64) -> Option<Fix> {
+        if self
+            .in_flight
+            .front()
+            .is_some_and(|f| f.arrival_s <= t_s + 1e-9)
+        {
+            self.in_flight.pop_front()
+        } else {
+            None
+        }
+    }
+}
+
+/// A constant-acceleration Kalman filter on one axis: state (p, v, a),
+/// white-jerk process noise of power spectral density `q`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct AxisFilter {
+    x: Vector3<f64>,
+    p: Matrix3<f64>,
+}
+
+impl AxisFilter {
+    fn new(position: f64) -> Self {
+        // Broad priors on speed (10 m/s) and acceleration (1 m/s²).
+        Self {
+            x: Vector3::new(position, 0.0, 0.0),
+            p: Matrix3::from_diagonal(&Vector3::new(25.0, 100.0, 1.0)),
+        }
+    }
+
+    fn transition(dt: f64) -> Matrix3<f64> {
+        Matrix3::new(1.0, dt, 0.5 * dt * dt, 0.0, 1.0, dt, 0.0, 0.0, 1.0)
+    }
+
+    /// The state predicted `dt` ahead (no covariance).
+    fn predicted(&self, dt: f64) -> Vector3<f64> {
+        Self::transition(dt) * self.x
+    }
+
+    fn predict(&mut self, dt: f64, q: f64) {
+        let f = Self::transition(dt);
+        let (dt2, dt3) = (dt * dt, dt * dt * dt);
+        let (dt4, dt5) = (dt3 * dt, dt3 * dt2);
+        // Discrete white-jerk noise (van Loan), times the PSD.
+        let qm = Matrix3::new(
+            dt5 / 20.0,
+            dt4 / 8.0,
+            dt3 / 6.0,
+            dt4 / 8.0,
+            dt3 / 3.0,
+            dt2 / 2.0,
+            dt3 / 6.0,
+            dt2 / 2.0,
+            dt,
+        );
+        self.p = f * self.p * f.transpose() + qm * q;
+        self.x = f * self.x;
+    }
+
+    fn update(&mut self, z: f64, r: f64) {
+        // H = [1 0 0]: the innovation variance is P₀₀ + r, the gain P's
+        // first column over it.
+        let s = self.p[(0, 0)] + r;
+        let k: Vector3<f64> = self.p.column(0) / s;
+        self.x += k * (z - self.x[0]);
+        self.p -= k * self.p.row(0);
+    }
+}
+
+/// Below this estimated speed, m/s, the course rate is undefined and
+/// reported as zero.
+const MIN_SPEED_FOR_COURSE_MPS: f64 = 0.5;
+
+/// Turns a velocity and acceleration into the law's target kinematics.
+fn kinematics(n: f64, e: f64, vn: f64, ve: f64, an: f64, ae: f64) -> TargetKinematics {
+    let speed = vn.hypot(ve);
+    let (speed_rate, course_rate) = if speed > MIN_SPEED_FOR_COURSE_MPS {
+        (
+            (vn * an + ve * ae) / speed,
+            (vn * ae - ve * an) / (speed * speed),
+        )
+    } else {
+        (0.0, 0.0)
+    };
+    TargetKinematics {
+        n_m: n,
+        e_m: e,
+        vn_mps: vn,
+        ve_mps: ve,
+        speed_rate_mps2: speed_rate,
+        course_rate_rps: course_rate,
+    }
+}
+
+/// The ground station's target estimator.
+#[derive(Debug, Clone)]
+pub enum TargetEstimator {
+    /// The truth, at evaluation time.
+    Truth,
+    /// Kalman filters on north and east, updated at fix times.
+    Kalman {
+        /// Jerk PSD, m²/s⁵.
+        q: f64,
+        /// Measurement variance, m².
+        r: f64,
+        /// Filters and the time of their last update, once a fix arrived.
+        state: Option<(f64, Box<AxisPair>)>,
+    },
+}
+
+/// North and east filters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisPair {
+    n: AxisFilter,
+    e: AxisFilter,
+}
+
+impl TargetEstimator {
+    /// From the script's `[target.estimator]` and GPS noise.
+    pub fn new(spec: &TargetSpec) -> Self {
+        match spec.estimator.kind {
+            EstimatorKind::Truth => TargetEstimator::Truth,
+            EstimatorKind::Kalman => TargetEstimator::Kalman {
+                q: spec.estimator.jerk_psd,
+                // A floor of 0.5 m keeps the filter honest with noise-free
+                // fixes (rounding, timing).
+                r: spec.gps.noise_m.max(0.5).powi(2),
+                state: None,
+            },
+        }
+    }
+
+    /// Feeds one fix (in time order).
+    pub fn update(&mut self, fix: &Fix) {
+        if let TargetEstimator::Kalman { q, r, state } = self {
+            match state {
+                None => {
+                    *state = Some((
+                        fix.t_s,
+                        Box::new(AxisPair {
+                            n: AxisFilter::new(fix.n_m),
+                            e: AxisFilter::new(fix.e_m),
+                        }),
+                    ));
+                }
+                Some((t, f)) => {
+                    let dt = fix.t_s - *t;
+                    if dt > 0.0 {
+                        f.n.predict(dt, *q);
+                        f.e.predict(dt, *q);
+                    }
+                    f.n.update(fix.n_m, *r);
+                    f.e.update(fix.e_m, *r);
+                    *t = fix.t_s.max(*t);
+                }
+            }
+        }
+    }
+
+    /// The estimate at time `t_s`, or `None` before the first fix (Kalman).
+    pub fn estimate(&self, t_s: f64, truth: &TargetState) -> Option<TargetKinematics> {
+        match self {
+            TargetEstimator::Truth => {
+                let (vn, ve) = truth.velocity();
+                let (c, s) = (truth.course_rad.cos(), truth.course_rad.sin());
+                let (an, ae) = (
+                    truth.speed_rate_mps2 * c - truth.speed_mps * truth.course_rate_rps * s,
+                    truth.speed_rate_mps2 * s + truth.speed_mps * truth.course_rate_rps * c,
+                );
+                Some(kinematics(truth.n_m, truth.e_m, vn, ve, an, ae))
+            }
+            TargetEstimator::Kalman { state, .. } => state.as_ref().map(|(t, f)| {
+                let dt = (t_s - t).max(0.0);
+                let n = f.n.predicted(dt);
+                let e = f.e.predicted(dt);
+                kinematics(n[0], e[0], n[1], e[1], n[2], e[2])
+            }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Rng;
+
+    /// Consistency: when the truth *is* the filter's model (white jerk of
+    /// PSD q, sampled exactly), the filter's velocity errors match the
+    /// standard deviation it reports.
+    #[test]
+    fn kalman_is_consistent_with_its_model() {
+        let (q, sigma) = (0.05, 2.0);
+        let mut filter = AxisFilter::new(0.0);
+        let mut rng = Rng::stream(11, "test");
+        // Cholesky factor of the discrete white-jerk covariance at dt = 1.
+        let qm = [
+            [1.0 / 20.0, 1.0 / 8.0, 1.0 / 6.0],
+            [1.0 / 8.0, 1.0 / 3.0, 0.5],
+            [1.0 / 6.0, 0.5, 1.0],
+        ];
+        let mut l = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..=i {
+                let sum: f64 = (0..j).map(|k| l[i][k] * l[j][k]).sum();
+                l[i][j] = if i == j {
+                    (q * qm[i][i] - sum).sqrt()
+                } else {
+                    (q * qm[i][j] - sum) / l[j][j]
+                };
+            }
+        }
+        let mut x = [0.0, 8.0, 0.0];
+        let (mut sq, mut var, mut n) = (0.0, 0.0, 0.0);
+        for k in 0..20_000 {
+            if k > 0 {
+                let z = [rng.normal(), rng.normal(), rng.normal()];
+                let w: Vec<f64> = (0..3)
+                    .map(|i| (0..3).map(|j| l[i][j] * z[j]).sum())
+                    .collect();
+                x = [
+                    x[0] + x[1] + 0.5 * x[2] + w[0],
+                    x[1] + x[2] + w[1],
+                    x[2] + w[2],
+                ];
+                filter.predict(1.0, q);
+            }
+            filter.update(x[0] + sigma * rng.normal(), sigma * sigma);
+            if k > 100 {
+                sq += (filter.x[1] - x[1]).powi(2);
+                var += filter.p[(1, 1)];
+                n += 1.0;
+            }
+        }
+        let (actual, reported) = ((sq / n).sqrt(), (var / n).sqrt());
+        // ~20 000 samples with a correlation time of a few steps: the RMS is
+        // known to ~2 %; 10 % is a safe and still sharp bound.
+        assert!(
+            (actual / reported - 1.0).abs() < 0.10,
+            "actual {actual:.3} vs reported {reported:.3} m/s"
+        );
+    }
+
+    /// Mean speed and course-rate errors through a steady turn (8 m/s,
+    /// 3°/s, 1 Hz fixes), predicted half a fix ahead as the law uses them.
+    ///
+    /// A constant-acceleration filter lags the turn's jerk (vω² =
+    /// 0.022 m/s³, against the velocity), so even noise-free fixes give a
+    /// steady speed error `lag`. GPS noise must add no bias beyond that and
+    /// the magnitude bias of a noisy vector, σ⊥²/(2v) ≈ 0.06 m/s for
+    /// σ⊥ ≈ 1 m/s: the noisy mean is checked against lag + [0, 0.06] within
+    /// four standard errors (σ ≈ 0.8 m/s over ~2900 fixes correlated over
+    /// ~5 s: 0.03 m/s).
+    #[test]
+    fn kalman_turn_errors_are_the_filter_lag_only() {
+        let (speed, rate) = (8.0, 3f64.to_radians());
+        let truth_at = |t: f64| {
+            let radius = speed / rate;
+            let course = rate * t;
+            TargetState {
+                n_m: radius * course.sin(),
+                e_m: radius * (1.0 - course.cos()),
+                speed_mps: speed,
+                course_rad: course,
+                speed_rate_mps2: 0.0,
+                course_rate_rps: rate,
+                leg: 0,
+            }
+        };
+        let mean_errors = |noise_m: f64| {
+            let mut est = TargetEstimator::Kalman {
+                q: 0.05,
+                r: 4.0,
+                state: None,
+            };
+            let mut rng = Rng::stream(3, "test");
+            let (mut sum_speed, mut sum_rate, mut n) = (0.0, 0.0, 0.0);
+            for k in 0..3000 {
+                let t = f64::from(k);
+                let s = truth_at(t);
+                est.update(&Fix {
+                    t_s: t,
+                    arrival_s: t,
+                    n_m: s.n_m + noise_m * rng.normal(),
+                    e_m: s.e_m + noise_m * rng.normal(),
+                });
+                if k > 60 {
+                    let e = est.estimate(t + 0.5, &truth_at(t + 0.5)).unwrap();
+                    sum_speed += e.vn_mps.hypot(e.ve_mps) - speed;
+                    sum_rate += e.course_rate_rps - rate;
+                    n += 1.0;
+                }
+            }
+            (sum_speed / n, sum_rate / n)
+        };
+        let (lag, lag_rate) = mean_errors(0.0);
+        let (speed_bias, rate_bias) = mean_errors(2.0);
+        // Noise-free, the filter recovers the speed to 0.5 m/s and the turn
+        // rate to 10 % (measured: +0.19 m/s, −4.7 %).
+        assert!(
+            lag.abs() < 0.5 && lag_rate.abs() < 0.1 * rate,
+            "noise-free lag {lag:.3} m/s, {lag_rate:.2e} rad/s"
+        );
+        let excess = speed_bias - lag;
+        assert!(
+            excess > -0.12 && excess < 0.06 + 0.12,
+            "speed bias {speed_bias:.3} vs lag {lag:.3} m/s"
+        );
+        // Course rate σ ≈ 0.1 rad/s → standard error ≈ 0.004 rad/s.
+        assert!(
+            (rate_bias - lag_rate).abs() < 0.016,
+            "course-rate bias {rate_bias:.4} rad/s"
+        );
+    }
+
+    #[test]
+    fn truth_estimator_reproduces_state() {
+        let s = TargetState {
+            n_m: 1.0,
+            e_m: 2.0,
+            speed_mps: 10.0,
+            course_rad: 0.4,
+            speed_rate_mps2: 0.3,
+            course_rate_rps: 0.05,
+            leg: 0,
+        };
+        let k = TargetEstimator::Truth.estimate(0.0, &s).unwrap();
+        assert!((k.speed_rate_mps2 - 0.3).abs() < 1e-12);
+        assert!((k.course_rate_rps - 0.05).abs() < 1e-12);
+        assert!((k.vn_mps - 10.0 * 0.4f64.cos()).abs() < 1e-12);
+    }
+}
