@@ -64,7 +64,7 @@ enum Command {
         /// Plant; overrides the script's `plant`.
         #[arg(long, value_enum)]
         plant: Option<PlantArg>,
-        /// Output folder [default: runs/<script name>].
+        /// Output folder [default: runs/NAME, NAME the script's `name`].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
         /// Seed of every random process; overrides the script's `seed`.

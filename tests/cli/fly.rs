@@ -1,0 +1,183 @@
+//! `gtt fly`: outputs, a non-empty output folder, the not-yet-built jsbsim
+//! plant, and an interrupted run that keeps its log.
+
+use std::time::{Duration, Instant};
+
+use crate::support::{TempDir, gtt, run, script, stderr, stdout};
+
+#[test]
+fn writes_log_and_summary_and_prints_a_table() {
+    let dir = TempDir::new("fly");
+    let s = script("still_target.toml");
+    let o = run(&[
+        "fly",
+        s.to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--plant",
+        "ideal",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("still_target (ideal plant, seed 2)") && out.contains("converged  at"),
+        "{out}"
+    );
+    let log = std::fs::read_to_string(dir.path().join("log.csv")).unwrap();
+    let header = log.lines().next().unwrap();
+    for col in [
+        "t_s",
+        "uav_n_m",
+        "uav_e_m",
+        "alt_m",
+        "course_rad",
+        "heading_rad",
+        "airspeed_mps",
+        "ground_speed_mps",
+        "bank_rad",
+        "bank_cmd_rad",
+        "airspeed_cmd_mps",
+        "target_n_m",
+        "target_e_m",
+        "target_speed_mps",
+        "target_course_rad",
+        "wind_n_mps",
+        "wind_e_mps",
+        "y1_m",
+        "psi_tilde_rad",
+        "link_latency_s",
+        "link_up",
+        "watchdog_state",
+        "guard",
+        "aileron_rad",
+        "elevator_rad",
+        "rudder_rad",
+        "throttle",
+    ] {
+        assert!(header.split(',').any(|c| c == col), "missing column {col}");
+    }
+    // 600 s at 10 Hz, both ends included.
+    assert_eq!(log.lines().count(), 1 + 6001);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["complete"], true);
+    assert_eq!(summary["plant"], "ideal");
+    // The summary agrees with itself: converged means the errors after
+    // convergence are within the whole run's, and the criterion's bound
+    // held at convergence.
+    let t_conv = summary["convergence"]["time_s"].as_f64().unwrap();
+    assert!(t_conv > 0.0 && t_conv < 600.0);
+    let after = &summary["after_convergence"];
+    let whole = &summary["whole_run"];
+    assert_eq!(whole["samples"], 6001);
+    assert!(after["samples"].as_u64().unwrap() < 6001);
+    assert!(after["y1_max_m"].as_f64().unwrap() <= whole["y1_max_m"].as_f64().unwrap());
+    assert!(after["y1_p95_m"].as_f64().unwrap() <= after["y1_max_m"].as_f64().unwrap());
+    assert_eq!(summary["law_evaluations"], 600);
+}
+
+#[test]
+fn refuses_a_non_empty_output_folder_without_force() {
+    let dir = TempDir::new("force");
+    std::fs::write(dir.path().join("notes.txt"), "keep me").unwrap();
+    let s = script("still_target.toml");
+    let args = [
+        "fly",
+        s.to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+    ];
+    let o = run(&args);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("is not empty; pass --force"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.path().join("log.csv").exists());
+    let mut forced = args.to_vec();
+    forced.push("--force");
+    let o = run(&forced);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.path().join("log.csv").exists());
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("notes.txt")).unwrap(),
+        "keep me"
+    );
+}
+
+#[test]
+fn jsbsim_plant_is_a_clear_error_until_it_exists() {
+    let dir = TempDir::new("jsb");
+    let s = script("paper_flight_test.toml");
+    let o = run(&[
+        "fly",
+        s.to_str().unwrap(),
+        "--plant",
+        "jsbsim",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--plant jsbsim") && stderr(&o).contains("not part of this build"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn ctrl_c_keeps_the_log_and_says_where() {
+    // A day-long flight (~5 s of wall time) interrupted after half a second.
+    let dir = TempDir::new("int");
+    let long = dir.path().join("long.toml");
+    let text = std::fs::read_to_string(script("still_target.toml"))
+        .unwrap()
+        .replace("duration_s = 600", "duration_s = 86400");
+    std::fs::write(&long, text).unwrap();
+    let out = dir.path().join("run");
+    let child = gtt()
+        .args([
+            "fly",
+            long.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until the run is under way (the log exists), then send SIGINT.
+    let start = Instant::now();
+    while !out.join("log.csv").exists() && start.elapsed() < Duration::from_secs(20) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    let status = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("interrupted at t =") && e.contains("log.csv"),
+        "{e}"
+    );
+    let log = std::fs::read_to_string(out.join("log.csv")).unwrap();
+    let rows = log.lines().count() - 1;
+    assert!(rows > 10 && rows < 864_001, "{rows} rows");
+    // Every row written is complete (the last line ends with a newline).
+    assert!(log.ends_with('\n'));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["complete"], false);
+    assert!(
+        summary["stop_reason"]
+            .as_str()
+            .unwrap()
+            .starts_with("interrupted")
+    );
+}

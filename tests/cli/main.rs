@@ -1,0 +1,11 @@
+//! End-to-end tests of `gtt`: the binary and the library together, on the
+//! repository's own scripts.
+
+#![allow(clippy::unwrap_used, missing_docs)]
+
+mod determinism;
+mod fly;
+mod law;
+mod paper_flight;
+mod scripts;
+mod support;
