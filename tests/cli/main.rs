@@ -7,5 +7,6 @@ mod determinism;
 mod fly;
 mod law;
 mod paper_flight;
+mod runner;
 mod scripts;
 mod support;

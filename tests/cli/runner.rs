@@ -1,0 +1,122 @@
+//! The runner end to end: the watchdog's hold → lost-comm → recovery
+//! around a scripted outage, and a plant failure that keeps the log.
+
+use gtt_sim::plant::{
+    AutopilotCommand, Environment, KinematicPlant, Plant, PlantError, PlantState, build_kinematic,
+};
+use gtt_sim::runner::{RunOptions, Stop, run};
+use gtt_sim::scenario::{PlantKind, load};
+
+use crate::support::{MemLog, script};
+
+/// `link_outage.toml`: 1 Hz link, 0.4 ± 0.1 s latency, packets lost for
+/// sends in [300, 310) s, hold 5 s, two packets to recover. The last
+/// command before the outage arrives at ≈ 299.5–300.0 s (telemetry at
+/// 299 s plus two latencies); the watchdog calls it overdue 1.5 periods
+/// later (≈ 301 s), lost-comm 5 s after it (≈ 305 s); the first telemetry
+/// after the outage is sent at 310 s, so the second command in a row
+/// arrives at ≈ 311.8 s.
+#[test]
+fn outage_goes_hold_lost_comm_recovery() {
+    let s = load(&script("link_outage.toml")).unwrap();
+    let mut plant = build_kinematic(PlantKind::Kinematic, &s).unwrap();
+    let mut log = MemLog::default();
+    let report = run(&s, plant.as_mut(), &mut log, RunOptions::default()).unwrap();
+    assert!(matches!(report.stop, Stop::Completed));
+    let first = |state: &str, after: f64| {
+        log.0
+            .iter()
+            .find(|r| r.t_s >= after && r.watchdog_state == state)
+            .map(|r| r.t_s)
+    };
+    let hold = first("hold", 290.0).expect("hold");
+    let lost = first("lost-comm", 290.0).expect("lost-comm");
+    let recovering = first("recovering", lost).expect("recovering");
+    let normal = first("normal", lost).expect("back to normal");
+    assert!((300.3..=301.6).contains(&hold), "hold at {hold}");
+    assert!(
+        (lost - hold - 3.5).abs() <= 0.2,
+        "lost-comm at {lost}, hold at {hold}"
+    );
+    assert!(
+        (310.2..=311.2).contains(&recovering),
+        "recovering at {recovering}"
+    );
+    assert!((311.0..=312.3).contains(&normal), "normal at {normal}");
+    // Before the outage the link was up; the loiter flew toward its centre.
+    assert!(
+        log.0
+            .iter()
+            .filter(|r| r.t_s < 299.0 && r.t_s > 10.0)
+            .all(|r| r.watchdog_state == "normal" || r.watchdog_state == "hold")
+    );
+    assert_eq!(report.summary.link.lost_comm_entries, 1);
+    assert!(
+        !log.0
+            .iter()
+            .any(|r| r.t_s > 313.0 && r.watchdog_state != "normal"),
+        "the link stays up after recovery"
+    );
+}
+
+/// A plant that fails at a given time, for the runner's error path.
+struct FailingPlant {
+    inner: KinematicPlant,
+    t_s: f64,
+    fail_at_s: f64,
+}
+
+impl Plant for FailingPlant {
+    fn name(&self) -> &'static str {
+        "failing"
+    }
+    fn step_s(&self) -> f64 {
+        self.inner.step_s()
+    }
+    fn state(&self) -> PlantState {
+        self.inner.state()
+    }
+    fn command(&mut self, cmd: &AutopilotCommand) {
+        self.inner.command(cmd);
+    }
+    fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError> {
+        self.t_s += f64::from(steps) * self.step_s();
+        if self.t_s > self.fail_at_s {
+            return Err(PlantError::Diverged {
+                plant: "failing",
+                t_s: self.t_s,
+                reason: "test failure".into(),
+            });
+        }
+        self.inner.advance(steps, env)
+    }
+}
+
+#[test]
+fn a_plant_failure_keeps_the_log_and_a_partial_summary() {
+    let s = load(&script("still_target.toml")).unwrap();
+    let mut plant = FailingPlant {
+        inner: KinematicPlant::new(&s),
+        t_s: 0.0,
+        fail_at_s: 42.0,
+    };
+    let mut log = MemLog::default();
+    let report = run(&s, &mut plant, &mut log, RunOptions::default()).unwrap();
+    let Stop::Failed { t_s, error } = &report.stop else {
+        panic!("expected a failure, got {:?}", report.stop)
+    };
+    assert!((42.0..42.2).contains(t_s), "failed at {t_s}");
+    assert!(error.to_string().contains("test failure"));
+    // Rows up to the failure were logged (10 Hz from t = 0).
+    assert_eq!(log.0.len(), report.rows);
+    assert!((420..=422).contains(&report.rows), "{} rows", report.rows);
+    assert!(!report.summary.complete);
+    assert!(
+        report
+            .summary
+            .stop_reason
+            .as_deref()
+            .unwrap()
+            .contains("failed at t = 42")
+    );
+}
