@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 mod determinism;
+mod env;
 mod fly;
 mod law;
 mod paper_flight;

@@ -1,5 +1,6 @@
 //! `gtt`: a testbed for fixed-wing UAV ground target tracking.
 
+mod env_cmd;
 mod fly;
 mod law_cmd;
 mod report;
@@ -78,6 +79,10 @@ enum Command {
     /// for ports of the law.
     #[command(after_help = law_cmd::HELP)]
     Law,
+    /// Show (provisioning it if needed) the Python environment with the
+    /// pinned jsbsim that gtt embeds.
+    #[command(after_help = env_cmd::HELP)]
+    Env,
 }
 
 fn main() -> ExitCode {
@@ -101,6 +106,7 @@ fn main() -> ExitCode {
             force,
         }),
         Command::Law => law_cmd::run(),
+        Command::Env => env_cmd::run(),
     };
     ExitCode::from(code)
 }

@@ -1,0 +1,47 @@
+//! `gtt env`: the Python environment gtt uses for JSBSim.
+
+use gtt_jsbsim::env::{EMBEDDED_PYTHON_VERSION, JSBSIM_VERSION};
+use gtt_jsbsim::runtime::runtime;
+
+use crate::exit;
+
+pub const HELP: &str =
+    "Finds the Python environment with jsbsim==1.3.3 that gtt embeds: GTT_PYTHON_ENV,
+then $VIRTUAL_ENV, then the project-local .venv-jsbsim/. When none has it, gtt
+provisions .venv-jsbsim/ from requirements-jsbsim.txt (once); GTT_NO_PROVISION=1
+turns that into an error that prints the commands to run.
+
+Examples:
+  gtt env
+  GTT_NO_PROVISION=1 gtt env
+  GTT_PYTHON_ENV=/opt/venvs/jsbsim gtt env";
+
+pub fn run() -> u8 {
+    let rt = match runtime() {
+        Ok(rt) => rt,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return exit::USAGE;
+        }
+    };
+    let env = &rt.env;
+    println!(
+        "python environment  {} ({})",
+        env.root.display(),
+        env.source
+    );
+    println!("site-packages       {}", env.site_packages.display());
+    println!(
+        "python              {} (embedded {EMBEDDED_PYTHON_VERSION})",
+        env.python_version
+    );
+    println!("jsbsim              {JSBSIM_VERSION}");
+    match rt.stock_root_dir() {
+        Ok(d) => println!("stock models        {}", d.join("aircraft").display()),
+        Err(e) => {
+            eprintln!("error: {e}");
+            return exit::FAILED;
+        }
+    }
+    exit::OK
+}

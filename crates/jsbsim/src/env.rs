@@ -1,0 +1,417 @@
+//! Finding — or making — a Python environment with the pinned `jsbsim`.
+//!
+//! Candidates, in order: the environment named by `GTT_PYTHON_ENV` (or the
+//! caller), the active `$VIRTUAL_ENV`, and the project-local
+//! `.venv-jsbsim/`. The first that has `jsbsim==1.3.3` for the embedded
+//! interpreter's Python version is used. When none has it, the project-local
+//! environment is provisioned from `requirements-jsbsim.txt` (once; later
+//! runs reuse it), unless `GTT_NO_PROVISION=1`, in which case the error
+//! prints the exact commands to run.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The jsbsim version the project is pinned to (see
+/// `requirements-jsbsim.txt`).
+pub const JSBSIM_VERSION: &str = "1.3.3";
+
+/// The embedded interpreter's `major.minor` (from the build).
+pub const EMBEDDED_PYTHON_VERSION: &str = env!("GTT_EMBEDDED_PYTHON_VERSION");
+
+/// Where an environment came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EnvSource {
+    /// Named by `GTT_PYTHON_ENV` or the caller.
+    Explicit,
+    /// The active `$VIRTUAL_ENV`.
+    VirtualEnv,
+    /// The project-local environment.
+    ProjectLocal,
+}
+
+impl fmt::Display for EnvSource {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            EnvSource::Explicit => "GTT_PYTHON_ENV",
+            EnvSource::VirtualEnv => "$VIRTUAL_ENV",
+            EnvSource::ProjectLocal => "project-local",
+        })
+    }
+}
+
+/// A Python environment with the pinned jsbsim.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PythonEnv {
+    /// The environment's root (the folder with `pyvenv.cfg`).
+    pub root: PathBuf,
+    /// Its `site-packages`.
+    pub site_packages: PathBuf,
+    /// Its Python `major.minor`.
+    pub python_version: String,
+    /// Where it came from.
+    pub source: EnvSource,
+    /// Whether this call provisioned it.
+    pub provisioned: bool,
+}
+
+/// Why no environment could be used.
+#[derive(Debug, thiserror::Error)]
+pub enum EnvError {
+    /// An environment has another Python than the embedded interpreter.
+    #[error(
+        "the Python environment {} is Python {env_version}, but gtt embeds Python {embedded}; \
+         use an environment made with python{embedded} (or rebuild gtt with PYO3_PYTHON pointing at python{env_version})",
+        root.display()
+    )]
+    VersionMismatch {
+        /// The environment.
+        root: PathBuf,
+        /// Its Python version.
+        env_version: String,
+        /// The embedded interpreter's.
+        embedded: String,
+    },
+    /// No candidate had jsbsim, and provisioning is turned off.
+    #[error(
+        "no Python environment with jsbsim=={JSBSIM_VERSION} was found (checked: {}), and GTT_NO_PROVISION is set; \
+         create one with:\n  {command}",
+        checked.join("; ")
+    )]
+    NotProvisioned {
+        /// What was checked and why it did not qualify.
+        checked: Vec<String>,
+        /// The exact commands that would provision it.
+        command: String,
+    },
+    /// The explicitly named environment does not qualify.
+    #[error("GTT_PYTHON_ENV={}: {reason}", root.display())]
+    ExplicitUnusable {
+        /// The environment.
+        root: PathBuf,
+        /// Why.
+        reason: String,
+    },
+    /// Provisioning failed.
+    #[error("provisioning the Python environment {} failed: {reason} (full output: {})", root.display(), log.display())]
+    ProvisionFailed {
+        /// The environment being made.
+        root: PathBuf,
+        /// What failed, with the last lines of output.
+        reason: String,
+        /// The provisioning log.
+        log: PathBuf,
+    },
+}
+
+/// How to look for an environment.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct EnvOptions {
+    /// An environment to use (from `GTT_PYTHON_ENV`, or a flag).
+    pub explicit: Option<PathBuf>,
+    /// The active virtual environment (`$VIRTUAL_ENV`).
+    pub virtual_env: Option<PathBuf>,
+    /// The project folder: holds `requirements-jsbsim.txt` and the
+    /// project-local `.venv-jsbsim/`.
+    pub project_dir: PathBuf,
+    /// Whether a missing environment may be provisioned.
+    pub provision: bool,
+    /// The Python used to create a new environment.
+    pub python: PathBuf,
+}
+
+/// The project folder: `GTT_PROJECT_DIR`, or the repository this binary was
+/// built from.
+pub fn default_project_dir() -> PathBuf {
+    std::env::var_os("GTT_PROJECT_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            let built = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+            built.canonicalize().unwrap_or(built)
+        })
+}
+
+impl EnvOptions {
+    /// From the process environment: `GTT_PYTHON_ENV`, `VIRTUAL_ENV`,
+    /// `GTT_PROJECT_DIR`, `GTT_NO_PROVISION` (`1` or `true` turns
+    /// provisioning off).
+    pub fn from_env() -> Self {
+        let var = |k: &str| {
+            std::env::var_os(k)
+                .filter(|v| !v.is_empty())
+                .map(PathBuf::from)
+        };
+        let no_provision = std::env::var("GTT_NO_PROVISION")
+            .map(|v| matches!(v.trim(), "1" | "true" | "yes"))
+            .unwrap_or(false);
+        let built = env!("GTT_EMBEDDED_PYTHON");
+        let python = if !built.is_empty() && Path::new(built).exists() {
+            PathBuf::from(built)
+        } else {
+            PathBuf::from(format!("python{EMBEDDED_PYTHON_VERSION}"))
+        };
+        Self {
+            explicit: var("GTT_PYTHON_ENV"),
+            virtual_env: var("VIRTUAL_ENV"),
+            project_dir: default_project_dir(),
+            provision: !no_provision,
+            python,
+        }
+    }
+
+    /// The project-local environment's folder.
+    pub fn project_env(&self) -> PathBuf {
+        self.project_dir.join(".venv-jsbsim")
+    }
+
+    fn requirements(&self) -> PathBuf {
+        self.project_dir.join("requirements-jsbsim.txt")
+    }
+
+    /// The commands that provision the project-local environment.
+    pub fn provision_command(&self) -> String {
+        let env = self.project_env();
+        format!(
+            "{} -m venv {} && {}/bin/python -m pip install -r {}",
+            self.python.display(),
+            env.display(),
+            env.display(),
+            self.requirements().display()
+        )
+    }
+}
+
+/// Inspects one environment: its site-packages and Python version, and
+/// whether it has the pinned jsbsim. `Err` says why it does not qualify.
+fn inspect(root: &Path, source: EnvSource) -> Result<PythonEnv, Reason> {
+    let lib = root.join("lib");
+    let entries = std::fs::read_dir(&lib)
+        .map_err(|_| Reason::NotAnEnv(format!("{} has no lib/ folder", root.display())))?;
+    let mut found = None;
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if let Some(version) = name.strip_prefix("python")
+            && e.path().join("site-packages").is_dir()
+        {
+            found = Some((version.to_owned(), e.path().join("site-packages")));
+        }
+    }
+    let (python_version, site_packages) = found.ok_or_else(|| {
+        Reason::NotAnEnv(format!(
+            "{} has no lib/pythonX.Y/site-packages",
+            root.display()
+        ))
+    })?;
+    if python_version != EMBEDDED_PYTHON_VERSION {
+        return Err(Reason::Version(python_version));
+    }
+    let dist = site_packages.join(format!("jsbsim-{JSBSIM_VERSION}.dist-info"));
+    if !dist.is_dir() {
+        let other = std::fs::read_dir(&site_packages).ok().and_then(|d| {
+            d.flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .find(|n| n.starts_with("jsbsim-") && n.ends_with(".dist-info"))
+        });
+        return Err(Reason::NoJsbsim(match other {
+            Some(o) => format!("{} has {o}, not jsbsim=={JSBSIM_VERSION}", root.display()),
+            None => format!("{} has no jsbsim", root.display()),
+        }));
+    }
+    Ok(PythonEnv {
+        root: root.to_owned(),
+        site_packages,
+        python_version,
+        source,
+        provisioned: false,
+    })
+}
+
+enum Reason {
+    NotAnEnv(String),
+    Version(String),
+    NoJsbsim(String),
+}
+
+impl Reason {
+    fn text(&self, root: &Path) -> String {
+        match self {
+            Reason::NotAnEnv(s) | Reason::NoJsbsim(s) => s.clone(),
+            Reason::Version(v) => format!(
+                "{} is Python {v}, gtt embeds {EMBEDDED_PYTHON_VERSION}",
+                root.display()
+            ),
+        }
+    }
+}
+
+/// Finds (or provisions) the environment; see the module docs.
+pub fn locate(opts: &EnvOptions) -> Result<PythonEnv, EnvError> {
+    if let Some(root) = &opts.explicit {
+        return inspect(root, EnvSource::Explicit).map_err(|r| match r {
+            Reason::Version(v) => EnvError::VersionMismatch {
+                root: root.clone(),
+                env_version: v,
+                embedded: EMBEDDED_PYTHON_VERSION.into(),
+            },
+            other => EnvError::ExplicitUnusable {
+                root: root.clone(),
+                reason: other.text(root),
+            },
+        });
+    }
+    let mut checked = Vec::new();
+    let candidates = opts
+        .virtual_env
+        .iter()
+        .map(|p| (p.clone(), EnvSource::VirtualEnv))
+        .chain(std::iter::once((
+            opts.project_env(),
+            EnvSource::ProjectLocal,
+        )));
+    for (root, source) in candidates {
+        match inspect(&root, source) {
+            Ok(env) => return Ok(env),
+            Err(r) => checked.push(r.text(&root)),
+        }
+    }
+    if !opts.provision {
+        return Err(EnvError::NotProvisioned {
+            checked,
+            command: opts.provision_command(),
+        });
+    }
+    provision(opts, &checked)
+}
+
+fn provision(opts: &EnvOptions, checked: &[String]) -> Result<PythonEnv, EnvError> {
+    let root = opts.project_env();
+    let log_path = opts.project_dir.join(".venv-jsbsim.log");
+    let fail = |reason: String| EnvError::ProvisionFailed {
+        root: root.clone(),
+        reason,
+        log: log_path.clone(),
+    };
+    // One process provisions; the others wait on the lock, then find it.
+    let lock_path = opts.project_dir.join(".venv-jsbsim.lock");
+    let lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&lock_path)
+        .map_err(|e| fail(format!("cannot open the lock {}: {e}", lock_path.display())))?;
+    lock.lock()
+        .map_err(|e| fail(format!("cannot lock {}: {e}", lock_path.display())))?;
+    if let Ok(env) = inspect(&root, EnvSource::ProjectLocal) {
+        return Ok(env);
+    }
+    eprintln!(
+        "gtt: no Python environment with jsbsim=={JSBSIM_VERSION} ({}); provisioning one in {} (once; later runs reuse it):\n  {}",
+        checked.join("; "),
+        root.display(),
+        opts.provision_command()
+    );
+    let mut log = String::new();
+    let mut step = |what: &str, cmd: &mut Command| -> Result<(), EnvError> {
+        let out = cmd
+            .output()
+            .map_err(|e| fail(format!("{what}: cannot run {:?}: {e}", cmd.get_program())))?;
+        log.push_str(&format!(
+            "$ {cmd:?}\n{}{}\n",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        ));
+        let _ = std::fs::write(&log_path, &log);
+        if out.status.success() {
+            Ok(())
+        } else {
+            let tail: Vec<&str> = log.lines().rev().take(8).collect();
+            Err(fail(format!(
+                "{what} exited with {}: {}",
+                out.status,
+                tail.into_iter().rev().collect::<Vec<_>>().join(" | ")
+            )))
+        }
+    };
+    step(
+        "creating the venv",
+        Command::new(&opts.python).arg("-m").arg("venv").arg(&root),
+    )?;
+    step(
+        "installing jsbsim",
+        Command::new(root.join("bin/python"))
+            .args(["-m", "pip", "install", "--disable-pip-version-check", "-r"])
+            .arg(opts.requirements()),
+    )?;
+    let mut env = inspect(&root, EnvSource::ProjectLocal).map_err(|r| fail(r.text(&root)))?;
+    env.provisioned = true;
+    eprintln!("gtt: provisioned {}", root.display());
+    Ok(env)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn opts(dir: &Path) -> EnvOptions {
+        EnvOptions {
+            explicit: None,
+            virtual_env: None,
+            project_dir: dir.to_owned(),
+            provision: false,
+            python: PathBuf::from("python3"),
+        }
+    }
+
+    fn fake_env(root: &Path, version: &str, jsbsim: Option<&str>) {
+        let sp = root.join(format!("lib/python{version}/site-packages"));
+        std::fs::create_dir_all(&sp).unwrap();
+        if let Some(v) = jsbsim {
+            std::fs::create_dir_all(sp.join(format!("jsbsim-{v}.dist-info"))).unwrap();
+        }
+    }
+
+    #[test]
+    fn finds_candidates_in_order_and_explains_misses() {
+        let dir = std::env::temp_dir().join(format!("gtt-env-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let venv = dir.join("active");
+        fake_env(&venv, EMBEDDED_PYTHON_VERSION, Some("1.2.0"));
+        let mut o = opts(&dir);
+        o.virtual_env = Some(venv.clone());
+        // Neither qualifies, provisioning off: the error lists both and the
+        // exact command.
+        let err = locate(&o).unwrap_err().to_string();
+        assert!(
+            err.contains("jsbsim-1.2.0.dist-info, not jsbsim==1.3.3"),
+            "{err}"
+        );
+        assert!(err.contains(".venv-jsbsim has no lib/ folder"), "{err}");
+        assert!(
+            err.contains("-m venv") && err.contains("requirements-jsbsim.txt"),
+            "{err}"
+        );
+        // The project-local one qualifies.
+        fake_env(
+            &o.project_env(),
+            EMBEDDED_PYTHON_VERSION,
+            Some(JSBSIM_VERSION),
+        );
+        let env = locate(&o).unwrap();
+        assert_eq!(env.source, EnvSource::ProjectLocal);
+        // The active venv wins when it qualifies.
+        fake_env(&venv, EMBEDDED_PYTHON_VERSION, Some(JSBSIM_VERSION));
+        assert_eq!(locate(&o).unwrap().source, EnvSource::VirtualEnv);
+        // An explicit environment of another Python is a version mismatch
+        // naming both.
+        let other = dir.join("py39");
+        fake_env(&other, "3.9", Some(JSBSIM_VERSION));
+        o.explicit = Some(other);
+        let err = locate(&o).unwrap_err().to_string();
+        assert!(
+            err.contains("is Python 3.9")
+                && err.contains(&format!("embeds Python {EMBEDDED_PYTHON_VERSION}")),
+            "{err}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

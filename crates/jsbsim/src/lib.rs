@@ -1,0 +1,40 @@
+//! # gtt-jsbsim
+//!
+//! Drives JSBSim's Python package (pinned to `jsbsim==1.3.3`) from inside
+//! the Rust process, embedding the interpreter with pyo3.
+//!
+//! - [`env`](mod@env): finds a Python environment with the pinned jsbsim, or
+//!   provisions a project-local one.
+//! - [`runtime`]: starts the embedded interpreter once per process.
+//! - [`fdm`]: an FDM's lifecycle — paths, model, initial conditions, trim,
+//!   stepping, reset — with typed property handles in SI units, validated
+//!   against the model's catalog (JSBSim silently creates misspelt
+//!   properties).
+//! - [`wind`]: steady wind and Milspec turbulence.
+//!
+//! ```no_run
+//! use gtt_jsbsim::fdm::{Fdm, FdmPaths, TrimMode};
+//! use gtt_jsbsim::runtime::runtime;
+//!
+//! let root = runtime()?.stock_root_dir()?;
+//! let mut fdm = Fdm::new(FdmPaths::standard(root))?;
+//! fdm.load_model("c172p")?;
+//! fdm.property("ic/h-sl-ft")?.set(900.0)?; // metres: the handle converts
+//! fdm.run_ic()?;
+//! fdm.trim(TrimMode::Full)?;
+//! fdm.step(120)?;
+//! let altitude_m = fdm.property("position/h-sl-ft")?.get()?;
+//! # Ok::<(), gtt_jsbsim::BridgeError>(())
+//! ```
+//!
+//! `run()` holds the GIL: one interpreter steps one FDM at a time, so
+//! parallel runs use processes.
+
+pub mod env;
+pub mod error;
+pub mod fdm;
+pub mod runtime;
+pub mod units;
+pub mod wind;
+
+pub use error::BridgeError;

@@ -1,0 +1,71 @@
+//! Wind and turbulence through JSBSim's atmosphere properties (DESIGN §9):
+//! the steady wind written directly in NED, Milspec turbulence by severity,
+//! wind at 20 ft and seed.
+
+use crate::error::BridgeError;
+use crate::fdm::{Fdm, Property};
+
+/// Milspec (Dryden) turbulence settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Turbulence {
+    /// Probability-of-exceedance severity, 0 (none) to 7 (extreme); 3 is
+    /// "moderate" (10⁻³), 1 "light" (10⁻²).
+    pub severity: u8,
+    /// Wind speed at 20 ft above ground, m/s (sets the low-altitude
+    /// intensity).
+    pub wind_at_20ft_mps: f64,
+    /// Random seed of the turbulence.
+    pub seed: u32,
+}
+
+/// Handles on the wind properties of a loaded model.
+pub struct WindControl {
+    north: Property,
+    east: Property,
+    down: Property,
+    turb_type: Property,
+    severity: Property,
+    wind_20ft: Property,
+    seed: Property,
+}
+
+impl WindControl {
+    /// Looks up the properties.
+    pub fn new(fdm: &Fdm) -> Result<Self, BridgeError> {
+        Ok(Self {
+            north: fdm.property("atmosphere/wind-north-fps")?,
+            east: fdm.property("atmosphere/wind-east-fps")?,
+            down: fdm.property("atmosphere/wind-down-fps")?,
+            turb_type: fdm.property("atmosphere/turb-type")?,
+            severity: fdm.property("atmosphere/turbulence/milspec/severity")?,
+            wind_20ft: fdm.property("atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps")?,
+            seed: fdm.property("atmosphere/randomseed")?,
+        })
+    }
+
+    /// The steady wind, NED m/s (the direction the air moves toward).
+    pub fn set_steady(&self, ned_mps: [f64; 3]) -> Result<(), BridgeError> {
+        self.north.set(ned_mps[0])?;
+        self.east.set(ned_mps[1])?;
+        self.down.set(ned_mps[2])
+    }
+
+    /// Milspec turbulence on, or off with `None`.
+    pub fn set_turbulence(&self, t: Option<Turbulence>) -> Result<(), BridgeError> {
+        match t {
+            None => self.turb_type.set(0.0),
+            Some(t) => {
+                self.seed.set(f64::from(t.seed))?;
+                self.turb_type.set(3.0)?;
+                self.severity.set(f64::from(t.severity.min(7)))?;
+                // The property is in fps; the handle converts from m/s.
+                self.wind_20ft.set(t.wind_at_20ft_mps)
+            }
+        }
+    }
+
+    /// The steady wind as JSBSim has it, NED m/s.
+    pub fn steady(&self) -> Result<[f64; 3], BridgeError> {
+        Ok([self.north.get()?, self.east.get()?, self.down.get()?])
+    }
+}
