@@ -287,7 +287,8 @@ impl Fdm {
         })
     }
 
-    /// Sets the initial conditions (before [`run_ic`](Self::run_ic)).
+    /// Sets the initial conditions (before [`run_ic`](Self::run_ic)), in
+    /// still air: see [`WindControl`](crate::wind::WindControl) for wind.
     pub fn set_initial(&self, ic: &InitialConditions) -> Result<(), BridgeError> {
         for (name, value) in [
             ("ic/lat-geod-deg", ic.latitude_rad),

@@ -11,6 +11,8 @@
 //!   against the model's catalog (JSBSim silently creates misspelt
 //!   properties).
 //! - [`wind`]: steady wind and Milspec turbulence.
+//! - [`aircraft`]: starting a model of the project's `aircraft/` folder
+//!   trimmed, with its autopilot engaged.
 //!
 //! ```no_run
 //! use gtt_jsbsim::fdm::{Fdm, FdmPaths, TrimMode};
@@ -30,6 +32,7 @@
 //! `run()` holds the GIL: one interpreter steps one FDM at a time, so
 //! parallel runs use processes.
 
+pub mod aircraft;
 pub mod env;
 pub mod error;
 pub mod fdm;

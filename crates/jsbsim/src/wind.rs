@@ -8,17 +8,26 @@ use crate::fdm::{Fdm, Property};
 /// Milspec (Dryden) turbulence settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Turbulence {
-    /// Probability-of-exceedance severity, 0 (none) to 7 (extreme); 3 is
-    /// "moderate" (10⁻³), 1 "light" (10⁻²).
+    /// Probability-of-exceedance index of MIL-F-8785C's Fig. 7, 0 to 7; in
+    /// JSBSim's words 3 is light, 4 moderate, 6 severe. It sets the
+    /// intensity above 2000 ft.
     pub severity: u8,
-    /// Wind speed at 20 ft above ground, m/s (sets the low-altitude
-    /// intensity).
+    /// Wind speed at 20 ft above ground, m/s. Below 1000 ft it sets the
+    /// intensity (σ_w = 0.1 W₂₀): MIL-F-8785C's light, moderate and severe
+    /// are 15, 30 and 45 kt (7.7, 15.4, 23.2 m/s).
     pub wind_at_20ft_mps: f64,
     /// Random seed of the turbulence.
     pub seed: u32,
 }
 
 /// Handles on the wind properties of a loaded model.
+///
+/// Two traps of JSBSim 1.3.3: `run_ic` and the trim reset the steady wind
+/// to the initial conditions' wind, and an initial-conditions wind
+/// (`ic/vw-mag-fps`) is taken out of the airspeed (the initial ground
+/// velocity is kept), so a wind there starts the aircraft slow. Start in
+/// still air, trim, then bring the wind in here in flight
+/// ([`aircraft::start`](crate::aircraft::start) ramps it in).
 pub struct WindControl {
     north: Property,
     east: Property,

@@ -211,7 +211,8 @@ fn steady_wind_and_turbulence_reach_jsbsim() {
     assert!((total_e.get().unwrap() + 3.0).abs() < 1e-9);
     let [n, e, _] = wind.steady().unwrap();
     assert!((n - 5.0).abs() < 1e-12 && (e + 3.0).abs() < 1e-12);
-    // Moderate turbulence: the total wind departs from the steady one.
+    // Light turbulence (index 3, 8 m/s at 20 ft): the total wind departs
+    // from the steady one.
     wind.set_turbulence(Some(Turbulence {
         severity: 3,
         wind_at_20ft_mps: 8.0,

@@ -1,0 +1,424 @@
+<?xml version="1.0"?>
+<!--
+  piccolo_autopilot: a Piccolo-like inner loop for antex_x02, written by the
+  gtt project. It takes the references the seed's Piccolo II took from the
+  ground station and flies the aircraft:
+
+    ap/bank-cmd-rad       bank reference (limited to +-25 deg here too)
+    ap/airspeed-cmd-mps   indicated airspeed reference
+    ap/altitude-cmd-m     altitude reference above the ground
+    ap/engage             1: the autopilot flies; 0: fcs/*-cmd-norm pass through
+
+  Loops (gains and their tuning: aircraft/README.md):
+    bank:     bank error -> roll-rate command (PI, limited +-1 rad/s)
+              -> aileron (proportional on roll-rate error)
+    yaw:      rudder from yaw-rate error against the coordinated-turn rate
+              r_ref = g sin(phi) / V (yaw damper and turn coordinator),
+              plus sideslip feedback
+    altitude: altitude error and climb rate -> pitch command (PI + rate,
+              limited +-15 deg) -> elevator (PI on pitch error, pitch-rate
+              damping, turn compensation k (1/cos(phi) - 1))
+    airspeed: throttle feed-forward from the commanded airspeed (the
+              level-flight throttle of this model, a quadratic through its
+              trims at 18, 22 and 27 m/s: 0.371, 0.568, 0.981), plus a PI
+              on the indicated airspeed error with anti-windup (the
+              integrator stops while the throttle is at a limit)
+
+  Model-based trim scheduling (the seed: the Piccolo "relies on a
+  mathematical model parameterized by the aircraft geometric data"): when
+  the airspeed reference moves from the trim airspeed, the pitch and
+  elevator trims move with it by the level-flight relations of this
+  airframe, alpha(V) = (2 W / (rho V^2 S) - CL0) / CLalpha with
+  2 W / (rho S) = 176.1 m^2/s^2 (10 kg, rho 1.202 at 200 m, S 0.9266) and
+  elevator(V) = (Cm0 + Cmalpha alpha(V)) / -Cmde, i.e. -2.768 per rad of
+  alpha. A model with other mass or aerodynamics needs these constants
+  recomputed. The schedule stops at 13 m/s (1.08 times the 12 m/s stall
+  speed), as an autopilot's minimum airspeed: below it only the altitude
+  hold's feedback raises the nose, so a deceleration meets the stall at
+  CLmax rather than being driven past it by the schedule.
+
+  Bumpless engagement: after a trim with ap/engage = 0, the caller writes
+  the trimmed elevator, throttle, pitch and airspeed into ap/trim/*, and
+  the current altitude and airspeed into the references, then sets
+  ap/engage = 1.
+
+  Actuators (servo model): first-order lag of 30 rad/s bandwidth, rate
+  limit 4 rad/s (230 deg/s: a loaded hobby-class digital servo's
+  0.1-0.15 s per 60 deg), travel +-0.35 rad (20 deg) for ailerons and
+  rudder, +-0.45 rad (26 deg) for the elevator (it must reach CLmax).
+  The aerodynamic model
+  is linear in the surfaces; the linear range of a real plain flap ends
+  around 15 deg (0.26 rad), the threshold the validation tests use.
+-->
+<system name="piccolo_autopilot">
+
+  <!-- References and switches. -->
+  <property value="0"> ap/engage </property>
+  <property value="0"> ap/bank-cmd-rad </property>
+  <property value="18"> ap/airspeed-cmd-mps </property>
+  <property value="200"> ap/altitude-cmd-m </property>
+  <!-- Trim feed-forwards, written by the caller before engaging. -->
+  <property value="0"> ap/trim/elevator-rad </property>
+  <property value="0.36"> ap/trim/throttle-norm </property>
+  <property value="0"> ap/trim/pitch-rad </property>
+  <property value="18"> ap/trim/airspeed-mps </property>
+
+  <!-- Gains (see aircraft/README.md for how they were chosen). -->
+  <property value="0.436332"> ap/limit/bank-rad </property>
+  <property value="2.5"> ap/gain/bank-kp </property>
+  <property value="0.30"> ap/gain/bank-ki </property>
+  <property value="0.45"> ap/gain/roll-rate-kp </property>
+  <property value="0.30"> ap/gain/yaw-rate-kp </property>
+  <property value="0.30"> ap/gain/sideslip-kp </property>
+  <property value="0.025"> ap/gain/altitude-kp </property>
+  <property value="0.003"> ap/gain/altitude-ki </property>
+  <property value="0.05"> ap/gain/climb-rate-kd </property>
+  <property value="1.2"> ap/gain/pitch-kp </property>
+  <property value="0.6"> ap/gain/pitch-ki </property>
+  <property value="0.12"> ap/gain/pitch-rate-kd </property>
+  <property value="0.26"> ap/gain/turn-compensation </property>
+  <property value="0.40"> ap/gain/airspeed-kp </property>
+  <property value="0.05"> ap/gain/airspeed-ki </property>
+
+  <channel name="Measurements">
+    <fcs_function name="ap/not-engaged">
+      <description>-1 while disengaged: holds the integrators at zero</description>
+      <function>
+        <difference>
+          <property>ap/engage</property>
+          <value> 1 </value>
+        </difference>
+      </function>
+    </fcs_function>
+    <fcs_function name="ap/altitude-m">
+      <function>
+        <product>
+          <property>position/h-agl-ft</property>
+          <value> 0.3048 </value>
+        </product>
+      </function>
+    </fcs_function>
+    <fcs_function name="ap/climb-rate-mps">
+      <function>
+        <product>
+          <property>velocities/h-dot-fps</property>
+          <value> 0.3048 </value>
+        </product>
+      </function>
+    </fcs_function>
+    <fcs_function name="ap/airspeed-mps">
+      <function>
+        <product>
+          <property>velocities/vc-kts</property>
+          <value> 0.514444 </value>
+        </product>
+      </function>
+    </fcs_function>
+  </channel>
+
+  <channel name="References">
+    <actuator name="ap/airspeed-ref-mps">
+      <description>The airspeed reference, rate-limited to 1 m/s^2 as a
+        Piccolo limits its commanded accelerations (initialised to the
+        command by the trim)</description>
+      <input>ap/airspeed-cmd-mps</input>
+      <rate_limit> 1.0 </rate_limit>
+    </actuator>
+    <fcs_function name="ap/alpha-schedule-delta-rad">
+      <description>Level-flight alpha at the airspeed reference minus at the trim airspeed</description>
+      <function>
+        <product>
+          <value> 31.39 </value> <!-- 176.1 / 5.61 -->
+          <difference>
+            <quotient> <value> 1 </value> <product> <max> <property>ap/airspeed-ref-mps</property> <value> 13 </value> </max> <max> <property>ap/airspeed-ref-mps</property> <value> 13 </value> </max> </product> </quotient>
+            <quotient> <value> 1 </value> <product> <property>ap/trim/airspeed-mps</property> <property>ap/trim/airspeed-mps</property> </product> </quotient>
+          </difference>
+        </product>
+      </function>
+    </fcs_function>
+  </channel>
+
+  <channel name="Bank hold">
+    <fcs_function name="ap/bank-ref-rad">
+      <function>
+        <min>
+          <property>ap/limit/bank-rad</property>
+          <max>
+            <product>
+              <value> -1 </value>
+              <property>ap/limit/bank-rad</property>
+            </product>
+            <property>ap/bank-cmd-rad</property>
+          </max>
+        </min>
+      </function>
+    </fcs_function>
+    <summer name="ap/bank-error-rad">
+      <input>ap/bank-ref-rad</input>
+      <input>-attitude/phi-rad</input>
+    </summer>
+    <pid name="ap/roll-rate-cmd-rps">
+      <input>ap/bank-error-rad</input>
+      <kp>ap/gain/bank-kp</kp>
+      <ki>ap/gain/bank-ki</ki>
+      <trigger>ap/not-engaged</trigger>
+      <clipto> <min> -1.0 </min> <max> 1.0 </max> </clipto>
+    </pid>
+    <summer name="ap/roll-rate-error-rps">
+      <input>ap/roll-rate-cmd-rps</input>
+      <input>-velocities/p-rad_sec</input>
+    </summer>
+    <pure_gain name="ap/aileron-rad">
+      <input>ap/roll-rate-error-rps</input>
+      <gain>ap/gain/roll-rate-kp</gain>
+      <clipto> <min> -0.35 </min> <max> 0.35 </max> </clipto>
+    </pure_gain>
+  </channel>
+
+  <channel name="Yaw damper and turn coordinator">
+    <fcs_function name="ap/yaw-rate-ref-rps">
+      <description>Coordinated-turn body yaw rate g sin(phi) / V</description>
+      <function>
+        <quotient>
+          <product>
+            <value> 32.174 </value>
+            <sin><property>attitude/phi-rad</property></sin>
+          </product>
+          <max>
+            <property>velocities/vt-fps</property>
+            <value> 20 </value>
+          </max>
+        </quotient>
+      </function>
+    </fcs_function>
+    <fcs_function name="ap/rudder-rad">
+      <description>Rudder: oppose yaw-rate error (Cndr &lt; 0, so + rudder yaws left) and sideslip</description>
+      <function>
+        <sum>
+          <product>
+            <property>ap/gain/yaw-rate-kp</property>
+            <difference>
+              <property>velocities/r-rad_sec</property>
+              <property>ap/yaw-rate-ref-rps</property>
+            </difference>
+          </product>
+          <product>
+            <value> -1 </value>
+            <property>ap/gain/sideslip-kp</property>
+            <property>aero/beta-rad</property>
+          </product>
+        </sum>
+      </function>
+      <clipto> <min> -0.35 </min> <max> 0.35 </max> </clipto>
+    </fcs_function>
+  </channel>
+
+  <channel name="Altitude hold">
+    <summer name="ap/altitude-error-m">
+      <input>ap/altitude-cmd-m</input>
+      <input>-ap/altitude-m</input>
+    </summer>
+    <pid name="ap/pitch-from-altitude-rad">
+      <input>ap/altitude-error-m</input>
+      <kp>ap/gain/altitude-kp</kp>
+      <ki>ap/gain/altitude-ki</ki>
+      <trigger>ap/not-engaged</trigger>
+      <clipto> <min> -0.2 </min> <max> 0.2 </max> </clipto>
+    </pid>
+    <fcs_function name="ap/pitch-cmd-rad">
+      <function>
+        <sum>
+          <property>ap/trim/pitch-rad</property>
+          <property>ap/alpha-schedule-delta-rad</property>
+          <property>ap/pitch-from-altitude-rad</property>
+          <product>
+            <value> -1 </value>
+            <property>ap/gain/climb-rate-kd</property>
+            <property>ap/climb-rate-mps</property>
+          </product>
+        </sum>
+      </function>
+      <clipto> <min> -0.26 </min> <max> 0.26 </max> </clipto>
+    </fcs_function>
+    <summer name="ap/pitch-error-rad">
+      <input>ap/pitch-cmd-rad</input>
+      <input>-attitude/theta-rad</input>
+    </summer>
+    <pid name="ap/elevator-from-pitch-rad">
+      <input>ap/pitch-error-rad</input>
+      <kp>ap/gain/pitch-kp</kp>
+      <ki>ap/gain/pitch-ki</ki>
+      <trigger>ap/not-engaged</trigger>
+      <clipto> <min> -0.45 </min> <max> 0.45 </max> </clipto>
+    </pid>
+    <fcs_function name="ap/elevator-rad">
+      <description>Elevator: + is nose down, so pitch-up demand enters negative</description>
+      <function>
+        <sum>
+          <property>ap/trim/elevator-rad</property>
+          <product>
+            <value> -2.768 </value>
+            <property>ap/alpha-schedule-delta-rad</property>
+          </product>
+          <product>
+            <value> -1 </value>
+            <property>ap/elevator-from-pitch-rad</property>
+          </product>
+          <product>
+            <property>ap/gain/pitch-rate-kd</property>
+            <property>velocities/q-rad_sec</property>
+          </product>
+          <product>
+            <value> -1 </value>
+            <property>ap/gain/turn-compensation</property>
+            <difference>
+              <quotient>
+                <value> 1 </value>
+                <max>
+                  <cos><property>attitude/phi-rad</property></cos>
+                  <value> 0.5 </value>
+                </max>
+              </quotient>
+              <value> 1 </value>
+            </difference>
+          </product>
+        </sum>
+      </function>
+      <clipto> <min> -0.45 </min> <max> 0.45 </max> </clipto>
+    </fcs_function>
+  </channel>
+
+  <channel name="Airspeed hold">
+    <summer name="ap/airspeed-error-mps">
+      <input>ap/airspeed-ref-mps</input>
+      <input>-ap/airspeed-mps</input>
+    </summer>
+    <fcs_function name="ap/throttle-windup">
+      <description>Non-zero while the throttle sat at a limit last frame and the error pushes it further; -1 while disengaged</description>
+      <function>
+        <ifthen>
+          <lt> <property>ap/engage</property> <value> 0.5 </value> </lt>
+          <value> -1 </value>
+          <ifthen>
+            <or>
+              <and>
+                <ge> <property>fcs/throttle-pos-norm</property> <value> 0.999 </value> </ge>
+                <gt> <property>ap/airspeed-error-mps</property> <value> 0 </value> </gt>
+              </and>
+              <and>
+                <le> <property>fcs/throttle-pos-norm</property> <value> 0.001 </value> </le>
+                <lt> <property>ap/airspeed-error-mps</property> <value> 0 </value> </lt>
+              </and>
+            </or>
+            <value> 1 </value>
+            <value> 0 </value>
+          </ifthen>
+        </ifthen>
+      </function>
+    </fcs_function>
+    <pid name="ap/throttle-pi">
+      <input>ap/airspeed-error-mps</input>
+      <kp>ap/gain/airspeed-kp</kp>
+      <ki>ap/gain/airspeed-ki</ki>
+      <trigger>ap/throttle-windup</trigger>
+    </pid>
+    <fcs_function name="ap/throttle-feedforward">
+      <description>Level-flight throttle change from the trim airspeed to the commanded one</description>
+      <function>
+        <difference>
+          <sum>
+            <product> <value> -0.0990 </value> <property>ap/airspeed-ref-mps</property> </product>
+            <product> <value> 0.003706 </value> <property>ap/airspeed-ref-mps</property> <property>ap/airspeed-ref-mps</property> </product>
+          </sum>
+          <sum>
+            <product> <value> -0.0990 </value> <property>ap/trim/airspeed-mps</property> </product>
+            <product> <value> 0.003706 </value> <property>ap/trim/airspeed-mps</property> <property>ap/trim/airspeed-mps</property> </product>
+          </sum>
+        </difference>
+      </function>
+    </fcs_function>
+    <summer name="ap/throttle-unlimited">
+      <input>ap/trim/throttle-norm</input>
+      <input>ap/throttle-feedforward</input>
+      <input>ap/throttle-pi</input>
+    </summer>
+    <pure_gain name="ap/throttle-norm">
+      <input>ap/throttle-unlimited</input>
+      <gain>1</gain>
+      <clipto> <min> 0 </min> <max> 1 </max> </clipto>
+    </pure_gain>
+  </channel>
+
+  <channel name="Mode switch and actuators">
+    <!-- Manual (disengaged) path: normalised command plus trim, scaled to
+         travel. JSBSim's trim adjusts the pitch-trim, aileron and rudder
+         commands and the throttle. -->
+    <summer name="ap/manual-aileron-norm">
+      <input>fcs/aileron-cmd-norm</input>
+      <input>fcs/roll-trim-cmd-norm</input>
+    </summer>
+    <pure_gain name="ap/manual-aileron-rad">
+      <input>ap/manual-aileron-norm</input>
+      <gain>0.35</gain>
+    </pure_gain>
+    <summer name="ap/manual-elevator-norm">
+      <input>fcs/elevator-cmd-norm</input>
+      <input>fcs/pitch-trim-cmd-norm</input>
+    </summer>
+    <pure_gain name="ap/manual-elevator-rad">
+      <input>ap/manual-elevator-norm</input>
+      <gain>0.45</gain>
+    </pure_gain>
+    <summer name="ap/manual-rudder-norm">
+      <input>fcs/rudder-cmd-norm</input>
+      <input>fcs/yaw-trim-cmd-norm</input>
+    </summer>
+    <pure_gain name="ap/manual-rudder-rad">
+      <input>ap/manual-rudder-norm</input>
+      <gain>0.35</gain>
+    </pure_gain>
+    <switch name="ap/aileron-demand-rad">
+      <default value="ap/manual-aileron-rad"/>
+      <test value="ap/aileron-rad"> ap/engage GE 0.5 </test>
+    </switch>
+    <switch name="ap/elevator-demand-rad">
+      <default value="ap/manual-elevator-rad"/>
+      <test value="ap/elevator-rad"> ap/engage GE 0.5 </test>
+    </switch>
+    <switch name="ap/rudder-demand-rad">
+      <default value="ap/manual-rudder-rad"/>
+      <test value="ap/rudder-rad"> ap/engage GE 0.5 </test>
+    </switch>
+    <switch name="ap/throttle-demand-norm">
+      <default value="fcs/throttle-cmd-norm"/>
+      <test value="ap/throttle-norm"> ap/engage GE 0.5 </test>
+      <output>fcs/throttle-pos-norm</output>
+    </switch>
+    <actuator name="ap/aileron-actuator">
+      <input>ap/aileron-demand-rad</input>
+      <lag> 30 </lag>
+      <rate_limit> 4.0 </rate_limit>
+      <clipto> <min> -0.35 </min> <max> 0.35 </max> </clipto>
+      <output>fcs/left-aileron-pos-rad</output>
+    </actuator>
+    <pure_gain name="ap/right-aileron">
+      <input>fcs/left-aileron-pos-rad</input>
+      <gain>-1</gain>
+      <output>fcs/right-aileron-pos-rad</output>
+    </pure_gain>
+    <actuator name="ap/elevator-actuator">
+      <input>ap/elevator-demand-rad</input>
+      <lag> 30 </lag>
+      <rate_limit> 4.0 </rate_limit>
+      <clipto> <min> -0.45 </min> <max> 0.45 </max> </clipto>
+      <output>fcs/elevator-pos-rad</output>
+    </actuator>
+    <actuator name="ap/rudder-actuator">
+      <input>ap/rudder-demand-rad</input>
+      <lag> 30 </lag>
+      <rate_limit> 4.0 </rate_limit>
+      <clipto> <min> -0.35 </min> <max> 0.35 </max> </clipto>
+      <output>fcs/rudder-pos-rad</output>
+    </actuator>
+  </channel>
+</system>
