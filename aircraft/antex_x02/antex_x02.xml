@@ -122,8 +122,7 @@
 
   <propulsion>
     <engine file="antex_motor">
-      <location unit="M"> <x> -0.45 </x> <y> 0.0 </y> <z> 0.0 </z> </location>
-      <orient unit="DEG"> <roll> 0 </roll> <pitch> 0 </pitch> <yaw> 0 </yaw> </orient>
+      <!-- JSBSim places the engine by its thruster: no engine location. -->
       <thruster file="antex_prop">
         <location unit="M"> <x> -0.50 </x> <y> 0.0 </y> <z> 0.0 </z> </location>
         <orient unit="DEG"> <roll> 0 </roll> <pitch> 0 </pitch> <yaw> 0 </yaw> </orient>

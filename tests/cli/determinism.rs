@@ -1,5 +1,6 @@
 //! Same script and seed: the same log, byte for byte. Another seed: another
-//! log (so the test can fail).
+//! log (so the test can fail). The paper flight runs on its default plant,
+//! the 6-DOF JSBSim one.
 
 use crate::support::{TempDir, run, script};
 

@@ -108,26 +108,6 @@ fn refuses_a_non_empty_output_folder_without_force() {
 }
 
 #[test]
-fn jsbsim_plant_is_a_clear_error_until_it_exists() {
-    let dir = TempDir::new("jsb");
-    let s = script("paper_flight_test.toml");
-    let o = run(&[
-        "fly",
-        s.to_str().unwrap(),
-        "--plant",
-        "jsbsim",
-        "--out",
-        dir.path().to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("--plant jsbsim") && stderr(&o).contains("not part of this build"),
-        "{}",
-        stderr(&o)
-    );
-}
-
-#[test]
 fn ctrl_c_keeps_the_log_and_says_where() {
     // A day-long flight (~5 s of wall time) interrupted after half a second.
     let dir = TempDir::new("int");

@@ -8,6 +8,8 @@ mod env;
 mod fly;
 mod law;
 mod paper_flight;
+mod plot;
 mod runner;
 mod scripts;
+mod sixdof;
 mod support;

@@ -13,8 +13,10 @@
     bank:     bank error -> roll-rate command (PI, limited +-1 rad/s)
               -> aileron (proportional on roll-rate error)
     yaw:      rudder from yaw-rate error against the coordinated-turn rate
-              r_ref = g sin(phi) / V (yaw damper and turn coordinator),
-              plus sideslip feedback
+              r_ref = g sin(phi) / V (yaw damper), plus a PI on the lateral
+              load factor that centres the ball (turn coordinator: a
+              coordinated turn has no side force, which zero sideslip alone
+              does not give)
     altitude: altitude error and climb rate -> pitch command (PI + rate,
               limited +-15 deg) -> elevator (PI on pitch error, pitch-rate
               damping, turn compensation k (1/cos(phi) - 1))
@@ -69,7 +71,8 @@
   <property value="0.30"> ap/gain/bank-ki </property>
   <property value="0.45"> ap/gain/roll-rate-kp </property>
   <property value="0.30"> ap/gain/yaw-rate-kp </property>
-  <property value="0.30"> ap/gain/sideslip-kp </property>
+  <property value="0.2"> ap/gain/lateral-accel-kp </property>
+  <property value="1.0"> ap/gain/lateral-accel-ki </property>
   <property value="0.025"> ap/gain/altitude-kp </property>
   <property value="0.003"> ap/gain/altitude-ki </property>
   <property value="0.05"> ap/gain/climb-rate-kd </property>
@@ -191,8 +194,18 @@
         </quotient>
       </function>
     </fcs_function>
+    <pid name="ap/rudder-from-ny-rad">
+      <description>Ball centring: PI on the lateral load factor. A side
+        force to the left (Ny &lt; 0) means the nose is left of the turn:
+        rudder + yaws left, so the demand enters with the sign of Ny.</description>
+      <input>accelerations/Ny</input>
+      <kp>ap/gain/lateral-accel-kp</kp>
+      <ki>ap/gain/lateral-accel-ki</ki>
+      <trigger>ap/not-engaged</trigger>
+      <clipto> <min> -0.2 </min> <max> 0.2 </max> </clipto>
+    </pid>
     <fcs_function name="ap/rudder-rad">
-      <description>Rudder: oppose yaw-rate error (Cndr &lt; 0, so + rudder yaws left) and sideslip</description>
+      <description>Rudder: yaw damper on the yaw-rate error (Cndr &lt; 0, so + rudder yaws left) plus ball centring</description>
       <function>
         <sum>
           <product>
@@ -202,11 +215,7 @@
               <property>ap/yaw-rate-ref-rps</property>
             </difference>
           </product>
-          <product>
-            <value> -1 </value>
-            <property>ap/gain/sideslip-kp</property>
-            <property>aero/beta-rad</property>
-          </product>
+          <property>ap/rudder-from-ny-rad</property>
         </sum>
       </function>
       <clipto> <min> -0.35 </min> <max> 0.35 </max> </clipto>

@@ -7,10 +7,12 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result, bail};
+use gtt_jsbsim::plant::JsbsimPlant;
 use gtt_sim::log::CsvLog;
-use gtt_sim::plant::build_kinematic;
+use gtt_sim::plant::{Plant, build_kinematic};
 use gtt_sim::runner::{self, RunOptions, Stop};
 use gtt_sim::scenario::{self, PlantKind};
+use gtt_sim::wind::WindField;
 
 use crate::exit;
 
@@ -23,7 +25,23 @@ pub struct FlyArgs {
 }
 
 /// Files `fly` writes; `--force` replaces exactly these.
-const OUTPUTS: [&str; 2] = ["log.csv", "summary.json"];
+const OUTPUTS: [&str; 15] = [
+    "log.csv",
+    "summary.json",
+    "tracks.kml",
+    "fig07_tracks.png",
+    "fig07_tracks.svg",
+    "fig08_surfaces.png",
+    "fig08_surfaces.svg",
+    "fig09_target_wind.png",
+    "fig09_target_wind.svg",
+    "fig10_errors.png",
+    "fig10_errors.svg",
+    "fig11_link.png",
+    "fig11_link.svg",
+    "fig12_airspeed_bank.png",
+    "fig12_airspeed_bank.svg",
+];
 
 fn prepare_out_dir(dir: &Path, force: bool) -> Result<()> {
     if dir.exists() {
@@ -33,9 +51,8 @@ fn prepare_out_dir(dir: &Path, force: bool) -> Result<()> {
             .is_some();
         if non_empty && !force {
             bail!(
-                "output folder {} is not empty; pass --force to overwrite its {} or choose another --out",
-                dir.display(),
-                OUTPUTS.join(" and ")
+                "output folder {} is not empty; pass --force to overwrite its log, summary, figures and map, or choose another --out",
+                dir.display()
             );
         }
         for f in OUTPUTS {
@@ -65,11 +82,24 @@ fn fly(args: FlyArgs) -> Result<u8> {
         s.seed = seed;
     }
     let kind = args.plant.unwrap_or(s.plant);
-    let mut plant = match kind {
-        PlantKind::Jsbsim => bail!(
-            "--plant jsbsim: the 6-DOF JSBSim plant is not part of this build yet; \
-             use --plant kinematic or --plant ideal"
-        ),
+    if kind != PlantKind::Jsbsim && s.wind.turbulence.is_some() {
+        eprintln!(
+            "note: wind.turbulence applies to the jsbsim plant only; the {} plant ignores it",
+            kind.as_str()
+        );
+    }
+    let mut plant: Box<dyn Plant> = match kind {
+        PlantKind::Jsbsim => {
+            let wind_at_0 = WindField::new(&s.wind).at(0.0);
+            let root = gtt_jsbsim::env::default_project_dir();
+            Box::new(JsbsimPlant::new(&s, &root, wind_at_0).with_context(|| {
+                format!(
+                    "starting the jsbsim plant ({} in {})",
+                    s.aircraft.model,
+                    root.join("aircraft").display()
+                )
+            })?)
+        }
         k => build_kinematic(k, &s)?,
     };
     let out = args
@@ -90,16 +120,19 @@ fn fly(args: FlyArgs) -> Result<u8> {
             eprintln!("warning: Ctrl-C will not stop the run gracefully: {e}");
         }
     }
+    let mut bar = crate::progress::Progress::new(s.duration_s);
+    let mut on_tick = |t: f64| bar.update(t);
     let report = runner::run(
         &s,
         plant.as_mut(),
         &mut log,
         RunOptions {
             interrupt: Some(&interrupt),
-            progress: None,
+            progress: Some(&mut on_tick),
         },
     )
     .with_context(|| format!("setting up {}", args.script.display()))?;
+    bar.finish();
 
     let summary_path = out.join("summary.json");
     let json = serde_json::to_string_pretty(&report.summary)?;
@@ -108,14 +141,28 @@ fn fly(args: FlyArgs) -> Result<u8> {
     f.write_all(json.as_bytes())?;
     f.write_all(b"\n")?;
 
-    print!("{}", crate::report::table(&report.summary));
+    // Figures and the map beside the log; a failure here is not the run's.
+    let plotted = crate::plot_cmd::draw(&out);
+    if let Err(e) = &plotted {
+        eprintln!(
+            "warning: figures not drawn: {e:#}; redraw them with `gtt plot {}`",
+            out.display()
+        );
+    }
+    // A closed stdout (`gtt fly … | head`) is not an error of the run.
+    let mut stdout = std::io::stdout().lock();
+    let _ = write!(stdout, "{}", crate::report::table(&report.summary));
     Ok(match report.stop {
         Stop::Completed => {
-            println!(
-                "wrote {} ({} rows) and {}",
+            let _ = writeln!(
+                stdout,
+                "wrote {} ({} rows), {}{}",
                 log_path.display(),
                 report.rows,
-                summary_path.display()
+                summary_path.display(),
+                plotted
+                    .map(|f| format!(" and {} figure and map files", f.len()))
+                    .unwrap_or_default()
             );
             exit::OK
         }

@@ -3,6 +3,8 @@
 mod env_cmd;
 mod fly;
 mod law_cmd;
+mod plot_cmd;
+mod progress;
 mod report;
 
 use std::path::PathBuf;
@@ -83,6 +85,13 @@ enum Command {
     /// pinned jsbsim that gtt embeds.
     #[command(after_help = env_cmd::HELP)]
     Env,
+    /// Redraw a run's figures (the seed's Fig. 7-12, PNG and SVG) and its
+    /// KML from RUN_DIR/log.csv and RUN_DIR/summary.json.
+    #[command(after_help = "Example:\n  gtt plot runs/paper_flight_test")]
+    Plot {
+        /// A folder written by `gtt fly`.
+        run_dir: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -107,6 +116,7 @@ fn main() -> ExitCode {
         }),
         Command::Law => law_cmd::run(),
         Command::Env => env_cmd::run(),
+        Command::Plot { run_dir } => plot_cmd::run(&run_dir),
     };
     ExitCode::from(code)
 }

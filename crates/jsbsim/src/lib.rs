@@ -11,6 +11,7 @@
 //!   against the model's catalog (JSBSim silently creates misspelt
 //!   properties).
 //! - [`wind`]: steady wind and Milspec turbulence.
+//! - [`plant`]: the 6-DOF plant behind gtt-sim's `Plant` trait.
 //! - [`aircraft`]: starting a model of the project's `aircraft/` folder
 //!   trimmed, with its autopilot engaged.
 //!
@@ -36,6 +37,7 @@ pub mod aircraft;
 pub mod env;
 pub mod error;
 pub mod fdm;
+pub mod plant;
 pub mod runtime;
 pub mod units;
 pub mod wind;

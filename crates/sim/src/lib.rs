@@ -6,6 +6,7 @@
 //! the `ideal` and `kinematic` plants, and the closed-loop runner.
 
 pub mod csvin;
+pub mod geo;
 pub mod link;
 pub mod log;
 pub mod plant;

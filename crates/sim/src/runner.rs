@@ -489,6 +489,13 @@ pub fn run(
             lost_comm_entries: lost_entries,
         },
         legs: legs(&samples, converged_at),
+        frame: crate::summary::Frame {
+            origin_lat_deg: s.origin.lat_deg,
+            origin_lon_deg: s.origin.lon_deg,
+            ground_elevation_m: s.origin.ground_elevation_m,
+            radius_m: s.guidance.radius_m,
+            bank_limit_deg: s.guidance.bank_limit_deg,
+        },
     };
     let stop = match (stop, flushed) {
         (Stop::Completed, Err(e)) => Stop::Failed {

@@ -120,6 +120,21 @@ pub struct LinkSummary {
     pub lost_comm_entries: u64,
 }
 
+/// What the plots and the KML need to know of the run's frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+pub struct Frame {
+    /// Origin latitude, deg.
+    pub origin_lat_deg: f64,
+    /// Origin longitude, deg.
+    pub origin_lon_deg: f64,
+    /// Ground elevation at the origin, m.
+    pub ground_elevation_m: f64,
+    /// Circle radius, m.
+    pub radius_m: f64,
+    /// Bank limit, deg.
+    pub bank_limit_deg: f64,
+}
+
 /// The whole summary (`summary.json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
@@ -151,6 +166,8 @@ pub struct Summary {
     pub link: LinkSummary,
     /// Per target leg.
     pub legs: Vec<LegSummary>,
+    /// The run's frame (for plots and maps).
+    pub frame: Frame,
 }
 
 /// The first time both errors stay within bounds for `hold_s`.

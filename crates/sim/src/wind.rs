@@ -102,6 +102,7 @@ mod tests {
                 from_deg: 180.0,
                 down_mps: 1.0,
             }],
+            turbulence: None,
         });
         assert!((field.at(9.9)[0] - 2.0).abs() < 1e-12);
         assert!((field.at(10.0)[0] - 6.0).abs() < 1e-12);

@@ -26,9 +26,10 @@ pub enum PlantKind {
     Ideal,
     /// Wind triangle, coordinated turn, first-order bank and airspeed
     /// response. Fast, for sweeps.
-    #[default]
     Kinematic,
-    /// The 6-DOF JSBSim model of `aircraft/` with its FCS autopilot.
+    /// The 6-DOF JSBSim model of `aircraft/` with its FCS autopilot (the
+    /// default).
+    #[default]
     Jsbsim,
 }
 
@@ -62,7 +63,7 @@ pub struct Scenario {
     /// Log rows per second, in (0, 1000]; default 10.
     #[serde(default = "defaults::log_rate_hz")]
     pub log_rate_hz: f64,
-    /// Plant; default `kinematic`. `gtt fly --plant` overrides it.
+    /// Plant; default `jsbsim`. `gtt fly --plant` overrides it.
     #[serde(default)]
     pub plant: PlantKind,
     /// Geodetic origin of the local NED frame (the ground station).
@@ -159,6 +160,25 @@ pub struct Wind {
     /// Gust steps added to the steady wind.
     #[serde(default)]
     pub gust: Vec<Gust>,
+    /// Milspec (Dryden) turbulence; the `jsbsim` plant only.
+    #[serde(default)]
+    pub turbulence: Option<TurbulenceSpec>,
+}
+
+/// MIL-F-8785C turbulence as JSBSim models it. Below 1000 ft the intensity
+/// follows the wind at 20 ft (light, moderate and severe are 15, 30 and
+/// 45 kt: 7.7, 15.4 and 23.2 m/s); above 2000 ft the severity index does.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TurbulenceSpec {
+    /// Probability-of-exceedance index, 0–7 (3 light, 4 moderate, 6
+    /// severe).
+    pub severity: u8,
+    /// Wind speed at 20 ft above ground, m/s, in [0, 40].
+    pub wind_at_20ft_mps: f64,
+    /// Turbulence seed; default: the run's `seed`.
+    #[serde(default)]
+    pub seed: Option<u32>,
 }
 
 /// A step change of wind added from `start_s` for `duration_s` (or to the

@@ -170,6 +170,24 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         "m/s",
     );
     v.finite("wind.from_deg", s.wind.from_deg);
+    if let Some(t) = &s.wind.turbulence {
+        if t.severity > 7 {
+            v.push(
+                "wind.turbulence.severity",
+                format!(
+                    "= {}: must be in [0, 7] (3 light, 4 moderate, 6 severe)",
+                    t.severity
+                ),
+            );
+        }
+        v.range(
+            "wind.turbulence.wind_at_20ft_mps",
+            t.wind_at_20ft_mps,
+            Closed(0.0),
+            Closed(40.0),
+            "m/s",
+        );
+    }
     for (i, g) in s.wind.gust.iter().enumerate() {
         let p = format!("wind.gust[{i}]");
         v.range(

@@ -1,0 +1,11 @@
+//! # gtt-analysis
+//!
+//! What comes after a run: reading `log.csv` back ([`runlog`]), the seed's
+//! figures as PNG and SVG ([`plots`]), and a KML of both tracks for map
+//! viewers ([`kml`]).
+
+pub mod kml;
+pub mod plots;
+pub mod runlog;
+
+pub use runlog::{RunLog, RunLogError};

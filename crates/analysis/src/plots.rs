@@ -1,0 +1,508 @@
+//! The seed's figures from a run log, as PNG and SVG:
+//!
+//! | file | the seed's | shows |
+//! |---|---|---|
+//! | `fig07_tracks` | Fig. 7 | north–east tracks of UAV and target, the circle at six instants |
+//! | `fig08_surfaces` | Fig. 8 | aileron, elevator, rudder |
+//! | `fig09_target_wind` | Fig. 9 | target speed and wind speed, truth and estimate |
+//! | `fig10_errors` | Fig. 10 | y₁ and ψ̃ |
+//! | `fig11_link` | Fig. 11 | link latency and losses |
+//! | `fig12_airspeed_bank` | Fig. 12 | airspeed and bank, reference and actual |
+//!
+//! Text needs a TrueType font: DejaVu Sans (Debian's `fonts-dejavu-core`)
+//! or the file named by `GTT_PLOT_FONT`.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use gtt_sim::summary::Frame;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::runlog::RunLog;
+
+/// Why a figure could not be drawn.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// No usable font.
+    #[error("no font for plot text: {0}")]
+    Font(String),
+    /// Drawing or writing a file failed.
+    #[error("drawing {}: {message}", file.display())]
+    Draw {
+        /// The figure file.
+        file: PathBuf,
+        /// What failed.
+        message: String,
+    },
+}
+
+const FONT_PATHS: [&str; 3] = [
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+    "/usr/local/share/fonts/DejaVuSans.ttf",
+];
+
+fn ensure_font() -> Result<(), PlotError> {
+    static FONT: OnceLock<Result<(), String>> = OnceLock::new();
+    FONT.get_or_init(|| {
+        let candidates: Vec<PathBuf> = std::env::var_os("GTT_PLOT_FONT")
+            .map(PathBuf::from)
+            .into_iter()
+            .chain(FONT_PATHS.iter().map(PathBuf::from))
+            .collect();
+        for p in &candidates {
+            if let Ok(bytes) = std::fs::read(p) {
+                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                return plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
+                    .map_err(|_| format!("{} is not a TrueType font", p.display()));
+            }
+        }
+        Err(format!(
+            "none of {} exists; install Debian's fonts-dejavu-core or set GTT_PLOT_FONT to a .ttf file",
+            candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+        ))
+    })
+    .clone()
+    .map_err(PlotError::Font)
+}
+
+/// One line (or set of points) of a panel.
+struct Series {
+    label: String,
+    color: RGBColor,
+    points: Vec<(f64, f64)>,
+    dots: bool,
+}
+
+/// One stacked panel of a time-series figure.
+struct Panel {
+    y_label: String,
+    series: Vec<Series>,
+}
+
+enum Figure {
+    Time {
+        title: String,
+        panels: Vec<Panel>,
+    },
+    Tracks {
+        title: String,
+        uav: Vec<(f64, f64)>,
+        target: Vec<(f64, f64)>,
+        circles: Vec<Vec<(f64, f64)>>,
+    },
+}
+
+const BLUE_: RGBColor = RGBColor(31, 119, 180);
+const ORANGE: RGBColor = RGBColor(255, 127, 14);
+const GREEN_: RGBColor = RGBColor(44, 160, 44);
+const RED_: RGBColor = RGBColor(214, 39, 40);
+const GREY: RGBColor = RGBColor(150, 150, 150);
+
+fn series(log: &RunLog, y: &str, scale: f64, label: &str, color: RGBColor) -> Option<Series> {
+    let t = log.col("t_s")?;
+    let v = log.col(y)?;
+    let points: Vec<(f64, f64)> = t
+        .iter()
+        .zip(v)
+        .filter(|(_, v)| v.is_finite())
+        .map(|(t, v)| (*t, v * scale))
+        .collect();
+    (!points.is_empty()).then(|| Series {
+        label: label.to_owned(),
+        color,
+        points,
+        dots: false,
+    })
+}
+
+fn magnitude(log: &RunLog, a: &str, b: &str, label: &str, color: RGBColor) -> Option<Series> {
+    let t = log.col("t_s")?;
+    let (x, y) = (log.col(a)?, log.col(b)?);
+    let points: Vec<(f64, f64)> = (0..t.len())
+        .filter(|&i| x[i].is_finite() && y[i].is_finite())
+        .map(|i| (t[i], x[i].hypot(y[i])))
+        .collect();
+    (!points.is_empty()).then(|| Series {
+        label: label.to_owned(),
+        color,
+        points,
+        dots: false,
+    })
+}
+
+fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure)> {
+    let deg = 180.0 / std::f64::consts::PI;
+    let mut out = Vec::new();
+    // Fig. 7: tracks, east to the right, north up.
+    let ne = |n: &str, e: &str| -> Vec<(f64, f64)> {
+        match (log.col(n), log.col(e)) {
+            (Some(n), Some(e)) => n
+                .iter()
+                .zip(e)
+                .filter(|(a, b)| a.is_finite() && b.is_finite())
+                .map(|(n, e)| (*e, *n))
+                .collect(),
+            _ => Vec::new(),
+        }
+    };
+    let target = ne("target_n_m", "target_e_m");
+    let circles = (0..6)
+        .filter_map(|k| target.get(k * target.len().saturating_sub(1) / 5))
+        .map(|&(e, n)| {
+            (0..=72)
+                .map(|i| {
+                    let a = f64::from(i) * std::f64::consts::TAU / 72.0;
+                    (e + frame.radius_m * a.sin(), n + frame.radius_m * a.cos())
+                })
+                .collect()
+        })
+        .collect();
+    out.push((
+        "fig07_tracks",
+        Figure::Tracks {
+            title: format!(
+                "{name}: tracks (cf. seed Fig. 7), circle R = {} m at six instants",
+                frame.radius_m
+            ),
+            uav: ne("uav_n_m", "uav_e_m"),
+            target,
+            circles,
+        },
+    ));
+    if log.has_values("aileron_rad") {
+        out.push((
+            "fig08_surfaces",
+            Figure::Time {
+                title: format!("{name}: control surfaces (cf. seed Fig. 8)"),
+                panels: [
+                    ("aileron_rad", "aileron (deg)", BLUE_),
+                    ("elevator_rad", "elevator (deg)", ORANGE),
+                    ("rudder_rad", "rudder (deg)", GREEN_),
+                ]
+                .into_iter()
+                .map(|(c, l, col)| Panel {
+                    y_label: l.into(),
+                    series: series(log, c, deg, l, col).into_iter().collect(),
+                })
+                .collect(),
+            },
+        ));
+    }
+    out.push((
+        "fig09_target_wind",
+        Figure::Time {
+            title: format!("{name}: target speed and wind (cf. seed Fig. 9)"),
+            panels: vec![
+                Panel {
+                    y_label: "target speed (m/s)".into(),
+                    series: [
+                        series(log, "target_speed_mps", 1.0, "truth", BLUE_),
+                        series(log, "target_est_speed_mps", 1.0, "estimate", ORANGE),
+                    ]
+                    .into_iter()
+                    .flatten()
+                    .collect(),
+                },
+                Panel {
+                    y_label: "wind speed (m/s)".into(),
+                    series: [
+                        magnitude(log, "wind_n_mps", "wind_e_mps", "truth", BLUE_),
+                        magnitude(
+                            log,
+                            "wind_est_n_mps",
+                            "wind_est_e_mps",
+                            "onboard estimate",
+                            ORANGE,
+                        ),
+                    ]
+                    .into_iter()
+                    .flatten()
+                    .collect(),
+                },
+            ],
+        },
+    ));
+    out.push((
+        "fig10_errors",
+        Figure::Time {
+            title: format!("{name}: cross-track and course errors (cf. seed Fig. 10)"),
+            panels: vec![
+                Panel {
+                    y_label: "y1 (m)".into(),
+                    series: series(log, "y1_m", 1.0, "y1", BLUE_).into_iter().collect(),
+                },
+                Panel {
+                    y_label: "psi~ (deg)".into(),
+                    series: series(log, "psi_tilde_rad", deg, "psi~", ORANGE)
+                        .into_iter()
+                        .collect(),
+                },
+            ],
+        },
+    ));
+    let mut lost = series(log, "link_up", 1.0, "link up (1) / down (0)", RED_);
+    if let Some(s) = lost.as_mut() {
+        s.dots = true;
+    }
+    out.push((
+        "fig11_link",
+        Figure::Time {
+            title: format!("{name}: link latency and losses (cf. seed Fig. 11)"),
+            panels: vec![
+                Panel {
+                    y_label: "latency (s)".into(),
+                    series: series(
+                        log,
+                        "link_latency_s",
+                        1.0,
+                        "telemetry-to-command latency",
+                        BLUE_,
+                    )
+                    .into_iter()
+                    .collect(),
+                },
+                Panel {
+                    y_label: "link up".into(),
+                    series: lost.into_iter().collect(),
+                },
+            ],
+        },
+    ));
+    out.push((
+        "fig12_airspeed_bank",
+        Figure::Time {
+            title: format!("{name}: airspeed and bank, reference and actual (cf. seed Fig. 12)"),
+            panels: vec![
+                Panel {
+                    y_label: "airspeed (m/s)".into(),
+                    series: [
+                        series(log, "airspeed_cmd_mps", 1.0, "reference", ORANGE),
+                        series(log, "airspeed_mps", 1.0, "actual", BLUE_),
+                    ]
+                    .into_iter()
+                    .flatten()
+                    .collect(),
+                },
+                Panel {
+                    y_label: "bank (deg)".into(),
+                    series: [
+                        series(log, "bank_cmd_rad", deg, "reference", ORANGE),
+                        series(log, "bank_rad", deg, "actual", BLUE_),
+                    ]
+                    .into_iter()
+                    .flatten()
+                    .collect(),
+                },
+            ],
+        },
+    ));
+    out
+}
+
+fn bounds(points: impl Iterator<Item = (f64, f64)>) -> ((f64, f64), (f64, f64)) {
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for (x, y) in points {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !x0.is_finite() {
+        return ((0.0, 1.0), (0.0, 1.0));
+    }
+    let pad = |a: f64, b: f64| {
+        let d = (b - a).abs().max(1e-6) * 0.05;
+        (a - d, b + d)
+    };
+    (pad(x0, x1), pad(y0, y1))
+}
+
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    match fig {
+        Figure::Time { title, panels } => {
+            let root = root.titled(title, ("sans-serif", 22)).map_err(e)?;
+            let areas = root.split_evenly((panels.len().max(1), 1));
+            for (area, panel) in areas.iter().zip(panels) {
+                let ((x0, x1), (y0, y1)) =
+                    bounds(panel.series.iter().flat_map(|s| s.points.iter().copied()));
+                let mut chart = ChartBuilder::on(area)
+                    .margin(8)
+                    .x_label_area_size(32)
+                    .y_label_area_size(60)
+                    .build_cartesian_2d(x0..x1, y0..y1)
+                    .map_err(e)?;
+                chart
+                    .configure_mesh()
+                    .x_desc("t (s)")
+                    .y_desc(panel.y_label.as_str())
+                    .label_style(("sans-serif", 13))
+                    .draw()
+                    .map_err(e)?;
+                for s in &panel.series {
+                    let color = s.color;
+                    if s.dots {
+                        chart
+                            .draw_series(
+                                s.points.iter().map(|p| Circle::new(*p, 1, color.filled())),
+                            )
+                            .map_err(e)?
+                            .label(s.label.as_str())
+                            .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
+                    } else {
+                        chart
+                            .draw_series(LineSeries::new(
+                                s.points.iter().copied(),
+                                color.stroke_width(2),
+                            ))
+                            .map_err(e)?
+                            .label(s.label.as_str())
+                            .legend(move |(x, y)| {
+                                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                            });
+                    }
+                }
+                if !panel.series.is_empty() {
+                    chart
+                        .configure_series_labels()
+                        .background_style(WHITE.mix(0.85))
+                        .border_style(BLACK)
+                        .label_font(("sans-serif", 13))
+                        .draw()
+                        .map_err(e)?;
+                }
+            }
+        }
+        Figure::Tracks {
+            title,
+            uav,
+            target,
+            circles,
+        } => {
+            let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(
+                uav.iter()
+                    .chain(target.iter())
+                    .chain(circles.iter().flatten())
+                    .copied(),
+            );
+            // Equal scales: widen the narrower range to the plot's aspect.
+            let (w, h) = root.dim_in_pixel();
+            let aspect = f64::from(w.saturating_sub(80)) / f64::from(h.saturating_sub(90)).max(1.0);
+            let (dx, dy) = (x1 - x0, y1 - y0);
+            if dx / dy < aspect {
+                let grow = (dy * aspect - dx) / 2.0;
+                x0 -= grow;
+                x1 += grow;
+            } else {
+                let grow = (dx / aspect - dy) / 2.0;
+                y0 -= grow;
+                y1 += grow;
+            }
+            let mut chart = ChartBuilder::on(root)
+                .caption(title, ("sans-serif", 22))
+                .margin(10)
+                .x_label_area_size(36)
+                .y_label_area_size(70)
+                .build_cartesian_2d(x0..x1, y0..y1)
+                .map_err(e)?;
+            chart
+                .configure_mesh()
+                .x_desc("east (m)")
+                .y_desc("north (m)")
+                .label_style(("sans-serif", 13))
+                .draw()
+                .map_err(e)?;
+            for (k, c) in circles.iter().enumerate() {
+                let s = chart
+                    .draw_series(LineSeries::new(c.iter().copied(), GREY.stroke_width(1)))
+                    .map_err(e)?;
+                if k == 0 {
+                    s.label("circle about the target")
+                        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREY));
+                }
+            }
+            chart
+                .draw_series(LineSeries::new(
+                    target.iter().copied(),
+                    RED_.stroke_width(3),
+                ))
+                .map_err(e)?
+                .label("target")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED_.stroke_width(3)));
+            chart
+                .draw_series(LineSeries::new(uav.iter().copied(), BLUE_.stroke_width(1)))
+                .map_err(e)?
+                .label("UAV")
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], BLUE_.stroke_width(2))
+                });
+            if let (Some(u), Some(t)) = (uav.first(), target.first()) {
+                chart
+                    .draw_series([
+                        Circle::new(*u, 5, BLUE_.filled()),
+                        Circle::new(*t, 5, RED_.filled()),
+                    ])
+                    .map_err(e)?
+                    .label("start")
+                    .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 14))
+                .draw()
+                .map_err(e)?;
+        }
+    }
+    root.present().map_err(e)
+}
+
+/// Draws every figure of `log` into `dir` as PNG and SVG; returns the files
+/// written. Figures without data (surfaces on a kinematic plant) are left
+/// out.
+pub fn write_all(
+    log: &RunLog,
+    frame: &Frame,
+    name: &str,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, PlotError> {
+    ensure_font()?;
+    let mut written = Vec::new();
+    for (stem, fig) in figures(log, frame, name) {
+        let size = match fig {
+            Figure::Tracks { .. } => (1100, 1000),
+            Figure::Time { ref panels, .. } => (1200, 260 * panels.len().max(1) as u32 + 60),
+        };
+        let png = dir.join(format!("{stem}.png"));
+        {
+            let root = BitMapBackend::new(&png, size).into_drawing_area();
+            draw(&root, &fig).map_err(|message| PlotError::Draw {
+                file: png.clone(),
+                message,
+            })?;
+        }
+        written.push(png);
+        let svg = dir.join(format!("{stem}.svg"));
+        {
+            let root = SVGBackend::new(&svg, size).into_drawing_area();
+            draw(&root, &fig).map_err(|message| PlotError::Draw {
+                file: svg.clone(),
+                message,
+            })?;
+        }
+        written.push(svg);
+    }
+    Ok(written)
+}

@@ -1,0 +1,270 @@
+//! The 6-DOF plant: a model of `aircraft/` flown by JSBSim with its FCS
+//! autopilot, behind gtt-sim's [`Plant`] trait.
+//!
+//! - Start: the script's initial state, trimmed, autopilot engaged
+//!   ([`aircraft::start`](crate::aircraft::start)); a starting wind is
+//!   brought in after the trim during a 30 s pre-roll, after which the local
+//!   frame is shifted so that the UAV is at the script's initial position
+//!   at t = 0 (the air mass is uniform, so the shift changes nothing else).
+//! - Commands: bank, airspeed and altitude references are written to
+//!   `ap/*` only when they change.
+//! - State: read once per advance (one interpreter entry), cached for the
+//!   runner's several reads at an event; positions from geodetic latitude
+//!   and longitude about the script's origin (WGS-84 radii at the origin).
+//! - Wind: the script's steady wind and gust steps are written when they
+//!   change; Milspec turbulence as the script sets it.
+//! - The onboard wind estimate is what a Piccolo-like estimator computes:
+//!   ground velocity minus the air velocity from heading and true airspeed,
+//!   low-pass filtered with a 5 s time constant.
+
+use std::path::Path;
+
+use gtt_sim::plant::{AutopilotCommand, Environment, Plant, PlantError, PlantState, Surfaces};
+use gtt_sim::scenario::Scenario;
+
+use crate::BridgeError;
+use crate::aircraft::{Autopilot, StartOptions, start};
+use crate::fdm::{Fdm, InitialConditions, Property, TrimMode, read_all};
+use crate::wind::{Turbulence, WindControl};
+
+/// Time constant of the onboard wind estimator's low-pass filter, s.
+pub const WIND_ESTIMATE_TAU_S: f64 = 5.0;
+
+const N_PROPS: usize = 14;
+const NAMES: [&str; N_PROPS] = [
+    "position/lat-geod-rad",
+    "position/long-gc-rad",
+    "position/h-agl-ft",
+    "velocities/v-north-fps",
+    "velocities/v-east-fps",
+    "attitude/psi-rad",
+    "attitude/phi-rad",
+    "velocities/vc-kts",
+    "velocities/vt-fps",
+    "fcs/left-aileron-pos-rad",
+    "fcs/elevator-pos-rad",
+    "fcs/rudder-pos-rad",
+    "fcs/throttle-pos-norm",
+    "attitude/theta-rad",
+];
+
+/// The JSBSim plant.
+pub struct JsbsimPlant {
+    fdm: Fdm,
+    ap: Autopilot,
+    wind: WindControl,
+    props: Vec<Property>,
+    raw: [f64; N_PROPS],
+    origin: (f64, f64),
+    per_rad: (f64, f64),
+    offset_ne: (f64, f64),
+    state: PlantState,
+    wind_est: [f64; 2],
+    last_cmd: Option<AutopilotCommand>,
+    last_wind: [f64; 3],
+    dt: f64,
+    t_s: f64,
+}
+
+fn failed(t_s: f64, e: BridgeError) -> PlantError {
+    PlantError::Diverged {
+        plant: "jsbsim",
+        t_s,
+        reason: e.to_string(),
+    }
+}
+
+impl JsbsimPlant {
+    /// Starts the script's aircraft (`aircraft.model` under
+    /// `project_root/aircraft/`) at its initial state in its wind at t = 0.
+    pub fn new(
+        s: &Scenario,
+        project_root: &Path,
+        wind_at_0: [f64; 3],
+    ) -> Result<Self, BridgeError> {
+        let a = &s.aircraft;
+        let o = &s.origin;
+        let origin = (o.lat_deg.to_radians(), o.lon_deg.to_radians());
+        let per_rad = gtt_sim::geo::metres_per_radian(origin.0);
+        let ic = InitialConditions {
+            latitude_rad: origin.0 + a.north_m / per_rad.0,
+            longitude_rad: origin.1 + a.east_m / per_rad.1,
+            terrain_elevation_m: o.ground_elevation_m,
+            altitude_msl_m: o.ground_elevation_m + a.altitude_m,
+            calibrated_airspeed_mps: a.airspeed_mps,
+            heading_rad: a.heading_deg.to_radians(),
+        };
+        let started = start(
+            project_root,
+            &a.model,
+            &StartOptions {
+                ic,
+                trim: TrimMode::Longitudinal,
+                // Near the level-flight throttle at 18 m/s; the trim finds
+                // the exact one.
+                spin_up_throttle: 0.4,
+                wind_ned_mps: wind_at_0,
+            },
+        )?;
+        let fdm = started.fdm;
+        let wind = WindControl::new(&fdm)?;
+        if let Some(t) = &s.wind.turbulence {
+            wind.set_turbulence(Some(Turbulence {
+                severity: t.severity,
+                wind_at_20ft_mps: t.wind_at_20ft_mps,
+                seed: t.seed.unwrap_or((s.seed & 0x7fff_ffff) as u32),
+            }))?;
+        }
+        let props = NAMES
+            .iter()
+            .map(|n| fdm.property(n))
+            .collect::<Result<Vec<_>, _>>()?;
+        let dt = fdm.dt()?;
+        let mut plant = Self {
+            fdm,
+            ap: started.autopilot,
+            wind,
+            props,
+            raw: [0.0; N_PROPS],
+            origin,
+            per_rad,
+            offset_ne: (0.0, 0.0),
+            state: PlantState::default(),
+            wind_est: [0.0; 2],
+            last_cmd: None,
+            last_wind: wind_at_0,
+            dt,
+            t_s: 0.0,
+        };
+        plant.read()?;
+        // Shift the frame: the UAV is at the script's initial position now.
+        plant.offset_ne = (a.north_m - plant.state.n_m, a.east_m - plant.state.e_m);
+        plant.state.n_m = a.north_m;
+        plant.state.e_m = a.east_m;
+        plant.wind_est = plant.raw_wind();
+        plant.state.wind_est_ne_mps = plant.wind_est;
+        Ok(plant)
+    }
+
+    fn raw_wind(&self) -> [f64; 2] {
+        let [_, _, _, vn, ve, psi, _, _, vt, ..] = self.raw;
+        [vn - vt * psi.cos(), ve - vt * psi.sin()]
+    }
+
+    /// Reads every property once and rebuilds the cached state.
+    fn read(&mut self) -> Result<(), BridgeError> {
+        let refs: Vec<&Property> = self.props.iter().collect();
+        read_all(&refs, &mut self.raw)?;
+        let [
+            lat,
+            lon,
+            h,
+            vn,
+            ve,
+            psi,
+            phi,
+            vc,
+            _vt,
+            ail,
+            elev,
+            rud,
+            thr,
+            _theta,
+        ] = self.raw;
+        self.state = PlantState {
+            n_m: (lat - self.origin.0) * self.per_rad.0 + self.offset_ne.0,
+            e_m: (lon - self.origin.1) * self.per_rad.1 + self.offset_ne.1,
+            alt_m: h,
+            course_rad: ve.atan2(vn),
+            heading_rad: psi,
+            airspeed_mps: vc,
+            ground_speed_mps: vn.hypot(ve),
+            bank_rad: phi,
+            wind_est_ne_mps: self.wind_est,
+            surfaces: Some(Surfaces {
+                aileron_rad: ail,
+                elevator_rad: elev,
+                rudder_rad: rud,
+                throttle: thr,
+            }),
+        };
+        Ok(())
+    }
+
+    fn check(&self) -> Result<(), PlantError> {
+        let state = || {
+            NAMES
+                .iter()
+                .zip(self.raw)
+                .map(|(n, v)| format!("{n} = {v:.4}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        if let Some((n, v)) = NAMES.iter().zip(self.raw).find(|(_, v)| !v.is_finite()) {
+            return Err(PlantError::Diverged {
+                plant: "jsbsim",
+                t_s: self.t_s,
+                reason: format!("{n} became {v}; {}", state()),
+            });
+        }
+        if self.raw[2] <= 0.0 {
+            return Err(PlantError::Diverged {
+                plant: "jsbsim",
+                t_s: self.t_s,
+                reason: format!("hit the ground; {}", state()),
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Plant for JsbsimPlant {
+    fn name(&self) -> &'static str {
+        "jsbsim"
+    }
+
+    fn step_s(&self) -> f64 {
+        self.dt
+    }
+
+    fn state(&self) -> PlantState {
+        self.state
+    }
+
+    fn command(&mut self, cmd: &AutopilotCommand) {
+        if self.last_cmd.as_ref() == Some(cmd) {
+            return;
+        }
+        let write = || -> Result<(), BridgeError> {
+            self.ap.bank_cmd.set(cmd.bank_rad)?;
+            self.ap.airspeed_cmd.set(cmd.airspeed_mps)?;
+            self.ap.altitude_cmd.set(cmd.altitude_m)
+        };
+        // A failed write leaves last_cmd unset, so the next call retries;
+        // the next advance reports the bridge's state if it is broken.
+        if write().is_ok() {
+            self.last_cmd = Some(*cmd);
+        }
+    }
+
+    fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError> {
+        // Exact comparison on purpose: any change of the wind is written.
+        if env.wind_ned_mps.map(f64::to_bits) != self.last_wind.map(f64::to_bits) {
+            self.wind
+                .set_steady(env.wind_ned_mps)
+                .map_err(|e| failed(self.t_s, e))?;
+            self.last_wind = env.wind_ned_mps;
+        }
+        self.fdm.step(steps).map_err(|e| failed(self.t_s, e))?;
+        let elapsed = f64::from(steps) * self.dt;
+        self.t_s += elapsed;
+        self.read().map_err(|e| failed(self.t_s, e))?;
+        let raw = self.raw_wind();
+        let k = 1.0 - (-elapsed / WIND_ESTIMATE_TAU_S).exp();
+        for (est, r) in self.wind_est.iter_mut().zip(raw) {
+            *est += k * (r - *est);
+        }
+        self.state.wind_est_ne_mps = self.wind_est;
+        self.check()
+    }
+}

@@ -1,0 +1,169 @@
+//! The 6-DOF plant in the closed loop: a 300 s slice of the paper flight,
+//! the outage sequence, and the plant's own reporting.
+
+use gtt_jsbsim::plant::JsbsimPlant;
+use gtt_sim::log::CsvLog;
+use gtt_sim::runner::{RunOptions, Stop, run};
+use gtt_sim::scenario::{Scenario, load};
+use gtt_sim::summary::Summary;
+use gtt_sim::wind::WindField;
+
+use crate::support::{MemLog, repo, script};
+
+fn plant(s: &Scenario) -> JsbsimPlant {
+    JsbsimPlant::new(s, &repo(), WindField::new(&s.wind).at(0.0)).unwrap()
+}
+
+fn fly(s: &Scenario) -> (Summary, MemLog) {
+    let mut p = plant(s);
+    let mut log = MemLog::default();
+    let report = run(s, &mut p, &mut log, RunOptions::default()).unwrap();
+    assert!(matches!(report.stop, Stop::Completed), "{:?}", report.stop);
+    (report.summary, log)
+}
+
+/// The first 300 s of the paper flight in 6-DOF: the approach, the
+/// northbound leg and the westbound leg (the 15 m/s leg starts at 300 s).
+///
+/// Bounds: the kinematic derivation of `paper_flight.rs` carries over — the
+/// inner loop is faster here (bank time constant ≈ 0.5 s against the
+/// kinematic plant's 0.8 s) and coordinated, so the same three error
+/// sources remain: the seed's Eq. 46 in wind (≈ 12 m), the target estimate
+/// (≈ 17 m 1σ) and the link (≈ 1 m). After convergence on these two legs:
+/// max |y₁| ≤ 63 m, y₁ RMS ≤ 19 m, ψ̃ RMS ≤ 14°. Surfaces inside their
+/// linear range (15°, aircraft/README.md) throughout; the bank reference at
+/// its limit under 5 % of the time (the seed's Fig. 12 shows brief
+/// saturation); no guard on these legs (the target is at 8 m/s, half the
+/// UAV's slowest ground speed).
+#[test]
+fn paper_flight_first_300_s_in_6dof() {
+    let mut s = load(&script("paper_flight_test.toml")).unwrap();
+    s.duration_s = 300.0;
+    let (summary, log) = fly(&s);
+    let t_conv = summary.convergence.time_s.expect("converges");
+    assert!(t_conv < 150.0, "converged at {t_conv} s");
+    for leg in summary.legs.iter().filter(|l| l.leg <= 1) {
+        let st = leg.after_convergence.unwrap();
+        assert!(
+            st.y1_max_m <= 63.0,
+            "leg {}: max |y1| {:.1} m > 63 m",
+            leg.leg,
+            st.y1_max_m
+        );
+        assert!(
+            st.y1_rms_m <= 19.0,
+            "leg {}: y1 RMS {:.1} m > 19 m",
+            leg.leg,
+            st.y1_rms_m
+        );
+        assert!(
+            st.psi_tilde_rms_rad <= 14f64.to_radians(),
+            "leg {}: ψ̃ RMS {:.1}°",
+            leg.leg,
+            st.psi_tilde_rms_rad.to_degrees()
+        );
+        eprintln!(
+            "leg {}: y1 RMS {:.1} m, max {:.1} m, ψ̃ RMS {:.1}°",
+            leg.leg,
+            st.y1_rms_m,
+            st.y1_max_m,
+            st.psi_tilde_rms_rad.to_degrees()
+        );
+    }
+    let after = summary.after_convergence.unwrap();
+    assert!(
+        after.bank_saturation_fraction < 0.05,
+        "bank saturated {:.1} %",
+        100.0 * after.bank_saturation_fraction
+    );
+    let linear = 15f64.to_radians();
+    for row in &log.0 {
+        let sf = row.surfaces.expect("the jsbsim plant reports surfaces");
+        for (name, v) in [
+            ("aileron", sf.aileron_rad),
+            ("elevator", sf.elevator_rad),
+            ("rudder", sf.rudder_rad),
+        ] {
+            assert!(
+                v.abs() <= linear,
+                "t = {:.1} s: {name} {:.1}° beyond the linear range",
+                row.t_s,
+                v.to_degrees()
+            );
+        }
+        assert!((0.0..=1.0).contains(&sf.throttle));
+        assert_eq!(
+            row.guard, "none",
+            "unexpected guard at t = {:.1} s",
+            row.t_s
+        );
+    }
+    // The onboard wind estimate converges on the true 3 m/s wind: within
+    // 1 m/s after the first minute (heading-and-airspeed dead reckoning
+    // ignores sideslip and α, a few tenths of a m/s at 18 m/s).
+    for row in log.0.iter().filter(|r| r.t_s > 60.0) {
+        let err = (row.wind_est_n_mps - row.wind_n_mps).hypot(row.wind_est_e_mps - row.wind_e_mps);
+        assert!(
+            err < 1.0,
+            "t = {:.1} s: wind estimate off by {err:.2} m/s",
+            row.t_s
+        );
+    }
+}
+
+/// `link_outage.toml` in 6-DOF: the same watchdog sequence as on the
+/// kinematic plant (`runner.rs` derives the windows), and the lost-comm
+/// loiter really flies — the bank reference leaves the last command.
+#[test]
+fn outage_in_6dof_goes_hold_lost_comm_recovery() {
+    let s = load(&script("link_outage.toml")).unwrap();
+    let (summary, log) = fly(&s);
+    let first = |state: &str, after: f64| {
+        log.0
+            .iter()
+            .find(|r| r.t_s >= after && r.watchdog_state == state)
+            .map(|r| r.t_s)
+    };
+    let hold = first("hold", 290.0).expect("hold");
+    let lost = first("lost-comm", 290.0).expect("lost-comm");
+    let normal = first("normal", lost).expect("back to normal");
+    assert!((300.3..=301.6).contains(&hold), "hold at {hold}");
+    assert!(
+        (lost - hold - 3.5).abs() <= 0.2,
+        "lost-comm at {lost}, hold at {hold}"
+    );
+    assert!((311.0..=312.3).contains(&normal), "normal at {normal}");
+    assert_eq!(summary.link.lost_comm_entries, 1);
+    let held = log
+        .0
+        .iter()
+        .find(|r| r.watchdog_state == "hold")
+        .unwrap()
+        .bank_cmd_rad;
+    let loiter: Vec<f64> = log
+        .0
+        .iter()
+        .filter(|r| r.watchdog_state == "lost-comm")
+        .map(|r| r.bank_cmd_rad)
+        .collect();
+    assert!(
+        loiter.iter().any(|b| (b - held).abs() > 0.05),
+        "the loiter never changed the bank reference"
+    );
+}
+
+/// Same script and seed: the same 6-DOF log, byte for byte.
+#[test]
+fn six_dof_runs_are_deterministic() {
+    let mut s = load(&script("moderate_turbulence.toml")).unwrap();
+    s.duration_s = 120.0;
+    let csv = || {
+        let mut p = plant(&s);
+        let mut log = CsvLog::new(Vec::new()).unwrap();
+        run(&s, &mut p, &mut log, RunOptions::default()).unwrap();
+        log.into_inner()
+    };
+    let (a, b) = (csv(), csv());
+    assert!(a.len() > 50_000);
+    assert!(a == b, "two 6-DOF runs of the same script and seed differ");
+}
