@@ -7,15 +7,12 @@ use gtt_sim::plant::{
 use gtt_sim::runner::{RunOptions, Stop, run};
 use gtt_sim::scenario::{PlantKind, load};
 
-use crate::support::{MemLog, script};
+use crate::support::{MemLog, check_outage_sequence, script};
 
-/// `link_outage.toml`: 1 Hz link, 0.4 ± 0.1 s latency, packets lost for
-/// sends in [300, 310) s, hold 5 s, two packets to recover. The last
-/// command before the outage arrives at ≈ 299.5–300.0 s (telemetry at
-/// 299 s plus two latencies); the watchdog calls it overdue 1.5 periods
-/// later (≈ 301 s), lost-comm 5 s after it (≈ 305 s); the first telemetry
-/// after the outage is sent at 310 s, so the second command in a row
-/// arrives at ≈ 311.8 s.
+/// `link_outage.toml` on the kinematic plant: hold → lost-comm →
+/// recovery (the windows are derived in `support::check_outage_sequence`),
+/// with a `recovering` state between lost-comm and normal (two packets are
+/// needed).
 #[test]
 fn outage_goes_hold_lost_comm_recovery() {
     let s = load(&script("link_outage.toml")).unwrap();
@@ -23,27 +20,16 @@ fn outage_goes_hold_lost_comm_recovery() {
     let mut log = MemLog::default();
     let report = run(&s, plant.as_mut(), &mut log, RunOptions::default()).unwrap();
     assert!(matches!(report.stop, Stop::Completed));
-    let first = |state: &str, after: f64| {
-        log.0
-            .iter()
-            .find(|r| r.t_s >= after && r.watchdog_state == state)
-            .map(|r| r.t_s)
-    };
-    let hold = first("hold", 290.0).expect("hold");
-    let lost = first("lost-comm", 290.0).expect("lost-comm");
-    let recovering = first("recovering", lost).expect("recovering");
-    let normal = first("normal", lost).expect("back to normal");
-    assert!((300.3..=301.6).contains(&hold), "hold at {hold}");
+    let (_, lost, normal) = check_outage_sequence(&log.0);
+    let recovering = log
+        .0
+        .iter()
+        .find(|r| r.t_s >= lost && r.watchdog_state == "recovering")
+        .map(|r| r.t_s);
     assert!(
-        (lost - hold - 3.5).abs() <= 0.2,
-        "lost-comm at {lost}, hold at {hold}"
+        recovering.is_some_and(|t| (310.2..=311.2).contains(&t) && t < normal),
+        "recovering at {recovering:?}"
     );
-    assert!(
-        (310.2..=311.2).contains(&recovering),
-        "recovering at {recovering}"
-    );
-    assert!((311.0..=312.3).contains(&normal), "normal at {normal}");
-    // Before the outage the link was up; the loiter flew toward its centre.
     assert!(
         log.0
             .iter()
@@ -51,12 +37,6 @@ fn outage_goes_hold_lost_comm_recovery() {
             .all(|r| r.watchdog_state == "normal" || r.watchdog_state == "hold")
     );
     assert_eq!(report.summary.link.lost_comm_entries, 1);
-    assert!(
-        !log.0
-            .iter()
-            .any(|r| r.t_s > 313.0 && r.watchdog_state != "normal"),
-        "the link stays up after recovery"
-    );
 }
 
 /// A plant that fails at a given time, for the runner's error path.

@@ -8,7 +8,7 @@ use gtt_sim::scenario::{Scenario, load};
 use gtt_sim::summary::Summary;
 use gtt_sim::wind::WindField;
 
-use crate::support::{MemLog, repo, script};
+use crate::support::{MemLog, check_outage_sequence, repo, script};
 
 fn plant(s: &Scenario) -> JsbsimPlant {
     JsbsimPlant::new(s, &repo(), WindField::new(&s.wind).at(0.0)).unwrap()
@@ -112,27 +112,13 @@ fn paper_flight_first_300_s_in_6dof() {
 }
 
 /// `link_outage.toml` in 6-DOF: the same watchdog sequence as on the
-/// kinematic plant (`runner.rs` derives the windows), and the lost-comm
+/// kinematic plant (`support::check_outage_sequence`), and the lost-comm
 /// loiter really flies — the bank reference leaves the last command.
 #[test]
 fn outage_in_6dof_goes_hold_lost_comm_recovery() {
     let s = load(&script("link_outage.toml")).unwrap();
     let (summary, log) = fly(&s);
-    let first = |state: &str, after: f64| {
-        log.0
-            .iter()
-            .find(|r| r.t_s >= after && r.watchdog_state == state)
-            .map(|r| r.t_s)
-    };
-    let hold = first("hold", 290.0).expect("hold");
-    let lost = first("lost-comm", 290.0).expect("lost-comm");
-    let normal = first("normal", lost).expect("back to normal");
-    assert!((300.3..=301.6).contains(&hold), "hold at {hold}");
-    assert!(
-        (lost - hold - 3.5).abs() <= 0.2,
-        "lost-comm at {lost}, hold at {hold}"
-    );
-    assert!((311.0..=312.3).contains(&normal), "normal at {normal}");
+    check_outage_sequence(&log.0);
     assert_eq!(summary.link.lost_comm_entries, 1);
     let held = log
         .0

@@ -83,3 +83,35 @@ impl LogSink for MemLog {
         Ok(())
     }
 }
+
+/// The watchdog sequence of `link_outage.toml`, checked the same on every
+/// plant. Its 1 Hz link has 0.4 ± 0.1 s latency, packets sent in
+/// [300, 310) s are lost, hold_s = 5 s and two packets are needed to
+/// recover. The last command before the outage arrives at ≈ 299.5–300 s;
+/// the watchdog calls it overdue 1.5 periods later (≈ 301 s) and lost-comm
+/// 5 s after it (≈ 305 s); the first telemetry after the outage is sent at
+/// 310 s, so the second command in a row arrives at ≈ 311.8 s. Returns the
+/// times of hold, lost-comm and the return to normal.
+pub fn check_outage_sequence(rows: &[LogRow]) -> (f64, f64, f64) {
+    let first = |state: &str, after: f64| {
+        rows.iter()
+            .find(|r| r.t_s >= after && r.watchdog_state == state)
+            .map(|r| r.t_s)
+    };
+    let hold = first("hold", 290.0).expect("hold");
+    let lost = first("lost-comm", 290.0).expect("lost-comm");
+    let normal = first("normal", lost).expect("back to normal");
+    assert!((300.3..=301.6).contains(&hold), "hold at {hold}");
+    assert!(
+        (lost - hold - 3.5).abs() <= 0.2,
+        "lost-comm at {lost}, hold at {hold}"
+    );
+    assert!((311.0..=312.3).contains(&normal), "normal at {normal}");
+    assert!(
+        !rows
+            .iter()
+            .any(|r| r.t_s > 313.0 && r.watchdog_state != "normal"),
+        "the link stays up after recovery"
+    );
+    (hold, lost, normal)
+}

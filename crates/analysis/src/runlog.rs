@@ -1,30 +1,11 @@
 //! A run's `log.csv`, read back by column.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-/// Why a log could not be read.
-#[derive(Debug, thiserror::Error)]
-pub enum RunLogError {
-    /// The file could not be read.
-    #[error("cannot read {}: {source}", file.display())]
-    Io {
-        /// The file.
-        file: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
-    },
-    /// The file is not a gtt log.
-    #[error("{}:{line}: {message}", file.display())]
-    Format {
-        /// The file.
-        file: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// What is wrong.
-        message: String,
-    },
-}
+/// Why a log could not be read: the same errors as the other CSV files gtt
+/// reads, naming the file and line.
+pub use gtt_sim::csvin::CsvError as RunLogError;
 
 /// A run log by column: numbers (NaN where a cell is empty) and text.
 #[derive(Debug, Clone, Default)]
