@@ -5,6 +5,7 @@
 
 mod determinism;
 mod env;
+mod fidelity;
 mod fly;
 mod law;
 mod paper_flight;

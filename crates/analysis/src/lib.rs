@@ -4,6 +4,8 @@
 //! figures as PNG and SVG ([`plots`]), and a KML of both tracks for map
 //! viewers ([`kml`]).
 
+pub mod compare;
+pub mod golden;
 pub mod kml;
 pub mod plots;
 pub mod runlog;

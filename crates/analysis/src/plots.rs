@@ -84,6 +84,7 @@ struct Panel {
 enum Figure {
     Time {
         title: String,
+        x_label: &'static str,
         panels: Vec<Panel>,
     },
     Tracks {
@@ -175,6 +176,7 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
         out.push((
             "fig08_surfaces",
             Figure::Time {
+                x_label: "t (s)",
                 title: format!("{name}: control surfaces (cf. seed Fig. 8)"),
                 panels: [
                     ("aileron_rad", "aileron (deg)", BLUE_),
@@ -193,6 +195,7 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
     out.push((
         "fig09_target_wind",
         Figure::Time {
+            x_label: "t (s)",
             title: format!("{name}: target speed and wind (cf. seed Fig. 9)"),
             panels: vec![
                 Panel {
@@ -227,6 +230,7 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
     out.push((
         "fig10_errors",
         Figure::Time {
+            x_label: "t (s)",
             title: format!("{name}: cross-track and course errors (cf. seed Fig. 10)"),
             panels: vec![
                 Panel {
@@ -249,6 +253,7 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
     out.push((
         "fig11_link",
         Figure::Time {
+            x_label: "t (s)",
             title: format!("{name}: link latency and losses (cf. seed Fig. 11)"),
             panels: vec![
                 Panel {
@@ -273,6 +278,7 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
     out.push((
         "fig12_airspeed_bank",
         Figure::Time {
+            x_label: "t (s)",
             title: format!("{name}: airspeed and bank, reference and actual (cf. seed Fig. 12)"),
             panels: vec![
                 Panel {
@@ -331,7 +337,11 @@ where
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
     root.fill(&WHITE).map_err(e)?;
     match fig {
-        Figure::Time { title, panels } => {
+        Figure::Time {
+            title,
+            x_label,
+            panels,
+        } => {
             let root = root.titled(title, ("sans-serif", 22)).map_err(e)?;
             let areas = root.split_evenly((panels.len().max(1), 1));
             for (area, panel) in areas.iter().zip(panels) {
@@ -345,7 +355,7 @@ where
                     .map_err(e)?;
                 chart
                     .configure_mesh()
-                    .x_desc("t (s)")
+                    .x_desc(*x_label)
                     .y_desc(panel.y_label.as_str())
                     .label_style(("sans-serif", 13))
                     .draw()
@@ -467,6 +477,111 @@ where
         }
     }
     root.present().map_err(e)
+}
+
+const PALETTE: [RGBColor; 6] = [
+    BLUE_,
+    ORANGE,
+    GREEN_,
+    RED_,
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+
+/// Overlays of several runs' surfaces and bank (time series, and
+/// histograms of the deflections), as `compare_timeseries` and
+/// `compare_histograms` in PNG and SVG. `shift` aligns each run's time.
+pub fn write_overlays(
+    runs: &[(String, RunLog, f64)],
+    dir: &Path,
+) -> Result<Vec<PathBuf>, PlotError> {
+    ensure_font()?;
+    let deg = 180.0 / std::f64::consts::PI;
+    let channels = [
+        ("aileron_rad", "aileron (deg)"),
+        ("elevator_rad", "elevator (deg)"),
+        ("rudder_rad", "rudder (deg)"),
+        ("bank_rad", "bank (deg)"),
+    ];
+    let mut time_panels = Vec::new();
+    let mut hist_panels = Vec::new();
+    for (col, label) in channels {
+        let mut ts = Vec::new();
+        let mut hs = Vec::new();
+        for (k, (name, log, shift)) in runs.iter().enumerate() {
+            let color = PALETTE[k % PALETTE.len()];
+            if let Some(mut s) = series(log, col, deg, name, color) {
+                for p in &mut s.points {
+                    p.0 -= shift;
+                }
+                // Histogram: 1° bins over ±30°, as a fraction of samples.
+                let mut bins = [0usize; 60];
+                for p in &s.points {
+                    let b = ((p.1 + 30.0).floor() as i64).clamp(0, 59) as usize;
+                    bins[b] += 1;
+                }
+                let n = s.points.len().max(1) as f64;
+                hs.push(Series {
+                    label: name.clone(),
+                    color,
+                    points: bins
+                        .iter()
+                        .enumerate()
+                        .map(|(i, c)| (i as f64 - 29.5, *c as f64 / n))
+                        .collect(),
+                    dots: false,
+                });
+                ts.push(s);
+            }
+        }
+        time_panels.push(Panel {
+            y_label: label.into(),
+            series: ts,
+        });
+        hist_panels.push(Panel {
+            y_label: format!("fraction, {label}"),
+            series: hs,
+        });
+    }
+    let figs = [
+        (
+            "compare_timeseries",
+            Figure::Time {
+                title: "surfaces and bank, runs overlaid".into(),
+                x_label: "aligned t (s)",
+                panels: time_panels,
+            },
+        ),
+        (
+            "compare_histograms",
+            Figure::Time {
+                title: "deflection histograms (1 deg bins)".into(),
+                x_label: "deflection (deg)",
+                panels: hist_panels,
+            },
+        ),
+    ];
+    let mut written = Vec::new();
+    for (stem, fig) in figs {
+        let size = (1200, 260 * 4 + 60);
+        let png = dir.join(format!("{stem}.png"));
+        draw(&BitMapBackend::new(&png, size).into_drawing_area(), &fig).map_err(|message| {
+            PlotError::Draw {
+                file: png.clone(),
+                message,
+            }
+        })?;
+        let svg = dir.join(format!("{stem}.svg"));
+        draw(&SVGBackend::new(&svg, size).into_drawing_area(), &fig).map_err(|message| {
+            PlotError::Draw {
+                file: svg.clone(),
+                message,
+            }
+        })?;
+        written.push(png);
+        written.push(svg);
+    }
+    Ok(written)
 }
 
 /// Draws every figure of `log` into `dir` as PNG and SVG; returns the files

@@ -25,19 +25,19 @@ pub fn run() -> u8 {
         }
     };
     let env = &rt.env;
-    println!(
+    outln!(
         "python environment  {} ({})",
         env.root.display(),
         env.source
     );
-    println!("site-packages       {}", env.site_packages.display());
-    println!(
+    outln!("site-packages       {}", env.site_packages.display());
+    outln!(
         "python              {} (embedded {EMBEDDED_PYTHON_VERSION})",
         env.python_version
     );
-    println!("jsbsim              {JSBSIM_VERSION}");
+    outln!("jsbsim              {JSBSIM_VERSION}");
     match rt.stock_root_dir() {
-        Ok(d) => println!("stock models        {}", d.join("aircraft").display()),
+        Ok(d) => outln!("stock models        {}", d.join("aircraft").display()),
         Err(e) => {
             eprintln!("error: {e}");
             return exit::FAILED;

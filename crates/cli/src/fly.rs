@@ -22,6 +22,7 @@ pub struct FlyArgs {
     pub out: Option<PathBuf>,
     pub seed: Option<u64>,
     pub force: bool,
+    pub duration: Option<f64>,
 }
 
 /// Files `fly` writes; `--force` replaces exactly these.
@@ -80,6 +81,12 @@ fn fly(args: FlyArgs) -> Result<u8> {
     let mut s = scenario::load(&args.script).map_err(anyhow::Error::from)?;
     if let Some(seed) = args.seed {
         s.seed = seed;
+    }
+    if let Some(d) = args.duration {
+        if !d.is_finite() || d <= 0.0 || d > 86_400.0 {
+            bail!("--duration {d}: must be in (0, 86400] s");
+        }
+        s.duration_s = d;
     }
     let kind = args.plant.unwrap_or(s.plant);
     if kind != PlantKind::Jsbsim && s.wind.turbulence.is_some() {
@@ -149,13 +156,10 @@ fn fly(args: FlyArgs) -> Result<u8> {
             out.display()
         );
     }
-    // A closed stdout (`gtt fly … | head`) is not an error of the run.
-    let mut stdout = std::io::stdout().lock();
-    let _ = write!(stdout, "{}", crate::report::table(&report.summary));
+    out!("{}", crate::report::table(&report.summary));
     Ok(match report.stop {
         Stop::Completed => {
-            let _ = writeln!(
-                stdout,
+            outln!(
                 "wrote {} ({} rows), {}{}",
                 log_path.display(),
                 report.rows,

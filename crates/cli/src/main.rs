@@ -1,6 +1,25 @@
 //! `gtt`: a testbed for fixed-wing UAV ground target tracking.
 
+/// Writes a line to stdout, ignoring a closed pipe (`gtt … | head` is not
+/// an error of the command).
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
+/// Writes to stdout, ignoring a closed pipe.
+macro_rules! out {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($t)*);
+    }};
+}
+
+mod compare_cmd;
 mod env_cmd;
+mod fidelity;
 mod fly;
 mod law_cmd;
 mod plot_cmd;
@@ -76,6 +95,9 @@ enum Command {
         /// Overwrite the outputs in a non-empty DIR.
         #[arg(long)]
         force: bool,
+        /// Fly only this many seconds of the script (in (0, 86400]).
+        #[arg(long, value_name = "S")]
+        duration: Option<f64>,
     },
     /// Evaluate the moving-path law on JSON lines from stdin: golden vectors
     /// for ports of the law.
@@ -85,6 +107,51 @@ enum Command {
     /// pinned jsbsim that gtt embeds.
     #[command(after_help = env_cmd::HELP)]
     Env,
+    /// Compare surface-deflection profiles of runs, or check a run against
+    /// a golden profile.
+    #[command(after_help = compare_cmd::HELP)]
+    Compare {
+        /// Run folders written by `gtt fly`.
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
+        /// `time`, or `leg:N` to align on the start of target leg N.
+        #[arg(long, default_value = "time")]
+        align: String,
+        /// Where compare.json, compare.md and the overlays go [default:
+        /// runs/compare].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// A golden profile folder (written by `gtt golden`).
+        #[arg(long, value_name = "DIR")]
+        golden: Option<PathBuf>,
+        /// Per-metric tolerances (TOML) for --golden.
+        #[arg(long, value_name = "FILE")]
+        tolerance: Option<PathBuf>,
+    },
+    /// Write a run's golden profile (a 1 Hz CSV of surfaces, bank and
+    /// throttle): the only command that writes golden files.
+    Golden {
+        /// A run folder.
+        run_dir: PathBuf,
+        /// The golden folder to write.
+        #[arg(long, value_name = "DIR")]
+        to: PathBuf,
+    },
+    /// Run a fidelity suite: 6-DOF flights with bounds, golden profiles and
+    /// kinematic-vs-6-DOF agreement; Markdown and JUnit reports.
+    #[command(after_help = fidelity::HELP)]
+    Fidelity {
+        /// The suite (TOML).
+        #[arg(long, default_value = "tests/fidelity/smoke.toml")]
+        suite: PathBuf,
+        /// Output folder.
+        #[arg(long, value_name = "DIR", default_value = "runs/fidelity")]
+        out: PathBuf,
+        /// Flights at a time (processes: JSBSim's Python binding holds the
+        /// GIL).
+        #[arg(long, value_name = "J", default_value_t = 2)]
+        jobs: usize,
+    },
     /// Redraw a run's figures (the seed's Fig. 7-12, PNG and SVG) and its
     /// KML from RUN_DIR/log.csv and RUN_DIR/summary.json.
     #[command(after_help = "Example:\n  gtt plot runs/paper_flight_test")]
@@ -103,7 +170,9 @@ fn main() -> ExitCode {
             out,
             seed,
             force,
+            duration,
         } => fly::run(fly::FlyArgs {
+            duration,
             script,
             plant: plant.map(|p| match p {
                 PlantArg::Ideal => gtt_sim::scenario::PlantKind::Ideal,
@@ -117,6 +186,23 @@ fn main() -> ExitCode {
         Command::Law => law_cmd::run(),
         Command::Env => env_cmd::run(),
         Command::Plot { run_dir } => plot_cmd::run(&run_dir),
+        Command::Compare {
+            runs,
+            align,
+            out,
+            golden,
+            tolerance,
+        } => compare_cmd::run(compare_cmd::CompareArgs {
+            runs,
+            align,
+            out,
+            golden,
+            tolerance,
+        }),
+        Command::Golden { run_dir, to } => compare_cmd::write_golden(&run_dir, &to),
+        Command::Fidelity { suite, out, jobs } => {
+            fidelity::run(fidelity::FidelityArgs { suite, out, jobs })
+        }
     };
     ExitCode::from(code)
 }

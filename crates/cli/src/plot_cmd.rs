@@ -35,7 +35,7 @@ pub fn draw(dir: &Path) -> Result<Vec<PathBuf>> {
 pub fn run(dir: &Path) -> u8 {
     match draw(dir) {
         Ok(files) => {
-            println!("wrote {} files in {}", files.len(), dir.display());
+            outln!("wrote {} files in {}", files.len(), dir.display());
             exit::OK
         }
         Err(e) => {

@@ -54,14 +54,16 @@ pub fn table(s: &Summary) -> String {
     if let Some(w) = &s.whole_run {
         let _ = writeln!(o, "whole run  {}", stats_line(w));
     }
-    let guards = if s.guards.is_empty() {
+    let acted: Vec<String> = s
+        .guards
+        .iter()
+        .filter(|(_, v)| **v > 0)
+        .map(|(k, v)| format!("{k} {v}"))
+        .collect();
+    let guards = if acted.is_empty() {
         "none".to_owned()
     } else {
-        s.guards
-            .iter()
-            .map(|(k, v)| format!("{k} {v}"))
-            .collect::<Vec<_>>()
-            .join(", ")
+        acted.join(", ")
     };
     let _ = writeln!(
         o,

@@ -219,7 +219,12 @@ pub fn run(
         (0u64, 0u64, 0u64, 0u64);
     let (mut n_log, mut n_tx, mut n_onboard) = (0u64, 0u64, 0u64);
     let mut samples: Vec<Sample> = Vec::with_capacity((s.duration_s * s.log_rate_hz) as usize + 2);
-    let mut guard_counts: BTreeMap<String, u64> = BTreeMap::new();
+    // Every guard kind is listed, zero or not: the summary's schema does not
+    // depend on what happened.
+    let mut guard_counts: BTreeMap<String, u64> = gtt_guidance::Guard::ALL
+        .iter()
+        .map(|g| (g.name().to_owned(), 0))
+        .collect();
     let mut evaluations = 0u64;
     let (mut hold_s, mut lost_s, mut recovering_s, mut lost_entries) = (0.0, 0.0, 0.0, 0u64);
     let mut rows = 0usize;

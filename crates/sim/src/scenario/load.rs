@@ -82,44 +82,72 @@ pub fn load(path: &Path) -> Result<Scenario, LoadError> {
     Ok(scenario)
 }
 
+/// Deserializes TOML text into any serde type, every error located: file,
+/// line, column and the dotted field path. For scripts and for the other
+/// TOML files gtt reads (fidelity suites, tolerance files).
+pub fn parse_located<T: serde::de::DeserializeOwned>(
+    text: &str,
+    file: &Path,
+) -> Result<T, LoadError> {
+    let locator = Locator::new(text);
+    toml::from_str(text).map_err(|e| {
+        let offset = e.span().map_or(0, |s| s.start);
+        let message = e.message().trim().to_owned();
+        let mut field = locator.path_at(offset).unwrap_or_default();
+        // "missing field `x`" points at the enclosing table: name the
+        // field itself.
+        if let Some(name) = message
+            .strip_prefix("missing field `")
+            .and_then(|r| r.split('`').next())
+        {
+            field = if field.is_empty() {
+                name.to_owned()
+            } else {
+                format!("{field}.{name}")
+            };
+        }
+        let (line, column) = locator.line_col(offset);
+        LoadError::Invalid {
+            file: file.to_owned(),
+            errors: vec![ScriptError {
+                file: file.to_owned(),
+                line,
+                column,
+                field,
+                message,
+            }],
+        }
+    })
+}
+
+/// Locates validation issues (field path, message) in `text`.
+pub fn locate_issues(text: &str, file: &Path, issues: Vec<(String, String)>) -> LoadError {
+    let locator = Locator::new(text);
+    let mut errors: Vec<ScriptError> = issues
+        .into_iter()
+        .map(|(field, message)| {
+            let offset = locator.span_of(&field).map_or(0, |s| s.start);
+            let (line, column) = locator.line_col(offset);
+            ScriptError {
+                file: file.to_owned(),
+                line,
+                column,
+                field,
+                message,
+            }
+        })
+        .collect();
+    errors.sort_by_key(|e| (e.line, e.column));
+    LoadError::Invalid {
+        file: file.to_owned(),
+        errors,
+    }
+}
+
 /// Parses and validates script text; `file` names it in errors and anchors
 /// relative paths.
 pub fn parse_str(text: &str, file: &Path) -> Result<Scenario, LoadError> {
-    let locator = Locator::new(text);
-    let at = |offset: usize, field: String, message: String| {
-        let (line, column) = locator.line_col(offset);
-        ScriptError {
-            file: file.to_owned(),
-            line,
-            column,
-            field,
-            message,
-        }
-    };
-    let mut scenario: Scenario = match toml::from_str(text) {
-        Ok(s) => s,
-        Err(e) => {
-            let offset = e.span().map_or(0, |s| s.start);
-            let message = e.message().trim().to_owned();
-            let mut field = locator.path_at(offset).unwrap_or_default();
-            // "missing field `x`" points at the enclosing table: name the
-            // field itself.
-            if let Some(name) = message
-                .strip_prefix("missing field `")
-                .and_then(|r| r.split('`').next())
-            {
-                field = if field.is_empty() {
-                    name.to_owned()
-                } else {
-                    format!("{field}.{name}")
-                };
-            }
-            return Err(LoadError::Invalid {
-                file: file.to_owned(),
-                errors: vec![at(offset, field, message)],
-            });
-        }
-    };
+    let mut scenario: Scenario = parse_located(text, file)?;
     let base = file.parent().unwrap_or(Path::new(""));
     for p in [
         &mut scenario.target.track_csv,
@@ -134,18 +162,8 @@ pub fn parse_str(text: &str, file: &Path) -> Result<Scenario, LoadError> {
     }
     let issues = validate(&scenario);
     if issues.is_empty() {
-        return Ok(scenario);
+        Ok(scenario)
+    } else {
+        Err(locate_issues(text, file, issues))
     }
-    let mut errors: Vec<ScriptError> = issues
-        .into_iter()
-        .map(|(field, message)| {
-            let offset = locator.span_of(&field).map_or(0, |s| s.start);
-            at(offset, field, message)
-        })
-        .collect();
-    errors.sort_by_key(|e| (e.line, e.column));
-    Err(LoadError::Invalid {
-        file: file.to_owned(),
-        errors,
-    })
 }

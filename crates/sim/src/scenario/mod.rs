@@ -15,7 +15,7 @@ use std::path::PathBuf;
 use gtt_guidance::{Direction, GroundSpeedModel, TurnConversion};
 use serde::{Deserialize, Serialize};
 
-pub use load::{LoadError, ScriptError, load, parse_str};
+pub use load::{LoadError, ScriptError, load, locate_issues, parse_located, parse_str};
 
 /// Which plant flies the script.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

@@ -1,0 +1,227 @@
+//! `gtt compare` and `gtt golden`: surface-deflection profiles between runs
+//! and against golden profiles.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use gtt_analysis::RunLog;
+use gtt_analysis::compare::{Align, Channel, Comparison, Limits, compare};
+use gtt_analysis::golden;
+
+use crate::exit;
+
+pub const HELP: &str = "Examples:
+  gtt compare runs/paper_flight_test runs/crosswind_8mps
+  gtt compare runs/a runs/b --align leg:2 --out runs/compare-ab
+  gtt compare runs/paper_flight_test --golden tests/golden/paper_flight_300s --tolerance tests/golden/tolerance.toml
+
+Metrics per channel (aileron, elevator, rudder, bank; throttle): max |d|, RMS, p95 |d|, RMS of the
+rate, total variation per minute (a wear proxy), fraction beyond the 15 deg linear range, time at the
+travel limit, and the throttle integral (an energy proxy). Exit codes: 0 done (and within tolerance),
+1 a golden check failed, 2 bad input.";
+
+pub fn parse_align(s: &str) -> Result<Align> {
+    if s == "time" {
+        return Ok(Align::Time);
+    }
+    if let Some(n) = s.strip_prefix("leg:")
+        && let Ok(k) = n.parse()
+    {
+        return Ok(Align::LegStart(k));
+    }
+    bail!("--align {s:?}: expected `time` or `leg:N` (N a target leg index)")
+}
+
+fn load(dir: &Path) -> Result<(String, RunLog)> {
+    let log = RunLog::read(&dir.join("log.csv"))?;
+    let name = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| dir.display().to_string());
+    Ok((name, log))
+}
+
+/// The side-by-side table and its Markdown twin.
+fn tables(c: &Comparison) -> (String, String) {
+    let names: Vec<&str> = c.runs.iter().map(|r| r.name.as_str()).collect();
+    let w = names.iter().map(|n| n.len() + 2).max().unwrap_or(0).max(12);
+    let mut term = format!(
+        "window {:.1}–{:.1} s (aligned)\n",
+        c.window_s.0, c.window_s.1
+    );
+    let mut md = format!(
+        "# Surface-deflection profiles\n\nWindow {:.1}–{:.1} s (aligned).\n\n",
+        c.window_s.0, c.window_s.1
+    );
+    let _ = writeln!(
+        term,
+        "{:<10} {:<24} {}",
+        "channel",
+        "metric",
+        names.iter().map(|n| format!("{n:>w$}")).collect::<String>()
+    );
+    let _ = writeln!(
+        md,
+        "| channel | metric | {} |\n|---|---|{}",
+        names.join(" | "),
+        "---|".repeat(names.len())
+    );
+    // Labels: {u} is the channel's unit (deg, or nothing for throttle).
+    type Metric = fn(&gtt_analysis::compare::ChannelMetrics) -> f64;
+    let rows: [(&str, Metric); 8] = [
+        ("max |d| ({u})", |m| m.max_abs),
+        ("RMS ({u})", |m| m.rms),
+        ("p95 |d| ({u})", |m| m.p95_abs),
+        ("rate RMS ({u}/s)", |m| m.rate_rms),
+        ("TV per min ({u})", |m| m.tv_per_min),
+        ("beyond linear (%)", |m| 100.0 * m.frac_beyond_linear),
+        ("at limit (s)", |m| m.time_at_limit_s),
+        ("integral ({u}·s)", |m| m.integral),
+    ];
+    for (k, ch) in Channel::ALL.into_iter().enumerate() {
+        for (label, f) in rows {
+            if ch == Channel::Throttle
+                && (label.contains('%')
+                    || label.contains("limit")
+                    || label.contains("p95")
+                    || label.contains("TV"))
+            {
+                continue;
+            }
+            let cells: Vec<String> = c
+                .runs
+                .iter()
+                .map(|r| {
+                    r.channels[k]
+                        .1
+                        .map(|m| format!("{:.3}", f(&m)))
+                        .unwrap_or_else(|| "n/a".into())
+                })
+                .collect();
+            let unit = if ch.unit().is_empty() {
+                "norm"
+            } else {
+                ch.unit()
+            };
+            let metric = label.replace("{u}", unit);
+            let _ = writeln!(
+                term,
+                "{:<10} {:<24} {}",
+                ch.name(),
+                metric,
+                cells.iter().map(|c| format!("{c:>w$}")).collect::<String>()
+            );
+            let _ = writeln!(md, "| {} | {} | {} |", ch.name(), metric, cells.join(" | "));
+        }
+    }
+    for n in &c.notes {
+        let _ = writeln!(term, "note: {n}");
+        let _ = writeln!(md, "\nNote: {n}");
+    }
+    (term, md)
+}
+
+pub struct CompareArgs {
+    pub runs: Vec<PathBuf>,
+    pub align: String,
+    pub out: Option<PathBuf>,
+    pub golden: Option<PathBuf>,
+    pub tolerance: Option<PathBuf>,
+}
+
+pub fn run(a: CompareArgs) -> u8 {
+    match compare_runs(a) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            exit::USAGE
+        }
+    }
+}
+
+fn compare_runs(a: CompareArgs) -> Result<u8> {
+    let align = parse_align(&a.align)?;
+    let runs = a.runs.iter().map(|d| load(d)).collect::<Result<Vec<_>>>()?;
+    let mut code = exit::OK;
+    if runs.len() >= 2 {
+        let c = compare(&runs, align, Limits::default())?;
+        let (term, md) = tables(&c);
+        out!("{term}");
+        let out = a
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("runs/compare"));
+        std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+        std::fs::write(out.join("compare.json"), serde_json::to_string_pretty(&c)?)?;
+        std::fs::write(out.join("compare.md"), md)?;
+        let shifts: Vec<(String, RunLog, f64)> = runs
+            .iter()
+            .map(|(n, l)| {
+                let shift = match align {
+                    Align::Time => 0.0,
+                    Align::LegStart(k) => l
+                        .col("target_leg")
+                        .and_then(|legs| legs.iter().position(|x| (*x - k as f64).abs() < 0.5))
+                        .and_then(|i| l.col("t_s").map(|t| t[i]))
+                        .unwrap_or(0.0),
+                };
+                (n.clone(), l.clone(), shift)
+            })
+            .collect();
+        match gtt_analysis::plots::write_overlays(&shifts, &out) {
+            Ok(files) => outln!(
+                "wrote compare.json, compare.md and {} overlay files in {}",
+                files.len(),
+                out.display()
+            ),
+            Err(e) => eprintln!("warning: overlay plots not drawn: {e}"),
+        }
+    } else if a.golden.is_none() {
+        bail!("compare needs two runs or more, or one run with --golden DIR --tolerance FILE");
+    }
+    if let Some(g) = &a.golden {
+        let tol_path = a
+            .tolerance
+            .as_deref()
+            .context("--golden needs --tolerance FILE")?;
+        let tol = golden::read_tolerance(tol_path)?;
+        for (name, log) in &runs {
+            let check = golden::check(log, g, &tol, Limits::default())?;
+            if check.drifts.is_empty() {
+                outln!(
+                    "{name}: within tolerance of {} ({} metrics)",
+                    g.display(),
+                    check.compared
+                );
+            } else {
+                outln!(
+                    "{name}: {} of {} metrics drifted from {}:\n{}",
+                    check.drifts.len(),
+                    check.compared,
+                    g.display(),
+                    check.describe()
+                );
+                code = exit::FAILED;
+            }
+        }
+    }
+    Ok(code)
+}
+
+/// `gtt golden RUN_DIR --to DIR`: the only way golden profiles are written.
+pub fn write_golden(run_dir: &Path, to: &Path) -> u8 {
+    let result = RunLog::read(&run_dir.join("log.csv"))
+        .map_err(anyhow::Error::from)
+        .and_then(|log| Ok(golden::write(&log, to)?));
+    match result {
+        Ok(p) => {
+            outln!("wrote {}", p.display());
+            exit::OK
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            exit::USAGE
+        }
+    }
+}

@@ -1,0 +1,238 @@
+//! `gtt fidelity`, `gtt compare` and golden profiles through the binary.
+
+use crate::support::{TempDir, repo, run, script, stderr, stdout};
+
+/// The smoke suite (what the nightly suite is, in small) passes, and writes
+/// a Markdown report and JUnit XML.
+#[test]
+fn smoke_suite_passes_and_reports() {
+    let dir = TempDir::new("fid");
+    let suite = repo().join("tests/fidelity/smoke.toml");
+    let o = run(&[
+        "fidelity",
+        "--suite",
+        suite.to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
+    assert!(o.status.success(), "{}\n{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("10 checks, 0 failed"), "{}", stdout(&o));
+    let junit = std::fs::read_to_string(dir.path().join("junit.xml")).unwrap();
+    assert!(
+        junit.contains("<testsuite name=\"gtt-fidelity\" tests=\"10\" failures=\"0\">"),
+        "{junit}"
+    );
+    let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(
+        md.contains("## paper_flight_120s") && md.contains("fig07_tracks.png"),
+        "{md}"
+    );
+}
+
+/// A bound the flight cannot meet fails the suite: exit 1, the check named
+/// with its value in the JUnit failure.
+#[test]
+fn a_violated_bound_fails_the_suite() {
+    let dir = TempDir::new("fidfail");
+    let suite = dir.path().join("suite.toml");
+    let s = script("still_target.toml");
+    std::fs::write(
+        &suite,
+        format!(
+            "[[case]]\nname = \"still\"\nscript = \"{}\"\nplant = \"kinematic\"\n[case.bounds]\n\"convergence.time_s\" = [0, 10]\n\"law_evaluations\" = [600, 600]\n",
+            s.display()
+        ),
+    )
+    .unwrap();
+    let o = run(&[
+        "fidelity",
+        "--suite",
+        suite.to_str().unwrap(),
+        "--out",
+        dir.path().join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let junit = std::fs::read_to_string(dir.path().join("out/junit.xml")).unwrap();
+    assert!(junit.contains("failures=\"1\""), "{junit}");
+    // The kinematic still-target run converges near 180–200 s: the check
+    // names the path, the value and the range.
+    assert!(
+        junit.contains("convergence.time_s = 1") && junit.contains("outside [0, 10]"),
+        "{junit}"
+    );
+}
+
+#[test]
+fn a_malformed_suite_names_file_line_and_field() {
+    let dir = TempDir::new("fidbad");
+    let suite = dir.path().join("bad_suite.toml");
+    std::fs::write(
+        &suite,
+        "[[case]]\nname = \"a\"\nscript = \"missing.toml\"\nduration_s = -4\n",
+    )
+    .unwrap();
+    let o = run(&[
+        "fidelity",
+        "--suite",
+        suite.to_str().unwrap(),
+        "--out",
+        dir.path().join("o").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("bad_suite.toml:3:")
+            && e.contains("case[0].script")
+            && e.contains("file not found"),
+        "{e}"
+    );
+    assert!(
+        e.contains("bad_suite.toml:4:") && e.contains("case[0].duration_s"),
+        "{e}"
+    );
+    std::fs::write(&suite, "[[case]]\nname = \"a\"\nscript = 7\n").unwrap();
+    let o = run(&["fidelity", "--suite", suite.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert!(
+        e.contains("bad_suite.toml:3:") && e.contains("case[0].script"),
+        "{e}"
+    );
+    std::fs::write(&suite, "[[case]]\nname = \"a\"\nscripts = \"x\"\n").unwrap();
+    let e = stderr(&run(&["fidelity", "--suite", suite.to_str().unwrap()]));
+    assert!(e.contains("unknown field `scripts`"), "{e}");
+}
+
+/// The golden check through the CLI: the committed golden profile of the
+/// paper flight's first 120 s passes for a fresh run; the same run with its
+/// aileron scaled by 1.5 fails, naming the metric.
+#[test]
+fn golden_profile_regression() {
+    let dir = TempDir::new("gold");
+    let d = dir.path().join("run");
+    let s = script("paper_flight_test.toml");
+    let o = run(&[
+        "fly",
+        s.to_str().unwrap(),
+        "--duration",
+        "120",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let golden = repo().join("tests/golden/paper_flight_120s");
+    let tol = repo().join("tests/golden/tolerance.toml");
+    let args = |run_dir: &std::path::Path| {
+        vec![
+            "compare".to_owned(),
+            run_dir.display().to_string(),
+            "--golden".into(),
+            golden.display().to_string(),
+            "--tolerance".into(),
+            tol.display().to_string(),
+        ]
+    };
+    let a = args(&d);
+    let o = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}\n{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("within tolerance"), "{}", stdout(&o));
+    // Perturb: aileron × 1.5 in the log.
+    let text = std::fs::read_to_string(d.join("log.csv")).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let k = header.split(',').position(|c| c == "aileron_rad").unwrap();
+    let mut out = format!("{header}\n");
+    for l in lines {
+        let mut cells: Vec<String> = l.split(',').map(str::to_owned).collect();
+        if let Ok(v) = cells[k].parse::<f64>() {
+            cells[k] = (1.5 * v).to_string();
+        }
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    let p = dir.path().join("perturbed");
+    std::fs::create_dir_all(&p).unwrap();
+    std::fs::write(p.join("log.csv"), out).unwrap();
+    let a = args(&p);
+    let o = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("aileron rms: golden") && stdout(&o).contains("> allowed"),
+        "{}",
+        stdout(&o)
+    );
+    assert!(
+        !stdout(&o).contains("elevator rms"),
+        "only the aileron was perturbed: {}",
+        stdout(&o)
+    );
+}
+
+/// Runs of different lengths and plants: a message, not a crash.
+#[test]
+fn compare_runs_of_different_lengths_and_plants() {
+    let dir = TempDir::new("cmp");
+    let (a, b) = (dir.path().join("six"), dir.path().join("kin"));
+    let s = script("still_target.toml");
+    assert!(
+        run(&[
+            "fly",
+            s.to_str().unwrap(),
+            "--duration",
+            "100",
+            "--out",
+            a.to_str().unwrap()
+        ])
+        .status
+        .success()
+    );
+    assert!(
+        run(&[
+            "fly",
+            s.to_str().unwrap(),
+            "--duration",
+            "60",
+            "--plant",
+            "kinematic",
+            "--out",
+            b.to_str().unwrap()
+        ])
+        .status
+        .success()
+    );
+    let out = dir.path().join("cmp");
+    let o = run(&[
+        "compare",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t = stdout(&o);
+    assert!(
+        t.contains("differ in length") && t.contains("common 60.0 s"),
+        "{t}"
+    );
+    assert!(t.contains("kin has no aileron data"), "{t}");
+    for f in [
+        "compare.json",
+        "compare.md",
+        "compare_timeseries.png",
+        "compare_histograms.svg",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let o = run(&[
+        "compare",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--align",
+        "leg:9",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no target leg 9"), "{}", stderr(&o));
+}
