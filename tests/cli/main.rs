@@ -14,3 +14,4 @@ mod runner;
 mod scripts;
 mod sixdof;
 mod support;
+mod sweep;

@@ -584,6 +584,58 @@ pub fn write_overlays(
     Ok(written)
 }
 
+/// One panel of [`write_xy`]: its y label and its labelled (x, y) lines.
+pub type XyPanel = (String, Vec<(String, Vec<(f64, f64)>)>);
+
+/// A figure of stacked panels of (x, y) lines, one line per labelled
+/// group, as `stem`.png and `stem`.svg (sweep plots).
+pub fn write_xy(
+    stem: &Path,
+    title: &str,
+    x_label: &str,
+    panels: Vec<XyPanel>,
+) -> Result<Vec<PathBuf>, PlotError> {
+    ensure_font()?;
+    let x_label: &'static str = Box::leak(x_label.to_owned().into_boxed_str());
+    let n = panels.len().max(1) as u32;
+    let fig = Figure::Time {
+        title: title.to_owned(),
+        x_label,
+        panels: panels
+            .into_iter()
+            .map(|(y_label, groups)| Panel {
+                y_label,
+                series: groups
+                    .into_iter()
+                    .enumerate()
+                    .map(|(k, (label, points))| Series {
+                        label,
+                        color: PALETTE[k % PALETTE.len()],
+                        points,
+                        dots: false,
+                    })
+                    .collect(),
+            })
+            .collect(),
+    };
+    let size = (1200, 230 * n + 60);
+    let png = stem.with_extension("png");
+    draw(&BitMapBackend::new(&png, size).into_drawing_area(), &fig).map_err(|message| {
+        PlotError::Draw {
+            file: png.clone(),
+            message,
+        }
+    })?;
+    let svg = stem.with_extension("svg");
+    draw(&SVGBackend::new(&svg, size).into_drawing_area(), &fig).map_err(|message| {
+        PlotError::Draw {
+            file: svg.clone(),
+            message,
+        }
+    })?;
+    Ok(vec![png, svg])
+}
+
 /// Draws every figure of `log` into `dir` as PNG and SVG; returns the files
 /// written. Figures without data (surfaces on a kinematic plant) are left
 /// out.

@@ -5,7 +5,6 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
 
 use anyhow::{Context, Result};
 use gtt_analysis::RunLog;
@@ -14,6 +13,7 @@ use gtt_analysis::golden;
 use serde::Deserialize;
 
 use crate::exit;
+use crate::jobs::{Job, run_jobs};
 
 pub const HELP: &str = "A suite file (TOML) lists cases and agreements; paths are relative to it:
 
@@ -178,50 +178,6 @@ fn load_suite(path: &Path) -> Result<Suite> {
     } else {
         Err(gtt_sim::scenario::locate_issues(&text, path, issues).into())
     }
-}
-
-/// A flight to run: its output folder and `gtt fly` arguments.
-struct Job {
-    out: PathBuf,
-    args: Vec<String>,
-}
-
-fn run_jobs(jobs: &[Job], parallel: usize) -> Vec<Result<(), String>> {
-    let exe = std::env::current_exe().unwrap_or_else(|_| PathBuf::from("gtt"));
-    let mut results: Vec<Option<Result<(), String>>> = (0..jobs.len()).map(|_| None).collect();
-    let mut running: Vec<(usize, Child)> = Vec::new();
-    let mut next = 0;
-    while next < jobs.len() || !running.is_empty() {
-        while running.len() < parallel.max(1) && next < jobs.len() {
-            let j = &jobs[next];
-            let spawned = Command::new(&exe)
-                .args(&j.args)
-                .stdout(Stdio::null())
-                .stderr(Stdio::piped())
-                .spawn()
-                .map_err(|e| format!("cannot start {}: {e}", exe.display()));
-            match spawned {
-                Ok(c) => running.push((next, c)),
-                Err(e) => results[next] = Some(Err(e)),
-            }
-            next += 1;
-        }
-        if let Some((i, child)) = (!running.is_empty()).then(|| running.remove(0)) {
-            results[i] = Some(match child.wait_with_output() {
-                Ok(o) if o.status.success() => Ok(()),
-                Ok(o) => Err(format!(
-                    "gtt fly exited with {}: {}",
-                    o.status,
-                    String::from_utf8_lossy(&o.stderr).trim()
-                )),
-                Err(e) => Err(e.to_string()),
-            });
-        }
-    }
-    results
-        .into_iter()
-        .map(|r| r.unwrap_or_else(|| Err("not run".into())))
-        .collect()
 }
 
 /// The value at a dotted path (`legs[0].after_convergence.y1_rms_m`).

@@ -21,10 +21,12 @@ mod compare_cmd;
 mod env_cmd;
 mod fidelity;
 mod fly;
+mod jobs;
 mod law_cmd;
 mod plot_cmd;
 mod progress;
 mod report;
+mod sweep;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -152,12 +154,41 @@ enum Command {
         #[arg(long, value_name = "J", default_value_t = 2)]
         jobs: usize,
     },
+    /// Sweep scenario fields over a grid or a Latin hypercube, in parallel
+    /// processes and shards; `gtt sweep merge DIR…` joins the shards.
+    #[command(after_help = sweep::HELP, args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+    Sweep {
+        #[command(subcommand)]
+        merge: Option<SweepCommand>,
+        /// The sweep file (TOML).
+        #[arg(required = true)]
+        file: Option<PathBuf>,
+        /// Output folder.
+        #[arg(long, value_name = "DIR", default_value = "runs/sweep")]
+        out: PathBuf,
+        /// Flights at a time.
+        #[arg(long, value_name = "J", default_value_t = 2)]
+        jobs: usize,
+        /// Run only shard K of N (every N-th run from the K-th).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+    },
     /// Redraw a run's figures (the seed's Fig. 7-12, PNG and SVG) and its
     /// KML from RUN_DIR/log.csv and RUN_DIR/summary.json.
     #[command(after_help = "Example:\n  gtt plot runs/paper_flight_test")]
     Plot {
         /// A folder written by `gtt fly`.
         run_dir: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum SweepCommand {
+    /// Join sweep folders (shards) into DIR₁/merged.csv and plots.
+    Merge {
+        /// Sweep output folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
     },
 }
 
@@ -203,6 +234,25 @@ fn main() -> ExitCode {
         Command::Fidelity { suite, out, jobs } => {
             fidelity::run(fidelity::FidelityArgs { suite, out, jobs })
         }
+        Command::Sweep {
+            merge: Some(SweepCommand::Merge { dirs }),
+            ..
+        } => sweep::merge(&dirs),
+        Command::Sweep {
+            merge: None,
+            file,
+            out,
+            jobs,
+            shard,
+        } => match file {
+            Some(file) => sweep::run(sweep::SweepArgs {
+                file,
+                out,
+                jobs,
+                shard,
+            }),
+            None => exit::USAGE,
+        },
     };
     ExitCode::from(code)
 }

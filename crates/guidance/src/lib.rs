@@ -35,6 +35,7 @@
 pub mod angle;
 pub mod error;
 pub mod law;
+pub mod lgvf;
 pub mod moving_path;
 pub mod orbit;
 pub mod path;
@@ -43,6 +44,7 @@ pub use error::GuidanceError;
 pub use law::{
     Direction, Guard, Guards, TargetKinematics, TrackingInput, TrackingLaw, TurnCommand,
 };
+pub use lgvf::{LgvfLaw, LgvfParams};
 pub use moving_path::{
     GroundSpeedModel, MovingPathLaw, MovingPathParams, MovingPathTerms, TurnConversion,
 };

@@ -15,8 +15,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use gtt_guidance::law::STANDARD_GRAVITY_MPS2;
 use gtt_guidance::{
-    GuidanceError, MovingPathLaw, MovingPathParams, OrbitFollower, OrbitParams, TargetKinematics,
-    TrackingInput, TrackingLaw, TurnCommand,
+    GuidanceError, LgvfLaw, LgvfParams, MovingPathLaw, MovingPathParams, OrbitFollower,
+    OrbitParams, TargetKinematics, TrackingInput, TrackingLaw, TurnCommand,
 };
 
 use crate::link::{Channel, read_latency_trace};
@@ -101,8 +101,23 @@ pub struct RunOptions<'a> {
 
 /// Builds the law a script selects.
 pub fn build_law(s: &Scenario) -> Result<Box<dyn TrackingLaw>, GuidanceError> {
-    match s.guidance.law {
+    let g = &s.guidance;
+    let bank_limit_rad = g.bank_limit_deg.to_radians();
+    match g.law {
         LawKind::MovingPath => Ok(Box::new(MovingPathLaw::new(metric_params(s))?)),
+        LawKind::Lgvf => {
+            let mut p = LgvfParams::new(g.radius_m, g.direction);
+            p.bank_limit_rad = bank_limit_rad;
+            p.k_course_rps = g.k_course_rps.unwrap_or(p.k_course_rps);
+            Ok(Box::new(LgvfLaw::new(p)?))
+        }
+        LawKind::Orbit => {
+            let mut p = OrbitParams::new(g.radius_m, g.direction);
+            p.bank_limit_rad = bank_limit_rad;
+            p.k_course_rps = g.k_course_rps.unwrap_or(p.k_course_rps);
+            p.k_orbit = g.k_orbit.unwrap_or(p.k_orbit);
+            Ok(Box::new(OrbitFollower::new(p)?))
+        }
     }
 }
 
@@ -483,6 +498,7 @@ pub fn run(
         after_convergence: converged_at
             .and_then(|t0| ErrorStats::of(samples.iter().filter(|x| x.t_s >= t0))),
         whole_run: ErrorStats::of(samples.iter()),
+        after_settling: ErrorStats::of(samples.iter().filter(|x| x.t_s >= s.metrics.settle_s)),
         law_evaluations: evaluations,
         guards: guard_counts,
         link: LinkSummary {

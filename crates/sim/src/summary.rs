@@ -158,6 +158,8 @@ pub struct Summary {
     pub after_convergence: Option<ErrorStats>,
     /// Statistics over the whole run.
     pub whole_run: Option<ErrorStats>,
+    /// Statistics from `metrics.settle_s` on (the same window for every run).
+    pub after_settling: Option<ErrorStats>,
     /// Law evaluations at the ground station.
     pub law_evaluations: u64,
     /// How many evaluations each guard acted in.
@@ -252,6 +254,7 @@ mod tests {
             converge_y1_m: 5.0,
             converge_psi_deg: 10.0,
             converge_hold_s: 3.0,
+            settle_s: 0.0,
         };
         let ys = [100.0, 3.0, 2.0, 50.0, 2.0, 1.0, 1.0, 1.0, 60.0];
         let s: Vec<Sample> = ys

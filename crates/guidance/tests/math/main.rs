@@ -7,4 +7,5 @@
 mod closed_loop;
 mod error_space;
 mod law_bounds;
+mod rivals;
 mod support;

@@ -509,6 +509,22 @@ pub enum LawKind {
     /// The seed's moving-path-following law (Eq. 43).
     #[default]
     MovingPath,
+    /// The Lyapunov guidance vector field (Frew, Lawrence and Morris 2008)
+    /// with target-velocity feed-forward.
+    Lgvf,
+    /// Beard and McLain's orbit follower, re-centred on the target.
+    Orbit,
+}
+
+impl LawKind {
+    /// `"moving-path"`, `"lgvf"` or `"orbit"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LawKind::MovingPath => "moving-path",
+            LawKind::Lgvf => "lgvf",
+            LawKind::Orbit => "orbit",
+        }
+    }
 }
 
 /// The tracking law and its gains.
@@ -540,6 +556,13 @@ pub struct Guidance {
     /// wind).
     #[serde(default)]
     pub turn: TurnConversion,
+    /// `lgvf` and `orbit`: course-error gain, 1/s, in (0, 5]; default 0.25
+    /// (lgvf, the seed law's g₁) or 0.3 (orbit).
+    #[serde(default)]
+    pub k_course_rps: Option<f64>,
+    /// `orbit`: transition gain k_orbit, in (0, 20]; default 2.
+    #[serde(default)]
+    pub k_orbit: Option<f64>,
 }
 
 /// Convergence criteria of the summary: converged from the first time both
@@ -556,6 +579,11 @@ pub struct Metrics {
     /// How long both must hold, s, ≥ 0; default 20.
     #[serde(default = "defaults::converge_hold_s")]
     pub converge_hold_s: f64,
+    /// Start of the summary's fixed "after settling" window, s, ≥ 0;
+    /// default 150. Sweeps compare runs on it: unlike the convergence time
+    /// it is the same for every run.
+    #[serde(default = "defaults::settle_s")]
+    pub settle_s: f64,
 }
 
 impl Default for Metrics {
@@ -564,6 +592,7 @@ impl Default for Metrics {
             converge_y1_m: defaults::converge_y1_m(),
             converge_psi_deg: defaults::converge_psi_deg(),
             converge_hold_s: defaults::converge_hold_s(),
+            settle_s: defaults::settle_s(),
         }
     }
 }
@@ -644,5 +673,8 @@ mod defaults {
     }
     pub fn converge_hold_s() -> f64 {
         20.0
+    }
+    pub fn settle_s() -> f64 {
+        150.0
     }
 }

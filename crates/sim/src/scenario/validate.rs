@@ -473,6 +473,12 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         Closed(60.0),
         "deg",
     );
+    if let Some(k) = g.k_course_rps {
+        v.range("guidance.k_course_rps", k, Open(0.0), Closed(5.0), "1/s");
+    }
+    if let Some(k) = g.k_orbit {
+        v.range("guidance.k_orbit", k, Open(0.0), Closed(20.0), "");
+    }
 
     let m = &s.metrics;
     v.range(
@@ -496,5 +502,6 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         Unbounded,
         "s",
     );
+    v.range("metrics.settle_s", m.settle_s, Closed(0.0), Unbounded, "s");
     v.0
 }

@@ -1,0 +1,697 @@
+//! `gtt sweep`: many flights over a grid or a Latin hypercube of scenario
+//! fields, as parallel processes, in shards a batch scheduler can spread;
+//! `gtt sweep merge` joins the shards into one table and plots.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use serde::Deserialize;
+use toml_edit::{DocumentMut, Item, Value};
+
+use crate::exit;
+use crate::jobs::{Job, run_jobs};
+
+pub const HELP: &str = "A sweep file (TOML; paths relative to it):
+
+  base = \"../paper_flight_test.toml\"   # the script every run starts from
+  plant = \"kinematic\"                   # optional
+  duration_s = 400                      # optional
+  design = \"grid\"                       # grid (every combination) or lhs
+  samples = 20                          # lhs: how many runs
+  seed = 1                              # lhs: sampling seed
+
+  [[parameter]]
+  field = [\"target.speed_mps\", \"target.leg[0].speed_mps\"]   # one field or several set together
+  values = [0, 3.6, 7.2, 10.8, 14.4, 18]                        # grid values, or:
+  # range = [0, 18]                     # lhs: uniform in range; grid: with steps
+  # steps = 6
+  [[parameter]]
+  field = \"guidance.law\"
+  values = [\"moving-path\", \"lgvf\", \"orbit\"]
+
+Each run goes to DIR/runs/rNNNN/ (its script, params.json, log, summary, figures). A run whose
+summary is complete is skipped, so an interrupted sweep restarted goes on where it stopped; a
+failing run leaves error.txt and does not stop the sweep. --shard K/N runs every N-th run from
+the K-th, so a Slurm job array or GNU parallel can spread shards over machines; `gtt sweep
+merge DIR...` joins them into DIR/merged.csv and plots each metric against each parameter.
+
+Examples:
+  gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio --jobs 2
+  gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio --shard 3/8
+  gtt sweep merge runs/ratio";
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepFile {
+    base: PathBuf,
+    #[serde(default)]
+    plant: Option<String>,
+    #[serde(default)]
+    duration_s: Option<f64>,
+    #[serde(default = "grid")]
+    design: String,
+    #[serde(default)]
+    samples: Option<usize>,
+    #[serde(default)]
+    seed: u64,
+    parameter: Vec<Parameter>,
+}
+
+fn grid() -> String {
+    "grid".into()
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum Fields {
+    One(String),
+    Many(Vec<String>),
+}
+
+#[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]
+#[serde(untagged)]
+enum PValue {
+    Num(f64),
+    Text(String),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Parameter {
+    field: Fields,
+    #[serde(default)]
+    values: Option<Vec<PValue>>,
+    #[serde(default)]
+    range: Option<[f64; 2]>,
+    #[serde(default)]
+    steps: Option<usize>,
+}
+
+impl Parameter {
+    fn fields(&self) -> Vec<String> {
+        match &self.field {
+            Fields::One(f) => vec![f.clone()],
+            Fields::Many(v) => v.clone(),
+        }
+    }
+    fn name(&self) -> String {
+        self.fields().last().cloned().unwrap_or_default()
+    }
+}
+
+fn load(path: &Path) -> Result<(SweepFile, String)> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("reading sweep {}", path.display()))?;
+    let mut sweep: SweepFile = gtt_sim::scenario::parse_located(&text, path)?;
+    let base_dir = path.parent().unwrap_or(Path::new("")).to_owned();
+    sweep.base = base_dir.join(&sweep.base);
+    let mut issues = Vec::new();
+    if !sweep.base.is_file() {
+        issues.push((
+            "base".into(),
+            format!("file not found: {}", sweep.base.display()),
+        ));
+    }
+    if !["grid", "lhs"].contains(&sweep.design.as_str()) {
+        issues.push((
+            "design".into(),
+            format!("{:?}: must be grid or lhs", sweep.design),
+        ));
+    }
+    if sweep.design == "lhs" && sweep.samples.is_none_or(|n| n == 0) {
+        issues.push((
+            "samples".into(),
+            "design = \"lhs\" needs samples > 0".into(),
+        ));
+    }
+    for (i, p) in sweep.parameter.iter().enumerate() {
+        let ok = match (&p.values, &p.range, sweep.design.as_str()) {
+            (Some(v), None, "grid") => !v.is_empty(),
+            (None, Some(r), "grid") => p.steps.is_some_and(|s| s >= 1) && r[0] <= r[1],
+            (None, Some(r), "lhs") => r[0] <= r[1],
+            (Some(v), None, "lhs") => !v.is_empty(),
+            _ => false,
+        };
+        if !ok {
+            issues.push((
+                format!("parameter[{i}]"),
+                "needs `values = [...]` (non-empty), or `range = [min, max]` (with `steps` for a grid)".into(),
+            ));
+        }
+    }
+    if sweep.parameter.is_empty() {
+        issues.push((
+            "parameter".into(),
+            "a sweep needs at least one [[parameter]]".into(),
+        ));
+    }
+    if !issues.is_empty() {
+        return Err(gtt_sim::scenario::locate_issues(&text, path, issues).into());
+    }
+    let base_text = std::fs::read_to_string(&sweep.base)?;
+    Ok((sweep, base_text))
+}
+
+/// SplitMix64, for a Latin hypercube that is the same on every machine.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// Every run's parameter values, in run order.
+fn design(s: &SweepFile) -> Vec<Vec<PValue>> {
+    let axis = |p: &Parameter| -> Vec<PValue> {
+        match (&p.values, p.range) {
+            (Some(v), _) => v.clone(),
+            (None, Some([a, b])) => {
+                let n = p.steps.unwrap_or(1).max(1);
+                (0..n)
+                    .map(|k| {
+                        PValue::Num(if n == 1 {
+                            a
+                        } else {
+                            a + (b - a) * k as f64 / (n - 1) as f64
+                        })
+                    })
+                    .collect()
+            }
+            _ => Vec::new(),
+        }
+    };
+    if s.design == "grid" {
+        let mut runs: Vec<Vec<PValue>> = vec![Vec::new()];
+        for p in &s.parameter {
+            let vals = axis(p);
+            runs = runs
+                .into_iter()
+                .flat_map(|r| {
+                    vals.iter()
+                        .map(move |v| [r.clone(), vec![v.clone()]].concat())
+                })
+                .collect();
+        }
+        return runs;
+    }
+    // Latin hypercube: each parameter's range cut in n strata, one sample
+    // per stratum, strata shuffled independently per parameter.
+    let n = s.samples.unwrap_or(1);
+    let mut rng = Rng(s.seed ^ 0xD1B5_4A32_D192_ED03);
+    let mut cols: Vec<Vec<PValue>> = Vec::new();
+    for p in &s.parameter {
+        let mut strata: Vec<usize> = (0..n).collect();
+        for i in (1..n).rev() {
+            let j = (rng.next() * (i + 1) as f64) as usize;
+            strata.swap(i, j.min(i));
+        }
+        cols.push(
+            strata
+                .into_iter()
+                .map(|k| {
+                    let u = (k as f64 + rng.next()) / n as f64;
+                    match (&p.values, p.range) {
+                        (Some(v), _) => v[((u * v.len() as f64) as usize).min(v.len() - 1)].clone(),
+                        (None, Some([a, b])) => PValue::Num(a + (b - a) * u),
+                        _ => PValue::Num(f64::NAN),
+                    }
+                })
+                .collect(),
+        );
+    }
+    (0..n)
+        .map(|i| cols.iter().map(|c| c[i].clone()).collect())
+        .collect()
+}
+
+/// Sets `path` (`a.b[2].c`) in the document to `v`.
+fn set(doc: &mut DocumentMut, path: &str, v: &PValue) -> Result<()> {
+    let parts: Vec<&str> = path.split('.').collect();
+    set_in(doc.as_table_mut(), &parts, path, v)
+}
+
+fn set_in(
+    table: &mut dyn toml_edit::TableLike,
+    parts: &[&str],
+    path: &str,
+    v: &PValue,
+) -> Result<()> {
+    let (key, idx) = match parts[0].split_once('[') {
+        Some((key, rest)) => (
+            key,
+            Some(
+                rest.trim_end_matches(']')
+                    .parse::<usize>()
+                    .with_context(|| format!("{path}: bad index"))?,
+            ),
+        ),
+        None => (parts[0], None),
+    };
+    let rest = &parts[1..];
+    match idx {
+        None if rest.is_empty() => {
+            let was_int = table.get(key).and_then(|i| i.as_integer()).is_some();
+            let value: Value = match v {
+                PValue::Num(x) if was_int && x.fract() == 0.0 => Value::from(*x as i64),
+                PValue::Num(x) => Value::from(*x),
+                PValue::Text(t) => Value::from(t.as_str()),
+            };
+            table.insert(key, Item::Value(value));
+            Ok(())
+        }
+        None => {
+            if table.get(key).is_none() {
+                table.insert(key, Item::Table(toml_edit::Table::new()));
+            }
+            let child = table
+                .get_mut(key)
+                .and_then(|i| i.as_table_like_mut())
+                .with_context(|| format!("{path}: `{key}` is not a table"))?;
+            set_in(child, rest, path, v)
+        }
+        Some(i) => {
+            if rest.is_empty() {
+                bail!("{path}: cannot set a whole table");
+            }
+            let element = table
+                .get_mut(key)
+                .and_then(|item| item.as_array_of_tables_mut())
+                .and_then(|a| a.get_mut(i))
+                .with_context(|| format!("{path}: `{key}` has no element {i}"))?;
+            set_in(element, rest, path, v)
+        }
+    }
+}
+
+fn cell(v: &PValue) -> String {
+    match v {
+        PValue::Num(x) => format!("{x}"),
+        PValue::Text(t) => t.clone(),
+    }
+}
+
+pub struct SweepArgs {
+    pub file: PathBuf,
+    pub out: PathBuf,
+    pub jobs: usize,
+    pub shard: Option<String>,
+}
+
+pub fn run(a: SweepArgs) -> u8 {
+    match sweep(a) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            exit::USAGE
+        }
+    }
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize)> {
+    let (k, n) = s.split_once('/').context("--shard K/N")?;
+    let (k, n): (usize, usize) = (
+        k.parse().context("--shard K/N: K")?,
+        n.parse().context("--shard K/N: N")?,
+    );
+    if n == 0 || k == 0 || k > n {
+        bail!("--shard {s}: need 1 <= K <= N");
+    }
+    Ok((k, n))
+}
+
+fn sweep(a: SweepArgs) -> Result<u8> {
+    let (s, base_text) = load(&a.file)?;
+    let (k, n) = a
+        .shard
+        .as_deref()
+        .map(parse_shard)
+        .transpose()?
+        .unwrap_or((1, 1));
+    let runs = design(&s);
+    let base_dir = s
+        .base
+        .parent()
+        .unwrap_or(Path::new(""))
+        .canonicalize()
+        .unwrap_or_default();
+    let mut jobs = Vec::new();
+    let mut skipped = 0;
+    for (i, values) in runs.iter().enumerate() {
+        if i % n != k - 1 {
+            continue;
+        }
+        let dir = a.out.join("runs").join(format!("r{i:04}"));
+        let done = std::fs::read_to_string(dir.join("summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .is_some_and(|v| v["complete"] == true);
+        if done {
+            skipped += 1;
+            continue;
+        }
+        std::fs::create_dir_all(&dir)?;
+        let mut doc: DocumentMut = base_text
+            .parse()
+            .with_context(|| format!("parsing {}", s.base.display()))?;
+        // Paths in the base script stay relative to the base script.
+        for key in [("target", "track_csv"), ("link", "latency_csv")] {
+            if let Some(p) = doc
+                .get(key.0)
+                .and_then(|t| t.get(key.1))
+                .and_then(|v| v.as_str())
+                .map(str::to_owned)
+                && Path::new(&p).is_relative()
+            {
+                doc[key.0][key.1] = toml_edit::value(base_dir.join(p).display().to_string());
+            }
+        }
+        let mut params = BTreeMap::new();
+        for (p, v) in s.parameter.iter().zip(values) {
+            for f in p.fields() {
+                set(&mut doc, &f, v).with_context(|| format!("run r{i:04}: setting {f}"))?;
+            }
+            params.insert(p.name(), v.clone());
+        }
+        doc["name"] = toml_edit::value(format!("r{i:04}"));
+        let script = dir.join("script.toml");
+        std::fs::write(&script, doc.to_string())?;
+        std::fs::write(
+            dir.join("params.json"),
+            serde_json::to_string_pretty(&params)?,
+        )?;
+        let _ = std::fs::remove_file(dir.join("error.txt"));
+        let mut args = vec![
+            "fly".to_owned(),
+            script.display().to_string(),
+            "--out".into(),
+            dir.display().to_string(),
+            "--force".into(),
+        ];
+        if let Some(p) = &s.plant {
+            args.extend(["--plant".into(), p.clone()]);
+        }
+        if let Some(d) = s.duration_s {
+            args.extend(["--duration".into(), d.to_string()]);
+        }
+        jobs.push(Job { out: dir, args });
+    }
+    eprintln!(
+        "gtt sweep: {} runs in all; shard {k}/{n}: {} to fly, {skipped} already done; {} at a time",
+        runs.len(),
+        jobs.len(),
+        a.jobs
+    );
+    let results = run_jobs(&jobs, a.jobs);
+    let mut failed = 0;
+    for (j, r) in jobs.iter().zip(&results) {
+        if let Err(e) = r {
+            failed += 1;
+            std::fs::write(j.out.join("error.txt"), e)?;
+            eprintln!(
+                "  failed {}: {}",
+                j.out.display(),
+                e.lines().next().unwrap_or("")
+            );
+        }
+    }
+    outln!(
+        "{} flown, {skipped} skipped (done before), {failed} failed; merge with `gtt sweep merge {}`",
+        jobs.len() - failed,
+        a.out.display()
+    );
+    Ok(if failed == 0 { exit::OK } else { exit::FAILED })
+}
+
+const METRICS: [(&str, &str); 6] = [
+    ("after_settling.y1_rms_m", "y1 RMS (m)"),
+    ("after_settling.y1_max_m", "y1 max (m)"),
+    ("after_settling.psi_tilde_rms_rad", "psi~ RMS (rad)"),
+    ("after_settling.psi_tilde_max_rad", "psi~ max (rad)"),
+    ("after_settling.bank_saturation_fraction", "bank saturation"),
+    ("convergence.time_s", "convergence (s)"),
+];
+
+/// `gtt sweep merge DIR…`: every run of the shards into DIR₁/merged.csv and
+/// one plot per metric against each numeric parameter, a line per law.
+pub fn merge(dirs: &[PathBuf]) -> u8 {
+    match merge_dirs(dirs) {
+        Ok(()) => exit::OK,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            exit::USAGE
+        }
+    }
+}
+
+/// One run of a merge: id, parameters, summary, error.
+type MergedRun = (
+    String,
+    BTreeMap<String, PValue>,
+    Option<serde_json::Value>,
+    Option<String>,
+);
+
+fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
+    let mut rows: Vec<MergedRun> = Vec::new();
+    for d in dirs {
+        let runs = d.join("runs");
+        let mut entries: Vec<PathBuf> = std::fs::read_dir(&runs)
+            .with_context(|| format!("reading {}", runs.display()))?
+            .flatten()
+            .map(|e| e.path())
+            .collect();
+        entries.sort();
+        for r in entries {
+            let Ok(p) = std::fs::read_to_string(r.join("params.json")) else {
+                continue;
+            };
+            let params: BTreeMap<String, PValue> = serde_json::from_str(&p)
+                .with_context(|| format!("{}", r.join("params.json").display()))?;
+            let summary = std::fs::read_to_string(r.join("summary.json"))
+                .ok()
+                .and_then(|t| serde_json::from_str(&t).ok());
+            let error = std::fs::read_to_string(r.join("error.txt")).ok();
+            let id = r
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            rows.push((id, params, summary, error));
+        }
+    }
+    if rows.is_empty() {
+        bail!(
+            "no runs found under {}",
+            dirs.iter()
+                .map(|d| d.join("runs").display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let pnames: Vec<String> = rows[0].1.keys().cloned().collect();
+    let mut csv = format!(
+        "run,{},{},status\n",
+        pnames.join(","),
+        METRICS.iter().map(|m| m.0).collect::<Vec<_>>().join(",")
+    );
+    let get = |s: &Option<serde_json::Value>, path: &str| -> Option<f64> {
+        let mut cur = s.as_ref()?;
+        for part in path.split('.') {
+            cur = cur.get(part)?;
+        }
+        cur.as_f64()
+    };
+    for (id, params, summary, error) in &rows {
+        let _ = write!(csv, "{id}");
+        for p in &pnames {
+            let _ = write!(csv, ",{}", params.get(p).map(cell).unwrap_or_default());
+        }
+        for (m, _) in METRICS {
+            let _ = write!(
+                csv,
+                ",{}",
+                get(summary, m).map(|v| v.to_string()).unwrap_or_default()
+            );
+        }
+        let status = match (summary, error) {
+            (_, Some(e)) => format!(
+                "failed: {}",
+                e.lines().next().unwrap_or("").replace(',', ";")
+            ),
+            (Some(s), _) if s["complete"] == true => "ok".into(),
+            (Some(_), _) => "incomplete".into(),
+            (None, _) => "not run".into(),
+        };
+        let _ = writeln!(csv, ",{status}");
+    }
+    let out = &dirs[0];
+    std::fs::write(out.join("merged.csv"), csv)?;
+    // Plots: each metric against each numeric parameter, a line per law (or
+    // per value of the first text parameter).
+    let group_key = pnames
+        .iter()
+        .find(|p| {
+            rows.iter()
+                .any(|r| matches!(r.1.get(*p), Some(PValue::Text(_))))
+        })
+        .cloned();
+    let mut files = 0;
+    for x in pnames.iter().filter(|p| {
+        rows.iter()
+            .all(|r| matches!(r.1.get(*p), Some(PValue::Num(_))))
+    }) {
+        let mut panels = Vec::new();
+        for (m, label) in METRICS {
+            let mut groups: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
+            for (_, params, summary, _) in &rows {
+                let (Some(PValue::Num(xv)), Some(yv)) = (params.get(x), get(summary, m)) else {
+                    continue;
+                };
+                let g = group_key
+                    .as_ref()
+                    .and_then(|k| params.get(k))
+                    .map(cell)
+                    .unwrap_or_else(|| "runs".into());
+                groups.entry(g).or_default().push((*xv, yv));
+            }
+            for pts in groups.values_mut() {
+                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            }
+            panels.push((label.to_owned(), groups.into_iter().collect::<Vec<_>>()));
+        }
+        let stem = format!("sweep_{}", x.replace(['.', '[', ']'], "_"));
+        let written = gtt_analysis::plots::write_xy(
+            &out.join(&stem),
+            &format!("metrics against {x}"),
+            x,
+            panels,
+        )?;
+        files += written.len();
+    }
+    let failed = rows.iter().filter(|r| r.3.is_some()).count();
+    outln!(
+        "merged {} runs ({} failed) into {} and {files} plot files",
+        rows.len(),
+        failed,
+        out.join("merged.csv").display()
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sweep(design: &str, samples: Option<usize>, params: Vec<Parameter>) -> SweepFile {
+        SweepFile {
+            base: PathBuf::new(),
+            plant: None,
+            duration_s: None,
+            design: design.into(),
+            samples,
+            seed: 3,
+            parameter: params,
+        }
+    }
+
+    fn p(
+        field: &str,
+        values: Option<Vec<PValue>>,
+        range: Option<[f64; 2]>,
+        steps: Option<usize>,
+    ) -> Parameter {
+        Parameter {
+            field: Fields::One(field.into()),
+            values,
+            range,
+            steps,
+        }
+    }
+
+    #[test]
+    fn grid_is_every_combination() {
+        let s = sweep(
+            "grid",
+            None,
+            vec![
+                p(
+                    "a",
+                    Some(vec![PValue::Num(1.0), PValue::Num(2.0)]),
+                    None,
+                    None,
+                ),
+                p("b", None, Some([0.0, 10.0]), Some(3)),
+            ],
+        );
+        let d = design(&s);
+        assert_eq!(d.len(), 6);
+        assert_eq!(d[0], vec![PValue::Num(1.0), PValue::Num(0.0)]);
+        assert_eq!(d[5], vec![PValue::Num(2.0), PValue::Num(10.0)]);
+    }
+
+    /// A Latin hypercube puts exactly one sample in each of n strata of
+    /// every parameter, and is the same for the same seed.
+    #[test]
+    fn latin_hypercube_fills_every_stratum() {
+        let s = sweep(
+            "lhs",
+            Some(10),
+            vec![
+                p("a", None, Some([0.0, 1.0]), None),
+                p("b", None, Some([100.0, 200.0]), None),
+            ],
+        );
+        let d = design(&s);
+        assert_eq!(d.len(), 10);
+        for (k, (lo, hi)) in [(0.0, 1.0), (100.0, 200.0)].into_iter().enumerate() {
+            let mut strata: Vec<usize> = d
+                .iter()
+                .map(|r| match r[k] {
+                    PValue::Num(x) => ((x - lo) / (hi - lo) * 10.0) as usize,
+                    PValue::Text(_) => usize::MAX,
+                })
+                .collect();
+            strata.sort_unstable();
+            assert_eq!(strata, (0..10).collect::<Vec<_>>(), "parameter {k}");
+        }
+        assert_eq!(design(&s), d, "deterministic");
+    }
+
+    #[test]
+    fn sets_nested_fields_keeping_integers() {
+        let mut doc: DocumentMut = "seed = 1\n[target]\nspeed_mps = 1.0\n[[target.leg]]\nspeed_mps = 2.0\n[[target.leg]]\nspeed_mps = 3.0\n"
+            .parse()
+            .unwrap();
+        set(&mut doc, "target.leg[1].speed_mps", &PValue::Num(9.5)).unwrap();
+        set(&mut doc, "seed", &PValue::Num(7.0)).unwrap();
+        set(&mut doc, "guidance.law", &PValue::Text("lgvf".into())).unwrap();
+        let t = doc.to_string();
+        assert!(
+            t.contains("speed_mps = 9.5")
+                && t.contains("seed = 7\n")
+                && t.contains("law = \"lgvf\""),
+            "{t}"
+        );
+        assert!(
+            set(&mut doc, "target.leg[5].speed_mps", &PValue::Num(1.0))
+                .unwrap_err()
+                .to_string()
+                .contains("no element 5")
+        );
+    }
+
+    /// `--shard K/N` syntax; that the shards partition the runs is tested
+    /// end to end (`tests/cli/sweep.rs`).
+    #[test]
+    fn shard_syntax() {
+        assert_eq!(parse_shard("2/3").unwrap(), (2, 3));
+        assert!(
+            parse_shard("0/3").is_err() && parse_shard("4/3").is_err() && parse_shard("x").is_err()
+        );
+    }
+}
