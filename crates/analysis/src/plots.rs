@@ -564,24 +564,28 @@ pub fn write_overlays(
     let mut written = Vec::new();
     for (stem, fig) in figs {
         let size = (1200, 260 * 4 + 60);
-        let png = dir.join(format!("{stem}.png"));
-        draw(&BitMapBackend::new(&png, size).into_drawing_area(), &fig).map_err(|message| {
-            PlotError::Draw {
-                file: png.clone(),
-                message,
-            }
-        })?;
-        let svg = dir.join(format!("{stem}.svg"));
-        draw(&SVGBackend::new(&svg, size).into_drawing_area(), &fig).map_err(|message| {
-            PlotError::Draw {
-                file: svg.clone(),
-                message,
-            }
-        })?;
-        written.push(png);
-        written.push(svg);
+        written.extend(render(&fig, &dir.join(stem), size)?);
     }
     Ok(written)
+}
+
+/// Renders `fig` as `stem`.png and `stem`.svg.
+fn render(fig: &Figure, stem: &Path, size: (u32, u32)) -> Result<Vec<PathBuf>, PlotError> {
+    let png = stem.with_extension("png");
+    draw(&BitMapBackend::new(&png, size).into_drawing_area(), fig).map_err(|message| {
+        PlotError::Draw {
+            file: png.clone(),
+            message,
+        }
+    })?;
+    let svg = stem.with_extension("svg");
+    draw(&SVGBackend::new(&svg, size).into_drawing_area(), fig).map_err(|message| {
+        PlotError::Draw {
+            file: svg.clone(),
+            message,
+        }
+    })?;
+    Ok(vec![png, svg])
 }
 
 /// One panel of [`write_xy`]: its y label and its labelled (x, y) lines.
@@ -619,21 +623,7 @@ pub fn write_xy(
             .collect(),
     };
     let size = (1200, 230 * n + 60);
-    let png = stem.with_extension("png");
-    draw(&BitMapBackend::new(&png, size).into_drawing_area(), &fig).map_err(|message| {
-        PlotError::Draw {
-            file: png.clone(),
-            message,
-        }
-    })?;
-    let svg = stem.with_extension("svg");
-    draw(&SVGBackend::new(&svg, size).into_drawing_area(), &fig).map_err(|message| {
-        PlotError::Draw {
-            file: svg.clone(),
-            message,
-        }
-    })?;
-    Ok(vec![png, svg])
+    render(&fig, stem, size)
 }
 
 /// Draws every figure of `log` into `dir` as PNG and SVG; returns the files
@@ -652,24 +642,7 @@ pub fn write_all(
             Figure::Tracks { .. } => (1100, 1000),
             Figure::Time { ref panels, .. } => (1200, 260 * panels.len().max(1) as u32 + 60),
         };
-        let png = dir.join(format!("{stem}.png"));
-        {
-            let root = BitMapBackend::new(&png, size).into_drawing_area();
-            draw(&root, &fig).map_err(|message| PlotError::Draw {
-                file: png.clone(),
-                message,
-            })?;
-        }
-        written.push(png);
-        let svg = dir.join(format!("{stem}.svg"));
-        {
-            let root = SVGBackend::new(&svg, size).into_drawing_area();
-            draw(&root, &fig).map_err(|message| PlotError::Draw {
-                file: svg.clone(),
-                message,
-            })?;
-        }
-        written.push(svg);
+        written.extend(render(&fig, &dir.join(stem), size)?);
     }
     Ok(written)
 }

@@ -33,7 +33,7 @@ use crate::law::{
     Direction, Guard, Guards, STANDARD_GRAVITY_MPS2, TrackingInput, TrackingLaw, TurnCommand,
     check_bank_limit, coordinated_bank,
 };
-use crate::moving_path::{GroundSpeedModel, guard_limits};
+use crate::moving_path::{guard_limits, guarded_ground_speed};
 
 /// Parameters of [`LgvfLaw`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -115,16 +115,7 @@ impl TrackingLaw for LgvfLaw {
         if r < guard_limits::OVER_TARGET_FRACTION * p.radius_m {
             guards.insert(Guard::OverTarget);
         }
-        let (v_g, _, feasible) = GroundSpeedModel::WindTriangle.ground_speed(
-            input.course_rad,
-            input.airspeed_mps,
-            input.wind_n_mps,
-            input.wind_e_mps,
-        );
-        if !feasible || v_g < guard_limits::MIN_GROUND_SPEED_MPS {
-            guards.insert(Guard::GroundSpeed);
-        }
-        let v_g = v_g.max(guard_limits::MIN_GROUND_SPEED_MPS);
+        let v_g = guarded_ground_speed(input, &mut guards);
         // Desired ground velocity: the field at the UAV's own speed, plus the
         // target's velocity.
         let (fx, fy) = self.field(x, y);

@@ -166,6 +166,23 @@ pub mod guard_limits {
     pub const MIN_GROUND_SPEED_MPS: f64 = 1.0;
 }
 
+/// The wind-triangle ground speed along the current course, floored at
+/// [`guard_limits::MIN_GROUND_SPEED_MPS`]; inserts [`Guard::GroundSpeed`]
+/// where the wind triangle has no solution or the speed is floored. Shared
+/// by the laws that steer by course (the orbit follower, the vector field).
+pub(crate) fn guarded_ground_speed(input: &TrackingInput, guards: &mut Guards) -> f64 {
+    let (v_g, _, feasible) = GroundSpeedModel::WindTriangle.ground_speed(
+        input.course_rad,
+        input.airspeed_mps,
+        input.wind_n_mps,
+        input.wind_e_mps,
+    );
+    if !feasible || v_g < guard_limits::MIN_GROUND_SPEED_MPS {
+        guards.insert(Guard::GroundSpeed);
+    }
+    v_g.max(guard_limits::MIN_GROUND_SPEED_MPS)
+}
+
 /// Every intermediate term of one evaluation (DESIGN §4 names), so that a
 /// port to a flight computer can be checked term by term.
 #[derive(Debug, Clone, Copy, PartialEq)]

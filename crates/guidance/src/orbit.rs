@@ -22,7 +22,7 @@ use crate::law::{
     Direction, Guard, Guards, STANDARD_GRAVITY_MPS2, TrackingInput, TrackingLaw, TurnCommand,
     check_bank_limit, coordinated_bank,
 };
-use crate::moving_path::{GroundSpeedModel, guard_limits};
+use crate::moving_path::{guard_limits, guarded_ground_speed};
 
 /// Parameters of [`OrbitFollower`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -103,16 +103,7 @@ impl TrackingLaw for OrbitFollower {
         };
         let chi_c =
             lambda + d * (FRAC_PI_2 + libm::atan(p.k_orbit * (rho - p.radius_m) / p.radius_m));
-        let (v_g, _, feasible) = GroundSpeedModel::WindTriangle.ground_speed(
-            input.course_rad,
-            input.airspeed_mps,
-            input.wind_n_mps,
-            input.wind_e_mps,
-        );
-        if !feasible || v_g < guard_limits::MIN_GROUND_SPEED_MPS {
-            guards.insert(Guard::GroundSpeed);
-        }
-        let v_g = v_g.max(guard_limits::MIN_GROUND_SPEED_MPS);
+        let v_g = guarded_ground_speed(input, &mut guards);
         let psidot = p.k_course_rps * wrap_pi(chi_c - input.course_rad) + d * v_g / p.radius_m;
         let (bank, saturated) =
             coordinated_bank(psidot, input.airspeed_mps, p.gravity_mps2, p.bank_limit_rad);
