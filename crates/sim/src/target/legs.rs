@@ -5,7 +5,7 @@ use std::f64::consts::TAU;
 
 use gtt_guidance::angle::wrap_pi;
 
-use super::{TargetMotion, TargetState, integrate, slew};
+use super::{Planar, TargetMotion, TargetState, slew};
 use crate::scenario::{Leg, Target as TargetSpec, TurnSense};
 
 /// A target flying the script's legs in order.
@@ -14,16 +14,12 @@ pub struct LegsMotion {
     legs: Vec<Leg>,
     turn_rate_rps: f64,
     accel_mps2: f64,
-    n: f64,
-    e: f64,
-    speed: f64,
-    /// Course, unwrapped while turning.
-    course: f64,
+    /// Course unwrapped while turning, so that a turn through ±180° slews
+    /// continuously toward `goal_course`.
+    k: Planar,
     goal_course: f64,
     leg: usize,
     leg_elapsed_s: f64,
-    speed_rate: f64,
-    course_rate: f64,
 }
 
 impl LegsMotion {
@@ -33,15 +29,10 @@ impl LegsMotion {
             legs: spec.leg.clone(),
             turn_rate_rps: spec.turn_rate_deg_s.to_radians(),
             accel_mps2: spec.accel_mps2,
-            n: spec.north_m,
-            e: spec.east_m,
-            speed: spec.speed_mps,
-            course: spec.course_deg.to_radians(),
+            k: Planar::new(spec),
             goal_course: spec.course_deg.to_radians(),
             leg: 0,
             leg_elapsed_s: 0.0,
-            speed_rate: 0.0,
-            course_rate: 0.0,
         };
         m.start_leg(0);
         m
@@ -50,56 +41,37 @@ impl LegsMotion {
     fn start_leg(&mut self, k: usize) {
         self.leg = k;
         self.leg_elapsed_s = 0.0;
-        self.course = wrap_pi(self.course);
+        self.k.wrap_course();
         let Some(leg) = self.legs.get(k) else { return };
-        let short = wrap_pi(leg.course_deg.to_radians() - self.course);
+        let short = wrap_pi(leg.course_deg.to_radians() - self.k.course());
         let diff = match leg.turn {
             TurnSense::Shortest => short,
             TurnSense::Right if short < 0.0 => short + TAU,
             TurnSense::Left if short > 0.0 => short - TAU,
             _ => short,
         };
-        self.goal_course = self.course + diff;
+        self.goal_course = self.k.course() + diff;
     }
 
     fn goal_speed(&self) -> f64 {
         self.legs
             .get(self.leg)
             .or(self.legs.last())
-            .map_or(self.speed, |l| l.speed_mps)
+            .map_or(self.k.speed(), |l| l.speed_mps)
     }
 
     fn sub_step(&mut self, h: f64) {
-        let (course1, course_rate) = slew(self.course, self.goal_course, self.turn_rate_rps, h);
-        let (speed1, speed_rate) = slew(self.speed, self.goal_speed(), self.accel_mps2, h);
-        integrate(
-            &mut self.n,
-            &mut self.e,
-            self.speed,
-            self.course,
-            speed1,
-            course1,
-            h,
-        );
-        self.course_rate = course_rate;
-        self.speed_rate = speed_rate;
-        self.course = course1;
-        self.speed = speed1;
+        let course = slew(self.k.course(), self.goal_course, self.turn_rate_rps, h);
+        let speed = slew(self.k.speed(), self.goal_speed(), self.accel_mps2, h);
+        self.k.step(speed, course, h);
         self.leg_elapsed_s += h;
     }
 }
 
 impl TargetMotion for LegsMotion {
     fn state(&self) -> TargetState {
-        TargetState {
-            n_m: self.n,
-            e_m: self.e,
-            speed_mps: self.speed,
-            course_rad: wrap_pi(self.course),
-            speed_rate_mps2: self.speed_rate,
-            course_rate_rps: self.course_rate,
-            leg: self.leg.min(self.legs.len().saturating_sub(1)),
-        }
+        self.k
+            .state(self.leg.min(self.legs.len().saturating_sub(1)))
     }
 
     fn advance(&mut self, dt_s: f64) {

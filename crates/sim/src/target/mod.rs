@@ -90,21 +90,80 @@ pub fn build(spec: &TargetSpec) -> Result<Box<dyn TargetMotion>, TargetError> {
     }
 }
 
-/// Moves a position by `dt_s` along a course and speed that change at
-/// constant rates over the step (second-order midpoint rule).
-pub(crate) fn integrate(
-    n: &mut f64,
-    e: &mut f64,
-    speed0: f64,
-    course0: f64,
-    speed1: f64,
-    course1: f64,
-    dt_s: f64,
-) {
-    let speed = 0.5 * (speed0 + speed1);
-    let course = 0.5 * (course0 + course1);
-    *n += speed * course.cos() * dt_s;
-    *e += speed * course.sin() * dt_s;
+/// The point-mass state the scripted motions (legs, waypoints) share:
+/// position, speed and course, and the rates of the last step.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Planar {
+    n: f64,
+    e: f64,
+    speed: f64,
+    /// Course; callers may keep it unwrapped while turning.
+    course: f64,
+    speed_rate: f64,
+    course_rate: f64,
+}
+
+impl Planar {
+    /// At the script's start position, speed and course, at rest in rates.
+    pub(crate) fn new(spec: &TargetSpec) -> Self {
+        Self {
+            n: spec.north_m,
+            e: spec.east_m,
+            speed: spec.speed_mps,
+            course: spec.course_deg.to_radians(),
+            speed_rate: 0.0,
+            course_rate: 0.0,
+        }
+    }
+
+    pub(crate) fn position(&self) -> (f64, f64) {
+        (self.n, self.e)
+    }
+
+    pub(crate) fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    pub(crate) fn course(&self) -> f64 {
+        self.course
+    }
+
+    /// Wraps the stored course into (−π, π].
+    pub(crate) fn wrap_course(&mut self) {
+        self.course = gtt_guidance::angle::wrap_pi(self.course);
+    }
+
+    /// Moves by `dt_s` to `speed1` and `course1`, both changing at a
+    /// constant rate over the step (second-order midpoint rule), and records
+    /// the rates to report.
+    pub(crate) fn step(
+        &mut self,
+        (speed1, speed_rate): (f64, f64),
+        (course1, course_rate): (f64, f64),
+        dt_s: f64,
+    ) {
+        let speed = 0.5 * (self.speed + speed1);
+        let course = 0.5 * (self.course + course1);
+        self.n += speed * course.cos() * dt_s;
+        self.e += speed * course.sin() * dt_s;
+        self.speed = speed1;
+        self.course = course1;
+        self.speed_rate = speed_rate;
+        self.course_rate = course_rate;
+    }
+
+    /// The state as the runner sees it, course wrapped, driving `leg`.
+    pub(crate) fn state(&self, leg: usize) -> TargetState {
+        TargetState {
+            n_m: self.n,
+            e_m: self.e,
+            speed_mps: self.speed,
+            course_rad: gtt_guidance::angle::wrap_pi(self.course),
+            speed_rate_mps2: self.speed_rate,
+            course_rate_rps: self.course_rate,
+            leg,
+        }
+    }
 }
 
 /// Moves `value` toward `goal` at `rate` for `dt_s`. Returns the new value

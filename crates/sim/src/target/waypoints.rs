@@ -2,7 +2,7 @@
 
 use gtt_guidance::angle::wrap_pi;
 
-use super::{TargetMotion, TargetState, integrate, slew};
+use super::{Planar, TargetMotion, TargetState, slew};
 use crate::scenario::{Target as TargetSpec, Waypoint};
 
 /// Steering gain toward the waypoint's bearing, 1/s: course rate
@@ -16,13 +16,8 @@ pub struct WaypointMotion {
     turn_rate_rps: f64,
     accel_mps2: f64,
     capture_m: f64,
-    n: f64,
-    e: f64,
-    speed: f64,
-    course: f64,
+    k: Planar,
     next: usize,
-    speed_rate: f64,
-    course_rate: f64,
 }
 
 impl WaypointMotion {
@@ -33,61 +28,39 @@ impl WaypointMotion {
             turn_rate_rps: spec.turn_rate_deg_s.to_radians(),
             accel_mps2: spec.accel_mps2,
             capture_m: spec.capture_radius_m,
-            n: spec.north_m,
-            e: spec.east_m,
-            speed: spec.speed_mps,
-            course: spec.course_deg.to_radians(),
+            k: Planar::new(spec),
             next: 0,
-            speed_rate: 0.0,
-            course_rate: 0.0,
         }
     }
 }
 
 impl TargetMotion for WaypointMotion {
     fn state(&self) -> TargetState {
-        TargetState {
-            n_m: self.n,
-            e_m: self.e,
-            speed_mps: self.speed,
-            course_rad: wrap_pi(self.course),
-            speed_rate_mps2: self.speed_rate,
-            course_rate_rps: self.course_rate,
-            leg: self.next.min(self.points.len().saturating_sub(1)),
-        }
+        self.k
+            .state(self.next.min(self.points.len().saturating_sub(1)))
     }
 
     fn advance(&mut self, dt_s: f64) {
+        let (n, e) = self.k.position();
         while let Some(w) = self.points.get(self.next) {
-            if (w.north_m - self.n).hypot(w.east_m - self.e) > self.capture_m {
+            if (w.north_m - n).hypot(w.east_m - e) > self.capture_m {
                 break;
             }
             self.next += 1;
         }
         let (goal_speed, course_rate) = match self.points.get(self.next) {
             Some(w) => {
-                let bearing = (w.east_m - self.e).atan2(w.north_m - self.n);
-                let err = wrap_pi(bearing - self.course);
+                let bearing = (w.east_m - e).atan2(w.north_m - n);
+                let err = wrap_pi(bearing - self.k.course());
                 let rate = (STEER_GAIN_PER_S * err).clamp(-self.turn_rate_rps, self.turn_rate_rps);
                 (w.speed_mps, rate)
             }
             None => (0.0, 0.0),
         };
-        let course1 = self.course + course_rate * dt_s;
-        let (speed1, speed_rate) = slew(self.speed, goal_speed, self.accel_mps2, dt_s);
-        integrate(
-            &mut self.n,
-            &mut self.e,
-            self.speed,
-            self.course,
-            speed1,
-            course1,
-            dt_s,
-        );
-        self.course = wrap_pi(course1);
-        self.speed = speed1;
-        self.course_rate = course_rate;
-        self.speed_rate = speed_rate;
+        let course1 = self.k.course() + course_rate * dt_s;
+        let speed = slew(self.k.speed(), goal_speed, self.accel_mps2, dt_s);
+        self.k.step(speed, (course1, course_rate), dt_s);
+        self.k.wrap_course();
     }
 }
 
