@@ -75,16 +75,38 @@ struct Series {
     dots: bool,
 }
 
+impl Series {
+    /// A line of `points`, or `None` where there are none to draw.
+    fn line(label: &str, color: RGBColor, points: Vec<(f64, f64)>) -> Option<Self> {
+        (!points.is_empty()).then(|| Self {
+            label: label.to_owned(),
+            color,
+            points,
+            dots: false,
+        })
+    }
+}
+
 /// One stacked panel of a time-series figure.
 struct Panel {
     y_label: String,
     series: Vec<Series>,
 }
 
+impl Panel {
+    /// A panel of the series that have data; absent columns drop out.
+    fn of(y_label: &str, series: impl IntoIterator<Item = Option<Series>>) -> Self {
+        Self {
+            y_label: y_label.to_owned(),
+            series: series.into_iter().flatten().collect(),
+        }
+    }
+}
+
 enum Figure {
     Time {
         title: String,
-        x_label: &'static str,
+        x_label: String,
         panels: Vec<Panel>,
     },
     Tracks {
@@ -104,33 +126,23 @@ const GREY: RGBColor = RGBColor(150, 150, 150);
 fn series(log: &RunLog, y: &str, scale: f64, label: &str, color: RGBColor) -> Option<Series> {
     let t = log.col("t_s")?;
     let v = log.col(y)?;
-    let points: Vec<(f64, f64)> = t
+    let points = t
         .iter()
         .zip(v)
         .filter(|(_, v)| v.is_finite())
         .map(|(t, v)| (*t, v * scale))
         .collect();
-    (!points.is_empty()).then(|| Series {
-        label: label.to_owned(),
-        color,
-        points,
-        dots: false,
-    })
+    Series::line(label, color, points)
 }
 
 fn magnitude(log: &RunLog, a: &str, b: &str, label: &str, color: RGBColor) -> Option<Series> {
     let t = log.col("t_s")?;
     let (x, y) = (log.col(a)?, log.col(b)?);
-    let points: Vec<(f64, f64)> = (0..t.len())
+    let points = (0..t.len())
         .filter(|&i| x[i].is_finite() && y[i].is_finite())
         .map(|i| (t[i], x[i].hypot(y[i])))
         .collect();
-    (!points.is_empty()).then(|| Series {
-        label: label.to_owned(),
-        color,
-        points,
-        dots: false,
-    })
+    Series::line(label, color, points)
 }
 
 fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure)> {
@@ -176,7 +188,7 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
         out.push((
             "fig08_surfaces",
             Figure::Time {
-                x_label: "t (s)",
+                x_label: "t (s)".into(),
                 title: format!("{name}: control surfaces (cf. seed Fig. 8)"),
                 panels: [
                     ("aileron_rad", "aileron (deg)", BLUE_),
@@ -184,10 +196,7 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
                     ("rudder_rad", "rudder (deg)", GREEN_),
                 ]
                 .into_iter()
-                .map(|(c, l, col)| Panel {
-                    y_label: l.into(),
-                    series: series(log, c, deg, l, col).into_iter().collect(),
-                })
+                .map(|(c, l, col)| Panel::of(l, [series(log, c, deg, l, col)]))
                 .collect(),
             },
         ));
@@ -195,22 +204,19 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
     out.push((
         "fig09_target_wind",
         Figure::Time {
-            x_label: "t (s)",
+            x_label: "t (s)".into(),
             title: format!("{name}: target speed and wind (cf. seed Fig. 9)"),
             panels: vec![
-                Panel {
-                    y_label: "target speed (m/s)".into(),
-                    series: [
+                Panel::of(
+                    "target speed (m/s)",
+                    [
                         series(log, "target_speed_mps", 1.0, "truth", BLUE_),
                         series(log, "target_est_speed_mps", 1.0, "estimate", ORANGE),
-                    ]
-                    .into_iter()
-                    .flatten()
-                    .collect(),
-                },
-                Panel {
-                    y_label: "wind speed (m/s)".into(),
-                    series: [
+                    ],
+                ),
+                Panel::of(
+                    "wind speed (m/s)",
+                    [
                         magnitude(log, "wind_n_mps", "wind_e_mps", "truth", BLUE_),
                         magnitude(
                             log,
@@ -219,30 +225,22 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
                             "onboard estimate",
                             ORANGE,
                         ),
-                    ]
-                    .into_iter()
-                    .flatten()
-                    .collect(),
-                },
+                    ],
+                ),
             ],
         },
     ));
     out.push((
         "fig10_errors",
         Figure::Time {
-            x_label: "t (s)",
+            x_label: "t (s)".into(),
             title: format!("{name}: cross-track and course errors (cf. seed Fig. 10)"),
             panels: vec![
-                Panel {
-                    y_label: "y1 (m)".into(),
-                    series: series(log, "y1_m", 1.0, "y1", BLUE_).into_iter().collect(),
-                },
-                Panel {
-                    y_label: "psi~ (deg)".into(),
-                    series: series(log, "psi_tilde_rad", deg, "psi~", ORANGE)
-                        .into_iter()
-                        .collect(),
-                },
+                Panel::of("y1 (m)", [series(log, "y1_m", 1.0, "y1", BLUE_)]),
+                Panel::of(
+                    "psi~ (deg)",
+                    [series(log, "psi_tilde_rad", deg, "psi~", ORANGE)],
+                ),
             ],
         },
     ));
@@ -253,54 +251,43 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
     out.push((
         "fig11_link",
         Figure::Time {
-            x_label: "t (s)",
+            x_label: "t (s)".into(),
             title: format!("{name}: link latency and losses (cf. seed Fig. 11)"),
             panels: vec![
-                Panel {
-                    y_label: "latency (s)".into(),
-                    series: series(
+                Panel::of(
+                    "latency (s)",
+                    [series(
                         log,
                         "link_latency_s",
                         1.0,
                         "telemetry-to-command latency",
                         BLUE_,
-                    )
-                    .into_iter()
-                    .collect(),
-                },
-                Panel {
-                    y_label: "link up".into(),
-                    series: lost.into_iter().collect(),
-                },
+                    )],
+                ),
+                Panel::of("link up", [lost]),
             ],
         },
     ));
     out.push((
         "fig12_airspeed_bank",
         Figure::Time {
-            x_label: "t (s)",
+            x_label: "t (s)".into(),
             title: format!("{name}: airspeed and bank, reference and actual (cf. seed Fig. 12)"),
             panels: vec![
-                Panel {
-                    y_label: "airspeed (m/s)".into(),
-                    series: [
+                Panel::of(
+                    "airspeed (m/s)",
+                    [
                         series(log, "airspeed_cmd_mps", 1.0, "reference", ORANGE),
                         series(log, "airspeed_mps", 1.0, "actual", BLUE_),
-                    ]
-                    .into_iter()
-                    .flatten()
-                    .collect(),
-                },
-                Panel {
-                    y_label: "bank (deg)".into(),
-                    series: [
+                    ],
+                ),
+                Panel::of(
+                    "bank (deg)",
+                    [
                         series(log, "bank_cmd_rad", deg, "reference", ORANGE),
                         series(log, "bank_rad", deg, "actual", BLUE_),
-                    ]
-                    .into_iter()
-                    .flatten()
-                    .collect(),
-                },
+                    ],
+                ),
             ],
         },
     ));
@@ -355,7 +342,7 @@ where
                     .map_err(e)?;
                 chart
                     .configure_mesh()
-                    .x_desc(*x_label)
+                    .x_desc(x_label.as_str())
                     .y_desc(panel.y_label.as_str())
                     .label_style(("sans-serif", 13))
                     .draw()
@@ -548,7 +535,7 @@ pub fn write_overlays(
             "compare_timeseries",
             Figure::Time {
                 title: "surfaces and bank, runs overlaid".into(),
-                x_label: "aligned t (s)",
+                x_label: "aligned t (s)".into(),
                 panels: time_panels,
             },
         ),
@@ -556,7 +543,7 @@ pub fn write_overlays(
             "compare_histograms",
             Figure::Time {
                 title: "deflection histograms (1 deg bins)".into(),
-                x_label: "deflection (deg)",
+                x_label: "deflection (deg)".into(),
                 panels: hist_panels,
             },
         ),
@@ -600,11 +587,10 @@ pub fn write_xy(
     panels: Vec<XyPanel>,
 ) -> Result<Vec<PathBuf>, PlotError> {
     ensure_font()?;
-    let x_label: &'static str = Box::leak(x_label.to_owned().into_boxed_str());
     let n = panels.len().max(1) as u32;
     let fig = Figure::Time {
         title: title.to_owned(),
-        x_label,
+        x_label: x_label.to_owned(),
         panels: panels
             .into_iter()
             .map(|(y_label, groups)| Panel {
