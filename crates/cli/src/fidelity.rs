@@ -198,23 +198,6 @@ fn lookup<'a>(v: &'a serde_json::Value, path: &str) -> Option<&'a serde_json::Va
     Some(cur)
 }
 
-fn fly_args(script: &Path, out: &Path, plant: Option<&str>, duration: Option<f64>) -> Vec<String> {
-    let mut a = vec![
-        "fly".to_owned(),
-        script.display().to_string(),
-        "--out".into(),
-        out.display().to_string(),
-        "--force".into(),
-    ];
-    if let Some(p) = plant {
-        a.extend(["--plant".into(), p.to_owned()]);
-    }
-    if let Some(d) = duration {
-        a.extend(["--duration".into(), d.to_string()]);
-    }
-    a
-}
-
 fn max_track_distance(a: &RunLog, b: &RunLog, horizon_s: f64) -> Option<(f64, f64)> {
     let (ta, na, ea) = (a.col("t_s")?, a.col("uav_n_m")?, a.col("uav_e_m")?);
     let (tb, nb, eb) = (b.col("t_s")?, b.col("uav_n_m")?, b.col("uav_e_m")?);
@@ -259,19 +242,21 @@ fn fidelity(a: FidelityArgs) -> Result<u8> {
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let mut jobs = Vec::new();
     for c in &suite.case {
-        let out = a.out.join(&c.name);
-        jobs.push(Job {
-            args: fly_args(&c.script, &out, c.plant.as_deref(), c.duration_s),
-            out,
-        });
+        jobs.push(Job::fly(
+            &c.script,
+            a.out.join(&c.name),
+            c.plant.as_deref(),
+            c.duration_s,
+        ));
     }
     for g in &suite.agreement {
         for plant in ["kinematic", "jsbsim"] {
-            let out = a.out.join(format!("{}-{plant}", g.name));
-            jobs.push(Job {
-                args: fly_args(&g.script, &out, Some(plant), Some(g.horizon_s)),
-                out,
-            });
+            jobs.push(Job::fly(
+                &g.script,
+                a.out.join(format!("{}-{plant}", g.name)),
+                Some(plant),
+                Some(g.horizon_s),
+            ));
         }
     }
     eprintln!("gtt fidelity: {} flights, {} at a time", jobs.len(), a.jobs);

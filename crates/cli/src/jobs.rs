@@ -1,13 +1,34 @@
 //! Flights as parallel `gtt fly` processes (JSBSim's Python binding holds
 //! the GIL in `run()`, so parallel flights are processes, not threads).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 
 /// A flight to run: its output folder and `gtt fly` arguments.
 pub struct Job {
     pub out: PathBuf,
     pub args: Vec<String>,
+}
+
+impl Job {
+    /// `gtt fly script --out out --force`, with the plant and duration
+    /// overridden where given.
+    pub fn fly(script: &Path, out: PathBuf, plant: Option<&str>, duration_s: Option<f64>) -> Self {
+        let mut args = vec![
+            "fly".to_owned(),
+            script.display().to_string(),
+            "--out".into(),
+            out.display().to_string(),
+            "--force".into(),
+        ];
+        if let Some(p) = plant {
+            args.extend(["--plant".into(), p.to_owned()]);
+        }
+        if let Some(d) = duration_s {
+            args.extend(["--duration".into(), d.to_string()]);
+        }
+        Self { out, args }
+    }
 }
 
 pub fn run_jobs(jobs: &[Job], parallel: usize) -> Vec<Result<(), String>> {

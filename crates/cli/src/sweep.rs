@@ -386,20 +386,7 @@ fn sweep(a: SweepArgs) -> Result<u8> {
             serde_json::to_string_pretty(&params)?,
         )?;
         let _ = std::fs::remove_file(dir.join("error.txt"));
-        let mut args = vec![
-            "fly".to_owned(),
-            script.display().to_string(),
-            "--out".into(),
-            dir.display().to_string(),
-            "--force".into(),
-        ];
-        if let Some(p) = &s.plant {
-            args.extend(["--plant".into(), p.clone()]);
-        }
-        if let Some(d) = s.duration_s {
-            args.extend(["--duration".into(), d.to_string()]);
-        }
-        jobs.push(Job { out: dir, args });
+        jobs.push(Job::fly(&script, dir, s.plant.as_deref(), s.duration_s));
     }
     eprintln!(
         "gtt sweep: {} runs in all; shard {k}/{n}: {} to fly, {skipped} already done; {} at a time",
