@@ -154,6 +154,8 @@ fn golden_profile_regression() {
     let p = dir.path().join("perturbed");
     std::fs::create_dir_all(&p).unwrap();
     std::fs::write(p.join("log.csv"), out).unwrap();
+    // The run's summary says which model's limits judge it.
+    std::fs::copy(d.join("summary.json"), p.join("summary.json")).unwrap();
     let a = args(&p);
     let o = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));

@@ -10,6 +10,7 @@ mod fly;
 mod law;
 mod paper_flight;
 mod plot;
+mod recorder;
 mod runner;
 mod scripts;
 mod sixdof;

@@ -31,17 +31,18 @@
 //! ≤ √(0.042² + 0.067²) ≈ 0.08 rad = 4.5°, bounded at 3× for the turns
 //! between legs: 14°.
 
-use gtt_sim::plant::build_kinematic;
+use gtt_sim::laws::LawSpec;
+use gtt_sim::plant::KinematicPlant;
 use gtt_sim::runner::{RunOptions, Stop, run};
-use gtt_sim::scenario::{EstimatorKind, PlantKind, Scenario, load};
+use gtt_sim::scenario::{EstimatorKind, Scenario, load};
 use gtt_sim::summary::{ErrorStats, Summary};
 
 use crate::support::{MemLog, script};
 
 fn fly(s: &Scenario) -> (Summary, MemLog) {
-    let mut plant = build_kinematic(PlantKind::Kinematic, s).unwrap();
+    let mut plant = KinematicPlant::new(s);
     let mut log = MemLog::default();
-    let report = run(s, plant.as_mut(), &mut log, RunOptions::default()).unwrap();
+    let report = run(s, &mut plant, &mut log, RunOptions::default()).unwrap();
     assert!(matches!(report.stop, Stop::Completed));
     (report.summary, log)
 }
@@ -93,7 +94,7 @@ fn paper_flight_as_scripted_stays_bounded() {
     // The guard acts only where the target nears the UAV's ground speed:
     // on the fast leg or within the 30 s after it (the estimate lags).
     for row in &log.0 {
-        if row.guard != "none" {
+        if !row.guard.is_empty() {
             assert!(
                 row.target_leg == 2 || (row.target_leg == 3 && row.t_s < 430.0 + 30.0),
                 "unexpected guard {} at t = {:.1} s (leg {})",
@@ -131,7 +132,10 @@ fn seed_turn_conversion_error_and_its_fix() {
     s.link.jitter_s = 0.0;
     s.link.loss = Default::default();
     let (seed_summary, _) = fly(&s);
-    s.guidance.turn = gtt_guidance::TurnConversion::HeadingRate;
+    let LawSpec::MovingPath(law) = &mut s.guidance.law else {
+        panic!("the paper script flies the moving-path law")
+    };
+    law.turn = gtt_guidance::TurnConversion::HeadingRate;
     let (fixed_summary, _) = fly(&s);
     for k in [1, 3] {
         let a = leg(&seed_summary, k);

@@ -2,10 +2,10 @@
 //! around a scripted outage, and a plant failure that keeps the log.
 
 use gtt_sim::plant::{
-    AutopilotCommand, Environment, KinematicPlant, Plant, PlantError, PlantState, build_kinematic,
+    AutopilotCommand, Environment, KinematicPlant, Plant, PlantError, PlantState,
 };
 use gtt_sim::runner::{RunOptions, Stop, run};
-use gtt_sim::scenario::{PlantKind, load};
+use gtt_sim::scenario::load;
 
 use crate::support::{MemLog, check_outage_sequence, script};
 
@@ -16,15 +16,15 @@ use crate::support::{MemLog, check_outage_sequence, script};
 #[test]
 fn outage_goes_hold_lost_comm_recovery() {
     let s = load(&script("link_outage.toml")).unwrap();
-    let mut plant = build_kinematic(PlantKind::Kinematic, &s).unwrap();
+    let mut plant = KinematicPlant::new(&s);
     let mut log = MemLog::default();
-    let report = run(&s, plant.as_mut(), &mut log, RunOptions::default()).unwrap();
+    let report = run(&s, &mut plant, &mut log, RunOptions::default()).unwrap();
     assert!(matches!(report.stop, Stop::Completed));
     let (_, lost, normal) = check_outage_sequence(&log.0);
     let recovering = log
         .0
         .iter()
-        .find(|r| r.t_s >= lost && r.watchdog_state == "recovering")
+        .find(|r| r.t_s >= lost && r.watchdog_state.as_str() == "recovering")
         .map(|r| r.t_s);
     assert!(
         recovering.is_some_and(|t| (310.2..=311.2).contains(&t) && t < normal),
@@ -34,7 +34,7 @@ fn outage_goes_hold_lost_comm_recovery() {
         log.0
             .iter()
             .filter(|r| r.t_s < 299.0 && r.t_s > 10.0)
-            .all(|r| r.watchdog_state == "normal" || r.watchdog_state == "hold")
+            .all(|r| r.watchdog_state.as_str() == "normal" || r.watchdog_state.as_str() == "hold")
     );
     assert_eq!(report.summary.link.lost_comm_entries, 1);
 }

@@ -6,12 +6,11 @@ use gtt_sim::log::CsvLog;
 use gtt_sim::runner::{RunOptions, Stop, run};
 use gtt_sim::scenario::{Scenario, load};
 use gtt_sim::summary::Summary;
-use gtt_sim::wind::WindField;
 
-use crate::support::{MemLog, check_outage_sequence, repo, script};
+use crate::support::{MemLog, check_outage_sequence, script};
 
 fn plant(s: &Scenario) -> JsbsimPlant {
-    JsbsimPlant::new(s, &repo(), WindField::new(&s.wind).at(0.0)).unwrap()
+    JsbsimPlant::new(s).unwrap()
 }
 
 fn fly(s: &Scenario) -> (Summary, MemLog) {
@@ -78,7 +77,7 @@ fn paper_flight_first_300_s_in_6dof() {
     );
     let linear = 15f64.to_radians();
     for row in &log.0 {
-        let sf = row.surfaces.expect("the jsbsim plant reports surfaces");
+        let sf = row.surfaces().expect("the jsbsim plant reports surfaces");
         for (name, v) in [
             ("aileron", sf.aileron_rad),
             ("elevator", sf.elevator_rad),
@@ -93,7 +92,8 @@ fn paper_flight_first_300_s_in_6dof() {
         }
         assert!((0.0..=1.0).contains(&sf.throttle));
         assert_eq!(
-            row.guard, "none",
+            row.guard.to_string(),
+            "none",
             "unexpected guard at t = {:.1} s",
             row.t_s
         );
@@ -123,13 +123,13 @@ fn outage_in_6dof_goes_hold_lost_comm_recovery() {
     let held = log
         .0
         .iter()
-        .find(|r| r.watchdog_state == "hold")
+        .find(|r| r.watchdog_state.as_str() == "hold")
         .unwrap()
         .bank_cmd_rad;
     let loiter: Vec<f64> = log
         .0
         .iter()
-        .filter(|r| r.watchdog_state == "lost-comm")
+        .filter(|r| r.watchdog_state.as_str() == "lost-comm")
         .map(|r| r.bank_cmd_rad)
         .collect();
     assert!(
@@ -147,7 +147,7 @@ fn six_dof_runs_are_deterministic() {
         let mut p = plant(&s);
         let mut log = CsvLog::new(Vec::new()).unwrap();
         run(&s, &mut p, &mut log, RunOptions::default()).unwrap();
-        log.into_inner()
+        log.into_inner().unwrap()
     };
     let (a, b) = (csv(), csv());
     assert!(a.len() > 50_000);

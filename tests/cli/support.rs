@@ -95,7 +95,7 @@ impl LogSink for MemLog {
 pub fn check_outage_sequence(rows: &[LogRow]) -> (f64, f64, f64) {
     let first = |state: &str, after: f64| {
         rows.iter()
-            .find(|r| r.t_s >= after && r.watchdog_state == state)
+            .find(|r| r.t_s >= after && r.watchdog_state.as_str() == state)
             .map(|r| r.t_s)
     };
     let hold = first("hold", 290.0).expect("hold");
@@ -112,7 +112,7 @@ pub fn check_outage_sequence(rows: &[LogRow]) -> (f64, f64, f64) {
     assert!(
         !rows
             .iter()
-            .any(|r| r.t_s > 313.0 && r.watchdog_state == "lost-comm"),
+            .any(|r| r.t_s > 313.0 && r.watchdog_state.as_str() == "lost-comm"),
         "lost-comm again after the recovery"
     );
     (hold, lost, normal)

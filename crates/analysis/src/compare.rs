@@ -10,6 +10,8 @@
 //! integral (an energy proxy: throttle·seconds; × the motor's rated power
 //! for joules).
 
+use gtt_sim::log::LogRow;
+use gtt_sim::summary::Frame;
 use serde::Serialize;
 
 use crate::runlog::RunLog;
@@ -40,14 +42,15 @@ impl Channel {
         Channel::Throttle,
     ];
 
-    /// The log column.
-    pub fn column(self) -> &'static str {
+    /// The channel's value in a log row (SI: rad, or 0–1 for throttle),
+    /// where the run has it.
+    pub fn value(self, r: &LogRow) -> Option<f64> {
         match self {
-            Channel::Aileron => "aileron_rad",
-            Channel::Elevator => "elevator_rad",
-            Channel::Rudder => "rudder_rad",
-            Channel::Bank => "bank_rad",
-            Channel::Throttle => "throttle",
+            Channel::Aileron => r.aileron_rad,
+            Channel::Elevator => r.elevator_rad,
+            Channel::Rudder => r.rudder_rad,
+            Channel::Bank => Some(r.bank_rad),
+            Channel::Throttle => r.throttle,
         }
     }
 
@@ -77,23 +80,45 @@ impl Channel {
     }
 }
 
-/// Thresholds of the metrics, in report units.
+/// Thresholds of the metrics, in report units: a run's own, from its
+/// model's adaptor file and its script's bank limit (both recorded in its
+/// summary's frame).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Limits {
-    /// Beyond this |δ| a surface leaves its linear range (deg).
-    pub linear_deg: f64,
+    /// Where aileron, elevator and rudder leave their linear range (deg).
+    pub linear_deg: [f64; 3],
     /// Travel limits (deg) of aileron, elevator, rudder; the bank limit.
     pub travel_deg: [f64; 4],
 }
 
-impl Default for Limits {
-    /// The antex_x02 model's (aircraft/README.md): 15° linear range;
-    /// travel 20°, 26°, 20°; the 25° bank limit.
-    fn default() -> Self {
-        Self {
-            linear_deg: 15.0,
-            travel_deg: [20.0, 26.0, 20.0, 25.0],
+impl Limits {
+    /// The limits of the run whose summary has `frame`.
+    pub fn from_frame(frame: &Frame) -> Self {
+        let sf = |name: &str| frame.surfaces.get(name).copied();
+        let names = ["aileron", "elevator", "rudder"];
+        let mut out = Self {
+            linear_deg: [f64::NAN; 3],
+            travel_deg: [f64::NAN, f64::NAN, f64::NAN, frame.bank_limit_deg],
+        };
+        for (k, name) in names.into_iter().enumerate() {
+            if let Some(l) = sf(name) {
+                out.linear_deg[k] = l.linear_deg;
+                out.travel_deg[k] = l.travel_deg;
+            }
         }
+        out
+    }
+
+    /// The linear threshold of channel `k` of [`Channel::ALL`] (surfaces
+    /// only).
+    pub fn linear(&self, k: usize) -> Option<f64> {
+        self.linear_deg.get(k).copied().filter(|v| v.is_finite())
+    }
+
+    /// The travel limit of channel `k` of [`Channel::ALL`] (surfaces and
+    /// bank).
+    pub fn travel(&self, k: usize) -> Option<f64> {
+        self.travel_deg.get(k).copied().filter(|v| v.is_finite())
     }
 }
 
@@ -188,6 +213,8 @@ pub enum Align {
 pub struct RunProfile {
     /// The run's name (its folder).
     pub name: String,
+    /// The limits it was judged with (its own model's).
+    pub limits: Limits,
     /// Per channel; `None` where the run has no data (a kinematic plant has
     /// no surfaces).
     pub channels: Vec<(Channel, Option<ChannelMetrics>)>,
@@ -198,8 +225,6 @@ pub struct RunProfile {
 pub struct Comparison {
     /// The window compared, in aligned time, s.
     pub window_s: (f64, f64),
-    /// Limits used.
-    pub limits: Limits,
     /// The runs.
     pub runs: Vec<RunProfile>,
     /// What the reader should know: length differences, missing data.
@@ -227,30 +252,44 @@ pub enum CompareError {
     NoOverlap,
 }
 
+/// A run to compare: its name, log and limits.
+pub struct RunInput<'a> {
+    /// Name in reports.
+    pub name: &'a str,
+    /// Its log.
+    pub log: &'a RunLog,
+    /// Its limits.
+    pub limits: Limits,
+}
+
+/// The time at which `log`'s target leg `leg` starts.
+pub fn leg_start(log: &RunLog, leg: usize) -> Option<f64> {
+    log.rows()
+        .iter()
+        .find(|r| r.target_leg == leg)
+        .map(|r| r.t_s)
+}
+
 /// Compares runs over their common window after alignment.
-pub fn compare(
-    runs: &[(String, RunLog)],
-    align: Align,
-    limits: Limits,
-) -> Result<Comparison, CompareError> {
-    let mut shifted: Vec<(&str, Vec<f64>, &RunLog)> = Vec::new();
-    for (name, log) in runs {
-        let t = log
-            .col("t_s")
-            .filter(|t| !t.is_empty())
-            .ok_or_else(|| CompareError::Empty(name.clone()))?;
+pub fn compare(runs: &[RunInput<'_>], align: Align) -> Result<Comparison, CompareError> {
+    let mut shifted: Vec<(&RunInput<'_>, Vec<f64>)> = Vec::new();
+    for run in runs {
+        let name = run.name;
+        let rows = run.log.rows();
+        if rows.is_empty() {
+            return Err(CompareError::Empty(name.to_owned()));
+        }
         let t0 = match align {
             Align::Time => 0.0,
             Align::LegStart(leg) => {
-                let legs = log.col("target_leg").unwrap_or(&[]);
-                let i = legs
+                let i = rows
                     .iter()
-                    .position(|l| (*l - leg as f64).abs() < 0.5)
+                    .position(|r| r.target_leg == leg)
                     .ok_or_else(|| {
-                        let mut have: Vec<i64> = legs.iter().map(|l| *l as i64).collect();
+                        let mut have: Vec<usize> = rows.iter().map(|r| r.target_leg).collect();
                         have.dedup();
                         CompareError::NoLeg {
-                            run: name.clone(),
+                            run: name.to_owned(),
                             leg,
                             have: have
                                 .iter()
@@ -259,10 +298,10 @@ pub fn compare(
                                 .join(", "),
                         }
                     })?;
-                t[i]
+                rows[i].t_s
             }
         };
-        shifted.push((name, t.iter().map(|x| x - t0).collect(), log));
+        shifted.push((run, rows.iter().map(|r| r.t_s - t0).collect()));
     }
     let start = shifted
         .iter()
@@ -286,26 +325,26 @@ pub fn compare(
             shifted
                 .iter()
                 .zip(&lengths)
-                .map(|(s, l)| format!("{} {l:.1} s", s.0))
+                .map(|(s, l)| format!("{} {l:.1} s", s.0.name))
                 .collect::<Vec<_>>()
                 .join(", "),
             end - start
         ));
     }
     let mut out = Vec::new();
-    for (name, t, log) in &shifted {
+    for (run, t) in &shifted {
+        let (name, rows, limits) = (run.name, run.log.rows(), run.limits);
         let idx: Vec<usize> = (0..t.len())
             .filter(|&i| t[i] >= start - 1e-9 && t[i] <= end + 1e-9)
             .collect();
         let tw: Vec<f64> = idx.iter().map(|&i| t[i]).collect();
         let mut channels = Vec::new();
         for (k, ch) in Channel::ALL.into_iter().enumerate() {
-            let m = log.col(ch.column()).and_then(|v| {
-                let vw: Vec<f64> = idx.iter().map(|&i| v[i] * ch.scale()).collect();
-                let linear = (k < 3).then_some(limits.linear_deg);
-                let limit = limits.travel_deg.get(k).copied();
-                metrics(&tw, &vw, linear, limit)
-            });
+            let vw: Vec<f64> = idx
+                .iter()
+                .map(|&i| ch.value(&rows[i]).map_or(f64::NAN, |v| v * ch.scale()))
+                .collect();
+            let m = metrics(&tw, &vw, limits.linear(k), limits.travel(k));
             if m.is_none() {
                 notes.push(format!(
                     "{name} has no {} data (a kinematic plant has no surfaces): left out",
@@ -315,13 +354,13 @@ pub fn compare(
             channels.push((ch, m));
         }
         out.push(RunProfile {
-            name: (*name).to_owned(),
+            name: name.to_owned(),
+            limits,
             channels,
         });
     }
     Ok(Comparison {
         window_s: (start, end),
-        limits,
         runs: out,
         notes,
     })
@@ -383,24 +422,61 @@ mod tests {
         assert!(metrics(&[0.0], &[1.0], None, None).is_none());
     }
 
+    /// A test log: rows at the given times with surfaces (a 6-DOF run) or
+    /// without (a kinematic run), bank and target leg.
+    fn log(rows: &[(f64, Option<f64>, f64, usize)]) -> RunLog {
+        RunLog::from_rows(
+            rows.iter()
+                .map(|&(t, ail, bank, leg)| {
+                    let mut r = LogRow {
+                        t_s: t,
+                        bank_rad: bank,
+                        target_leg: leg,
+                        ..LogRow::default()
+                    };
+                    if let Some(a) = ail {
+                        r.set_surfaces(Some(gtt_sim::plant::Surfaces {
+                            aileron_rad: a,
+                            elevator_rad: 0.0,
+                            rudder_rad: 0.0,
+                            throttle: 0.4,
+                        }));
+                    }
+                    r
+                })
+                .collect(),
+        )
+    }
+
+    fn limits() -> Limits {
+        Limits {
+            linear_deg: [15.0; 3],
+            travel_deg: [20.0, 26.0, 20.0, 25.0],
+        }
+    }
+
+    fn input<'a>(name: &'a str, log: &'a RunLog) -> RunInput<'a> {
+        RunInput {
+            name,
+            log,
+            limits: limits(),
+        }
+    }
+
     #[test]
     fn runs_of_different_length_and_missing_columns_are_noted() {
-        let a = RunLog::parse(
-            "t_s,aileron_rad,elevator_rad,rudder_rad,bank_rad,throttle,target_leg\n0,0,0,0,0,0.4,0\n1,0.1,0,0,0.1,0.4,0\n2,0,0,0,0.2,0.4,1\n3,0.1,0,0,0.1,0.4,1\n",
-            std::path::Path::new("a"),
-        )
-        .unwrap();
-        let b = RunLog::parse(
-            "t_s,bank_rad,target_leg\n0,0,0\n1,0.1,0\n2,0.1,1\n",
-            std::path::Path::new("b"),
-        )
-        .unwrap();
-        let c = compare(
-            &[("a".into(), a.clone()), ("b".into(), b.clone())],
-            Align::Time,
-            Limits::default(),
-        )
-        .unwrap();
+        let a = log(&[
+            (0.0, Some(0.0), 0.0, 0),
+            (1.0, Some(0.1), 0.1, 0),
+            (2.0, Some(0.0), 0.2, 1),
+            (3.0, Some(0.1), 0.1, 1),
+        ]);
+        let b = log(&[
+            (0.0, None, 0.0, 0),
+            (1.0, None, 0.1, 0),
+            (2.0, None, 0.1, 1),
+        ]);
+        let c = compare(&[input("a", &a), input("b", &b)], Align::Time).unwrap();
         assert_eq!(c.window_s, (0.0, 2.0));
         assert!(
             c.notes.iter().any(|n| n.contains("differ in length")),
@@ -414,28 +490,57 @@ mod tests {
         );
         assert!(c.runs[1].channels[0].1.is_none() && c.runs[1].channels[3].1.is_some());
         // Aligned on leg 1 (at 2 s in both): the window is [−2, 0].
-        let c = compare(
-            &[("a".into(), a.clone()), ("b".into(), b)],
-            Align::LegStart(1),
-            Limits::default(),
-        )
-        .unwrap();
+        let c = compare(&[input("a", &a), input("b", &b)], Align::LegStart(1)).unwrap();
         assert_eq!(c.window_s, (-2.0, 0.0));
         // x ends where its leg 1 starts; y's leg 1 starts at once: aligned,
         // they touch at one instant only.
-        let x = RunLog::parse("t_s,target_leg\n0,0\n1,1\n", std::path::Path::new("x")).unwrap();
-        let y = RunLog::parse("t_s,target_leg\n0,1\n5,1\n", std::path::Path::new("y")).unwrap();
-        let err = compare(
-            &[("x".into(), x), ("y".into(), y)],
-            Align::LegStart(1),
-            Limits::default(),
-        )
-        .unwrap_err();
+        let x = log(&[(0.0, None, 0.0, 0), (1.0, None, 0.0, 1)]);
+        let y = log(&[(0.0, None, 0.0, 1), (5.0, None, 0.0, 1)]);
+        let err = compare(&[input("x", &x), input("y", &y)], Align::LegStart(1)).unwrap_err();
         assert_eq!(err, CompareError::NoOverlap);
-        let err = compare(&[("a".into(), a)], Align::LegStart(7), Limits::default()).unwrap_err();
+        let err = compare(&[input("a", &a)], Align::LegStart(7)).unwrap_err();
         assert!(
             err.to_string().contains("no target leg 7") && err.to_string().contains("0, 1"),
             "{err}"
         );
+    }
+
+    #[test]
+    fn limits_come_from_the_runs_frame() {
+        let mut surfaces = std::collections::BTreeMap::new();
+        for (n, t, l) in [
+            ("aileron", 20.0, 15.0),
+            ("elevator", 26.0, 14.0),
+            ("rudder", 30.0, 12.0),
+        ] {
+            surfaces.insert(
+                n.to_owned(),
+                gtt_sim::summary::SurfaceLimits {
+                    travel_deg: t,
+                    linear_deg: l,
+                },
+            );
+        }
+        let frame = Frame {
+            origin_lat_deg: 0.0,
+            origin_lon_deg: 0.0,
+            ground_elevation_m: 0.0,
+            radius_m: 200.0,
+            bank_limit_deg: 30.0,
+            model: "x".into(),
+            surfaces,
+        };
+        let l = Limits::from_frame(&frame);
+        // Copied, not computed: exact.
+        assert_eq!(
+            l.linear_deg.map(f64::to_bits),
+            [15.0, 14.0, 12.0].map(f64::to_bits)
+        );
+        assert_eq!(
+            l.travel_deg.map(f64::to_bits),
+            [20.0, 26.0, 30.0, 30.0].map(f64::to_bits)
+        );
+        assert_eq!(l.linear(3), None);
+        assert_eq!(l.travel(4), None);
     }
 }

@@ -6,7 +6,6 @@
 //! Golden files are written only by an explicit `gtt golden` command.
 
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -104,21 +103,43 @@ pub fn read_tolerance(path: &Path) -> Result<Tolerance, GoldenError> {
     }
 }
 
+/// One row of `profile.csv`, report units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct ProfileRow {
+    t_s: f64,
+    aileron_deg: Option<f64>,
+    elevator_deg: Option<f64>,
+    rudder_deg: Option<f64>,
+    bank_deg: Option<f64>,
+    throttle: Option<f64>,
+}
+
+impl ProfileRow {
+    fn values(&self) -> [f64; 5] {
+        [
+            self.aileron_deg,
+            self.elevator_deg,
+            self.rudder_deg,
+            self.bank_deg,
+            self.throttle,
+        ]
+        .map(|v| v.unwrap_or(f64::NAN))
+    }
+}
+
+/// Rounds to 4 decimals, the golden file's precision.
+fn round4(v: f64) -> f64 {
+    (v * 1e4).round() / 1e4
+}
+
 /// The decimated profile: rows of (t, one value per channel, report units).
 fn decimate(log: &RunLog) -> Vec<(f64, [f64; 5])> {
-    let Some(t) = log.col("t_s") else {
-        return Vec::new();
-    };
-    let cols: Vec<Option<&[f64]>> = Channel::ALL.iter().map(|c| log.col(c.column())).collect();
     let mut out = Vec::new();
-    let mut next = t.first().copied().unwrap_or(0.0);
-    for i in 0..t.len() {
-        if t[i] + 1e-9 >= next {
-            let mut row = [f64::NAN; 5];
-            for (k, c) in cols.iter().enumerate() {
-                row[k] = c.map_or(f64::NAN, |c| c[i] * Channel::ALL[k].scale());
-            }
-            out.push((t[i], row));
+    let mut next = log.rows().first().map_or(0.0, |r| r.t_s);
+    for r in log.rows() {
+        if r.t_s + 1e-9 >= next {
+            let row = Channel::ALL.map(|c| c.value(r).map_or(f64::NAN, |v| v * c.scale()));
+            out.push((r.t_s, row));
             next += GOLDEN_STEP_S;
         }
     }
@@ -131,20 +152,25 @@ pub fn write(log: &RunLog, dir: &Path) -> Result<PathBuf, GoldenError> {
         file: dir.to_owned(),
         source,
     })?;
-    let mut text = String::from("t_s,aileron_deg,elevator_deg,rudder_deg,bank_deg,throttle\n");
-    for (t, row) in decimate(log) {
-        let _ = write!(text, "{t}");
-        for v in row {
-            if v.is_finite() {
-                let _ = write!(text, ",{v:.4}");
-            } else {
-                text.push(',');
-            }
-        }
-        text.push('\n');
-    }
     let path = dir.join("profile.csv");
-    std::fs::write(&path, text).map_err(|source| GoldenError::Io {
+    let io = |e: csv::Error| GoldenError::Io {
+        file: path.clone(),
+        source: std::io::Error::other(e.to_string()),
+    };
+    let mut w = csv::Writer::from_path(&path).map_err(io)?;
+    for (t, v) in decimate(log) {
+        let cell = |x: f64| x.is_finite().then(|| round4(x));
+        w.serialize(ProfileRow {
+            t_s: t,
+            aileron_deg: cell(v[0]),
+            elevator_deg: cell(v[1]),
+            rudder_deg: cell(v[2]),
+            bank_deg: cell(v[3]),
+            throttle: cell(v[4]),
+        })
+        .map_err(io)?;
+    }
+    w.flush().map_err(|source| GoldenError::Io {
         file: path.clone(),
         source,
     })?;
@@ -153,36 +179,17 @@ pub fn write(log: &RunLog, dir: &Path) -> Result<PathBuf, GoldenError> {
 
 fn read_profile(dir: &Path) -> Result<Vec<(f64, [f64; 5])>, GoldenError> {
     let path = dir.join("profile.csv");
-    let text = std::fs::read_to_string(&path).map_err(|source| GoldenError::Io {
+    let mut rdr = csv::Reader::from_path(&path).map_err(|e| GoldenError::Io {
         file: path.clone(),
-        source,
+        source: std::io::Error::other(e.to_string()),
     })?;
-    let mut rows = Vec::new();
-    for (i, line) in text.lines().enumerate().skip(1) {
-        let cells: Vec<&str> = line.split(',').collect();
-        if cells.len() != 6 {
-            return Err(GoldenError::Format(format!(
-                "{}:{}: expected 6 cells, found {}",
-                path.display(),
-                i + 1,
-                cells.len()
-            )));
-        }
-        let t = cells[0].parse().map_err(|_| {
-            GoldenError::Format(format!(
-                "{}:{}: t_s {:?} is not a number",
-                path.display(),
-                i + 1,
-                cells[0]
-            ))
-        })?;
-        let mut row = [f64::NAN; 5];
-        for k in 0..5 {
-            row[k] = cells[k + 1].parse().unwrap_or(f64::NAN);
-        }
-        rows.push((t, row));
-    }
-    Ok(rows)
+    rdr.deserialize::<ProfileRow>()
+        .map(|r| {
+            r.map(|r| (r.t_s, r.values())).map_err(|e| {
+                GoldenError::Format(gtt_sim::csvin::CsvError::from_csv(&path, &e).to_string())
+            })
+        })
+        .collect()
 }
 
 /// One metric out of tolerance.
@@ -254,8 +261,7 @@ pub fn check(
         drifts: Vec::new(),
     };
     for (k, ch) in Channel::ALL.into_iter().enumerate() {
-        let linear = (k < 3).then_some(limits.linear_deg);
-        let limit = limits.travel_deg.get(k).copied();
+        let (linear, limit) = (limits.linear(k), limits.travel(k));
         let series = |rows: &[(f64, [f64; 5])]| {
             let t: Vec<f64> = rows.iter().map(|r| r.0).collect();
             let v: Vec<f64> = rows.iter().map(|r| r.1[k]).collect();
@@ -296,13 +302,33 @@ mod tests {
     use super::*;
 
     fn log(amplitude: f64) -> RunLog {
-        let mut text = String::from("t_s,aileron_rad,elevator_rad,rudder_rad,bank_rad,throttle\n");
-        for k in 0..=3000 {
-            let t = f64::from(k) * 0.1;
-            let a = amplitude * (0.2 * t).sin();
-            let _ = writeln!(text, "{t},{a},{},{},{},0.4", 0.5 * a, 0.1 * a, 2.0 * a);
+        RunLog::from_rows(
+            (0..=3000)
+                .map(|k| {
+                    let t = f64::from(k) * 0.1;
+                    let a = amplitude * (0.2 * t).sin();
+                    let mut r = gtt_sim::log::LogRow {
+                        t_s: t,
+                        bank_rad: 2.0 * a,
+                        ..Default::default()
+                    };
+                    r.set_surfaces(Some(gtt_sim::plant::Surfaces {
+                        aileron_rad: a,
+                        elevator_rad: 0.5 * a,
+                        rudder_rad: 0.1 * a,
+                        throttle: 0.4,
+                    }));
+                    r
+                })
+                .collect(),
+        )
+    }
+
+    fn limits() -> Limits {
+        Limits {
+            linear_deg: [15.0; 3],
+            travel_deg: [20.0, 26.0, 20.0, 25.0],
         }
-        RunLog::parse(&text, Path::new("x")).unwrap()
     }
 
     fn tolerance() -> Tolerance {
@@ -320,7 +346,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("gtt-golden-{}", std::process::id()));
         let golden = log(0.1); // 5.7° aileron amplitude
         write(&golden, &dir).unwrap();
-        let same = check(&golden, &dir, &tolerance(), Limits::default()).unwrap();
+        let same = check(&golden, &dir, &tolerance(), limits()).unwrap();
         assert!(same.drifts.is_empty() && same.compared == 10, "{same:?}");
         // +0.3° amplitude on the aileron: max |δ| moves 0.3 < 0.5, RMS 0.21 <
         // 0.3: within. Bank moves twice as much: out.
@@ -328,7 +354,7 @@ mod tests {
             &log(0.1 + 0.3f64.to_radians()),
             &dir,
             &tolerance(),
-            Limits::default(),
+            limits(),
         )
         .unwrap();
         let failing: Vec<_> = near

@@ -4,30 +4,58 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use gtt_sim::geo::ne_to_geodetic;
-use gtt_sim::summary::Frame;
+use gtt_sim::log::{LogRow, read_rows};
+use gtt_sim::summary::{Frame, Summary};
 
-use crate::runlog::RunLog;
+use crate::decimate::Every;
+use crate::runlog::RunLogError;
 
-/// Writes the UAV's track (absolute altitude) and the target's (on the
-/// ground) as KML; points every `every`-th row.
-pub fn write(log: &RunLog, frame: &Frame, name: &str, path: &Path) -> std::io::Result<()> {
-    std::fs::write(path, to_string(log, frame, name, 5))
+/// Why a KML file could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum KmlError {
+    /// The log could not be read.
+    #[error(transparent)]
+    Log(#[from] RunLogError),
+    /// The file could not be written.
+    #[error("writing {}: {source}", file.display())]
+    Io {
+        /// The file.
+        file: std::path::PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
 }
 
-/// The KML text.
-pub fn to_string(log: &RunLog, frame: &Frame, name: &str, every: usize) -> String {
-    let coords = |n: &str, e: &str, alt: Option<&str>| {
+/// Points kept of each track on the map: under 1 MB of KML for any run.
+pub const MAX_MAP_POINTS: usize = 15_000;
+
+/// Writes the UAV's track (absolute altitude) and the target's (on the
+/// ground) of the run whose log is `log` as KML at `path`, at most
+/// [`MAX_MAP_POINTS`] points each.
+pub fn write(log: &Path, summary: &Summary, path: &Path) -> Result<(), KmlError> {
+    let expected = (summary.simulated_s * summary.log_rate_hz).ceil() as usize + 1;
+    let mut rows = Every::new(expected, MAX_MAP_POINTS);
+    for r in read_rows(log)? {
+        rows.push(r?);
+    }
+    let text = to_string(&rows.into_points(), &summary.frame, &summary.scenario);
+    std::fs::write(path, text).map_err(|source| KmlError::Io {
+        file: path.to_owned(),
+        source,
+    })
+}
+
+/// The KML text of these rows.
+pub fn to_string(rows: &[LogRow], frame: &Frame, name: &str) -> String {
+    let coords = |pos: fn(&LogRow) -> (f64, f64), alt: Option<fn(&LogRow) -> f64>| {
         let mut s = String::new();
-        let (Some(n), Some(e)) = (log.col(n), log.col(e)) else {
-            return s;
-        };
-        let a = alt.and_then(|a| log.col(a));
-        for i in (0..log.len()).step_by(every.max(1)) {
-            if !(n[i].is_finite() && e[i].is_finite()) {
+        for r in rows {
+            let (n, e) = pos(r);
+            if !(n.is_finite() && e.is_finite()) {
                 continue;
             }
-            let (lat, lon) = ne_to_geodetic(frame.origin_lat_deg, frame.origin_lon_deg, n[i], e[i]);
-            let h = a.map_or(0.0, |a| frame.ground_elevation_m + a[i]);
+            let (lat, lon) = ne_to_geodetic(frame.origin_lat_deg, frame.origin_lon_deg, n, e);
+            let h = alt.map_or(0.0, |a| frame.ground_elevation_m + a(r));
             let _ = write!(s, "{lon:.7},{lat:.7},{h:.1} ");
         }
         s
@@ -52,8 +80,8 @@ pub fn to_string(log: &RunLog, frame: &Frame, name: &str, every: usize) -> Strin
 </kml>
 "#,
         name = esc(name),
-        uav = coords("uav_n_m", "uav_e_m", Some("alt_m")),
-        target = coords("target_n_m", "target_e_m", None),
+        uav = coords(|r| (r.uav_n_m, r.uav_e_m), Some(|r| r.alt_m)),
+        target = coords(|r| (r.target_n_m, r.target_e_m), None),
     )
 }
 
@@ -63,19 +91,31 @@ mod tests {
 
     #[test]
     fn kml_has_both_tracks_at_the_origin() {
-        let log = RunLog::parse(
-            "t_s,uav_n_m,uav_e_m,alt_m,target_n_m,target_e_m\n0,0,0,200,10,0\n1,1852,0,200,20,0\n",
-            Path::new("x"),
-        )
-        .unwrap();
+        let rows = [
+            LogRow {
+                t_s: 0.0,
+                alt_m: 200.0,
+                target_n_m: 10.0,
+                ..Default::default()
+            },
+            LogRow {
+                t_s: 1.0,
+                uav_n_m: 1852.0,
+                alt_m: 200.0,
+                target_n_m: 20.0,
+                ..Default::default()
+            },
+        ];
         let frame = Frame {
             origin_lat_deg: 45.0,
             origin_lon_deg: 7.0,
             ground_elevation_m: 100.0,
             radius_m: 200.0,
             bank_limit_deg: 25.0,
+            model: "m".into(),
+            surfaces: Default::default(),
         };
-        let k = to_string(&log, &frame, "a<b", 1);
+        let k = to_string(&rows, &frame, "a<b");
         assert!(k.contains("<name>a&lt;b</name>"));
         assert!(k.contains("7.0000000,45.0000000,300.0 "), "{k}");
         // 1852 m north is one minute of latitude (to 0.2 %).

@@ -1,10 +1,12 @@
 //! # gtt-analysis
 //!
-//! What comes after a run: reading `log.csv` back ([`runlog`]), the seed's
-//! figures as PNG and SVG ([`plots`]), and a KML of both tracks for map
-//! viewers ([`kml`]).
+//! What comes after a run: reading `log.csv` back ([`runlog`]), profile
+//! comparison ([`compare`]) and golden profiles ([`golden`]), the seed's
+//! figures as PNG and SVG ([`plots`], decimated by [`decimate`]), and a
+//! KML of both tracks for map viewers ([`kml`]).
 
 pub mod compare;
+pub mod decimate;
 pub mod golden;
 pub mod kml;
 pub mod plots;

@@ -15,11 +15,13 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use gtt_sim::summary::Frame;
+use gtt_sim::log::{LogRow, read_rows};
+use gtt_sim::summary::{Frame, Summary};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::runlog::RunLog;
+use crate::decimate::{Every, MinMax};
+use crate::runlog::{RunLog, RunLogError};
 
 /// Why a figure could not be drawn.
 #[derive(Debug, thiserror::Error)]
@@ -27,6 +29,9 @@ pub enum PlotError {
     /// No usable font.
     #[error("no font for plot text: {0}")]
     Font(String),
+    /// The log could not be read.
+    #[error(transparent)]
+    Log(#[from] RunLogError),
     /// Drawing or writing a file failed.
     #[error("drawing {}: {message}", file.display())]
     Draw {
@@ -123,44 +128,79 @@ const GREEN_: RGBColor = RGBColor(44, 160, 44);
 const RED_: RGBColor = RGBColor(214, 39, 40);
 const GREY: RGBColor = RGBColor(150, 150, 150);
 
-fn series(log: &RunLog, y: &str, scale: f64, label: &str, color: RGBColor) -> Option<Series> {
-    let t = log.col("t_s")?;
-    let v = log.col(y)?;
-    let points = t
-        .iter()
-        .zip(v)
-        .filter(|(_, v)| v.is_finite())
-        .map(|(t, v)| (*t, v * scale))
-        .collect();
-    Series::line(label, color, points)
+/// Time bins per figure: two per pixel column of the 1200 px figures.
+const BINS: usize = 2400;
+/// Points kept of each track (UAV, target) on the plane and the map.
+pub const MAX_TRACK_POINTS: usize = 20_000;
+
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// A time series of the figures: its name and how to read it off a row.
+type Extract = fn(&LogRow) -> Option<f64>;
+
+/// Every time series the figures draw, read in one pass over the log.
+const SERIES: [(&str, Extract); 15] = [
+    ("aileron", |r| r.aileron_rad.map(|v| v * DEG)),
+    ("elevator", |r| r.elevator_rad.map(|v| v * DEG)),
+    ("rudder", |r| r.rudder_rad.map(|v| v * DEG)),
+    ("target_speed", |r| Some(r.target_speed_mps)),
+    ("target_est_speed", |r| r.target_est_speed_mps),
+    ("wind", |r| Some(r.wind_n_mps.hypot(r.wind_e_mps))),
+    ("wind_est", |r| {
+        Some(r.wind_est_n_mps.hypot(r.wind_est_e_mps))
+    }),
+    ("y1", |r| r.y1_m),
+    ("psi_tilde", |r| r.psi_tilde_rad.map(|v| v * DEG)),
+    ("latency", |r| r.link_latency_s),
+    ("link_up", |r| Some(f64::from(u8::from(r.link_up)))),
+    ("airspeed_cmd", |r| Some(r.airspeed_cmd_mps)),
+    ("airspeed", |r| Some(r.airspeed_mps)),
+    ("bank_cmd", |r| Some(r.bank_cmd_rad * DEG)),
+    ("bank", |r| Some(r.bank_rad * DEG)),
+];
+
+/// What the figures need of a run, gathered in one streaming pass over its
+/// log: every series decimated, both tracks subsampled.
+struct RunData {
+    series: Vec<MinMax>,
+    uav: Vec<(f64, f64)>,
+    target: Vec<(f64, f64)>,
 }
 
-fn magnitude(log: &RunLog, a: &str, b: &str, label: &str, color: RGBColor) -> Option<Series> {
-    let t = log.col("t_s")?;
-    let (x, y) = (log.col(a)?, log.col(b)?);
-    let points = (0..t.len())
-        .filter(|&i| x[i].is_finite() && y[i].is_finite())
-        .map(|i| (t[i], x[i].hypot(y[i])))
-        .collect();
-    Series::line(label, color, points)
+impl RunData {
+    fn read(log: &Path, summary: &Summary) -> Result<Self, PlotError> {
+        let end = summary.simulated_s.max(summary.duration_s.min(1.0));
+        let mut series: Vec<MinMax> = SERIES.iter().map(|_| MinMax::new(0.0, end, BINS)).collect();
+        let expected = (summary.simulated_s * summary.log_rate_hz).ceil() as usize + 1;
+        let mut uav = Every::new(expected, MAX_TRACK_POINTS);
+        let mut target = Every::new(expected, MAX_TRACK_POINTS);
+        for row in read_rows(log)? {
+            let r = row?;
+            for ((_, f), d) in SERIES.iter().zip(&mut series) {
+                if let Some(v) = f(&r) {
+                    d.push(r.t_s, v);
+                }
+            }
+            uav.push((r.uav_e_m, r.uav_n_m));
+            target.push((r.target_e_m, r.target_n_m));
+        }
+        Ok(Self {
+            series,
+            uav: uav.into_points(),
+            target: target.into_points(),
+        })
+    }
+
+    fn line(&self, id: &str, label: &str, color: RGBColor) -> Option<Series> {
+        let i = SERIES.iter().position(|(n, _)| *n == id)?;
+        Series::line(label, color, self.series[i].points())
+    }
 }
 
-fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure)> {
-    let deg = 180.0 / std::f64::consts::PI;
+fn figures(data: &RunData, frame: &Frame, name: &str) -> Vec<(&'static str, Figure)> {
     let mut out = Vec::new();
     // Fig. 7: tracks, east to the right, north up.
-    let ne = |n: &str, e: &str| -> Vec<(f64, f64)> {
-        match (log.col(n), log.col(e)) {
-            (Some(n), Some(e)) => n
-                .iter()
-                .zip(e)
-                .filter(|(a, b)| a.is_finite() && b.is_finite())
-                .map(|(n, e)| (*e, *n))
-                .collect(),
-            _ => Vec::new(),
-        }
-    };
-    let target = ne("target_n_m", "target_e_m");
+    let target = &data.target;
     let circles = (0..6)
         .filter_map(|k| target.get(k * target.len().saturating_sub(1) / 5))
         .map(|&(e, n)| {
@@ -179,25 +219,29 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
                 "{name}: tracks (cf. seed Fig. 7), circle R = {} m at six instants",
                 frame.radius_m
             ),
-            uav: ne("uav_n_m", "uav_e_m"),
-            target,
+            uav: data.uav.clone(),
+            target: target.clone(),
             circles,
         },
     ));
-    if log.has_values("aileron_rad") {
+    let aileron = data.line("aileron", "aileron (deg)", BLUE_);
+    if aileron.is_some() {
         out.push((
             "fig08_surfaces",
             Figure::Time {
                 x_label: "t (s)".into(),
                 title: format!("{name}: control surfaces (cf. seed Fig. 8)"),
-                panels: [
-                    ("aileron_rad", "aileron (deg)", BLUE_),
-                    ("elevator_rad", "elevator (deg)", ORANGE),
-                    ("rudder_rad", "rudder (deg)", GREEN_),
-                ]
-                .into_iter()
-                .map(|(c, l, col)| Panel::of(l, [series(log, c, deg, l, col)]))
-                .collect(),
+                panels: vec![
+                    Panel::of("aileron (deg)", [aileron]),
+                    Panel::of(
+                        "elevator (deg)",
+                        [data.line("elevator", "elevator (deg)", ORANGE)],
+                    ),
+                    Panel::of(
+                        "rudder (deg)",
+                        [data.line("rudder", "rudder (deg)", GREEN_)],
+                    ),
+                ],
             },
         ));
     }
@@ -210,21 +254,15 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
                 Panel::of(
                     "target speed (m/s)",
                     [
-                        series(log, "target_speed_mps", 1.0, "truth", BLUE_),
-                        series(log, "target_est_speed_mps", 1.0, "estimate", ORANGE),
+                        data.line("target_speed", "truth", BLUE_),
+                        data.line("target_est_speed", "estimate", ORANGE),
                     ],
                 ),
                 Panel::of(
                     "wind speed (m/s)",
                     [
-                        magnitude(log, "wind_n_mps", "wind_e_mps", "truth", BLUE_),
-                        magnitude(
-                            log,
-                            "wind_est_n_mps",
-                            "wind_est_e_mps",
-                            "onboard estimate",
-                            ORANGE,
-                        ),
+                        data.line("wind", "truth", BLUE_),
+                        data.line("wind_est", "onboard estimate", ORANGE),
                     ],
                 ),
             ],
@@ -236,15 +274,12 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
             x_label: "t (s)".into(),
             title: format!("{name}: cross-track and course errors (cf. seed Fig. 10)"),
             panels: vec![
-                Panel::of("y1 (m)", [series(log, "y1_m", 1.0, "y1", BLUE_)]),
-                Panel::of(
-                    "psi~ (deg)",
-                    [series(log, "psi_tilde_rad", deg, "psi~", ORANGE)],
-                ),
+                Panel::of("y1 (m)", [data.line("y1", "y1", BLUE_)]),
+                Panel::of("psi~ (deg)", [data.line("psi_tilde", "psi~", ORANGE)]),
             ],
         },
     ));
-    let mut lost = series(log, "link_up", 1.0, "link up (1) / down (0)", RED_);
+    let mut lost = data.line("link_up", "link up (1) / down (0)", RED_);
     if let Some(s) = lost.as_mut() {
         s.dots = true;
     }
@@ -256,13 +291,7 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
             panels: vec![
                 Panel::of(
                     "latency (s)",
-                    [series(
-                        log,
-                        "link_latency_s",
-                        1.0,
-                        "telemetry-to-command latency",
-                        BLUE_,
-                    )],
+                    [data.line("latency", "telemetry-to-command latency", BLUE_)],
                 ),
                 Panel::of("link up", [lost]),
             ],
@@ -277,15 +306,15 @@ fn figures(log: &RunLog, frame: &Frame, name: &str) -> Vec<(&'static str, Figure
                 Panel::of(
                     "airspeed (m/s)",
                     [
-                        series(log, "airspeed_cmd_mps", 1.0, "reference", ORANGE),
-                        series(log, "airspeed_mps", 1.0, "actual", BLUE_),
+                        data.line("airspeed_cmd", "reference", ORANGE),
+                        data.line("airspeed", "actual", BLUE_),
                     ],
                 ),
                 Panel::of(
                     "bank (deg)",
                     [
-                        series(log, "bank_cmd_rad", deg, "reference", ORANGE),
-                        series(log, "bank_rad", deg, "actual", BLUE_),
+                        data.line("bank_cmd", "reference", ORANGE),
+                        data.line("bank", "actual", BLUE_),
                     ],
                 ),
             ],
@@ -479,47 +508,57 @@ const PALETTE: [RGBColor; 6] = [
 /// histograms of the deflections), as `compare_timeseries` and
 /// `compare_histograms` in PNG and SVG. `shift` aligns each run's time.
 pub fn write_overlays(
-    runs: &[(String, RunLog, f64)],
+    runs: &[(&str, &RunLog, f64)],
     dir: &Path,
 ) -> Result<Vec<PathBuf>, PlotError> {
     ensure_font()?;
-    let deg = 180.0 / std::f64::consts::PI;
-    let channels = [
-        ("aileron_rad", "aileron (deg)"),
-        ("elevator_rad", "elevator (deg)"),
-        ("rudder_rad", "rudder (deg)"),
-        ("bank_rad", "bank (deg)"),
+    let channels: [(&str, Extract); 4] = [
+        ("aileron (deg)", |r| r.aileron_rad.map(|v| v * DEG)),
+        ("elevator (deg)", |r| r.elevator_rad.map(|v| v * DEG)),
+        ("rudder (deg)", |r| r.rudder_rad.map(|v| v * DEG)),
+        ("bank (deg)", |r| Some(r.bank_rad * DEG)),
     ];
     let mut time_panels = Vec::new();
     let mut hist_panels = Vec::new();
-    for (col, label) in channels {
+    for (label, value) in channels {
         let mut ts = Vec::new();
         let mut hs = Vec::new();
         for (k, (name, log, shift)) in runs.iter().enumerate() {
             let color = PALETTE[k % PALETTE.len()];
-            if let Some(mut s) = series(log, col, deg, name, color) {
-                for p in &mut s.points {
-                    p.0 -= shift;
+            let rows = log.rows();
+            let (Some(first), Some(last)) = (rows.first(), rows.last()) else {
+                continue;
+            };
+            let mut d = MinMax::new(first.t_s - shift, last.t_s - shift, BINS);
+            // Histogram: 1° bins over ±30°, as a fraction of samples.
+            let mut bins = [0usize; 60];
+            let mut n = 0usize;
+            for r in rows {
+                if let Some(v) = value(r).filter(|v| v.is_finite()) {
+                    d.push(r.t_s - shift, v);
+                    bins[((v + 30.0).floor() as i64).clamp(0, 59) as usize] += 1;
+                    n += 1;
                 }
-                // Histogram: 1° bins over ±30°, as a fraction of samples.
-                let mut bins = [0usize; 60];
-                for p in &s.points {
-                    let b = ((p.1 + 30.0).floor() as i64).clamp(0, 59) as usize;
-                    bins[b] += 1;
-                }
-                let n = s.points.len().max(1) as f64;
-                hs.push(Series {
-                    label: name.clone(),
-                    color,
-                    points: bins
-                        .iter()
-                        .enumerate()
-                        .map(|(i, c)| (i as f64 - 29.5, *c as f64 / n))
-                        .collect(),
-                    dots: false,
-                });
-                ts.push(s);
             }
+            if n == 0 {
+                continue;
+            }
+            hs.push(Series {
+                label: (*name).to_owned(),
+                color,
+                points: bins
+                    .iter()
+                    .enumerate()
+                    .map(|(i, c)| (i as f64 - 29.5, *c as f64 / n as f64))
+                    .collect(),
+                dots: false,
+            });
+            ts.push(Series {
+                label: (*name).to_owned(),
+                color,
+                points: d.points(),
+                dots: false,
+            });
         }
         time_panels.push(Panel {
             y_label: label.into(),
@@ -612,18 +651,16 @@ pub fn write_xy(
     render(&fig, stem, size)
 }
 
-/// Draws every figure of `log` into `dir` as PNG and SVG; returns the files
-/// written. Figures without data (surfaces on a kinematic plant) are left
-/// out.
-pub fn write_all(
-    log: &RunLog,
-    frame: &Frame,
-    name: &str,
-    dir: &Path,
-) -> Result<Vec<PathBuf>, PlotError> {
+/// Draws every figure of the run whose log is `log` and summary `summary`
+/// into `dir` as PNG and SVG; returns the files written. The log is
+/// streamed and decimated ([`crate::decimate`]): memory and file sizes do
+/// not grow with the flight's length. Figures without data (surfaces on a
+/// kinematic plant) are left out.
+pub fn write_all(log: &Path, summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
     ensure_font()?;
+    let data = RunData::read(log, summary)?;
     let mut written = Vec::new();
-    for (stem, fig) in figures(log, frame, name) {
+    for (stem, fig) in figures(&data, &summary.frame, &summary.scenario) {
         let size = match fig {
             Figure::Tracks { .. } => (1100, 1000),
             Figure::Time { ref panels, .. } => (1200, 260 * panels.len().max(1) as u32 + 60),

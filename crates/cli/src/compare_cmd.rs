@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use gtt_analysis::RunLog;
-use gtt_analysis::compare::{Align, Channel, Comparison, Limits, compare};
+use gtt_analysis::compare::{Align, Channel, Comparison, Limits, RunInput, compare, leg_start};
 use gtt_analysis::golden;
+use gtt_sim::summary::Summary;
 
 use crate::exit;
 
@@ -17,9 +18,11 @@ pub const HELP: &str = "Examples:
   gtt compare runs/paper_flight_test --golden tests/golden/paper_flight_300s --tolerance tests/golden/tolerance.toml
 
 Metrics per channel (aileron, elevator, rudder, bank; throttle): max |d|, RMS, p95 |d|, RMS of the
-rate, total variation per minute (a wear proxy), fraction beyond the 15 deg linear range, time at the
-travel limit, and the throttle integral (an energy proxy). Exit codes: 0 done (and within tolerance),
-1 a golden check failed, 2 bad input.";
+rate, total variation per minute (a wear proxy), fraction beyond the linear range, time at the
+travel limit, and the throttle integral (an energy proxy). Each run is judged by its own model's
+limits (its adaptor file, aircraft/<model>/gtt.toml, recorded in the run's summary.json) and its
+script's bank limit. Exit codes: 0 done (and within tolerance), 1 a golden check failed, 2 bad
+input.";
 
 pub fn parse_align(s: &str) -> Result<Align> {
     if s == "time" {
@@ -33,13 +36,25 @@ pub fn parse_align(s: &str) -> Result<Align> {
     bail!("--align {s:?}: expected `time` or `leg:N` (N a target leg index)")
 }
 
-fn load(dir: &Path) -> Result<(String, RunLog)> {
+/// A run folder: its name, log and limits.
+struct Run {
+    name: String,
+    log: RunLog,
+    limits: Limits,
+}
+
+fn load(dir: &Path) -> Result<Run> {
     let log = RunLog::read(&dir.join("log.csv"))?;
+    let summary = Summary::read(&dir.join("summary.json"))?;
     let name = dir
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| dir.display().to_string());
-    Ok((name, log))
+    Ok(Run {
+        name,
+        log,
+        limits: Limits::from_frame(&summary.frame),
+    })
 }
 
 /// The side-by-side table and its Markdown twin.
@@ -145,7 +160,15 @@ fn compare_runs(a: CompareArgs) -> Result<u8> {
     let runs = a.runs.iter().map(|d| load(d)).collect::<Result<Vec<_>>>()?;
     let mut code = exit::OK;
     if runs.len() >= 2 {
-        let c = compare(&runs, align, Limits::default())?;
+        let inputs: Vec<RunInput<'_>> = runs
+            .iter()
+            .map(|r| RunInput {
+                name: &r.name,
+                log: &r.log,
+                limits: r.limits,
+            })
+            .collect();
+        let c = compare(&inputs, align)?;
         let (term, md) = tables(&c);
         out!("{term}");
         let out = a
@@ -155,18 +178,14 @@ fn compare_runs(a: CompareArgs) -> Result<u8> {
         std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
         std::fs::write(out.join("compare.json"), serde_json::to_string_pretty(&c)?)?;
         std::fs::write(out.join("compare.md"), md)?;
-        let shifts: Vec<(String, RunLog, f64)> = runs
+        let shifts: Vec<(&str, &RunLog, f64)> = runs
             .iter()
-            .map(|(n, l)| {
+            .map(|r| {
                 let shift = match align {
                     Align::Time => 0.0,
-                    Align::LegStart(k) => l
-                        .col("target_leg")
-                        .and_then(|legs| legs.iter().position(|x| (*x - k as f64).abs() < 0.5))
-                        .and_then(|i| l.col("t_s").map(|t| t[i]))
-                        .unwrap_or(0.0),
+                    Align::LegStart(k) => leg_start(&r.log, k).unwrap_or(0.0),
                 };
-                (n.clone(), l.clone(), shift)
+                (r.name.as_str(), &r.log, shift)
             })
             .collect();
         match gtt_analysis::plots::write_overlays(&shifts, &out) {
@@ -186,8 +205,8 @@ fn compare_runs(a: CompareArgs) -> Result<u8> {
             .as_deref()
             .context("--golden needs --tolerance FILE")?;
         let tol = golden::read_tolerance(tol_path)?;
-        for (name, log) in &runs {
-            let check = golden::check(log, g, &tol, Limits::default())?;
+        for Run { name, log, limits } in &runs {
+            let check = golden::check(log, g, &tol, *limits)?;
             if check.drifts.is_empty() {
                 outln!(
                     "{name}: within tolerance of {} ({} metrics)",

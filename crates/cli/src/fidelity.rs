@@ -10,6 +10,8 @@ use anyhow::{Context, Result};
 use gtt_analysis::RunLog;
 use gtt_analysis::compare::Limits;
 use gtt_analysis::golden;
+use gtt_sim::field_path::FieldPath;
+use gtt_sim::summary::Summary;
 use serde::Deserialize;
 
 use crate::exit;
@@ -112,12 +114,9 @@ fn load_suite(path: &Path) -> Result<Suite> {
             ));
         }
         if let Some(p) = &c.plant
-            && !["ideal", "kinematic", "jsbsim"].contains(&p.as_str())
+            && let Err(msg) = crate::plants::find(p)
         {
-            issues.push((
-                format!("case[{i}].plant"),
-                format!("{p:?}: must be one of ideal, kinematic, jsbsim"),
-            ));
+            issues.push((format!("case[{i}].plant"), msg));
         }
         if let Some(d) = c.duration_s
             && (!d.is_finite() || d <= 0.0 || d > 86_400.0)
@@ -133,6 +132,9 @@ fn load_suite(path: &Path) -> Result<Suite> {
                     format!("case[{i}].bounds"),
                     format!("{k:?} = [{lo}, {hi}]: both finite, min not above max"),
                 ));
+            }
+            if let Err(e) = FieldPath::parse(k) {
+                issues.push((format!("case[{i}].bounds"), e.to_string()));
             }
         }
         if let Some(g) = &mut c.golden {
@@ -180,42 +182,23 @@ fn load_suite(path: &Path) -> Result<Suite> {
     }
 }
 
-/// The value at a dotted path (`legs[0].after_convergence.y1_rms_m`).
-fn lookup<'a>(v: &'a serde_json::Value, path: &str) -> Option<&'a serde_json::Value> {
-    let mut cur = v;
-    for part in path.split('.') {
-        let (key, idx) = match part.split_once('[') {
-            Some((k, rest)) => (k, rest.trim_end_matches(']').parse::<usize>().ok()),
-            None => (part, None),
-        };
-        if !key.is_empty() {
-            cur = cur.get(key)?;
-        }
-        if let Some(i) = idx {
-            cur = cur.get(i)?;
-        }
-    }
-    Some(cur)
-}
-
 fn max_track_distance(a: &RunLog, b: &RunLog, horizon_s: f64) -> Option<(f64, f64)> {
-    let (ta, na, ea) = (a.col("t_s")?, a.col("uav_n_m")?, a.col("uav_e_m")?);
-    let (tb, nb, eb) = (b.col("t_s")?, b.col("uav_n_m")?, b.col("uav_e_m")?);
+    let (ra, rb) = (a.rows(), b.rows());
     let mut worst: Option<(f64, f64)> = None;
     let mut j = 0;
-    for i in 0..ta.len() {
-        if ta[i] > horizon_s {
+    for x in ra {
+        if x.t_s > horizon_s {
             break;
         }
-        while j + 1 < tb.len() && tb[j] < ta[i] - 1e-6 {
+        while j + 1 < rb.len() && rb[j].t_s < x.t_s - 1e-6 {
             j += 1;
         }
-        if (tb[j] - ta[i]).abs() > 1e-6 {
+        let Some(y) = rb.get(j).filter(|y| (y.t_s - x.t_s).abs() <= 1e-6) else {
             continue;
-        }
-        let d = (na[i] - nb[j]).hypot(ea[i] - eb[j]);
+        };
+        let d = (x.uav_n_m - y.uav_n_m).hypot(x.uav_e_m - y.uav_e_m);
         if worst.is_none_or(|w| d > w.1) {
-            worst = Some((ta[i], d));
+            worst = Some((x.t_s, d));
         }
     }
     worst
@@ -272,12 +255,23 @@ fn fidelity(a: FidelityArgs) -> Result<u8> {
             });
             continue;
         }
-        let summary: serde_json::Value = std::fs::read_to_string(job.out.join("summary.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok())
-            .unwrap_or(serde_json::Value::Null);
+        let summary = match Summary::read(&job.out.join("summary.json")) {
+            Ok(s) => s,
+            Err(e) => {
+                checks.push(Check {
+                    case: c.name.clone(),
+                    name: "summary".into(),
+                    failure: Some(e.to_string()),
+                    detail: String::new(),
+                });
+                continue;
+            }
+        };
+        let value = summary.to_value();
         for (path, [lo, hi]) in &c.bounds {
-            let v = lookup(&summary, path).and_then(|v| v.as_f64());
+            let v = FieldPath::parse(path)
+                .ok()
+                .and_then(|p| p.get_json(&value).and_then(|v| v.as_f64()));
             let (failure, detail) = match v {
                 Some(x) if (*lo..=*hi).contains(&x) => (None, format!("{x:.4} in [{lo}, {hi}]")),
                 Some(x) => (
@@ -301,7 +295,8 @@ fn fidelity(a: FidelityArgs) -> Result<u8> {
                 .map_err(|e| e.to_string())
                 .and_then(|log| {
                     let tol = golden::read_tolerance(&g.tolerance).map_err(|e| e.to_string())?;
-                    golden::check(&log, &g.dir, &tol, Limits::default()).map_err(|e| e.to_string())
+                    golden::check(&log, &g.dir, &tol, Limits::from_frame(&summary.frame))
+                        .map_err(|e| e.to_string())
                 });
             let (failure, detail) = match outcome {
                 Ok(ch) if ch.drifts.is_empty() => {

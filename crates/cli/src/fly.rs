@@ -7,18 +7,27 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result, bail};
-use gtt_jsbsim::plant::JsbsimPlant;
 use gtt_sim::log::CsvLog;
-use gtt_sim::plant::{Plant, build_kinematic};
-use gtt_sim::runner::{self, RunOptions, Stop};
-use gtt_sim::scenario::{self, PlantKind};
-use gtt_sim::wind::WindField;
+use gtt_sim::runner::{self, RunOptions, SetupError, Stop};
+use gtt_sim::scenario::{self, locate_field};
 
 use crate::exit;
 
+/// `gtt fly --help`'s epilogue: the plants and examples.
+pub fn help() -> String {
+    format!(
+        "Plants:\n{}\n\nExamples:\n  \
+         gtt fly scripts/paper_flight_test.toml\n  \
+         gtt fly scripts/still_target.toml --plant ideal --out runs/still --force\n  \
+         gtt fly scripts/link_outage.toml --seed 3\n\n\
+         Exit codes: 0 done, 1 the run failed (log kept), 2 bad input, 130 interrupted (log kept).",
+        crate::plants::help()
+    )
+}
+
 pub struct FlyArgs {
     pub script: PathBuf,
-    pub plant: Option<PlantKind>,
+    pub plant: Option<String>,
     pub out: Option<PathBuf>,
     pub seed: Option<u64>,
     pub force: bool,
@@ -67,6 +76,25 @@ fn prepare_out_dir(dir: &Path, force: bool) -> Result<()> {
         .with_context(|| format!("creating output folder {}", dir.display()))
 }
 
+/// A setup error, located in the file that holds the field at fault.
+fn located_setup_error(script: &Path, s: &scenario::Scenario, e: SetupError) -> anyhow::Error {
+    match &e {
+        SetupError::Rate {
+            field,
+            rate_hz,
+            message,
+        } => {
+            let file = if field.starts_with("onboard.") {
+                s.vehicle().adaptor_path.as_path()
+            } else {
+                script
+            };
+            locate_field(file, field, format!("= {rate_hz} Hz: {message}")).into()
+        }
+        _ => anyhow::Error::new(e).context(format!("setting up {}", script.display())),
+    }
+}
+
 pub fn run(args: FlyArgs) -> u8 {
     match fly(args) {
         Ok(code) => code,
@@ -88,27 +116,26 @@ fn fly(args: FlyArgs) -> Result<u8> {
         }
         s.duration_s = d;
     }
-    let kind = args.plant.unwrap_or(s.plant);
-    if kind != PlantKind::Jsbsim && s.wind.turbulence.is_some() {
+    let entry = match crate::plants::chosen(args.plant.as_deref(), s.plant.as_deref()) {
+        Ok(e) => e,
+        // A name from the script is located in it; one from --plant was
+        // checked by clap already.
+        Err(msg) => return Err(locate_field(&args.script, "plant", msg).into()),
+    };
+    if !entry.turbulence && s.wind.turbulence.is_some() {
         eprintln!(
             "note: wind.turbulence applies to the jsbsim plant only; the {} plant ignores it",
-            kind.as_str()
+            entry.name
         );
     }
-    let mut plant: Box<dyn Plant> = match kind {
-        PlantKind::Jsbsim => {
-            let wind_at_0 = WindField::new(&s.wind).at(0.0);
-            let root = gtt_jsbsim::env::default_project_dir();
-            Box::new(JsbsimPlant::new(&s, &root, wind_at_0).with_context(|| {
-                format!(
-                    "starting the jsbsim plant ({} in {})",
-                    s.aircraft.model,
-                    root.join("aircraft").display()
-                )
-            })?)
-        }
-        k => build_kinematic(k, &s)?,
-    };
+    let mut plant = (entry.build)(&s).with_context(|| {
+        format!(
+            "{} ({} in {})",
+            args.script.display(),
+            s.aircraft.model,
+            s.vehicle().dir.display()
+        )
+    })?;
     let out = args
         .out
         .unwrap_or_else(|| PathBuf::from("runs").join(s.display_name()));
@@ -129,7 +156,7 @@ fn fly(args: FlyArgs) -> Result<u8> {
     }
     let mut bar = crate::progress::Progress::new(s.duration_s);
     let mut on_tick = |t: f64| bar.update(t);
-    let report = runner::run(
+    let report = match runner::run(
         &s,
         plant.as_mut(),
         &mut log,
@@ -137,16 +164,16 @@ fn fly(args: FlyArgs) -> Result<u8> {
             interrupt: Some(&interrupt),
             progress: Some(&mut on_tick),
         },
-    )
-    .with_context(|| format!("setting up {}", args.script.display()))?;
+    ) {
+        Ok(r) => r,
+        Err(e) => return Err(located_setup_error(&args.script, &s, e)),
+    };
     bar.finish();
 
     let summary_path = out.join("summary.json");
-    let json = serde_json::to_string_pretty(&report.summary)?;
     let mut f = File::create(&summary_path)
         .with_context(|| format!("creating {}", summary_path.display()))?;
-    f.write_all(json.as_bytes())?;
-    f.write_all(b"\n")?;
+    f.write_all(report.summary.to_json().as_bytes())?;
 
     // Figures and the map beside the log; a failure here is not the run's.
     let plotted = crate::plot_cmd::draw(&out);

@@ -8,8 +8,7 @@ use gtt_guidance::{
     Direction, GroundSpeedModel, MovingPathLaw, MovingPathParams, TargetKinematics, TrackingInput,
     TurnConversion,
 };
-use serde::Serialize;
-use serde_json::{Map, Value};
+use serde::{Deserialize, Serialize};
 
 use crate::exit;
 
@@ -30,25 +29,6 @@ still run, and the exit code is 1 if any line failed.
 Example:
   echo '{\"x_m\":-500,\"y_m\":0,\"course_rad\":0,\"airspeed_mps\":18,\"wind_n_mps\":0,\"wind_e_mps\":0,\"target_n_m\":0,\"target_e_m\":0,\"target_vn_mps\":0,\"target_ve_mps\":0,\"target_accel_mps2\":0,\"target_course_rate_rps\":0,\"radius_m\":200,\"direction\":\"cw\",\"g1\":0.25,\"g2\":3e-5,\"bank_limit_rad\":0.4363}' | gtt law";
 
-const NUMERIC: [&str; 16] = [
-    "x_m",
-    "y_m",
-    "course_rad",
-    "airspeed_mps",
-    "wind_n_mps",
-    "wind_e_mps",
-    "target_n_m",
-    "target_e_m",
-    "target_vn_mps",
-    "target_ve_mps",
-    "target_accel_mps2",
-    "target_course_rate_rps",
-    "radius_m",
-    "g1",
-    "g2",
-    "bank_limit_rad",
-];
-
 #[derive(Serialize)]
 struct Output {
     line: usize,
@@ -66,94 +46,131 @@ struct Output {
     guard: String,
 }
 
-fn number(obj: &Map<String, Value>, field: &str) -> Result<f64, String> {
-    match obj.get(field) {
-        None => Err(format!("field `{field}`: missing (a number is required)")),
-        Some(Value::Number(n)) => n
-            .as_f64()
-            .ok_or_else(|| format!("field `{field}`: {n} is not representable as f64")),
-        Some(other) => Err(format!("field `{field}`: expected a number, got {other}")),
+/// One input line. Every field is required but `ground_speed` and `turn`;
+/// unknown and duplicate fields are errors.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Input {
+    x_m: Num,
+    y_m: Num,
+    course_rad: Num,
+    airspeed_mps: Num,
+    wind_n_mps: Num,
+    wind_e_mps: Num,
+    target_n_m: Num,
+    target_e_m: Num,
+    target_vn_mps: Num,
+    target_ve_mps: Num,
+    target_accel_mps2: Num,
+    target_course_rate_rps: Num,
+    radius_m: Num,
+    g1: Num,
+    g2: Num,
+    bank_limit_rad: Num,
+    direction: Direction,
+    #[serde(default)]
+    ground_speed: GroundSpeedModel,
+    #[serde(default)]
+    turn: TurnConversion,
+}
+
+/// A JSON number as f64, named "a number" in errors.
+struct Num(f64);
+
+impl<'de> Deserialize<'de> for Num {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = Num;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a number")
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<Num, E> {
+                Ok(Num(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<Num, E> {
+                Ok(Num(v as f64))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<Num, E> {
+                Ok(Num(v as f64))
+            }
+        }
+        d.deserialize_f64(V)
     }
 }
 
-fn choice<'a>(
-    obj: &'a Map<String, Value>,
-    field: &str,
-    allowed: &[&str],
-    default: Option<&'a str>,
-) -> Result<&'a str, String> {
-    match obj.get(field) {
-        None => default
-            .ok_or_else(|| format!("field `{field}`: missing (one of {})", allowed.join(", "))),
-        Some(Value::String(s)) if allowed.contains(&s.as_str()) => Ok(s),
-        Some(other) => Err(format!(
-            "field `{field}`: {other} is not one of {}",
-            allowed.join(", ")
-        )),
+/// serde_json's message of a field error, as "field `x`: what".
+fn field_error(path: &str, inner: &serde_json::Error) -> String {
+    let text = inner.to_string();
+    // Drop serde_json's " at line 1 column 12": the line is the input's.
+    let text = text.split(" at line ").next().unwrap_or(&text).to_owned();
+    if let Some(name) = text
+        .strip_prefix("unknown field `")
+        .and_then(|r| r.split('`').next())
+    {
+        return format!("field `{name}`: unknown (see `gtt law --help` for the fields)");
+    }
+    if let Some(name) = text
+        .strip_prefix("missing field `")
+        .and_then(|r| r.split('`').next())
+    {
+        return format!("field `{name}`: missing (a value is required)");
+    }
+    if let Some(name) = text
+        .strip_prefix("duplicate field `")
+        .and_then(|r| r.split('`').next())
+    {
+        return format!("field `{name}`: given twice");
+    }
+    let what = match text
+        .strip_prefix("invalid type: ")
+        .and_then(|r| r.split_once(", expected "))
+    {
+        Some((got, expected)) => format!("expected {expected}, got {got}"),
+        None => text,
+    };
+    if path.is_empty() || path == "." {
+        what
+    } else {
+        format!("field `{path}`: {what}")
     }
 }
 
 /// Evaluates one line; the error names the field.
 fn evaluate(line_no: usize, text: &str) -> Result<Output, String> {
-    let value: Value = serde_json::from_str(text).map_err(|e| format!("not valid JSON: {e}"))?;
-    let Value::Object(obj) = value else {
+    let value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| format!("not valid JSON: {e}"))?;
+    if !value.is_object() {
         return Err("expected a JSON object".into());
-    };
-    for key in obj.keys() {
-        if !NUMERIC.contains(&key.as_str())
-            && !["direction", "ground_speed", "turn"].contains(&key.as_str())
-        {
-            return Err(format!(
-                "field `{key}`: unknown (see `gtt law --help` for the fields)"
-            ));
-        }
     }
-    let mut v = [0.0; 16];
-    for (slot, field) in v.iter_mut().zip(NUMERIC) {
-        *slot = number(&obj, field)?;
-    }
-    let direction = match choice(&obj, "direction", &["cw", "ccw"], None)? {
-        "cw" => Direction::Cw,
-        _ => Direction::Ccw,
-    };
-    let ground_speed = match choice(
-        &obj,
-        "ground_speed",
-        &["seed", "wind-triangle"],
-        Some("seed"),
-    )? {
-        "seed" => GroundSpeedModel::Seed,
-        _ => GroundSpeedModel::WindTriangle,
-    };
-    let turn = match choice(&obj, "turn", &["seed", "heading-rate"], Some("seed"))? {
-        "seed" => TurnConversion::Seed,
-        _ => TurnConversion::HeadingRate,
-    };
+    // Duplicate keys are lost in a Value: parse the text itself.
+    let i: Input = serde_path_to_error::deserialize(&mut serde_json::Deserializer::from_str(text))
+        .map_err(|e| field_error(&e.path().to_string(), e.inner()))?;
     let law = MovingPathLaw::new(MovingPathParams {
-        radius_m: v[12],
-        direction,
-        g1: v[13],
-        g2: v[14],
-        bank_limit_rad: v[15],
-        ground_speed,
-        turn,
+        radius_m: i.radius_m.0,
+        direction: i.direction,
+        g1: i.g1.0,
+        g2: i.g2.0,
+        bank_limit_rad: i.bank_limit_rad.0,
+        ground_speed: i.ground_speed,
+        turn: i.turn,
         gravity_mps2: STANDARD_GRAVITY_MPS2,
     })
     .map_err(|e| e.to_string())?;
     let input = TrackingInput {
-        uav_n_m: v[0],
-        uav_e_m: v[1],
-        course_rad: v[2],
-        airspeed_mps: v[3],
-        wind_n_mps: v[4],
-        wind_e_mps: v[5],
+        uav_n_m: i.x_m.0,
+        uav_e_m: i.y_m.0,
+        course_rad: i.course_rad.0,
+        airspeed_mps: i.airspeed_mps.0,
+        wind_n_mps: i.wind_n_mps.0,
+        wind_e_mps: i.wind_e_mps.0,
         target: TargetKinematics {
-            n_m: v[6],
-            e_m: v[7],
-            vn_mps: v[8],
-            ve_mps: v[9],
-            speed_rate_mps2: v[10],
-            course_rate_rps: v[11],
+            n_m: i.target_n_m.0,
+            e_m: i.target_e_m.0,
+            vn_mps: i.target_vn_mps.0,
+            ve_mps: i.target_ve_mps.0,
+            speed_rate_mps2: i.target_accel_mps2.0,
+            course_rate_rps: i.target_course_rate_rps.0,
         },
     };
     let t = law.evaluate(&input).map_err(|e| e.to_string())?;

@@ -23,6 +23,7 @@ mod fidelity;
 mod fly;
 mod jobs;
 mod law_cmd;
+mod plants;
 mod plot_cmd;
 mod progress;
 mod report;
@@ -31,7 +32,7 @@ mod sweep;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Parser, Subcommand};
 
 /// Exit codes: distinct so scripts and schedulers can tell them apart.
 pub mod exit {
@@ -62,32 +63,17 @@ struct Cli {
     command: Command,
 }
 
-/// Which plant flies the script.
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum PlantArg {
-    /// The seed's kinematics (instant bank, seed ground-speed model).
-    Ideal,
-    /// Wind triangle, coordinated turn, first-order bank and airspeed.
-    Kinematic,
-    /// The 6-DOF JSBSim model with its FCS autopilot.
-    Jsbsim,
-}
-
 #[derive(Subcommand)]
 enum Command {
     /// Fly a script: writes DIR/log.csv and DIR/summary.json and prints a
     /// summary.
-    #[command(after_help = "Examples:\n  \
-        gtt fly scripts/paper_flight_test.toml\n  \
-        gtt fly scripts/still_target.toml --plant ideal --out runs/still --force\n  \
-        gtt fly scripts/link_outage.toml --seed 3\n\n\
-        Exit codes: 0 done, 1 the run failed (log kept), 2 bad input, 130 interrupted (log kept).")]
+    #[command(after_help = fly::help())]
     Fly {
         /// The flight script (TOML).
         script: PathBuf,
-        /// Plant; overrides the script's `plant`.
-        #[arg(long, value_enum)]
-        plant: Option<PlantArg>,
+        /// Plant; overrides the script's `plant` (see the list below).
+        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(plants::names()))]
+        plant: Option<String>,
         /// Output folder [default: runs/NAME, NAME the script's `name`].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
@@ -205,11 +191,7 @@ fn main() -> ExitCode {
         } => fly::run(fly::FlyArgs {
             duration,
             script,
-            plant: plant.map(|p| match p {
-                PlantArg::Ideal => gtt_sim::scenario::PlantKind::Ideal,
-                PlantArg::Kinematic => gtt_sim::scenario::PlantKind::Kinematic,
-                PlantArg::Jsbsim => gtt_sim::scenario::PlantKind::Jsbsim,
-            }),
+            plant,
             out,
             seed,
             force,

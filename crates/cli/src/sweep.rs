@@ -3,12 +3,14 @@
 //! `gtt sweep merge` joins the shards into one table and plots.
 
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
+use gtt_sim::field_path::FieldPath;
+use gtt_sim::rng::Rng;
+use gtt_sim::summary::Summary;
 use serde::Deserialize;
-use toml_edit::{DocumentMut, Item, Value};
+use toml_edit::{DocumentMut, Value};
 
 use crate::exit;
 use crate::jobs::{Job, run_jobs};
@@ -140,6 +142,11 @@ fn load(path: &Path) -> Result<(SweepFile, String)> {
                 "needs `values = [...]` (non-empty), or `range = [min, max]` (with `steps` for a grid)".into(),
             ));
         }
+        for f in p.fields() {
+            if let Err(e) = FieldPath::parse(&f) {
+                issues.push((format!("parameter[{i}].field"), e.to_string()));
+            }
+        }
     }
     if sweep.parameter.is_empty() {
         issues.push((
@@ -152,18 +159,6 @@ fn load(path: &Path) -> Result<(SweepFile, String)> {
     }
     let base_text = std::fs::read_to_string(&sweep.base)?;
     Ok((sweep, base_text))
-}
-
-/// SplitMix64, for a Latin hypercube that is the same on every machine.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
 }
 
 /// Every run's parameter values, in run order.
@@ -203,19 +198,19 @@ fn design(s: &SweepFile) -> Vec<Vec<PValue>> {
     // Latin hypercube: each parameter's range cut in n strata, one sample
     // per stratum, strata shuffled independently per parameter.
     let n = s.samples.unwrap_or(1);
-    let mut rng = Rng(s.seed ^ 0xD1B5_4A32_D192_ED03);
+    // gtt's one versioned generator: the same design on every machine.
+    let mut rng = Rng::stream(s.seed, "sweep-lhs");
     let mut cols: Vec<Vec<PValue>> = Vec::new();
     for p in &s.parameter {
         let mut strata: Vec<usize> = (0..n).collect();
         for i in (1..n).rev() {
-            let j = (rng.next() * (i + 1) as f64) as usize;
-            strata.swap(i, j.min(i));
+            strata.swap(i, rng.below(i + 1));
         }
         cols.push(
             strata
                 .into_iter()
                 .map(|k| {
-                    let u = (k as f64 + rng.next()) / n as f64;
+                    let u = (k as f64 + rng.uniform()) / n as f64;
                     match (&p.values, p.range) {
                         (Some(v), _) => v[((u * v.len() as f64) as usize).min(v.len() - 1)].clone(),
                         (None, Some([a, b])) => PValue::Num(a + (b - a) * u),
@@ -232,61 +227,12 @@ fn design(s: &SweepFile) -> Vec<Vec<PValue>> {
 
 /// Sets `path` (`a.b[2].c`) in the document to `v`.
 fn set(doc: &mut DocumentMut, path: &str, v: &PValue) -> Result<()> {
-    let parts: Vec<&str> = path.split('.').collect();
-    set_in(doc.as_table_mut(), &parts, path, v)
-}
-
-fn set_in(
-    table: &mut dyn toml_edit::TableLike,
-    parts: &[&str],
-    path: &str,
-    v: &PValue,
-) -> Result<()> {
-    let (key, idx) = match parts[0].split_once('[') {
-        Some((key, rest)) => (
-            key,
-            Some(
-                rest.trim_end_matches(']')
-                    .parse::<usize>()
-                    .with_context(|| format!("{path}: bad index"))?,
-            ),
-        ),
-        None => (parts[0], None),
+    let value: Value = match v {
+        PValue::Num(x) => Value::from(*x),
+        PValue::Text(t) => Value::from(t.as_str()),
     };
-    let rest = &parts[1..];
-    match idx {
-        None if rest.is_empty() => {
-            let was_int = table.get(key).and_then(|i| i.as_integer()).is_some();
-            let value: Value = match v {
-                PValue::Num(x) if was_int && x.fract() == 0.0 => Value::from(*x as i64),
-                PValue::Num(x) => Value::from(*x),
-                PValue::Text(t) => Value::from(t.as_str()),
-            };
-            table.insert(key, Item::Value(value));
-            Ok(())
-        }
-        None => {
-            if table.get(key).is_none() {
-                table.insert(key, Item::Table(toml_edit::Table::new()));
-            }
-            let child = table
-                .get_mut(key)
-                .and_then(|i| i.as_table_like_mut())
-                .with_context(|| format!("{path}: `{key}` is not a table"))?;
-            set_in(child, rest, path, v)
-        }
-        Some(i) => {
-            if rest.is_empty() {
-                bail!("{path}: cannot set a whole table");
-            }
-            let element = table
-                .get_mut(key)
-                .and_then(|item| item.as_array_of_tables_mut())
-                .and_then(|a| a.get_mut(i))
-                .with_context(|| format!("{path}: `{key}` has no element {i}"))?;
-            set_in(element, rest, path, v)
-        }
-    }
+    FieldPath::parse(path)?.set_toml(doc, value)?;
+    Ok(())
 }
 
 fn cell(v: &PValue) -> String {
@@ -347,10 +293,7 @@ fn sweep(a: SweepArgs) -> Result<u8> {
             continue;
         }
         let dir = a.out.join("runs").join(format!("r{i:04}"));
-        let done = std::fs::read_to_string(dir.join("summary.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-            .is_some_and(|v| v["complete"] == true);
+        let done = Summary::read(&dir.join("summary.json")).is_ok_and(|s| s.complete);
         if done {
             skipped += 1;
             continue;
@@ -436,11 +379,12 @@ pub fn merge(dirs: &[PathBuf]) -> u8 {
     }
 }
 
-/// One run of a merge: id, parameters, summary, error.
+/// One run of a merge: id, parameters, summary (as JSON, for lookups by
+/// path), whether it completed, error.
 type MergedRun = (
     String,
     BTreeMap<String, PValue>,
-    Option<serde_json::Value>,
+    Option<(serde_json::Value, bool)>,
     Option<String>,
 );
 
@@ -460,9 +404,9 @@ fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
             };
             let params: BTreeMap<String, PValue> = serde_json::from_str(&p)
                 .with_context(|| format!("{}", r.join("params.json").display()))?;
-            let summary = std::fs::read_to_string(r.join("summary.json"))
+            let summary = Summary::read(&r.join("summary.json"))
                 .ok()
-                .and_then(|t| serde_json::from_str(&t).ok());
+                .map(|s| (s.to_value(), s.complete));
             let error = std::fs::read_to_string(r.join("error.txt")).ok();
             let id = r
                 .file_name()
@@ -481,43 +425,41 @@ fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
         );
     }
     let pnames: Vec<String> = rows[0].1.keys().cloned().collect();
-    let mut csv = format!(
-        "run,{},{},status\n",
-        pnames.join(","),
-        METRICS.iter().map(|m| m.0).collect::<Vec<_>>().join(",")
-    );
-    let get = |s: &Option<serde_json::Value>, path: &str| -> Option<f64> {
-        let mut cur = s.as_ref()?;
-        for part in path.split('.') {
-            cur = cur.get(part)?;
-        }
-        cur.as_f64()
+    let metric_paths: Vec<FieldPath> = METRICS
+        .iter()
+        .map(|(m, _)| FieldPath::parse(m))
+        .collect::<Result<_, _>>()?;
+    let get = |s: &Option<(serde_json::Value, bool)>, k: usize| -> Option<f64> {
+        metric_paths[k].get_json(&s.as_ref()?.0)?.as_f64()
     };
+    let out = &dirs[0];
+    let merged = out.join("merged.csv");
+    let mut w = csv::Writer::from_path(&merged)
+        .with_context(|| format!("creating {}", merged.display()))?;
+    let header: Vec<&str> = std::iter::once("run")
+        .chain(pnames.iter().map(String::as_str))
+        .chain(METRICS.iter().map(|m| m.0))
+        .chain(std::iter::once("status"))
+        .collect();
+    w.write_record(&header)?;
     for (id, params, summary, error) in &rows {
-        let _ = write!(csv, "{id}");
+        let mut rec = vec![id.clone()];
         for p in &pnames {
-            let _ = write!(csv, ",{}", params.get(p).map(cell).unwrap_or_default());
+            rec.push(params.get(p).map(cell).unwrap_or_default());
         }
-        for (m, _) in METRICS {
-            let _ = write!(
-                csv,
-                ",{}",
-                get(summary, m).map(|v| v.to_string()).unwrap_or_default()
-            );
+        for k in 0..METRICS.len() {
+            rec.push(get(summary, k).map(|v| v.to_string()).unwrap_or_default());
         }
-        let status = match (summary, error) {
-            (_, Some(e)) => format!(
-                "failed: {}",
-                e.lines().next().unwrap_or("").replace(',', ";")
-            ),
-            (Some(s), _) if s["complete"] == true => "ok".into(),
+        rec.push(match (summary, error) {
+            (_, Some(e)) => format!("failed: {}", e.lines().next().unwrap_or("")),
+            (Some((_, true)), _) => "ok".into(),
             (Some(_), _) => "incomplete".into(),
             (None, _) => "not run".into(),
-        };
-        let _ = writeln!(csv, ",{status}");
+        });
+        w.write_record(&rec)?;
     }
-    let out = &dirs[0];
-    std::fs::write(out.join("merged.csv"), csv)?;
+    w.flush()
+        .with_context(|| format!("writing {}", merged.display()))?;
     // Plots: each metric against each numeric parameter, a line per law (or
     // per value of the first text parameter).
     let group_key = pnames
@@ -533,10 +475,10 @@ fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
             .all(|r| matches!(r.1.get(*p), Some(PValue::Num(_))))
     }) {
         let mut panels = Vec::new();
-        for (m, label) in METRICS {
+        for (k, (_, label)) in METRICS.iter().enumerate() {
             let mut groups: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
             for (_, params, summary, _) in &rows {
-                let (Some(PValue::Num(xv)), Some(yv)) = (params.get(x), get(summary, m)) else {
+                let (Some(PValue::Num(xv)), Some(yv)) = (params.get(x), get(summary, k)) else {
                     continue;
                 };
                 let g = group_key
@@ -549,7 +491,7 @@ fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
             for pts in groups.values_mut() {
                 pts.sort_by(|a, b| a.0.total_cmp(&b.0));
             }
-            panels.push((label.to_owned(), groups.into_iter().collect::<Vec<_>>()));
+            panels.push(((*label).to_owned(), groups.into_iter().collect::<Vec<_>>()));
         }
         let stem = format!("sweep_{}", x.replace(['.', '[', ']'], "_"));
         let written = gtt_analysis::plots::write_xy(
@@ -565,7 +507,7 @@ fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
         "merged {} runs ({} failed) into {} and {files} plot files",
         rows.len(),
         failed,
-        out.join("merged.csv").display()
+        merged.display()
     );
     Ok(())
 }
@@ -670,6 +612,7 @@ mod tests {
                 .to_string()
                 .contains("no element 5")
         );
+        assert!(set(&mut doc, "target.leg[x].speed_mps", &PValue::Num(1.0)).is_err());
     }
 
     /// `--shard K/N` syntax; that the shards partition the runs is tested

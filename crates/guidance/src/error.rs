@@ -39,6 +39,14 @@ pub enum GuidanceError {
         /// What made the geometry singular.
         reason: &'static str,
     },
+    /// A name that is not one of the allowed ones.
+    #[error("unknown {what}: expected {expected}")]
+    Unknown {
+        /// What was named (`guard`).
+        what: &'static str,
+        /// The allowed names.
+        expected: &'static str,
+    },
 }
 
 /// Checks that `value` is finite.

@@ -175,6 +175,63 @@ impl Guards {
     }
 }
 
+impl Guard {
+    /// The guard called `name` ([`Guard::name`]).
+    pub fn from_name(name: &str) -> Option<Guard> {
+        Guard::ALL.into_iter().find(|g| g.name() == name)
+    }
+}
+
+impl core::str::FromStr for Guards {
+    type Err = GuidanceError;
+
+    /// Parses the [`Display`](core::fmt::Display) form: `none`, or names
+    /// joined by `+`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let mut out = Guards::NONE;
+        if s == "none" {
+            return Ok(out);
+        }
+        for name in s.split('+') {
+            match Guard::from_name(name) {
+                Some(g) => out.insert(g),
+                None => {
+                    return Err(GuidanceError::Unknown {
+                        what: "guard",
+                        expected: "none, or over-target, target-outruns, gamma-singular, ground-speed joined by +",
+                    });
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(feature = "serde")]
+impl serde::Serialize for Guards {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for Guards {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = Guards;
+            fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                f.write_str("`none` or guard names joined by `+`")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Guards, E> {
+                v.parse()
+                    .map_err(|_| E::invalid_value(serde::de::Unexpected::Str(v), &self))
+            }
+        }
+        d.deserialize_str(V)
+    }
+}
+
 impl core::fmt::Display for Guards {
     /// `none`, or the guards' names joined by `+` (e.g.
     /// `target-outruns+gamma-singular`).

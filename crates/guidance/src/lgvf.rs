@@ -53,13 +53,16 @@ pub struct LgvfParams {
 }
 
 impl LgvfParams {
-    /// Defaults for an 18 m/s UAV: k_χ = 0.25 s⁻¹ (the seed law's g₁, so
-    /// both laws have the same heading bandwidth), 25° bank.
+    /// Default course-error gain k_χ = 0.25 s⁻¹: the seed law's g₁, so both
+    /// laws have the same heading bandwidth.
+    pub const DEFAULT_K_COURSE_RPS: f64 = 0.25;
+
+    /// Defaults for an 18 m/s UAV: k_χ = 0.25 s⁻¹, 25° bank.
     pub fn new(radius_m: f64, direction: Direction) -> Self {
         Self {
             radius_m,
             direction,
-            k_course_rps: 0.25,
+            k_course_rps: Self::DEFAULT_K_COURSE_RPS,
             bank_limit_rad: 25f64.to_radians(),
             gravity_mps2: STANDARD_GRAVITY_MPS2,
         }

@@ -46,13 +46,18 @@ pub struct OrbitParams {
 }
 
 impl OrbitParams {
+    /// Default transition gain k_orbit = 2.
+    pub const DEFAULT_K_ORBIT: f64 = 2.0;
+    /// Default course-error gain k_χ = 0.3 s⁻¹.
+    pub const DEFAULT_K_COURSE_RPS: f64 = 0.3;
+
     /// Defaults for an 18 m/s UAV: k_orbit = 2, k_χ = 0.3 s⁻¹, 25° bank.
     pub fn new(radius_m: f64, direction: Direction) -> Self {
         Self {
             radius_m,
             direction,
-            k_orbit: 2.0,
-            k_course_rps: 0.3,
+            k_orbit: Self::DEFAULT_K_ORBIT,
+            k_course_rps: Self::DEFAULT_K_COURSE_RPS,
             bank_limit_rad: 25.0_f64.to_radians(),
             gravity_mps2: STANDARD_GRAVITY_MPS2,
         }

@@ -13,7 +13,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use gtt_jsbsim::aircraft::{StartOptions, start};
-use gtt_jsbsim::fdm::{InitialConditions, TrimMode};
+use gtt_jsbsim::fdm::InitialConditions;
 use gtt_jsbsim::plant::JsbsimPlant;
 use gtt_sim::log::CsvLog;
 use gtt_sim::runner::{RunOptions, run};
@@ -40,8 +40,7 @@ fn main() {
     for _ in 0..5 {
         let t = Instant::now();
         let started = start(
-            &root,
-            "antex_x02",
+            s.vehicle(),
             &StartOptions {
                 ic: InitialConditions {
                     latitude_rad: s.origin.lat_deg.to_radians(),
@@ -51,8 +50,6 @@ fn main() {
                     calibrated_airspeed_mps: s.aircraft.airspeed_mps,
                     heading_rad: 0.0,
                 },
-                trim: TrimMode::Longitudinal,
-                spin_up_throttle: 0.4,
                 wind_ned_mps: WindField::new(&s.wind).at(0.0),
             },
         )
@@ -63,7 +60,7 @@ fn main() {
         bare.push(f64::from(steps) / t.elapsed().as_secs_f64());
 
         let t0 = Instant::now();
-        let mut plant = JsbsimPlant::new(&s, &root, WindField::new(&s.wind).at(0.0)).unwrap();
+        let mut plant = JsbsimPlant::new(&s).unwrap();
         let t = Instant::now();
         let mut log = CsvLog::new(Vec::with_capacity(4 << 20)).unwrap();
         let report = run(&s, &mut plant, &mut log, RunOptions::default()).unwrap();

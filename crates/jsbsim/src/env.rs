@@ -123,12 +123,7 @@ pub struct EnvOptions {
 /// The project folder: `GTT_PROJECT_DIR`, or the repository this binary was
 /// built from.
 pub fn default_project_dir() -> PathBuf {
-    std::env::var_os("GTT_PROJECT_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            let built = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-            built.canonicalize().unwrap_or(built)
-        })
+    gtt_sim::paths::project_dir()
 }
 
 impl EnvOptions {

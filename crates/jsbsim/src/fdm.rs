@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use pyo3::prelude::*;
 
-use crate::error::{BridgeError, edit_distance, from_pyerr};
+use crate::error::{BridgeError, from_pyerr};
 use crate::runtime::{Runtime, runtime};
 use crate::units::Unit;
 
@@ -254,7 +254,7 @@ impl Fdm {
             let mut near: Vec<(usize, &String)> = self
                 .catalog
                 .iter()
-                .map(|c| (edit_distance(name, c), c))
+                .map(|c| (strsim::levenshtein(name, c), c))
                 .collect();
             near.sort();
             return Err(BridgeError::UnknownProperty {

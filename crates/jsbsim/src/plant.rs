@@ -1,37 +1,51 @@
-//! The 6-DOF plant: a model of `aircraft/` flown by JSBSim with its FCS
-//! autopilot, behind gtt-sim's [`Plant`] trait.
+//! The 6-DOF plant: a JSBSim model flown with its FCS autopilot, behind
+//! gtt-sim's [`Plant`] trait.
 //!
 //! - Start: the script's initial state, trimmed, autopilot engaged
-//!   ([`aircraft::start`](crate::aircraft::start)); a starting wind is
-//!   brought in after the trim during a 30 s pre-roll, after which the local
-//!   frame is shifted so that the UAV is at the script's initial position
-//!   at t = 0 (the air mass is uniform, so the shift changes nothing else).
-//! - Commands: bank, airspeed and altitude references are written to
-//!   `ap/*` only when they change.
+//!   ([`aircraft::start`](crate::aircraft::start), as the model's adaptor
+//!   says); a starting wind is brought in after the trim during a pre-roll,
+//!   after which the local frame is shifted so that the UAV is at the
+//!   script's initial position at t = 0 (the air mass is uniform, so the
+//!   shift changes nothing else).
+//! - Commands: bank, airspeed and altitude references are written to the
+//!   adaptor's reference properties only when they change.
 //! - State: read once per advance (one interpreter entry), cached for the
 //!   runner's several reads at an event; positions from geodetic latitude
-//!   and longitude about the script's origin (WGS-84 radii at the origin).
+//!   and longitude about the script's origin (WGS-84 radii at the origin);
+//!   the surfaces and throttle the adaptor names.
 //! - Wind: the script's steady wind and gust steps are written when they
 //!   change; Milspec turbulence as the script sets it.
-//! - The onboard wind estimate is what a Piccolo-like estimator computes:
-//!   ground velocity minus the air velocity from heading and true airspeed,
-//!   low-pass filtered with a 5 s time constant.
+//! - Air data for the onboard wind estimator: heading and true airspeed.
 
-use std::path::Path;
-
-use gtt_sim::plant::{AutopilotCommand, Environment, Plant, PlantError, PlantState, Surfaces};
+use gtt_guidance::angle::wrap_pi;
+use gtt_sim::plant::{
+    AutopilotCommand, Environment, Plant, PlantEntry, PlantError, PlantState, Surfaces,
+};
 use gtt_sim::scenario::Scenario;
+use gtt_sim::wind::WindField;
 
 use crate::BridgeError;
 use crate::aircraft::{Autopilot, StartOptions, start};
-use crate::fdm::{Fdm, InitialConditions, Property, TrimMode, read_all};
+use crate::fdm::{Fdm, InitialConditions, Property, read_all};
 use crate::wind::{Turbulence, WindControl};
 
-/// Time constant of the onboard wind estimator's low-pass filter, s.
-pub const WIND_ESTIMATE_TAU_S: f64 = 5.0;
+/// The registry entry of the 6-DOF plant.
+pub const PLANT: PlantEntry = PlantEntry {
+    name: "jsbsim",
+    about: "the 6-DOF JSBSim model of aircraft.model with its FCS autopilot (the default)",
+    turbulence: true,
+    build: |s| {
+        JsbsimPlant::new(s)
+            .map(|p| Box::new(p) as Box<dyn Plant>)
+            .map_err(|e| PlantError::Start {
+                plant: "jsbsim",
+                source: Box::new(e),
+            })
+    },
+};
 
-const N_PROPS: usize = 14;
-const NAMES: [&str; N_PROPS] = [
+/// State properties every JSBSim model has, then the adaptor's surfaces.
+const STATE: [&str; 10] = [
     "position/lat-geod-rad",
     "position/long-gc-rad",
     "position/h-agl-ft",
@@ -41,25 +55,22 @@ const NAMES: [&str; N_PROPS] = [
     "attitude/phi-rad",
     "velocities/vc-kts",
     "velocities/vt-fps",
-    "fcs/left-aileron-pos-rad",
-    "fcs/elevator-pos-rad",
-    "fcs/rudder-pos-rad",
-    "fcs/throttle-pos-norm",
     "attitude/theta-rad",
 ];
+const N_PROPS: usize = STATE.len() + 4;
 
 /// The JSBSim plant.
 pub struct JsbsimPlant {
     fdm: Fdm,
     ap: Autopilot,
     wind: WindControl,
+    names: Vec<String>,
     props: Vec<Property>,
     raw: [f64; N_PROPS],
     origin: (f64, f64),
     per_rad: (f64, f64),
     offset_ne: (f64, f64),
     state: PlantState,
-    wind_est: [f64; 2],
     last_cmd: Option<AutopilotCommand>,
     last_wind: [f64; 3],
     dt: f64,
@@ -75,15 +86,13 @@ fn failed(t_s: f64, e: BridgeError) -> PlantError {
 }
 
 impl JsbsimPlant {
-    /// Starts the script's aircraft (`aircraft.model` under
-    /// `project_root/aircraft/`) at its initial state in its wind at t = 0.
-    pub fn new(
-        s: &Scenario,
-        project_root: &Path,
-        wind_at_0: [f64; 3],
-    ) -> Result<Self, BridgeError> {
+    /// Starts the script's aircraft at its initial state in its wind at
+    /// t = 0.
+    pub fn new(s: &Scenario) -> Result<Self, BridgeError> {
         let a = &s.aircraft;
         let o = &s.origin;
+        let vehicle = s.vehicle();
+        let wind_at_0 = WindField::new(&s.wind).at(0.0);
         let origin = (o.lat_deg.to_radians(), o.lon_deg.to_radians());
         let per_rad = gtt_sim::geo::metres_per_radian(origin.0);
         let ic = InitialConditions {
@@ -95,14 +104,9 @@ impl JsbsimPlant {
             heading_rad: a.heading_deg.to_radians(),
         };
         let started = start(
-            project_root,
-            &a.model,
+            vehicle,
             &StartOptions {
                 ic,
-                trim: TrimMode::Longitudinal,
-                // Near the level-flight throttle at 18 m/s; the trim finds
-                // the exact one.
-                spin_up_throttle: 0.4,
                 wind_ned_mps: wind_at_0,
             },
         )?;
@@ -115,7 +119,21 @@ impl JsbsimPlant {
                 seed: t.seed.unwrap_or((s.seed & 0x7fff_ffff) as u32),
             }))?;
         }
-        let props = NAMES
+        let sf = &vehicle.adaptor.surfaces;
+        let names: Vec<String> = STATE
+            .iter()
+            .map(|n| (*n).to_owned())
+            .chain(
+                [
+                    &sf.aileron.property,
+                    &sf.elevator.property,
+                    &sf.rudder.property,
+                    &sf.throttle.property,
+                ]
+                .map(String::clone),
+            )
+            .collect();
+        let props = names
             .iter()
             .map(|n| fdm.property(n))
             .collect::<Result<Vec<_>, _>>()?;
@@ -124,13 +142,13 @@ impl JsbsimPlant {
             fdm,
             ap: started.autopilot,
             wind,
+            names,
             props,
             raw: [0.0; N_PROPS],
             origin,
             per_rad,
             offset_ne: (0.0, 0.0),
             state: PlantState::default(),
-            wind_est: [0.0; 2],
             last_cmd: None,
             last_wind: wind_at_0,
             dt,
@@ -141,14 +159,7 @@ impl JsbsimPlant {
         plant.offset_ne = (a.north_m - plant.state.n_m, a.east_m - plant.state.e_m);
         plant.state.n_m = a.north_m;
         plant.state.e_m = a.east_m;
-        plant.wind_est = plant.raw_wind();
-        plant.state.wind_est_ne_mps = plant.wind_est;
         Ok(plant)
-    }
-
-    fn raw_wind(&self) -> [f64; 2] {
-        let [_, _, _, vn, ve, psi, _, _, vt, ..] = self.raw;
-        [vn - vt * psi.cos(), ve - vt * psi.sin()]
     }
 
     /// Reads every property once and rebuilds the cached state.
@@ -164,23 +175,23 @@ impl JsbsimPlant {
             psi,
             phi,
             vc,
-            _vt,
+            vt,
+            _theta,
             ail,
             elev,
             rud,
             thr,
-            _theta,
         ] = self.raw;
         self.state = PlantState {
             n_m: (lat - self.origin.0) * self.per_rad.0 + self.offset_ne.0,
             e_m: (lon - self.origin.1) * self.per_rad.1 + self.offset_ne.1,
             alt_m: h,
             course_rad: ve.atan2(vn),
-            heading_rad: psi,
+            heading_rad: wrap_pi(psi),
             airspeed_mps: vc,
             ground_speed_mps: vn.hypot(ve),
             bank_rad: phi,
-            wind_est_ne_mps: self.wind_est,
+            air_velocity_ne_mps: [vt * psi.cos(), vt * psi.sin()],
             surfaces: Some(Surfaces {
                 aileron_rad: ail,
                 elevator_rad: elev,
@@ -193,14 +204,19 @@ impl JsbsimPlant {
 
     fn check(&self) -> Result<(), PlantError> {
         let state = || {
-            NAMES
+            self.names
                 .iter()
                 .zip(self.raw)
                 .map(|(n, v)| format!("{n} = {v:.4}"))
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        if let Some((n, v)) = NAMES.iter().zip(self.raw).find(|(_, v)| !v.is_finite()) {
+        if let Some((n, v)) = self
+            .names
+            .iter()
+            .zip(self.raw)
+            .find(|(_, v)| !v.is_finite())
+        {
             return Err(PlantError::Diverged {
                 plant: "jsbsim",
                 t_s: self.t_s,
@@ -256,15 +272,8 @@ impl Plant for JsbsimPlant {
             self.last_wind = env.wind_ned_mps;
         }
         self.fdm.step(steps).map_err(|e| failed(self.t_s, e))?;
-        let elapsed = f64::from(steps) * self.dt;
-        self.t_s += elapsed;
+        self.t_s += f64::from(steps) * self.dt;
         self.read().map_err(|e| failed(self.t_s, e))?;
-        let raw = self.raw_wind();
-        let k = 1.0 - (-elapsed / WIND_ESTIMATE_TAU_S).exp();
-        for (est, r) in self.wind_est.iter_mut().zip(raw) {
-            *est += k * (r - *est);
-        }
-        self.state.wind_est_ne_mps = self.wind_est;
         self.check()
     }
 }

@@ -6,18 +6,10 @@
 
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use std::path::PathBuf;
-
 use gtt_jsbsim::aircraft::{StartOptions, Started, start};
-use gtt_jsbsim::fdm::{InitialConditions, Property, TrimMode};
+use gtt_jsbsim::fdm::{InitialConditions, Property};
 use gtt_jsbsim::wind::{Turbulence, WindControl};
-
-fn root() -> PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .canonicalize()
-        .unwrap()
-}
+use gtt_sim::adaptor::Vehicle;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Condition {
@@ -62,8 +54,7 @@ fn fly_start(airspeed_mps: f64, c: Condition) -> Flight {
         _ => [0.0; 3],
     };
     let s = start(
-        &root(),
-        "antex_x02",
+        &Vehicle::resolve("antex_x02").unwrap(),
         &StartOptions {
             ic: InitialConditions {
                 latitude_rad: 38.83f64.to_radians(),
@@ -73,8 +64,6 @@ fn fly_start(airspeed_mps: f64, c: Condition) -> Flight {
                 calibrated_airspeed_mps: airspeed_mps,
                 heading_rad: 0.0,
             },
-            trim: TrimMode::Longitudinal,
-            spin_up_throttle: 0.4,
             wind_ned_mps: wind,
         },
     )

@@ -7,9 +7,9 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gtt_sim::log::{CsvLog, NullLog};
-use gtt_sim::plant::build_kinematic;
+use gtt_sim::plant::KinematicPlant;
 use gtt_sim::runner::{RunOptions, run};
-use gtt_sim::scenario::{PlantKind, load};
+use gtt_sim::scenario::load;
 
 fn paper_flight(c: &mut Criterion) {
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/paper_flight_test.toml");
@@ -18,16 +18,16 @@ fn paper_flight(c: &mut Criterion) {
     group.sample_size(30);
     group.bench_function("no_log", |b| {
         b.iter(|| {
-            let mut plant = build_kinematic(PlantKind::Kinematic, &s).unwrap();
+            let mut plant = KinematicPlant::new(&s);
             let mut log = NullLog::default();
-            run(&s, plant.as_mut(), &mut log, RunOptions::default()).unwrap()
+            run(&s, &mut plant, &mut log, RunOptions::default()).unwrap()
         })
     });
     group.bench_function("csv_in_memory", |b| {
         b.iter(|| {
-            let mut plant = build_kinematic(PlantKind::Kinematic, &s).unwrap();
+            let mut plant = KinematicPlant::new(&s);
             let mut log = CsvLog::new(Vec::with_capacity(4 << 20)).unwrap();
-            run(&s, plant.as_mut(), &mut log, RunOptions::default()).unwrap()
+            run(&s, &mut plant, &mut log, RunOptions::default()).unwrap()
         })
     });
     group.finish();

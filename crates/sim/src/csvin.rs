@@ -1,6 +1,6 @@
-//! A small reader for the numeric CSV files a script may reference (target
-//! tracks, latency traces): a header row naming columns, then numbers.
-//! Blank lines and lines starting with `#` are skipped.
+//! The numeric CSV files a script may reference (target tracks, latency
+//! traces), read with the `csv` crate: a header row naming columns, then
+//! numbers. Blank lines and lines starting with `#` are skipped.
 
 use std::path::{Path, PathBuf};
 
@@ -37,6 +37,59 @@ pub enum CsvError {
     },
 }
 
+impl CsvError {
+    /// A `csv` crate error of `file` as a located error (the `csv` crate's
+    /// own line count, right for files without comments or blank lines).
+    pub fn from_csv(file: &Path, e: &csv::Error) -> Self {
+        Self::from_csv_at(file, e, |p| p.line() as usize)
+    }
+
+    /// As [`from_csv`](Self::from_csv), with the line found from the
+    /// error's position by `line_of`.
+    pub fn from_csv_at(
+        file: &Path,
+        e: &csv::Error,
+        line_of: impl Fn(&csv::Position) -> usize,
+    ) -> Self {
+        let line = e.position().map_or(1, line_of);
+        match e.kind() {
+            csv::ErrorKind::Io(io) => CsvError::Io {
+                file: file.to_owned(),
+                source: std::io::Error::new(io.kind(), io.to_string()),
+            },
+            csv::ErrorKind::UnequalLengths {
+                expected_len, len, ..
+            } => CsvError::Format {
+                file: file.to_owned(),
+                line,
+                message: format!("expected {expected_len} cells, found {len}"),
+            },
+            csv::ErrorKind::Deserialize { err, .. } => CsvError::Format {
+                file: file.to_owned(),
+                line,
+                message: match err.field() {
+                    Some(i) => format!("cell {}: {}", i + 1, err.kind()),
+                    None => err.kind().to_string(),
+                },
+            },
+            _ => CsvError::Format {
+                file: file.to_owned(),
+                line,
+                message: e.to_string(),
+            },
+        }
+    }
+}
+
+/// A CSV reader of gtt's dialect: a header, commas, `#` comments, blank
+/// lines skipped, cells trimmed.
+pub fn reader<R: std::io::Read>(input: R) -> csv::Reader<R> {
+    csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_reader(input)
+}
+
 /// Reads `path`, keeping the `required` columns (an error if one is
 /// missing) and the `optional` ones (NaN if absent), in that order.
 pub fn read_numeric(
@@ -44,24 +97,51 @@ pub fn read_numeric(
     required: &[&str],
     optional: &[&str],
 ) -> Result<NumericTable, CsvError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CsvError::Io {
+    let text = std::fs::read(path).map_err(|source| CsvError::Io {
         file: path.to_owned(),
         source,
     })?;
+    // The file's line of a byte offset (the `csv` crate's own line count
+    // skips comment lines).
+    let newlines: Vec<usize> = text
+        .iter()
+        .enumerate()
+        .filter_map(|(i, b)| (*b == b'\n').then_some(i))
+        .collect();
+    let line_at = |byte: usize| newlines.partition_point(|&i| i < byte) + 1;
+    // A record's position is where the reader started, before the blank
+    // and comment lines it skipped.
+    let line_of = |p: &csv::Position| {
+        let mut b = usize::try_from(p.byte()).unwrap_or(usize::MAX);
+        while let Some(c) = text.get(b) {
+            match c {
+                b'\n' | b'\r' | b' ' | b'\t' => b += 1,
+                b'#' => {
+                    b = newlines
+                        .iter()
+                        .find(|&&i| i > b)
+                        .map_or(text.len(), |i| i + 1)
+                }
+                _ => break,
+            }
+        }
+        line_at(b)
+    };
     let fmt = |line: usize, message: String| CsvError::Format {
         file: path.to_owned(),
         line,
         message,
     };
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    let (header_line, header) = lines
-        .next()
-        .ok_or_else(|| fmt(1, "the file is empty: expected a header row".into()))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let mut rdr = reader(text.as_slice());
+    let header = rdr
+        .headers()
+        .map_err(|e| CsvError::from_csv_at(path, &e, line_of))?
+        .clone();
+    let header_line = header.position().map_or(1, line_of);
+    if header.is_empty() {
+        return Err(fmt(1, "the file is empty: expected a header row".into()));
+    }
+    let names: Vec<&str> = header.iter().collect();
     let mut index = Vec::new();
     for want in required {
         let i = names.iter().position(|n| n == want).ok_or_else(|| {
@@ -75,34 +155,26 @@ pub fn read_numeric(
     for want in optional {
         index.push(names.iter().position(|n| n == want));
     }
+    let wanted: Vec<&str> = required.iter().chain(optional).copied().collect();
     let mut rows = Vec::new();
-    for (line, l) in lines {
-        let cells: Vec<&str> = l.split(',').map(str::trim).collect();
-        if cells.len() != names.len() {
-            return Err(fmt(
-                line,
-                format!("expected {} cells, found {}", names.len(), cells.len()),
-            ));
-        }
+    for record in rdr.records() {
+        let record = record.map_err(|e| CsvError::from_csv_at(path, &e, line_of))?;
+        let line = record.position().map_or(0, line_of);
         let mut values = Vec::with_capacity(index.len());
-        for (k, idx) in index.iter().enumerate() {
-            let col = required
-                .iter()
-                .chain(optional)
-                .nth(k)
-                .copied()
-                .unwrap_or("?");
+        for (col, idx) in wanted.iter().zip(&index) {
             let v = match idx {
-                Some(i) => cells[*i]
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|v| v.is_finite())
-                    .ok_or_else(|| {
-                        fmt(
-                            line,
-                            format!("column `{col}`: {:?} is not a finite number", cells[*i]),
-                        )
-                    })?,
+                Some(i) => {
+                    let cell = record.get(*i).unwrap_or_default();
+                    cell.parse::<f64>()
+                        .ok()
+                        .filter(|v| v.is_finite())
+                        .ok_or_else(|| {
+                            fmt(
+                                line,
+                                format!("column `{col}`: {cell:?} is not a finite number"),
+                            )
+                        })?
+                }
                 None => f64::NAN,
             };
             values.push(v);
@@ -113,11 +185,44 @@ pub fn read_numeric(
         return Err(fmt(header_line, "no data rows after the header".into()));
     }
     Ok(NumericTable {
-        columns: required
-            .iter()
-            .chain(optional)
-            .map(|s| (*s).to_owned())
-            .collect(),
+        columns: wanted.iter().map(|s| (*s).to_owned()).collect(),
         rows,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(text: &str) -> Result<NumericTable, CsvError> {
+        let dir = std::env::temp_dir().join(format!("gtt-csvin-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join(format!("t{}.csv", text.len()));
+        std::fs::write(&p, text).unwrap();
+        let t = read_numeric(&p, &["t_s", "x"], &["leg"]);
+        let _ = std::fs::remove_file(&p);
+        t
+    }
+
+    #[test]
+    fn reads_columns_comments_and_lines() {
+        let t = table("# a track\nt_s, x\n\n0, 1.5\n# note\n2,3\n").unwrap();
+        assert_eq!(t.columns, ["t_s", "x", "leg"]);
+        assert_eq!(t.rows.len(), 2);
+        assert_eq!(t.rows[0].0, 4);
+        assert_eq!(t.rows[1].0, 6);
+        assert!((t.rows[1].1[1] - 3.0).abs() < 1e-12 && t.rows[1].1[2].is_nan());
+    }
+
+    #[test]
+    fn errors_name_the_line_and_column() {
+        let e = table("t_s,x\n0,1\n1,abc\n").unwrap_err().to_string();
+        assert!(e.contains(":3:") && e.contains("column `x`"), "{e}");
+        let e = table("t_s,x\n0,1\n1\n").unwrap_err().to_string();
+        assert!(e.contains(":3:") && e.contains("expected 2 cells"), "{e}");
+        let e = table("t_s,y\n0,1\n").unwrap_err().to_string();
+        assert!(e.contains("missing column `x`"), "{e}");
+        let e = table("t_s,x\n").unwrap_err().to_string();
+        assert!(e.contains("no data rows"), "{e}");
+    }
 }

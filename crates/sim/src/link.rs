@@ -32,7 +32,7 @@ enum Loss {
 }
 
 /// Counters of one direction.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub struct ChannelStats {
     /// Packets sent.
     pub sent: u64,

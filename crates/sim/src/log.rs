@@ -1,52 +1,26 @@
-//! The run log: one row per log tick, written as CSV as the run goes so an
-//! interrupted run keeps what it had.
+//! The run log, `log.csv`: one typed row per log tick, written as the run
+//! goes (so an interrupted run keeps what it had) and read back by the same
+//! type through the `csv` crate. A column exists in one place: a field of
+//! [`LogRow`].
+//!
+//! Conventions of the file: every float column is written as a float in
+//! every row (`1.0`, never `1`), an absent value as an empty cell; angles
+//! in radians, wrapped into (−π, π] (course, heading, the target's course
+//! and its estimate alike); `link_up` and `bank_saturated` are `1` or `0`;
+//! `watchdog_state` and `guard` are names.
 
-use std::fmt::Write as _;
 use std::io::{self, Write};
+use std::path::Path;
 
-/// Column names, in file order. The first block is the contract of
-/// `log.csv`; columns are only ever appended.
-pub const COLUMNS: [&str; 36] = [
-    "t_s",
-    "uav_n_m",
-    "uav_e_m",
-    "alt_m",
-    "course_rad",
-    "heading_rad",
-    "airspeed_mps",
-    "ground_speed_mps",
-    "bank_rad",
-    "bank_cmd_rad",
-    "airspeed_cmd_mps",
-    "target_n_m",
-    "target_e_m",
-    "target_speed_mps",
-    "target_course_rad",
-    "wind_n_mps",
-    "wind_e_mps",
-    "y1_m",
-    "psi_tilde_rad",
-    "link_latency_s",
-    "link_up",
-    "watchdog_state",
-    "guard",
-    "aileron_rad",
-    "elevator_rad",
-    "rudder_rad",
-    "throttle",
-    "target_leg",
-    "wind_est_n_mps",
-    "wind_est_e_mps",
-    "target_est_n_m",
-    "target_est_e_m",
-    "target_est_speed_mps",
-    "target_est_course_rad",
-    "psidot_cmd_rps",
-    "bank_saturated",
-];
+use gtt_guidance::Guards;
+use serde::{Deserialize, Serialize};
 
-/// One log row. `None` and NaN are written as empty cells.
-#[derive(Debug, Clone, PartialEq, Default)]
+use crate::csvin::CsvError;
+use crate::plant::Surfaces;
+use crate::watchdog::WatchdogState;
+
+/// One log row.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct LogRow {
     /// Simulation time, s.
     pub t_s: f64,
@@ -54,13 +28,13 @@ pub struct LogRow {
     pub uav_n_m: f64,
     /// UAV east, m.
     pub uav_e_m: f64,
-    /// Altitude, m.
+    /// Altitude above the origin's ground, m.
     pub alt_m: f64,
-    /// Course, rad.
+    /// Course over ground, rad.
     pub course_rad: f64,
     /// Heading, rad.
     pub heading_rad: f64,
-    /// Airspeed, m/s.
+    /// Airspeed as the plant reports it, m/s.
     pub airspeed_mps: f64,
     /// Ground speed, m/s.
     pub ground_speed_mps: f64,
@@ -78,36 +52,89 @@ pub struct LogRow {
     pub target_speed_mps: f64,
     /// Target course (truth), rad.
     pub target_course_rad: f64,
-    /// Wind north (truth), m/s.
+    /// Wind toward north (truth), m/s.
     pub wind_n_mps: f64,
-    /// Wind east (truth), m/s.
+    /// Wind toward east (truth), m/s.
     pub wind_e_mps: f64,
-    /// Cross-track error y₁ from the truth, m.
-    pub y1_m: f64,
-    /// Course error ψ̃ from the truth, rad.
-    pub psi_tilde_rad: f64,
-    /// Age of the applied command's telemetry when it arrived, s.
+    /// Cross-track error y₁ from the truth, m (empty where undefined).
+    pub y1_m: Option<f64>,
+    /// Course error ψ̃ from the truth, rad (empty where undefined).
+    pub psi_tilde_rad: Option<f64>,
+    /// Age of the applied command's telemetry when the command arrived, s.
     pub link_latency_s: Option<f64>,
     /// 1 while the watchdog is `normal`.
+    #[serde(with = "bit")]
     pub link_up: bool,
-    /// Watchdog state name.
-    pub watchdog_state: &'static str,
-    /// Guards of the latest law evaluation (`none`, or names joined by `+`).
-    pub guard: String,
-    /// Surfaces, if the plant has them.
-    pub surfaces: Option<crate::plant::Surfaces>,
+    /// Watchdog state.
+    pub watchdog_state: WatchdogState,
+    /// Guards of the latest law evaluation.
+    pub guard: Guards,
+    /// Aileron, rad (plants with surfaces).
+    pub aileron_rad: Option<f64>,
+    /// Elevator, rad.
+    pub elevator_rad: Option<f64>,
+    /// Rudder, rad.
+    pub rudder_rad: Option<f64>,
+    /// Throttle, 0–1.
+    pub throttle: Option<f64>,
     /// Target leg index.
     pub target_leg: usize,
-    /// Onboard wind estimate north, m/s.
+    /// Onboard wind estimate toward north, m/s.
     pub wind_est_n_mps: f64,
-    /// Onboard wind estimate east, m/s.
+    /// Onboard wind estimate toward east, m/s.
     pub wind_est_e_mps: f64,
-    /// Ground station's target estimate, if any.
-    pub target_est: Option<gtt_guidance::TargetKinematics>,
+    /// Ground station's estimate of the target: north, m.
+    pub target_est_n_m: Option<f64>,
+    /// … east, m.
+    pub target_est_e_m: Option<f64>,
+    /// … speed, m/s.
+    pub target_est_speed_mps: Option<f64>,
+    /// … course, rad.
+    pub target_est_course_rad: Option<f64>,
     /// Latest commanded course rate at the ground station, rad/s.
     pub psidot_cmd_rps: Option<f64>,
     /// Whether the applied bank reference is at the bank limit.
+    #[serde(with = "bit")]
     pub bank_saturated: bool,
+}
+
+impl LogRow {
+    /// The surfaces and throttle, if the plant has them.
+    pub fn surfaces(&self) -> Option<Surfaces> {
+        Some(Surfaces {
+            aileron_rad: self.aileron_rad?,
+            elevator_rad: self.elevator_rad?,
+            rudder_rad: self.rudder_rad?,
+            throttle: self.throttle?,
+        })
+    }
+
+    /// Sets the four surface columns (all empty for `None`).
+    pub fn set_surfaces(&mut self, s: Option<Surfaces>) {
+        self.aileron_rad = s.map(|s| s.aileron_rad);
+        self.elevator_rad = s.map(|s| s.elevator_rad);
+        self.rudder_rad = s.map(|s| s.rudder_rad);
+        self.throttle = s.map(|s| s.throttle);
+    }
+}
+
+/// `bool` as `1` / `0`.
+mod bit {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &bool, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_u8(u8::from(*v))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<bool, D::Error> {
+        match u8::deserialize(d)? {
+            0 => Ok(false),
+            1 => Ok(true),
+            n => Err(serde::de::Error::custom(format!(
+                "expected 0 or 1, got {n}"
+            ))),
+        }
+    }
 }
 
 /// Where log rows go.
@@ -137,20 +164,23 @@ impl LogSink for NullLog {
 
 /// Writes rows as CSV (shortest round-trip float formatting, so the file is
 /// exact and identical for identical runs).
-#[derive(Debug)]
 pub struct CsvLog<W: Write> {
-    out: W,
-    line: String,
+    out: csv::Writer<W>,
     rows: usize,
 }
 
+fn to_io(e: csv::Error) -> io::Error {
+    match e.into_kind() {
+        csv::ErrorKind::Io(e) => e,
+        other => io::Error::other(format!("{other:?}")),
+    }
+}
+
 impl<W: Write> CsvLog<W> {
-    /// Writes the header.
-    pub fn new(mut out: W) -> io::Result<Self> {
-        writeln!(out, "{}", COLUMNS.join(","))?;
+    /// A log writing to `out`; the header goes with the first row.
+    pub fn new(out: W) -> io::Result<Self> {
         Ok(Self {
-            out,
-            line: String::with_capacity(512),
+            out: csv::WriterBuilder::new().from_writer(out),
             rows: 0,
         })
     }
@@ -160,76 +190,15 @@ impl<W: Write> CsvLog<W> {
         self.rows
     }
 
-    /// The writer back.
-    pub fn into_inner(self) -> W {
-        self.out
+    /// The writer back, flushed.
+    pub fn into_inner(self) -> io::Result<W> {
+        self.out.into_inner().map_err(|e| e.into_error())
     }
-}
-
-fn push_f64(line: &mut String, v: f64) {
-    if v.is_finite() {
-        let mut b = ryu::Buffer::new();
-        let s = b.format_finite(v);
-        line.push_str(s.strip_suffix(".0").unwrap_or(s));
-    }
-    line.push(',');
-}
-
-fn push_opt(line: &mut String, v: Option<f64>) {
-    push_f64(line, v.unwrap_or(f64::NAN));
 }
 
 impl<W: Write> LogSink for CsvLog<W> {
     fn record(&mut self, r: &LogRow) -> io::Result<()> {
-        let l = &mut self.line;
-        l.clear();
-        for v in [
-            r.t_s,
-            r.uav_n_m,
-            r.uav_e_m,
-            r.alt_m,
-            r.course_rad,
-            r.heading_rad,
-            r.airspeed_mps,
-            r.ground_speed_mps,
-            r.bank_rad,
-            r.bank_cmd_rad,
-            r.airspeed_cmd_mps,
-            r.target_n_m,
-            r.target_e_m,
-            r.target_speed_mps,
-            r.target_course_rad,
-            r.wind_n_mps,
-            r.wind_e_mps,
-            r.y1_m,
-            r.psi_tilde_rad,
-        ] {
-            push_f64(l, v);
-        }
-        push_opt(l, r.link_latency_s);
-        l.push_str(if r.link_up { "1," } else { "0," });
-        l.push_str(r.watchdog_state);
-        l.push(',');
-        l.push_str(&r.guard);
-        l.push(',');
-        let s = r.surfaces;
-        push_opt(l, s.map(|s| s.aileron_rad));
-        push_opt(l, s.map(|s| s.elevator_rad));
-        push_opt(l, s.map(|s| s.rudder_rad));
-        push_opt(l, s.map(|s| s.throttle));
-        // Writing to a String cannot fail.
-        let _ = write!(l, "{},", r.target_leg);
-        push_f64(l, r.wind_est_n_mps);
-        push_f64(l, r.wind_est_e_mps);
-        let t = r.target_est;
-        push_opt(l, t.map(|t| t.n_m));
-        push_opt(l, t.map(|t| t.e_m));
-        push_opt(l, t.map(|t| t.vn_mps.hypot(t.ve_mps)));
-        push_opt(l, t.map(|t| t.ve_mps.atan2(t.vn_mps)));
-        push_opt(l, r.psidot_cmd_rps);
-        l.push_str(if r.bank_saturated { "1" } else { "0" });
-        l.push('\n');
-        self.out.write_all(l.as_bytes())?;
+        self.out.serialize(r).map_err(to_io)?;
         self.rows += 1;
         Ok(())
     }
@@ -239,26 +208,160 @@ impl<W: Write> LogSink for CsvLog<W> {
     }
 }
 
+/// The column names of `log.csv`, in file order.
+pub fn columns() -> Vec<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    // Serializing a default row into memory cannot fail.
+    let _ = w.serialize(LogRow::default());
+    let bytes = w.into_inner().unwrap_or_default();
+    let text = String::from_utf8_lossy(&bytes);
+    text.lines()
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(str::to_owned)
+        .collect()
+}
+
+/// Reads a log's rows in order, one at a time (constant memory). A last
+/// row cut short (a run killed mid-write) ends the iteration without an
+/// error; any other malformed row is an error naming its line.
+pub fn read_rows(path: &Path) -> Result<RowReader, CsvError> {
+    let file = std::fs::File::open(path).map_err(|source| CsvError::Io {
+        file: path.to_owned(),
+        source,
+    })?;
+    let len = file.metadata().map(|m| m.len()).unwrap_or(0);
+    let mut rdr = csv::ReaderBuilder::new()
+        .flexible(true)
+        .from_reader(io::BufReader::with_capacity(1 << 16, file));
+    let headers = rdr
+        .headers()
+        .map_err(|e| CsvError::from_csv(path, &e))?
+        .clone();
+    if headers.is_empty() || headers.get(0) != Some("t_s") {
+        return Err(CsvError::Format {
+            file: path.to_owned(),
+            line: 1,
+            message: "no `t_s` first column: not a gtt log".into(),
+        });
+    }
+    Ok(RowReader {
+        path: path.to_owned(),
+        rdr,
+        headers,
+        record: csv::StringRecord::new(),
+        len,
+        done: false,
+    })
+}
+
+/// An iterator over a log's rows ([`read_rows`]).
+pub struct RowReader {
+    path: std::path::PathBuf,
+    rdr: csv::Reader<io::BufReader<std::fs::File>>,
+    headers: csv::StringRecord,
+    record: csv::StringRecord,
+    len: u64,
+    done: bool,
+}
+
+impl Iterator for RowReader {
+    type Item = Result<LogRow, CsvError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.done {
+            return None;
+        }
+        match self.rdr.read_record(&mut self.record) {
+            Ok(false) => {
+                self.done = true;
+                None
+            }
+            Ok(true) => {
+                let line = self.record.position().map_or(0, |p| p.line() as usize);
+                // The last line of a file without its final newline is a row
+                // cut short by a killed run.
+                let at_end = self.rdr.position().byte() >= self.len;
+                if self.record.len() != self.headers.len() {
+                    self.done = true;
+                    return if at_end {
+                        None
+                    } else {
+                        Some(Err(CsvError::Format {
+                            file: self.path.clone(),
+                            line,
+                            message: format!(
+                                "{} cells, the header has {}",
+                                self.record.len(),
+                                self.headers.len()
+                            ),
+                        }))
+                    };
+                }
+                match self.record.deserialize::<LogRow>(Some(&self.headers)) {
+                    Ok(row) => Some(Ok(row)),
+                    Err(_) if at_end => {
+                        self.done = true;
+                        None
+                    }
+                    Err(e) => {
+                        self.done = true;
+                        Some(Err(CsvError::from_csv(&self.path, &e)))
+                    }
+                }
+            }
+            Err(e) => {
+                self.done = true;
+                Some(Err(CsvError::from_csv(&self.path, &e)))
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn header_and_row_have_the_same_width() {
-        let mut log = CsvLog::new(Vec::new()).unwrap();
-        log.record(&LogRow {
+    fn row() -> LogRow {
+        LogRow {
             t_s: 0.1,
-            watchdog_state: "normal",
-            guard: "none".into(),
+            uav_n_m: 2.0,
+            y1_m: Some(-1.5),
+            aileron_rad: Some(0.01),
             ..Default::default()
-        })
-        .unwrap();
-        let text = String::from_utf8(log.into_inner()).unwrap();
+        }
+    }
+
+    #[test]
+    fn rows_round_trip_and_floats_stay_floats() {
+        let mut log = CsvLog::new(Vec::new()).unwrap();
+        log.record(&row()).unwrap();
+        log.record(&LogRow::default()).unwrap();
+        let text = String::from_utf8(log.into_inner().unwrap()).unwrap();
         let mut lines = text.lines();
         let header = lines.next().unwrap();
-        let row = lines.next().unwrap();
-        assert_eq!(header.split(',').count(), COLUMNS.len());
-        assert_eq!(row.split(',').count(), COLUMNS.len(), "{row}");
-        assert!(row.starts_with("0.1,0,0,"), "{row}");
+        assert_eq!(header.split(',').count(), columns().len());
+        assert!(header.starts_with("t_s,uav_n_m,uav_e_m,alt_m,"), "{header}");
+        let first = lines.next().unwrap();
+        assert!(first.starts_with("0.1,2.0,0.0,0.0,"), "{first}");
+        let second = lines.next().unwrap();
+        assert!(second.starts_with("0.0,0.0,"), "{second}");
+        let dir = std::env::temp_dir().join(format!("gtt-log-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("log.csv");
+        std::fs::write(&p, &text).unwrap();
+        let back: Vec<LogRow> = read_rows(&p).unwrap().map(Result::unwrap).collect();
+        assert_eq!(back, vec![row(), LogRow::default()]);
+        // A row cut short at the end is dropped; one in the middle is an
+        // error naming its line.
+        std::fs::write(&p, format!("{text}0.2,1.0,3")).unwrap();
+        assert_eq!(read_rows(&p).unwrap().count(), 2);
+        let mut cut: Vec<&str> = text.lines().collect();
+        cut.insert(2, "0.15,1.0");
+        std::fs::write(&p, cut.join("\n") + "\n").unwrap();
+        let err = read_rows(&p).unwrap().find_map(Result::err).unwrap();
+        assert!(err.to_string().contains("log.csv:3:"), "{err}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -1,36 +1,27 @@
-//! The run summary: convergence, error statistics after convergence, bank
-//! saturation, guards and link figures, overall and per target leg.
+//! The run summary, `summary.json`: convergence, error statistics after
+//! convergence, bank saturation, guards and link figures, overall and per
+//! target leg. Written and read back through the same types.
+//!
+//! The statistics are computed online as the run goes ([`crate::stats`]),
+//! on samples taken at `metrics.rate_hz` whatever the log rate, in memory
+//! that does not grow with the flight's length.
 
 use std::collections::BTreeMap;
+use std::path::Path;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::link::ChannelStats;
-use crate::scenario::Metrics;
-
-/// One log tick's figures, kept for the summary.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
-    /// Time, s.
-    pub t_s: f64,
-    /// y₁, m.
-    pub y1_m: f64,
-    /// ψ̃, rad.
-    pub psi_tilde_rad: f64,
-    /// Bank reference at the limit.
-    pub saturated: bool,
-    /// Target leg.
-    pub leg: usize,
-}
 
 /// Error statistics over a set of samples.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ErrorStats {
-    /// Samples (log ticks) counted.
+    /// Samples counted.
     pub samples: usize,
     /// RMS of y₁, m.
     pub y1_rms_m: f64,
-    /// 95th percentile of |y₁|, m.
+    /// 95th percentile of |y₁|, m (nearest rank; exact up to
+    /// [`crate::stats::EXACT_SAMPLES`] samples, within 0.1 % beyond).
     pub y1_p95_m: f64,
     /// Maximum |y₁|, m.
     pub y1_max_m: f64,
@@ -42,39 +33,8 @@ pub struct ErrorStats {
     pub bank_saturation_fraction: f64,
 }
 
-impl ErrorStats {
-    /// Statistics of `samples`, or `None` if there are none.
-    pub fn of<'a>(samples: impl Iterator<Item = &'a Sample>) -> Option<Self> {
-        let mut abs_y: Vec<f64> = Vec::new();
-        let (mut sy, mut sp, mut mp, mut sat) = (0.0, 0.0, 0.0_f64, 0usize);
-        for s in samples {
-            abs_y.push(s.y1_m.abs());
-            sy += s.y1_m * s.y1_m;
-            sp += s.psi_tilde_rad * s.psi_tilde_rad;
-            mp = mp.max(s.psi_tilde_rad.abs());
-            sat += usize::from(s.saturated);
-        }
-        let n = abs_y.len();
-        if n == 0 {
-            return None;
-        }
-        abs_y.sort_by(f64::total_cmp);
-        // Nearest-rank percentile.
-        let p95 = abs_y[((0.95 * n as f64).ceil() as usize).clamp(1, n) - 1];
-        Some(Self {
-            samples: n,
-            y1_rms_m: (sy / n as f64).sqrt(),
-            y1_p95_m: p95,
-            y1_max_m: abs_y[n - 1],
-            psi_tilde_rms_rad: (sp / n as f64).sqrt(),
-            psi_tilde_max_rad: mp,
-            bank_saturation_fraction: sat as f64 / n as f64,
-        })
-    }
-}
-
 /// When the run converged.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Convergence {
     /// Whether both errors stayed within bounds for `hold_s`.
     pub converged: bool,
@@ -89,7 +49,7 @@ pub struct Convergence {
 }
 
 /// Per-leg figures.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LegSummary {
     /// Leg index.
     pub leg: usize,
@@ -104,7 +64,7 @@ pub struct LegSummary {
 }
 
 /// Link figures.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct LinkSummary {
     /// Telemetry (UAV → ground).
     pub downlink: ChannelStats,
@@ -120,8 +80,18 @@ pub struct LinkSummary {
     pub lost_comm_entries: u64,
 }
 
-/// What the plots and the KML need to know of the run's frame.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+/// A surface's limits, from the model's adaptor file.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SurfaceLimits {
+    /// Travel limit, deg.
+    pub travel_deg: f64,
+    /// End of the linear range, deg.
+    pub linear_deg: f64,
+}
+
+/// What the plots, the KML and `gtt compare` need to know of the run's
+/// frame and aircraft.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Frame {
     /// Origin latitude, deg.
     pub origin_lat_deg: f64,
@@ -133,10 +103,14 @@ pub struct Frame {
     pub radius_m: f64,
     /// Bank limit, deg.
     pub bank_limit_deg: f64,
+    /// The aircraft model.
+    pub model: String,
+    /// Aileron, elevator and rudder limits, by name.
+    pub surfaces: BTreeMap<String, SurfaceLimits>,
 }
 
 /// The whole summary (`summary.json`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// Scenario name.
     pub scenario: String,
@@ -144,6 +118,8 @@ pub struct Summary {
     pub plant: String,
     /// Seed.
     pub seed: u64,
+    /// The random generator's recipe ([`crate::rng::GENERATOR`]).
+    pub generator: String,
     /// Scripted duration, s.
     pub duration_s: f64,
     /// Time actually simulated, s.
@@ -152,6 +128,12 @@ pub struct Summary {
     pub complete: bool,
     /// Why it stopped early, if it did.
     pub stop_reason: Option<String>,
+    /// The plant's step, s.
+    pub plant_step_s: f64,
+    /// Log rows per second.
+    pub log_rate_hz: f64,
+    /// Summary samples per second.
+    pub metrics_rate_hz: f64,
     /// Convergence.
     pub convergence: Convergence,
     /// Statistics after convergence (none if it never converged).
@@ -172,100 +154,51 @@ pub struct Summary {
     pub frame: Frame,
 }
 
-/// The first time both errors stay within bounds for `hold_s`.
-pub fn convergence_time(samples: &[Sample], m: &Metrics) -> Option<f64> {
-    let y_bound = m.converge_y1_m;
-    let p_bound = m.converge_psi_deg.to_radians();
-    let mut start: Option<f64> = None;
-    for s in samples {
-        let ok = s.y1_m.abs() <= y_bound && s.psi_tilde_rad.abs() <= p_bound;
-        match (ok, start) {
-            (true, None) => start = Some(s.t_s),
-            (false, _) => start = None,
-            _ => {}
-        }
-        if let Some(t0) = start
-            && s.t_s - t0 >= m.converge_hold_s
-        {
-            return Some(t0);
-        }
-    }
-    None
+/// Why a summary could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum SummaryError {
+    /// The file could not be read.
+    #[error("cannot read {}: {source}", file.display())]
+    Io {
+        /// The file.
+        file: std::path::PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// The file is not a gtt summary.
+    #[error("{}: not a gtt summary.json (written by gtt fly): {source}", file.display())]
+    Format {
+        /// The file.
+        file: std::path::PathBuf,
+        /// The underlying error (it names the line, column and field).
+        source: serde_json::Error,
+    },
 }
 
-/// Per-leg statistics, legs in order of first appearance.
-pub fn legs(samples: &[Sample], converged_at: Option<f64>) -> Vec<LegSummary> {
-    let mut order: Vec<usize> = Vec::new();
-    for s in samples {
-        if order.last() != Some(&s.leg) && !order.contains(&s.leg) {
-            order.push(s.leg);
-        }
-    }
-    order
-        .into_iter()
-        .map(|leg| {
-            let of_leg = || samples.iter().filter(move |s| s.leg == leg);
-            let start_s = of_leg().map(|s| s.t_s).fold(f64::INFINITY, f64::min);
-            let end_s = of_leg().map(|s| s.t_s).fold(f64::NEG_INFINITY, f64::max);
-            LegSummary {
-                leg,
-                start_s,
-                end_s,
-                after_convergence: converged_at
-                    .and_then(|t0| ErrorStats::of(of_leg().filter(|s| s.t_s >= t0))),
-                whole_leg: ErrorStats::of(of_leg()),
-            }
+impl Summary {
+    /// Reads a `summary.json`.
+    pub fn read(path: &Path) -> Result<Self, SummaryError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SummaryError::Io {
+            file: path.to_owned(),
+            source,
+        })?;
+        serde_json::from_str(&text).map_err(|source| SummaryError::Format {
+            file: path.to_owned(),
+            source,
         })
-        .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn sample(t: f64, y: f64, p: f64, leg: usize) -> Sample {
-        Sample {
-            t_s: t,
-            y1_m: y,
-            psi_tilde_rad: p,
-            saturated: y > 50.0,
-            leg,
-        }
     }
 
-    #[test]
-    fn stats_have_known_values() {
-        let s: Vec<Sample> = (1..=20)
-            .map(|k| sample(f64::from(k), f64::from(k), 0.1, 0))
-            .collect();
-        let st = ErrorStats::of(s.iter()).unwrap();
-        assert_eq!(st.samples, 20);
-        assert!((st.y1_p95_m - 19.0).abs() < 1e-12);
-        assert!((st.y1_max_m - 20.0).abs() < 1e-12);
-        let rms = ((1..=20).map(|k| f64::from(k * k)).sum::<f64>() / 20.0).sqrt();
-        assert!((st.y1_rms_m - rms).abs() < 1e-12);
-        assert!((st.psi_tilde_rms_rad - 0.1).abs() < 1e-12);
-        assert!(ErrorStats::of([].iter()).is_none());
+    /// The summary as JSON text (pretty, with a final newline).
+    pub fn to_json(&self) -> String {
+        // A summary holds only maps with string keys and finite or null
+        // numbers: serialization cannot fail.
+        let mut s = serde_json::to_string_pretty(self).unwrap_or_default();
+        s.push('\n');
+        s
     }
 
-    #[test]
-    fn convergence_needs_the_whole_window() {
-        let m = Metrics {
-            converge_y1_m: 5.0,
-            converge_psi_deg: 10.0,
-            converge_hold_s: 3.0,
-            settle_s: 0.0,
-        };
-        let ys = [100.0, 3.0, 2.0, 50.0, 2.0, 1.0, 1.0, 1.0, 60.0];
-        let s: Vec<Sample> = ys
-            .iter()
-            .enumerate()
-            .map(|(k, y)| sample(k as f64, *y, 0.0, k / 5))
-            .collect();
-        assert_eq!(convergence_time(&s, &m), Some(4.0));
-        let l = legs(&s, Some(4.0));
-        assert_eq!(l.len(), 2);
-        assert_eq!(l[0].after_convergence.unwrap().samples, 1);
-        assert_eq!((l[1].start_s, l[1].end_s), (5.0, 8.0));
+    /// The summary as a JSON value, for lookups by field path.
+    pub fn to_value(&self) -> serde_json::Value {
+        serde_json::to_value(self).unwrap_or(serde_json::Value::Null)
     }
 }

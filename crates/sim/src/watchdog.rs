@@ -2,13 +2,14 @@
 //! holds the last command for `hold_s`, then flies a lost-comm loiter, and
 //! returns to the ground station's commands once packets come back.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// What the autopilot is flying.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum WatchdogState {
     /// Commands arrive on time.
+    #[default]
     Normal,
     /// A packet is overdue: the last command is held.
     Hold,

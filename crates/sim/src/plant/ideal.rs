@@ -7,6 +7,7 @@ use gtt_guidance::angle::wrap_pi;
 
 use super::{AutopilotCommand, Environment, Plant, PlantError, PlantState, check_finite};
 use crate::scenario::Scenario;
+use crate::wind::WindField;
 
 /// Integration step, s.
 const STEP_S: f64 = 0.02;
@@ -31,7 +32,7 @@ impl IdealPlant {
     pub fn new(s: &Scenario) -> Self {
         let a = &s.aircraft;
         Self {
-            model: s.guidance.ground_speed,
+            model: s.guidance.factory().yardstick_ground_speed(),
             gravity: gtt_guidance::law::STANDARD_GRAVITY_MPS2,
             t_s: 0.0,
             n: a.north_m,
@@ -43,7 +44,7 @@ impl IdealPlant {
                 airspeed_mps: a.airspeed_mps,
                 altitude_m: a.altitude_m,
             },
-            wind: [0.0; 3],
+            wind: WindField::new(&s.wind).at(0.0),
         }
     }
 
@@ -65,6 +66,7 @@ impl Plant for IdealPlant {
     }
 
     fn state(&self) -> PlantState {
+        let v = self.ground_speed(self.course);
         PlantState {
             n_m: self.n,
             e_m: self.e,
@@ -72,9 +74,14 @@ impl Plant for IdealPlant {
             course_rad: self.course,
             heading_rad: self.course,
             airspeed_mps: self.cmd.airspeed_mps,
-            ground_speed_mps: self.ground_speed(self.course),
+            ground_speed_mps: v,
             bank_rad: self.cmd.bank_rad,
-            wind_est_ne_mps: [self.wind[0], self.wind[1]],
+            // The seed's kinematics have no heading: the air data are
+            // whatever makes the onboard estimate the true wind.
+            air_velocity_ne_mps: [
+                v * self.course.cos() - self.wind[0],
+                v * self.course.sin() - self.wind[1],
+            ],
             surfaces: None,
         }
     }

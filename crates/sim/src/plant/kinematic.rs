@@ -7,6 +7,7 @@ use gtt_guidance::angle::wrap_pi;
 
 use super::{AutopilotCommand, Environment, Plant, PlantError, PlantState, check_finite};
 use crate::scenario::Scenario;
+use crate::wind::WindField;
 
 /// Integration step, s.
 const STEP_S: f64 = 0.02;
@@ -41,7 +42,7 @@ struct X {
 
 impl KinematicPlant {
     /// Starts at the script's initial state, wings level, at the commanded
-    /// airspeed.
+    /// airspeed, in the script's wind at t = 0.
     pub fn new(s: &Scenario) -> Self {
         let a = &s.aircraft;
         Self {
@@ -61,7 +62,7 @@ impl KinematicPlant {
                 airspeed_mps: a.airspeed_mps,
                 altitude_m: a.altitude_m,
             },
-            wind: [0.0; 3],
+            wind: WindField::new(&s.wind).at(0.0),
         }
     }
 
@@ -115,7 +116,10 @@ impl Plant for KinematicPlant {
             airspeed_mps: self.airspeed,
             ground_speed_mps: vn.hypot(ve),
             bank_rad: self.bank,
-            wind_est_ne_mps: [self.wind[0], self.wind[1]],
+            air_velocity_ne_mps: [
+                self.airspeed * self.heading.cos(),
+                self.airspeed * self.heading.sin(),
+            ],
             surfaces: None,
         }
     }

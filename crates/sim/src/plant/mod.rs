@@ -1,6 +1,10 @@
 //! The plant: whatever turns bank, airspeed and altitude references into a
 //! flight. The runner drives every plant through [`Plant`]; a plant never
 //! sees the law.
+//!
+//! Plants are registered by name ([`PlantEntry`]): this crate provides
+//! [`IDEAL`] and [`KINEMATIC`], `gtt-jsbsim` the 6-DOF one, and the `gtt`
+//! binary lists them in one place.
 
 mod ideal;
 mod kinematic;
@@ -8,7 +12,7 @@ mod kinematic;
 pub use ideal::IdealPlant;
 pub use kinematic::KinematicPlant;
 
-use crate::scenario::{PlantKind, Scenario};
+use crate::scenario::Scenario;
 use crate::wind::WindNed;
 
 /// References for the inner loop.
@@ -35,7 +39,8 @@ pub struct Surfaces {
     pub throttle: f64,
 }
 
-/// The aircraft's state as sensors report it (truth, for these plants).
+/// The aircraft's state as its sensors report it (truth, for these
+/// plants).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PlantState {
     /// North, m.
@@ -44,20 +49,32 @@ pub struct PlantState {
     pub e_m: f64,
     /// Altitude above the origin's ground, m.
     pub alt_m: f64,
-    /// Course over ground, rad.
+    /// Course over ground, rad, in (−π, π].
     pub course_rad: f64,
-    /// Heading (air-relative direction of the nose), rad.
+    /// Heading (air-relative direction of the nose), rad, in (−π, π].
     pub heading_rad: f64,
-    /// Airspeed, m/s.
+    /// Airspeed as the autopilot holds it, m/s.
     pub airspeed_mps: f64,
     /// Ground speed (horizontal), m/s.
     pub ground_speed_mps: f64,
     /// Bank, rad.
     pub bank_rad: f64,
-    /// The onboard wind estimate, north and east, m/s.
-    pub wind_est_ne_mps: [f64; 2],
+    /// The air-relative velocity the onboard air data give (heading and
+    /// true airspeed), north and east, m/s: the onboard wind estimator
+    /// subtracts it from the ground velocity.
+    pub air_velocity_ne_mps: [f64; 2],
     /// Surfaces, if the plant models them.
     pub surfaces: Option<Surfaces>,
+}
+
+impl PlantState {
+    /// The ground velocity, north and east, m/s.
+    pub fn ground_velocity_ne_mps(&self) -> [f64; 2] {
+        [
+            self.ground_speed_mps * self.course_rad.cos(),
+            self.ground_speed_mps * self.course_rad.sin(),
+        ]
+    }
 }
 
 /// The wind the plant flies in over the next advance.
@@ -68,7 +85,7 @@ pub struct Environment {
 }
 
 /// Why a plant failed.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
 pub enum PlantError {
     /// The simulation diverged or crashed.
     #[error("the {plant} plant failed at t = {t_s:.3} s: {reason}")]
@@ -80,12 +97,22 @@ pub enum PlantError {
         /// What happened, with the state.
         reason: String,
     },
-    /// The requested plant is not available in this build.
-    #[error("{0}")]
-    Unavailable(String),
+    /// The plant could not be started.
+    #[error("starting the {plant} plant: {source}")]
+    Start {
+        /// Plant name.
+        plant: &'static str,
+        /// Why.
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
 }
 
 /// A simulated aircraft with its inner loop.
+///
+/// Contract: advancing `n` steps and then `m` is the same as advancing
+/// `n + m` in one call (same references and environment). The runner
+/// splits advances wherever an observer samples the state, and relies on
+/// this for an observer never to change the flight.
 pub trait Plant {
     /// Short name (`"ideal"`, `"kinematic"`, `"jsbsim"`).
     fn name(&self) -> &'static str;
@@ -100,18 +127,35 @@ pub trait Plant {
     fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError>;
 }
 
-/// Builds a kinematic plant (`ideal` or `kinematic`) for a scenario. The
-/// `jsbsim` plant lives in its own crate; asking for it here is an error.
-pub fn build_kinematic(kind: PlantKind, scenario: &Scenario) -> Result<Box<dyn Plant>, PlantError> {
-    match kind {
-        PlantKind::Ideal => Ok(Box::new(IdealPlant::new(scenario))),
-        PlantKind::Kinematic => Ok(Box::new(KinematicPlant::new(scenario))),
-        PlantKind::Jsbsim => Err(PlantError::Unavailable(
-            "the jsbsim plant is not built into this module: use the gtt binary's `--plant jsbsim`"
-                .into(),
-        )),
-    }
+/// A plant a script can name (`plant = "kinematic"`), for the registry in
+/// the `gtt` binary.
+#[derive(Clone, Copy)]
+pub struct PlantEntry {
+    /// The name scripts and `--plant` use.
+    pub name: &'static str,
+    /// One line for `--help`.
+    pub about: &'static str,
+    /// Whether it models `[wind.turbulence]`.
+    pub turbulence: bool,
+    /// Starts the plant at the script's initial state.
+    pub build: fn(&Scenario) -> Result<Box<dyn Plant>, PlantError>,
 }
+
+/// The seed's own kinematics.
+pub const IDEAL: PlantEntry = PlantEntry {
+    name: "ideal",
+    about: "the seed's kinematics (instant bank, the law's ground-speed model): for proofs",
+    turbulence: false,
+    build: |s| Ok(Box::new(IdealPlant::new(s))),
+};
+
+/// The kinematic plant.
+pub const KINEMATIC: PlantEntry = PlantEntry {
+    name: "kinematic",
+    about: "wind triangle, coordinated turn, first-order bank and airspeed: fast, for sweeps",
+    turbulence: false,
+    build: |s| Ok(Box::new(KinematicPlant::new(s))),
+};
 
 /// A finite-state check shared by the plants.
 pub(crate) fn check_finite(

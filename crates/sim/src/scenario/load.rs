@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use super::Scenario;
 use super::locate::Locator;
 use super::validate::validate;
+use crate::adaptor::Vehicle;
 
 /// One problem in a script, at a place in it.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -84,27 +85,50 @@ pub fn load(path: &Path) -> Result<Scenario, LoadError> {
 
 /// Deserializes TOML text into any serde type, every error located: file,
 /// line, column and the dotted field path. For scripts and for the other
-/// TOML files gtt reads (fidelity suites, tolerance files).
+/// TOML files gtt reads (fidelity suites, tolerance files, adaptors).
 pub fn parse_located<T: serde::de::DeserializeOwned>(
     text: &str,
     file: &Path,
 ) -> Result<T, LoadError> {
     let locator = Locator::new(text);
     toml::from_str(text).map_err(|e| {
-        let offset = e.span().map_or(0, |s| s.start);
-        let message = e.message().trim().to_owned();
+        let mut offset = e.span().map_or(0, |s| s.start);
+        let mut message = e.message().trim().to_owned();
         let mut field = locator.path_at(offset).unwrap_or_default();
-        // "missing field `x`" points at the enclosing table: name the
-        // field itself.
-        if let Some(name) = message
-            .strip_prefix("missing field `")
-            .and_then(|r| r.split('`').next())
-        {
-            field = if field.is_empty() {
+        let join = |field: &str, name: &str| {
+            if field.is_empty() {
                 name.to_owned()
             } else {
                 format!("{field}.{name}")
-            };
+            }
+        };
+        // A custom deserializer reports a nested field as "at `a.b`: …"
+        // (its span is the enclosing table's).
+        if let Some((inner, rest)) = message
+            .strip_prefix("at `")
+            .and_then(|r| r.split_once("`: "))
+        {
+            field = join(&field, inner);
+            message = rest.to_owned();
+            if let Some(span) = locator.span_of(&field) {
+                offset = span.start;
+            }
+        }
+        // "missing field `x`" points at the enclosing table, and so may
+        // "unknown field `x`" from a buffered table: name the field itself.
+        for prefix in ["missing field `", "unknown field `"] {
+            if let Some(name) = message
+                .strip_prefix(prefix)
+                .and_then(|r| r.split('`').next())
+                && !field.ends_with(name)
+            {
+                field = join(&field, name);
+                if prefix.starts_with("unknown")
+                    && let Some(span) = locator.span_of(&field)
+                {
+                    offset = span.start;
+                }
+            }
         }
         let (line, column) = locator.line_col(offset);
         LoadError::Invalid {
@@ -118,6 +142,14 @@ pub fn parse_located<T: serde::de::DeserializeOwned>(
             }],
         }
     })
+}
+
+/// A located error for one field of a file already read (for checks made
+/// after loading, such as a log rate against the plant's step): reads the
+/// file again to find the field.
+pub fn locate_field(file: &Path, field: &str, message: impl Into<String>) -> LoadError {
+    let text = std::fs::read_to_string(file).unwrap_or_default();
+    locate_issues(&text, file, vec![(field.to_owned(), message.into())])
 }
 
 /// Locates validation issues (field path, message) in `text`.
@@ -161,9 +193,27 @@ pub fn parse_str(text: &str, file: &Path) -> Result<Scenario, LoadError> {
         }
     }
     let issues = validate(&scenario);
-    if issues.is_empty() {
-        Ok(scenario)
-    } else {
-        Err(locate_issues(text, file, issues))
+    if !issues.is_empty() {
+        return Err(locate_issues(text, file, issues));
     }
+    scenario.vehicle = Some(Vehicle::resolve(&scenario.aircraft.model).map_err(|e| {
+        // The adaptor's own errors name its file; say which script asked.
+        match e {
+            LoadError::Io { file: adaptor, .. } => locate_issues(
+                text,
+                file,
+                vec![(
+                    "aircraft.model".to_owned(),
+                    format!(
+                        "{:?}: no model adaptor {} (a model folder under {} with its gtt.toml)",
+                        scenario.aircraft.model,
+                        adaptor.display(),
+                        crate::paths::aircraft_dir().display()
+                    ),
+                )],
+            ),
+            other => other,
+        }
+    })?);
+    Ok(scenario)
 }

@@ -5,31 +5,7 @@ use std::ops::Range;
 
 use toml_edit::{Document, Item};
 
-/// One step of a field path.
-#[derive(Debug, Clone, PartialEq, Eq)]
-enum Seg<'p> {
-    Key(&'p str),
-    Index(usize),
-}
-
-fn segments(path: &str) -> Vec<Seg<'_>> {
-    let mut out = Vec::new();
-    for part in path.split('.') {
-        let (key, rest) = match part.find('[') {
-            Some(i) => (&part[..i], &part[i..]),
-            None => (part, ""),
-        };
-        if !key.is_empty() {
-            out.push(Seg::Key(key));
-        }
-        for idx in rest.split('[').filter(|s| !s.is_empty()) {
-            if let Ok(i) = idx.trim_end_matches(']').parse() {
-                out.push(Seg::Index(i));
-            }
-        }
-    }
-    out
-}
+use crate::field_path::{FieldPath, Segment as Seg};
 
 /// The script's text with its TOML structure, when it parses.
 pub(crate) struct Locator<'a> {
@@ -58,11 +34,14 @@ impl<'a> Locator<'a> {
     /// table present in the file (a defaulted field is not in the file).
     pub(crate) fn span_of(&self, path: &str) -> Option<Range<usize>> {
         let doc = self.doc.as_ref()?;
+        let path = FieldPath::parse(path).ok()?;
         let mut item: &Item = doc.as_item();
         let mut best: Option<Range<usize>> = None;
-        for seg in segments(path) {
+        let segs = path.segments();
+        for (n, seg) in segs.iter().enumerate() {
             let next = match seg {
                 Seg::Key(k) => {
+                    let k = k.as_str();
                     let Some(t) = item.as_table_like() else { break };
                     let Some((key, value)) = t.get_key_value(k) else {
                         break;
@@ -71,16 +50,16 @@ impl<'a> Locator<'a> {
                     value
                 }
                 Seg::Index(i) => match item {
-                    Item::ArrayOfTables(a) => match a.get(i) {
+                    Item::ArrayOfTables(a) => match a.get(*i) {
                         Some(t) => {
                             best = t.span().or(best);
                             // Tables inside an array have no Item wrapper:
                             // descend through their entries by hand.
-                            return self.span_in_table(t, path, best);
+                            return Self::span_in_table(t, &segs[n + 1..], best);
                         }
                         None => break,
                     },
-                    Item::Value(v) => match v.as_array().and_then(|a| a.get(i)) {
+                    Item::Value(v) => match v.as_array().and_then(|a| a.get(*i)) {
                         Some(v) => {
                             best = v.span().or(best);
                             break;
@@ -99,23 +78,15 @@ impl<'a> Locator<'a> {
     }
 
     /// Continues [`span_of`](Self::span_of) inside an element of an array of
-    /// tables: the remaining path after the element's index.
+    /// tables with the path's remaining segments.
     fn span_in_table(
-        &self,
         table: &toml_edit::Table,
-        path: &str,
+        rest: &[Seg],
         best: Option<Range<usize>>,
     ) -> Option<Range<usize>> {
-        // The remainder is the part after the first `]`.
-        let rest = path
-            .split_once(']')
-            .map(|(_, r)| r.trim_start_matches('.'))?;
-        if rest.is_empty() {
-            return best;
-        }
         let mut best = best;
         let mut current: &dyn toml_edit::TableLike = table;
-        for seg in segments(rest) {
+        for seg in rest {
             let Seg::Key(k) = seg else { break };
             let Some((key, value)) = current.get_key_value(k) else {
                 break;

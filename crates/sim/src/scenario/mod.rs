@@ -6,46 +6,26 @@
 //! rejected, and every error names the file, line, column, field and the
 //! accepted range ([`load`]).
 
+mod guidance;
 mod load;
 mod locate;
-mod validate;
+pub(crate) mod validate;
 
 use std::path::PathBuf;
 
-use gtt_guidance::{Direction, GroundSpeedModel, TurnConversion};
-use serde::{Deserialize, Serialize};
+use gtt_guidance::Direction;
+use serde::Deserialize;
 
-pub use load::{LoadError, ScriptError, load, locate_issues, parse_located, parse_str};
+pub use guidance::Guidance;
+pub use load::{
+    LoadError, ScriptError, load, locate_field, locate_issues, parse_located, parse_str,
+};
+pub use validate::Issues;
 
-/// Which plant flies the script.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PlantKind {
-    /// The seed's own kinematics: ψ̇ = g tan φ_cmd / U₀, V_t from the law's
-    /// ground-speed model. For proofs.
-    Ideal,
-    /// Wind triangle, coordinated turn, first-order bank and airspeed
-    /// response. Fast, for sweeps.
-    Kinematic,
-    /// The 6-DOF JSBSim model of `aircraft/` with its FCS autopilot (the
-    /// default).
-    #[default]
-    Jsbsim,
-}
-
-impl PlantKind {
-    /// `"ideal"`, `"kinematic"` or `"jsbsim"`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            PlantKind::Ideal => "ideal",
-            PlantKind::Kinematic => "kinematic",
-            PlantKind::Jsbsim => "jsbsim",
-        }
-    }
-}
+use crate::adaptor::Vehicle;
 
 /// A whole flight script.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// Short name, used in reports (defaults to the file's stem).
@@ -60,12 +40,17 @@ pub struct Scenario {
     /// log, byte for byte.
     #[serde(default)]
     pub seed: u64,
-    /// Log rows per second, in (0, 1000]; default 10.
+    /// Log rows per second, in (0, 1000]; default 10. The plant's step
+    /// rate must be a whole multiple of it (so that every row falls on a
+    /// plant step): on a 120 Hz model 5, 10, 20, 40, 60 and 120 Hz are
+    /// allowed, 50 Hz is not. Logging never changes the flight.
     #[serde(default = "defaults::log_rate_hz")]
     pub log_rate_hz: f64,
-    /// Plant; default `jsbsim`. `gtt fly --plant` overrides it.
+    /// Plant: the name of a registered plant (`gtt fly --help` lists them);
+    /// absent, the registry's default (`jsbsim`). `gtt fly --plant`
+    /// overrides it.
     #[serde(default)]
-    pub plant: PlantKind,
+    pub plant: Option<String>,
     /// Geodetic origin of the local NED frame (the ground station).
     #[serde(default)]
     pub origin: Origin,
@@ -84,10 +69,15 @@ pub struct Scenario {
     /// How the summary judges convergence.
     #[serde(default)]
     pub metrics: Metrics,
+    /// The aircraft model resolved from `aircraft.model`: its folder and
+    /// its adaptor file (`aircraft/<model>/gtt.toml`). Filled by [`load`]
+    /// and [`parse_str`], not read from the script.
+    #[serde(skip)]
+    pub vehicle: Option<Vehicle>,
 }
 
 /// Geodetic origin of the local frame.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Origin {
     /// Latitude, deg, in [−89, 89].
@@ -112,7 +102,7 @@ impl Default for Origin {
 
 /// The UAV: model, initial state, commanded airspeed and altitude, and the
 /// kinematic plants' response constants.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Aircraft {
     /// JSBSim model under `aircraft/` (the `jsbsim` plant only); default
@@ -148,7 +138,7 @@ pub struct Aircraft {
 
 /// Steady wind plus gust steps. Directions are meteorological: the
 /// direction the wind blows *from*, deg from North toward East.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Wind {
     /// Steady wind speed, m/s, in [0, 40].
@@ -168,7 +158,7 @@ pub struct Wind {
 /// MIL-F-8785C turbulence as JSBSim models it. Below 1000 ft the intensity
 /// follows the wind at 20 ft (light, moderate and severe are 15, 30 and
 /// 45 kt: 7.7, 15.4 and 23.2 m/s); above 2000 ft the severity index does.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TurbulenceSpec {
     /// Probability-of-exceedance index, 0–7 (3 light, 4 moderate, 6
@@ -183,7 +173,7 @@ pub struct TurbulenceSpec {
 
 /// A step change of wind added from `start_s` for `duration_s` (or to the
 /// end of the run).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Gust {
     /// When the step starts, s, ≥ 0.
@@ -202,7 +192,7 @@ pub struct Gust {
 
 /// The ground target: start, motion (exactly one of `leg`, `waypoint`,
 /// `track_csv`), GPS and estimator.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Target {
     /// Start north position, m (ignored by `track_csv`).
@@ -250,7 +240,7 @@ pub struct Target {
 }
 
 /// Which way a leg's turn goes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TurnSense {
     /// The smaller of the two turns.
@@ -264,7 +254,7 @@ pub enum TurnSense {
 
 /// One leg: turn to `course_deg` and change to `speed_mps` at the target's
 /// finite rates, then hold; `duration_s` counts from the leg's start.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Leg {
     /// Course of the leg, deg.
@@ -279,7 +269,7 @@ pub struct Leg {
 }
 
 /// A waypoint and the speed to drive toward it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Waypoint {
     /// North, m.
@@ -291,7 +281,7 @@ pub struct Waypoint {
 }
 
 /// The target's GPS fixes as they reach the ground station.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Gps {
     /// Fix rate, Hz, in (0, 100]; default 1.
@@ -316,7 +306,7 @@ impl Default for Gps {
 }
 
 /// Which estimate of the target the law gets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum EstimatorKind {
     /// The true target state at the law's evaluation time.
@@ -328,7 +318,7 @@ pub enum EstimatorKind {
 }
 
 /// The target estimator.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Estimator {
     /// `kalman` (default) or `truth`.
@@ -352,7 +342,7 @@ impl Default for Estimator {
 
 /// The telemetry link (down: UAV state to the ground station; up: commands
 /// to the UAV) and the onboard watchdog.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Link {
     /// Telemetry and command rate, Hz, in (0, 50]; default 1 (the seed's).
@@ -406,7 +396,7 @@ impl Default for Link {
 }
 
 /// Loss model of one link direction.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum LossModel {
     /// No loss.
@@ -423,7 +413,7 @@ pub enum LossModel {
 /// Gilbert–Elliott is π_B·loss_bad + (1 − π_B)·loss_good with
 /// π_B = p_good_to_bad/(p_good_to_bad + p_bad_to_good); its mean burst
 /// length in the bad state is 1/p_bad_to_good packets.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Loss {
     /// `none` (default), `independent` or `gilbert-elliott`.
@@ -464,7 +454,7 @@ impl Default for Loss {
 }
 
 /// A window in which the link carries nothing.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Outage {
     /// Start, s, ≥ 0.
@@ -474,7 +464,7 @@ pub struct Outage {
 }
 
 /// The onboard lost-comm loiter.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LostComm {
     /// Loiter centre north, m; default 0 (the ground station).
@@ -502,72 +492,9 @@ impl Default for LostComm {
     }
 }
 
-/// The tracking law.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum LawKind {
-    /// The seed's moving-path-following law (Eq. 43).
-    #[default]
-    MovingPath,
-    /// The Lyapunov guidance vector field (Frew, Lawrence and Morris 2008)
-    /// with target-velocity feed-forward.
-    Lgvf,
-    /// Beard and McLain's orbit follower, re-centred on the target.
-    Orbit,
-}
-
-impl LawKind {
-    /// `"moving-path"`, `"lgvf"` or `"orbit"`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            LawKind::MovingPath => "moving-path",
-            LawKind::Lgvf => "lgvf",
-            LawKind::Orbit => "orbit",
-        }
-    }
-}
-
-/// The tracking law and its gains.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Guidance {
-    /// Law; default `moving-path`.
-    #[serde(default)]
-    pub law: LawKind,
-    /// Circle radius, m, in [20, 5000].
-    pub radius_m: f64,
-    /// Orbit direction; default `cw`.
-    #[serde(default = "defaults::cw")]
-    pub direction: Direction,
-    /// g₁, 1/s, in (0, 10]; default 0.25 (see the guidance crate's docs).
-    #[serde(default = "defaults::g1")]
-    pub g1: f64,
-    /// g₂, 1/m², in (0, 1]; default 3e-5.
-    #[serde(default = "defaults::g2")]
-    pub g2: f64,
-    /// Bank limit, deg, in (0, 60]; default 25 (the seed's).
-    #[serde(default = "defaults::bank_limit_deg")]
-    pub bank_limit_deg: f64,
-    /// `seed` (V_t = U₀ + W_t, default) or `wind-triangle`.
-    #[serde(default)]
-    pub ground_speed: GroundSpeedModel,
-    /// Course rate to bank: `seed` (Eq. 46 on the course rate, default) or
-    /// `heading-rate` (the heading rate that achieves the course rate in
-    /// wind).
-    #[serde(default)]
-    pub turn: TurnConversion,
-    /// `lgvf` and `orbit`: course-error gain, 1/s, in (0, 5]; default 0.25
-    /// (lgvf, the seed law's g₁) or 0.3 (orbit).
-    #[serde(default)]
-    pub k_course_rps: Option<f64>,
-    /// `orbit`: transition gain k_orbit, in (0, 20]; default 2.
-    #[serde(default)]
-    pub k_orbit: Option<f64>,
-}
-
 /// Convergence criteria of the summary: converged from the first time both
 /// |y₁| and |ψ̃| stay within bounds for `hold_s`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Metrics {
     /// |y₁| bound, m, > 0; default 10.
@@ -584,6 +511,12 @@ pub struct Metrics {
     /// it is the same for every run.
     #[serde(default = "defaults::settle_s")]
     pub settle_s: f64,
+    /// How often the summary samples y₁ and ψ̃, Hz, in (0, 1000]; default
+    /// 10. Like `log_rate_hz` it must divide the plant's step rate, and it
+    /// is independent of the log: the summary is the same whatever the log
+    /// rate.
+    #[serde(default = "defaults::metrics_rate_hz")]
+    pub rate_hz: f64,
 }
 
 impl Default for Metrics {
@@ -593,6 +526,7 @@ impl Default for Metrics {
             converge_psi_deg: defaults::converge_psi_deg(),
             converge_hold_s: defaults::converge_hold_s(),
             settle_s: defaults::settle_s(),
+            rate_hz: defaults::metrics_rate_hz(),
         }
     }
 }
@@ -602,11 +536,24 @@ impl Scenario {
     pub fn display_name(&self) -> &str {
         self.name.as_deref().unwrap_or("scenario")
     }
+
+    /// The resolved aircraft model. Every scenario made by [`load`] or
+    /// [`parse_str`] has one.
+    ///
+    /// # Panics
+    ///
+    /// On a scenario built by hand without one: a programming error.
+    #[allow(clippy::expect_used)]
+    pub fn vehicle(&self) -> &Vehicle {
+        self.vehicle
+            .as_ref()
+            .expect("scenarios are built by scenario::load or parse_str, which resolve the model")
+    }
 }
 
 /// Default values, one function each so serde can call them.
-mod defaults {
-    use gtt_guidance::{Direction, MovingPathParams};
+pub(crate) mod defaults {
+    use gtt_guidance::Direction;
 
     pub fn log_rate_hz() -> f64 {
         10.0
@@ -656,12 +603,6 @@ mod defaults {
     pub fn cw() -> Direction {
         Direction::Cw
     }
-    pub fn g1() -> f64 {
-        MovingPathParams::DEFAULT_G1
-    }
-    pub fn g2() -> f64 {
-        MovingPathParams::DEFAULT_G2
-    }
     pub fn bank_limit_deg() -> f64 {
         25.0
     }
@@ -676,5 +617,8 @@ mod defaults {
     }
     pub fn settle_s() -> f64 {
         150.0
+    }
+    pub fn metrics_rate_hz() -> f64 {
+        10.0
     }
 }

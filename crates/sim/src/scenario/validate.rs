@@ -5,21 +5,51 @@ use super::{LossModel, Scenario};
 
 /// An interval end.
 #[derive(Clone, Copy)]
-enum End {
+pub enum End {
+    /// Excluded.
     Open(f64),
+    /// Included.
     Closed(f64),
+    /// No bound.
     None,
 }
 
-struct Issues(Vec<(String, String)>);
+/// Problems found, each a field path and a message; [`locate_issues`]
+/// turns them into located errors.
+///
+/// [`locate_issues`]: super::locate_issues
+#[derive(Debug, Default)]
+pub struct Issues {
+    found: Vec<(String, String)>,
+    prefix: String,
+}
 
 impl Issues {
-    fn push(&mut self, path: impl Into<String>, message: impl Into<String>) {
-        self.0.push((path.into(), message.into()));
+    /// Records a problem at `path` (relative to the current prefix).
+    pub fn push(&mut self, path: impl Into<String>, message: impl Into<String>) {
+        let path = path.into();
+        let full = match (self.prefix.is_empty(), path.is_empty()) {
+            (true, _) => path,
+            (false, true) => self.prefix.clone(),
+            (false, false) => format!("{}.{path}", self.prefix),
+        };
+        self.found.push((full, message.into()));
+    }
+
+    /// Runs `f` with paths relative to `prefix` (`"guidance"`).
+    pub fn within(&mut self, prefix: &str, f: impl FnOnce(&mut Self)) {
+        let scoped = if self.prefix.is_empty() {
+            prefix.to_owned()
+        } else {
+            format!("{}.{prefix}", self.prefix)
+        };
+        let saved = std::mem::replace(&mut self.prefix, scoped);
+        f(self);
+        self.prefix = saved;
     }
 
     /// Checks that `v` is finite and within (lo, hi) with the given ends.
-    fn range(&mut self, path: impl Into<String>, v: f64, lo: End, hi: End, unit: &str) {
+    pub fn range(&mut self, path: impl Into<String>, v: f64, lo: End, hi: End, unit: &str) {
         let path = path.into();
         if !v.is_finite() {
             self.push(path, format!("must be a finite number, got {v}"));
@@ -55,7 +85,8 @@ impl Issues {
         }
     }
 
-    fn finite(&mut self, path: impl Into<String>, v: f64) {
+    /// Checks that `v` is finite.
+    pub fn finite(&mut self, path: impl Into<String>, v: f64) {
         self.range(path, v, End::None, End::None, "");
     }
 
@@ -64,20 +95,40 @@ impl Issues {
             self.range(path, v, lo, End::Closed(1.0), "");
         }
     }
+
+    /// Checks a JSBSim property name: non-empty, no spaces.
+    pub fn property(&mut self, path: impl Into<String>, name: &str) {
+        if name.is_empty() || name.chars().any(char::is_whitespace) {
+            self.push(
+                path,
+                format!("{name:?}: must be a JSBSim property name (`fcs/elevator-pos-rad`)"),
+            );
+        }
+    }
+
+    /// Whether nothing was found.
+    pub fn is_empty(&self) -> bool {
+        self.found.is_empty()
+    }
+
+    /// The problems, as (field path, message).
+    pub fn into_inner(self) -> Vec<(String, String)> {
+        self.found
+    }
 }
 
 use End::{Closed, None as Unbounded, Open};
 
 /// Every problem found in `s`, as (field path, message).
 pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
-    let mut v = Issues(Vec::new());
+    let mut v = Issues::default();
     v.range("duration_s", s.duration_s, Open(0.0), Closed(86_400.0), "s");
     v.range(
         "log_rate_hz",
         s.log_rate_hz,
         Open(0.0),
         Closed(1000.0),
-        "Hz",
+        "Hz (and dividing the plant's step rate)",
     );
 
     v.range(
@@ -464,8 +515,6 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         Closed(5000.0),
         "m",
     );
-    v.range("guidance.g1", g.g1, Open(0.0), Closed(10.0), "1/s");
-    v.range("guidance.g2", g.g2, Open(0.0), Closed(1.0), "1/m²");
     v.range(
         "guidance.bank_limit_deg",
         g.bank_limit_deg,
@@ -473,12 +522,7 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         Closed(60.0),
         "deg",
     );
-    if let Some(k) = g.k_course_rps {
-        v.range("guidance.k_course_rps", k, Open(0.0), Closed(5.0), "1/s");
-    }
-    if let Some(k) = g.k_orbit {
-        v.range("guidance.k_orbit", k, Open(0.0), Closed(20.0), "");
-    }
+    v.within("guidance", |v| g.factory().check(v));
 
     let m = &s.metrics;
     v.range(
@@ -503,5 +547,12 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         "s",
     );
     v.range("metrics.settle_s", m.settle_s, Closed(0.0), Unbounded, "s");
-    v.0
+    v.range(
+        "metrics.rate_hz",
+        m.rate_hz,
+        Open(0.0),
+        Closed(1000.0),
+        "Hz (and dividing the plant's step rate)",
+    );
+    v.into_inner()
 }

@@ -1,0 +1,52 @@
+//! Every plant a script can name, registered in one place: one line each.
+//! The first is the default.
+
+use gtt_sim::plant::PlantEntry;
+
+/// The registry.
+pub const PLANTS: [PlantEntry; 3] = [
+    gtt_jsbsim::plant::PLANT,
+    gtt_sim::plant::KINEMATIC,
+    gtt_sim::plant::IDEAL,
+];
+
+/// The registered names, in registry order.
+pub fn names() -> Vec<&'static str> {
+    PLANTS.iter().map(|p| p.name).collect()
+}
+
+/// The plant called `name`, or what to say: the names there are and the
+/// nearest one.
+pub fn find(name: &str) -> Result<&'static PlantEntry, String> {
+    PLANTS.iter().find(|p| p.name == name).ok_or_else(|| {
+        let nearest = PLANTS
+            .iter()
+            .map(|p| (strsim::jaro_winkler(name, p.name), p.name))
+            .filter(|(score, _)| *score > 0.7)
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, n)| format!(" (did you mean {n:?}?)"))
+            .unwrap_or_default();
+        format!(
+            "{name:?} is not a plant{nearest}; the plants are {}",
+            names().join(", ")
+        )
+    })
+}
+
+/// The plant a script flies: `--plant`, else the script's `plant`, else the
+/// default.
+pub fn chosen(flag: Option<&str>, script: Option<&str>) -> Result<&'static PlantEntry, String> {
+    match flag.or(script) {
+        Some(n) => find(n),
+        None => Ok(&PLANTS[0]),
+    }
+}
+
+/// `--help` text listing the plants.
+pub fn help() -> String {
+    PLANTS
+        .iter()
+        .map(|p| format!("  {:<10} {}", p.name, p.about))
+        .collect::<Vec<_>>()
+        .join("\n")
+}

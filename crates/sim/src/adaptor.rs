@@ -1,0 +1,347 @@
+//! A model's adaptor file, `aircraft/<model>/gtt.toml`: everything gtt must
+//! know about an aircraft that is not in the JSBSim model itself — the
+//! names of its autopilot's reference properties, the surfaces to log and
+//! their travel and linear range, how to start it, and the onboard
+//! computer's rate. No aircraft numbers live in Rust code: they live here,
+//! beside the model, where a user edits them.
+//!
+//! ```toml
+//! [autopilot]                # the reference properties (DESIGN §5)
+//! bank_cmd = "ap/bank-cmd-rad"
+//! airspeed_cmd = "ap/airspeed-cmd-mps"
+//! altitude_cmd = "ap/altitude-cmd-m"
+//! engage = "ap/engage"
+//!
+//! [surfaces]                 # logged, and judged by `gtt compare`
+//! aileron = { property = "fcs/left-aileron-pos-rad", travel_deg = 20, linear_deg = 15 }
+//! elevator = { property = "fcs/elevator-pos-rad", travel_deg = 26, linear_deg = 15 }
+//! rudder = { property = "fcs/rudder-pos-rad", travel_deg = 20, linear_deg = 15 }
+//! throttle = { property = "fcs/throttle-pos-norm" }
+//!
+//! [start]
+//! trim = "longitudinal"
+//! spin_up_throttle = 0.4
+//!
+//! [onboard]
+//! rate_hz = 10
+//! wind_estimate_tau_s = 5
+//! ```
+//!
+//! Property names carry their unit in their suffix (`-rad`, `-deg`, `-ft`,
+//! `-kts`, `-mps`, `-norm`); the bridge converts to SI.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::scenario::validate::{End, Issues};
+use crate::scenario::{LoadError, locate_issues, parse_located};
+
+/// The file name of an adaptor, in the model's folder.
+pub const FILE_NAME: &str = "gtt.toml";
+
+/// A model's adaptor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Adaptor {
+    /// The autopilot's reference properties.
+    pub autopilot: AutopilotProperties,
+    /// The surfaces and the throttle.
+    pub surfaces: SurfaceSet,
+    /// How gtt starts the model in flight.
+    pub start: Start,
+    /// The onboard computer (watchdog, lost-comm loiter, wind estimator).
+    pub onboard: Onboard,
+}
+
+/// The property names of the reference contract.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AutopilotProperties {
+    /// Bank reference.
+    pub bank_cmd: String,
+    /// Indicated airspeed reference.
+    pub airspeed_cmd: String,
+    /// Altitude reference above the origin's ground.
+    pub altitude_cmd: String,
+    /// 1: the autopilot flies the aircraft.
+    pub engage: String,
+}
+
+/// One control surface.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceSpec {
+    /// Its position property.
+    pub property: String,
+    /// Travel limit |δ|, deg, in (0, 90].
+    pub travel_deg: f64,
+    /// Where its aerodynamic effect stops being linear, deg, in (0,
+    /// travel]: a plain flap's is about 15°.
+    pub linear_deg: f64,
+}
+
+/// The throttle.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThrottleSpec {
+    /// Its position property (0–1).
+    pub property: String,
+}
+
+/// The surfaces gtt logs and compares.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceSet {
+    /// Aileron (the left one, or the differential deflection).
+    pub aileron: SurfaceSpec,
+    /// Elevator.
+    pub elevator: SurfaceSpec,
+    /// Rudder.
+    pub rudder: SurfaceSpec,
+    /// Throttle.
+    pub throttle: ThrottleSpec,
+}
+
+/// JSBSim trim modes gtt can start with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TrimKind {
+    /// `simulation/do_simple_trim` 0.
+    Longitudinal,
+    /// `simulation/do_simple_trim` 1.
+    Full,
+}
+
+/// How the model is started: spin the propeller up, trim, engage, bring
+/// the wind in.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Start {
+    /// Trim mode.
+    pub trim: TrimKind,
+    /// Throttle the propeller is spun up to before the trim, in [0, 1]
+    /// (near the level-flight throttle; the trim finds the exact one).
+    pub spin_up_throttle: f64,
+    /// How long the spin-up ramp lasts, s, in (0, 60]; default 2.
+    #[serde(default = "defaults::spin_up_s")]
+    pub spin_up_s: f64,
+    /// How long the throttle is then held before the trim, s, in [0, 60];
+    /// default 0.5.
+    #[serde(default = "defaults::spin_up_hold_s")]
+    pub spin_up_hold_s: f64,
+    /// Over how long a starting wind is ramped in after the still-air
+    /// trim, s, in (0, 600]; default 10.
+    #[serde(default = "defaults::wind_ramp_s")]
+    pub wind_ramp_s: f64,
+    /// How long the autopilot then settles in the wind, s, in [0, 600];
+    /// default 20.
+    #[serde(default = "defaults::wind_settle_s")]
+    pub wind_settle_s: f64,
+}
+
+/// The onboard computer.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Onboard {
+    /// Its loop rate, Hz, in (0, 1000]: the watchdog, the lost-comm loiter
+    /// and the wind estimator run at it. It must divide the plant's step
+    /// rate.
+    pub rate_hz: f64,
+    /// Time constant of the wind estimator's low-pass filter, s, in (0,
+    /// 600]: ground velocity minus air velocity (heading and true
+    /// airspeed), filtered.
+    pub wind_estimate_tau_s: f64,
+}
+
+mod defaults {
+    pub fn spin_up_s() -> f64 {
+        2.0
+    }
+    pub fn spin_up_hold_s() -> f64 {
+        0.5
+    }
+    pub fn wind_ramp_s() -> f64 {
+        10.0
+    }
+    pub fn wind_settle_s() -> f64 {
+        20.0
+    }
+}
+
+impl Adaptor {
+    /// Reads and validates `path`, every error located.
+    pub fn load(path: &Path) -> Result<Self, LoadError> {
+        let text = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
+            file: path.to_owned(),
+            source,
+        })?;
+        let adaptor: Adaptor = parse_located(&text, path)?;
+        let issues = adaptor.issues();
+        if issues.is_empty() {
+            Ok(adaptor)
+        } else {
+            Err(locate_issues(&text, path, issues))
+        }
+    }
+
+    fn issues(&self) -> Vec<(String, String)> {
+        let mut v = Issues::default();
+        let a = &self.autopilot;
+        for (name, p) in [
+            ("bank_cmd", &a.bank_cmd),
+            ("airspeed_cmd", &a.airspeed_cmd),
+            ("altitude_cmd", &a.altitude_cmd),
+            ("engage", &a.engage),
+        ] {
+            v.property(format!("autopilot.{name}"), p);
+        }
+        for (name, s) in self.surfaces.named() {
+            let p = format!("surfaces.{name}");
+            v.property(format!("{p}.property"), &s.property);
+            v.range(
+                format!("{p}.travel_deg"),
+                s.travel_deg,
+                End::Open(0.0),
+                End::Closed(90.0),
+                "deg",
+            );
+            v.range(
+                format!("{p}.linear_deg"),
+                s.linear_deg,
+                End::Open(0.0),
+                End::Closed(s.travel_deg.max(f64::MIN_POSITIVE)),
+                "deg (at most the travel)",
+            );
+        }
+        v.property(
+            "surfaces.throttle.property",
+            &self.surfaces.throttle.property,
+        );
+        let s = &self.start;
+        v.range(
+            "start.spin_up_throttle",
+            s.spin_up_throttle,
+            End::Closed(0.0),
+            End::Closed(1.0),
+            "",
+        );
+        v.range(
+            "start.spin_up_s",
+            s.spin_up_s,
+            End::Open(0.0),
+            End::Closed(60.0),
+            "s",
+        );
+        v.range(
+            "start.spin_up_hold_s",
+            s.spin_up_hold_s,
+            End::Closed(0.0),
+            End::Closed(60.0),
+            "s",
+        );
+        v.range(
+            "start.wind_ramp_s",
+            s.wind_ramp_s,
+            End::Open(0.0),
+            End::Closed(600.0),
+            "s",
+        );
+        v.range(
+            "start.wind_settle_s",
+            s.wind_settle_s,
+            End::Closed(0.0),
+            End::Closed(600.0),
+            "s",
+        );
+        v.range(
+            "onboard.rate_hz",
+            self.onboard.rate_hz,
+            End::Open(0.0),
+            End::Closed(1000.0),
+            "Hz",
+        );
+        v.range(
+            "onboard.wind_estimate_tau_s",
+            self.onboard.wind_estimate_tau_s,
+            End::Open(0.0),
+            End::Closed(600.0),
+            "s",
+        );
+        v.into_inner()
+    }
+}
+
+impl SurfaceSet {
+    /// The three surfaces with their names, in report order.
+    pub fn named(&self) -> [(&'static str, &SurfaceSpec); 3] {
+        [
+            ("aileron", &self.aileron),
+            ("elevator", &self.elevator),
+            ("rudder", &self.rudder),
+        ]
+    }
+}
+
+/// A model resolved: its JSBSim name, its folder and its adaptor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    /// The model's name (its folder's and its XML file's stem).
+    pub model: String,
+    /// The folder holding `<model>.xml`, `gtt.toml`, `Engines/`,
+    /// `Systems/`.
+    pub dir: PathBuf,
+    /// The adaptor file's path.
+    pub adaptor_path: PathBuf,
+    /// The adaptor.
+    pub adaptor: Adaptor,
+}
+
+impl Vehicle {
+    /// Resolves `model` in the project's `aircraft/` folder and reads its
+    /// adaptor.
+    pub fn resolve(model: &str) -> Result<Self, LoadError> {
+        let dir = crate::paths::aircraft_dir().join(model);
+        let adaptor_path = dir.join(FILE_NAME);
+        let adaptor = Adaptor::load(&adaptor_path)?;
+        Ok(Self {
+            model: model.to_owned(),
+            dir,
+            adaptor_path,
+            adaptor,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_adaptor_loads() {
+        let v = Vehicle::resolve("antex_x02").unwrap();
+        assert_eq!(v.adaptor.autopilot.bank_cmd, "ap/bank-cmd-rad");
+        assert!(v.adaptor.surfaces.elevator.travel_deg > v.adaptor.surfaces.aileron.linear_deg);
+        assert!(v.dir.join("antex_x02.xml").is_file());
+    }
+
+    #[test]
+    fn bad_adaptors_get_located_errors() {
+        let dir = std::env::temp_dir().join(format!("gtt-adaptor-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let shipped =
+            std::fs::read_to_string(crate::paths::aircraft_dir().join("antex_x02/gtt.toml"))
+                .unwrap();
+        let p = dir.join(FILE_NAME);
+        std::fs::write(&p, shipped.replace("rate_hz = 10", "rate_hz = -1")).unwrap();
+        let e = Adaptor::load(&p).unwrap_err().to_string();
+        assert!(
+            e.contains("gtt.toml:") && e.contains("onboard.rate_hz") && e.contains("(0, 1000]"),
+            "{e}"
+        );
+        std::fs::write(&p, shipped.replace("trim = ", "trimm = ")).unwrap();
+        let e = Adaptor::load(&p).unwrap_err().to_string();
+        assert!(e.contains("unknown field `trimm`"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

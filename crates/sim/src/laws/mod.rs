@@ -1,0 +1,93 @@
+//! The tracking laws a script can name, registered in one place.
+//!
+//! Each law has a file here with its script parameters (a serde struct that
+//! rejects unknown fields, with the units and ranges of a script) and how
+//! it is built from them ([`LawFactory`]); the `register_laws!` list in
+//! this file names them, one line each, and generates [`LawSpec`]: the
+//! serde enum tagged on `guidance.law`. A script's `[guidance]` table holds
+//! the fields every law shares ([`crate::scenario::Guidance`]: radius,
+//! direction, bank limit) beside the chosen law's own:
+//!
+//! ```toml
+//! [guidance]
+//! law = "orbit"        # a registered name; default "moving-path"
+//! radius_m = 200.0
+//! k_orbit = 2.0        # the orbit follower's own: rejected for another law
+//! ```
+//!
+//! Adding a law: its math in `gtt-guidance` (a [`TrackingLaw`]), a file
+//! here with its parameters and factory, and one line in the list.
+
+mod lgvf;
+mod moving_path;
+mod orbit;
+
+pub use lgvf::LgvfSpec;
+pub use moving_path::MovingPathSpec;
+pub use orbit::OrbitSpec;
+
+use gtt_guidance::{GroundSpeedModel, GuidanceError, TrackingLaw};
+use serde::Deserialize;
+
+use crate::scenario::{Guidance, Issues};
+
+/// What the registry needs of a law's script parameters.
+pub trait LawFactory {
+    /// Range checks of the law's own fields; paths are relative to
+    /// `guidance` (`"g1"` is reported as `guidance.g1`).
+    fn check(&self, issues: &mut Issues);
+    /// Builds the law from its fields and the shared ones.
+    fn build(&self, shared: &Guidance) -> Result<Box<dyn TrackingLaw>, GuidanceError>;
+    /// The ground-speed model of the moving-path yardstick that judges
+    /// every law (y₁ and ψ̃ in the log and the summary). The seed's, unless
+    /// the law itself says otherwise.
+    fn yardstick_ground_speed(&self) -> GroundSpeedModel {
+        GroundSpeedModel::Seed
+    }
+}
+
+/// Generates [`LawSpec`] from the list of laws: one variant per law,
+/// tagged on `law` with the law's script name.
+macro_rules! register_laws {
+    ($( $name:literal => $variant:ident($spec:ty) ),* $(,)?) => {
+        /// The chosen law and its own parameters (`guidance.law` and the
+        /// law's fields of `[guidance]`).
+        #[derive(Debug, Clone, PartialEq, Deserialize)]
+        #[serde(tag = "law")]
+        pub enum LawSpec {
+            $(
+                #[doc = concat!("`law = \"", $name, "\"`.")]
+                #[serde(rename = $name)]
+                $variant($spec),
+            )*
+        }
+
+        impl LawSpec {
+            /// Every registered law's script name, in registry order.
+            pub const NAMES: &'static [&'static str] = &[$($name),*];
+
+            /// The law's script name.
+            pub fn name(&self) -> &'static str {
+                match self { $(LawSpec::$variant(_) => $name,)* }
+            }
+
+            /// The law's factory.
+            pub fn factory(&self) -> &dyn LawFactory {
+                match self { $(LawSpec::$variant(s) => s,)* }
+            }
+        }
+    };
+}
+
+register_laws! {
+    "moving-path" => MovingPath(MovingPathSpec),
+    "lgvf" => Lgvf(LgvfSpec),
+    "orbit" => Orbit(OrbitSpec),
+}
+
+impl Default for LawSpec {
+    /// The seed's law with its default gains.
+    fn default() -> Self {
+        LawSpec::MovingPath(MovingPathSpec::default())
+    }
+}

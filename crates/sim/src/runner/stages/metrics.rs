@@ -1,0 +1,71 @@
+//! The summary's samples: y₁ and ψ̃ measured against the truth with the
+//! moving-path yardstick (whatever law flies), at `metrics.rate_hz`.
+
+use gtt_guidance::{MovingPathLaw, TrackingInput};
+
+use super::{Bus, Observer, RunFailure, Tick};
+use crate::runner::clock::{Clock, Every};
+use crate::sensing::TargetEstimator;
+use crate::stats::{Sample, TrackingStats};
+
+/// The errors the truth shows: y₁ and ψ̃ of the moving-path error space,
+/// from the true target, wind and aircraft state.
+pub fn yardstick(metric: &MovingPathLaw, bus: &Bus) -> Option<(f64, f64)> {
+    let p = &bus.aircraft;
+    let input = TrackingInput {
+        uav_n_m: p.n_m,
+        uav_e_m: p.e_m,
+        course_rad: p.course_rad,
+        airspeed_mps: p.airspeed_mps.max(1.0),
+        wind_n_mps: bus.wind[0],
+        wind_e_mps: bus.wind[1],
+        target: TargetEstimator::Truth.estimate(bus.t_s, &bus.target)?,
+    };
+    let terms = metric.evaluate(&input).ok()?;
+    Some((terms.y1_m, terms.psi_tilde_rad))
+}
+
+/// Feeds the summary's statistics.
+pub struct MetricsObserver {
+    metric: MovingPathLaw,
+    clock: Clock,
+    tick: Every,
+    /// The statistics so far.
+    pub stats: TrackingStats,
+}
+
+impl MetricsObserver {
+    /// Samples at `rate_hz` into `stats`.
+    pub fn new(metric: MovingPathLaw, rate_hz: f64, clock: Clock, stats: TrackingStats) -> Self {
+        Self {
+            metric,
+            clock,
+            tick: Every::new(1.0 / rate_hz),
+            stats,
+        }
+    }
+}
+
+impl Observer for MetricsObserver {
+    fn due(&self, now: Tick) -> bool {
+        self.tick.due(now, &self.clock)
+    }
+
+    fn observe(&mut self, _now: Tick, bus: &Bus) -> Result<(), RunFailure> {
+        self.tick.fire();
+        if let Some((y1, psi_tilde)) = yardstick(&self.metric, bus) {
+            self.stats.push(Sample {
+                t_s: bus.t_s,
+                y1_m: y1,
+                psi_tilde_rad: psi_tilde,
+                saturated: bus.onboard.saturated(),
+                leg: bus.target.leg,
+            });
+        }
+        Ok(())
+    }
+
+    fn next(&self, now: Tick) -> Option<Tick> {
+        Some(self.tick.next_tick(&self.clock)).filter(|k| *k > now)
+    }
+}

@@ -1,0 +1,204 @@
+//! The onboard computer of a Piccolo-like autopilot, at its own rate (and
+//! whenever a command arrives): applies the ground's commands, runs the
+//! watchdog (hold the last command, then the lost-comm loiter, then
+//! recovery), estimates the wind, and sets the inner loop's references.
+
+use gtt_guidance::{
+    GuidanceError, OrbitFollower, OrbitParams, TargetKinematics, TrackingInput, TrackingLaw,
+};
+
+use super::{Bus, RunFailure, Stage, Tick};
+use crate::plant::AutopilotCommand;
+use crate::runner::clock::{Clock, Every};
+use crate::scenario::Scenario;
+use crate::watchdog::{Watchdog, WatchdogState};
+
+/// The onboard computer.
+pub struct Onboard {
+    clock: Clock,
+    tick: Every,
+    period_s: f64,
+    watchdog: Watchdog,
+    loiter: OrbitFollower,
+    loiter_centre: TargetKinematics,
+    /// What the inner loop flies without the ground: the script's airspeed
+    /// and altitude, wings level.
+    nominal: AutopilotCommand,
+    /// The ground's command in force.
+    applied: AutopilotCommand,
+    last_applied_seq: u64,
+    loiter_bank_rad: f64,
+    /// The airspeed the loiter law assumes, m/s.
+    airspeed_mps: f64,
+    wind_tau_s: f64,
+    wind_est: Option<[f64; 2]>,
+    last_run_s: f64,
+}
+
+impl Onboard {
+    /// An onboard computer at `rate_hz`, flying `nominal` until told
+    /// otherwise, with its watchdog, lost-comm loiter and wind estimator.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        clock: Clock,
+        rate_hz: f64,
+        watchdog: Watchdog,
+        loiter: OrbitFollower,
+        loiter_centre: TargetKinematics,
+        nominal: AutopilotCommand,
+        wind_tau_s: f64,
+        bus: &mut Bus,
+    ) -> Self {
+        bus.onboard.reference = nominal;
+        let mut onboard = Self {
+            clock,
+            tick: Every::new(1.0 / rate_hz),
+            period_s: 1.0 / rate_hz,
+            watchdog,
+            loiter,
+            loiter_centre,
+            nominal,
+            applied: nominal,
+            last_applied_seq: 0,
+            loiter_bank_rad: 0.0,
+            airspeed_mps: nominal.airspeed_mps,
+            wind_tau_s,
+            wind_est: None,
+            last_run_s: 0.0,
+        };
+        // The estimator starts from its first measurement, so that the
+        // first telemetry already carries it.
+        bus.onboard.wind_est_ne_mps = onboard.estimate_wind(bus);
+        onboard
+    }
+
+    /// The onboard computer of `s`'s aircraft (its adaptor's rate and wind
+    /// estimator), with the script's watchdog and lost-comm loiter.
+    pub fn for_scenario(s: &Scenario, clock: Clock, bus: &mut Bus) -> Result<Self, GuidanceError> {
+        let onboard = &s.vehicle().adaptor.onboard;
+        let lc = &s.link.lost_comm;
+        let loiter = OrbitFollower::new(OrbitParams {
+            bank_limit_rad: s.guidance.bank_limit_deg.to_radians(),
+            ..OrbitParams::new(lc.radius_m, lc.direction)
+        })?;
+        Ok(Self::new(
+            clock,
+            onboard.rate_hz,
+            Watchdog::new(1.0 / s.link.rate_hz, s.link.hold_s, s.link.recovery_packets),
+            loiter,
+            TargetKinematics {
+                n_m: lc.north_m,
+                e_m: lc.east_m,
+                ..Default::default()
+            },
+            bus.onboard.reference,
+            onboard.wind_estimate_tau_s,
+            bus,
+        ))
+    }
+
+    /// Applies the commands that arrived (the newest wins).
+    fn receive(&mut self, t: f64, bus: &mut Bus) {
+        for pkt in bus.onboard_inbox.drain(..) {
+            self.watchdog.on_packet(t);
+            if pkt.seq > self.last_applied_seq {
+                self.last_applied_seq = pkt.seq;
+                self.applied.bank_rad = pkt.cmd.bank_cmd_rad;
+                bus.onboard.applied_saturated = pkt.cmd.bank_saturated;
+                bus.onboard.applied_latency_s = Some(t - pkt.telemetry_sample_s);
+            }
+        }
+    }
+
+    /// Ground velocity minus the air data's air velocity, low-passed.
+    fn estimate_wind(&mut self, bus: &Bus) -> [f64; 2] {
+        let a = &bus.aircraft;
+        let g = a.ground_velocity_ne_mps();
+        let raw = [
+            g[0] - a.air_velocity_ne_mps[0],
+            g[1] - a.air_velocity_ne_mps[1],
+        ];
+        let k = 1.0 - (-self.period_s / self.wind_tau_s).exp();
+        let est = match self.wind_est {
+            None => raw,
+            Some(e) => [e[0] + k * (raw[0] - e[0]), e[1] + k * (raw[1] - e[1])],
+        };
+        self.wind_est = Some(est);
+        est
+    }
+
+    fn loiter_bank(&self, bus: &Bus) -> Option<f64> {
+        let p = &bus.aircraft;
+        let input = TrackingInput {
+            uav_n_m: p.n_m,
+            uav_e_m: p.e_m,
+            course_rad: p.course_rad,
+            airspeed_mps: self.airspeed_mps,
+            wind_n_mps: bus.onboard.wind_est_ne_mps[0],
+            wind_e_mps: bus.onboard.wind_est_ne_mps[1],
+            target: self.loiter_centre,
+        };
+        self.loiter.command(&input).ok().map(|c| c.bank_cmd_rad)
+    }
+}
+
+impl Stage for Onboard {
+    fn due(&self, now: Tick, bus: &Bus) -> bool {
+        self.tick.due(now, &self.clock) || !bus.onboard_inbox.is_empty()
+    }
+
+    fn run(&mut self, now: Tick, bus: &mut Bus) -> Result<(), RunFailure> {
+        let t = self.clock.time(now);
+        self.receive(t, bus);
+        let o = &mut bus.onboard;
+        // The time since the last run was spent in the state then set.
+        let span = t - self.last_run_s;
+        match o.watchdog {
+            WatchdogState::Hold => o.hold_s += span,
+            WatchdogState::LostComm => o.lost_comm_s += span,
+            WatchdogState::Recovering => o.recovering_s += span,
+            WatchdogState::Normal => {}
+        }
+        self.last_run_s = t;
+        let before = o.watchdog;
+        let state = self.watchdog.update(t);
+        if state == WatchdogState::LostComm && before != WatchdogState::LostComm {
+            o.lost_comm_entries += 1;
+        }
+        o.watchdog = state;
+        if self.tick.due(now, &self.clock) {
+            self.tick.fire();
+            bus.onboard.wind_est_ne_mps = self.estimate_wind(bus);
+            if !state.follows_ground()
+                && let Some(bank) = self.loiter_bank(bus)
+            {
+                self.loiter_bank_rad = bank;
+            }
+        }
+        bus.onboard.reference = if state.follows_ground() {
+            self.applied
+        } else {
+            AutopilotCommand {
+                bank_rad: self.loiter_bank_rad,
+                ..self.nominal
+            }
+        };
+        Ok(())
+    }
+
+    fn next(&self, now: Tick) -> Option<Tick> {
+        Some(self.tick.next_tick(&self.clock)).filter(|k| *k > now)
+    }
+
+    /// The time since the last run goes to the state then in force.
+    fn finish(&mut self, end: Tick, bus: &mut Bus) {
+        let span = (self.clock.time(end) - self.last_run_s).max(0.0);
+        let o = &mut bus.onboard;
+        match o.watchdog {
+            WatchdogState::Hold => o.hold_s += span,
+            WatchdogState::LostComm => o.lost_comm_s += span,
+            WatchdogState::Recovering => o.recovering_s += span,
+            WatchdogState::Normal => {}
+        }
+    }
+}

@@ -1,0 +1,103 @@
+//! The log: one row per log tick, read off the bus.
+
+use gtt_guidance::MovingPathLaw;
+
+use super::metrics::yardstick;
+use super::{Bus, Observer, RunFailure, Tick};
+use crate::log::{LogRow, LogSink};
+use crate::runner::clock::{Clock, Every};
+use crate::watchdog::WatchdogState;
+
+/// Writes log rows.
+pub struct Recorder<'a> {
+    sink: &'a mut dyn LogSink,
+    metric: MovingPathLaw,
+    clock: Clock,
+    tick: Every,
+    row: LogRow,
+    /// Rows written.
+    pub rows: usize,
+}
+
+impl<'a> Recorder<'a> {
+    /// Logs into `sink` at `rate_hz`.
+    pub fn new(
+        sink: &'a mut dyn LogSink,
+        metric: MovingPathLaw,
+        rate_hz: f64,
+        clock: Clock,
+    ) -> Self {
+        Self {
+            sink,
+            metric,
+            clock,
+            tick: Every::new(1.0 / rate_hz),
+            row: LogRow::default(),
+            rows: 0,
+        }
+    }
+
+    /// Flushes the sink.
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        self.sink.flush()
+    }
+
+    fn fill(&mut self, bus: &Bus) {
+        let p = &bus.aircraft;
+        let o = &bus.onboard;
+        let errors = yardstick(&self.metric, bus);
+        let est = bus.estimator.estimate(bus.t_s, &bus.target);
+        let r = &mut self.row;
+        r.t_s = bus.t_s;
+        r.uav_n_m = p.n_m;
+        r.uav_e_m = p.e_m;
+        r.alt_m = p.alt_m;
+        r.course_rad = p.course_rad;
+        r.heading_rad = p.heading_rad;
+        r.airspeed_mps = p.airspeed_mps;
+        r.ground_speed_mps = p.ground_speed_mps;
+        r.bank_rad = p.bank_rad;
+        r.bank_cmd_rad = o.reference.bank_rad;
+        r.airspeed_cmd_mps = o.reference.airspeed_mps;
+        r.target_n_m = bus.target.n_m;
+        r.target_e_m = bus.target.e_m;
+        r.target_speed_mps = bus.target.speed_mps;
+        r.target_course_rad = bus.target.course_rad;
+        r.wind_n_mps = bus.wind[0];
+        r.wind_e_mps = bus.wind[1];
+        r.y1_m = errors.map(|e| e.0);
+        r.psi_tilde_rad = errors.map(|e| e.1);
+        r.link_latency_s = o.applied_latency_s;
+        r.link_up = o.watchdog == WatchdogState::Normal;
+        r.watchdog_state = o.watchdog;
+        r.guard = bus.ground.command.map(|c| c.guards).unwrap_or_default();
+        r.set_surfaces(p.surfaces);
+        r.target_leg = bus.target.leg;
+        r.wind_est_n_mps = o.wind_est_ne_mps[0];
+        r.wind_est_e_mps = o.wind_est_ne_mps[1];
+        r.target_est_n_m = est.map(|t| t.n_m);
+        r.target_est_e_m = est.map(|t| t.e_m);
+        r.target_est_speed_mps = est.map(|t| t.vn_mps.hypot(t.ve_mps));
+        r.target_est_course_rad = est.map(|t| t.ve_mps.atan2(t.vn_mps));
+        r.psidot_cmd_rps = bus.ground.command.map(|c| c.psidot_cmd_rps);
+        r.bank_saturated = o.saturated();
+    }
+}
+
+impl Observer for Recorder<'_> {
+    fn due(&self, now: Tick) -> bool {
+        self.tick.due(now, &self.clock)
+    }
+
+    fn observe(&mut self, _now: Tick, bus: &Bus) -> Result<(), RunFailure> {
+        self.tick.fire();
+        self.fill(bus);
+        self.sink.record(&self.row)?;
+        self.rows += 1;
+        Ok(())
+    }
+
+    fn next(&self, now: Tick) -> Option<Tick> {
+        Some(self.tick.next_tick(&self.clock)).filter(|k| *k > now)
+    }
+}

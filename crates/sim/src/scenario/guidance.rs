@@ -1,0 +1,120 @@
+//! `[guidance]`: the fields every law shares, and the chosen law with its
+//! own (the registry of [`crate::laws`]).
+
+use gtt_guidance::Direction;
+use serde::{Deserialize, Deserializer};
+
+use super::defaults;
+use crate::laws::LawSpec;
+
+/// The tracking law and its gains.
+///
+/// `law` names a registered law (default `moving-path`); the law's own
+/// fields sit beside the shared ones, and a field the chosen law does not
+/// have is an error (`k_orbit` with `law = "moving-path"`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Guidance {
+    /// Circle radius, m, in [20, 5000].
+    pub radius_m: f64,
+    /// Orbit direction; default `cw`.
+    pub direction: Direction,
+    /// Bank limit, deg, in (0, 60]; default 25 (the seed's).
+    pub bank_limit_deg: f64,
+    /// The law and its own parameters.
+    pub law: LawSpec,
+}
+
+/// The shared fields, as the script writes them.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Shared {
+    radius_m: f64,
+    #[serde(default = "defaults::cw")]
+    direction: Direction,
+    #[serde(default = "defaults::bank_limit_deg")]
+    bank_limit_deg: f64,
+}
+
+const SHARED: [&str; 3] = ["radius_m", "direction", "bank_limit_deg"];
+
+/// Deserializes `T` from a TOML table. An error inside names its field as
+/// `at `path`: …`, which the script loader turns into a located error.
+fn from_table<T: serde::de::DeserializeOwned, E: serde::de::Error>(
+    table: toml::Table,
+) -> Result<T, E> {
+    serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner().message().to_owned();
+        if path.is_empty() || path == "." {
+            E::custom(inner)
+        } else {
+            E::custom(format!("at `{path}`: {inner}"))
+        }
+    })
+}
+
+impl<'de> Deserialize<'de> for Guidance {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let mut rest = toml::Table::deserialize(d)?;
+        let mut shared = toml::Table::new();
+        for key in SHARED {
+            if let Some(v) = rest.remove(key) {
+                shared.insert(key.to_owned(), v);
+            }
+        }
+        let s: Shared = from_table(shared)?;
+        if !rest.contains_key("law") {
+            rest.insert("law".into(), LawSpec::default().name().into());
+        }
+        let law: LawSpec = from_table::<LawSpec, D::Error>(rest.clone())
+            .map_err(|e| explain_unknown_field::<D::Error>(&e.to_string(), &rest))?;
+        Ok(Self {
+            radius_m: s.radius_m,
+            direction: s.direction,
+            bank_limit_deg: s.bank_limit_deg,
+            law,
+        })
+    }
+}
+
+/// Rewrites serde's "unknown field `x`, expected …" of a law's fields so
+/// that it names the law, lists the shared fields too and suggests the
+/// nearest name.
+fn explain_unknown_field<E: serde::de::Error>(message: &str, table: &toml::Table) -> E {
+    let Some(rest) = message.strip_prefix("unknown field `") else {
+        return E::custom(message);
+    };
+    let field = rest.split('`').next().unwrap_or_default();
+    let law = table
+        .get("law")
+        .and_then(|v| v.as_str())
+        .unwrap_or_default();
+    let own: Vec<&str> = rest
+        .split_once("expected")
+        .map(|(_, list)| list.split('`').skip(1).step_by(2).collect())
+        .unwrap_or_default();
+    let all: Vec<&str> = own.iter().copied().chain(SHARED).collect();
+    let nearest = all
+        .iter()
+        .map(|c| (strsim::jaro_winkler(field, c), *c))
+        .filter(|(score, _)| *score > 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, c)| format!(" (did you mean `{c}`?)"))
+        .unwrap_or_default();
+    E::custom(format!(
+        "unknown field `{field}`{nearest}: law = \"{law}\" takes {}; every law takes {}",
+        if own.is_empty() {
+            "no fields of its own".to_owned()
+        } else {
+            own.join(", ")
+        },
+        SHARED.join(", ")
+    ))
+}
+
+impl Guidance {
+    /// The law's factory.
+    pub fn factory(&self) -> &dyn crate::laws::LawFactory {
+        self.law.factory()
+    }
+}

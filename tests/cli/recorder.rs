@@ -1,0 +1,136 @@
+//! The recorder is passive (regression: logging the 6-DOF paper flight at
+//! 20 Hz instead of 10 Hz moved the UAV's track by up to 0.45 m and changed
+//! the time in `hold` from 22.56 to 23.99 s, because the plant's wind
+//! estimator and the watchdog were updated at every log tick).
+//!
+//! The same script and seed flown at several log rates gives the same
+//! values at the instants the logs share and the same summary. A log rate
+//! the plant's step rate is not a whole multiple of is refused, located in
+//! the script.
+
+use gtt_jsbsim::plant::JsbsimPlant;
+use gtt_sim::log::LogRow;
+use gtt_sim::plant::{KinematicPlant, Plant};
+use gtt_sim::runner::{RunOptions, SetupError, Stop, run};
+use gtt_sim::scenario::{Scenario, load};
+use gtt_sim::summary::Summary;
+
+use crate::support::{MemLog, TempDir, run as gtt, script, stderr};
+
+fn fly(s: &Scenario, plant: &mut dyn Plant) -> (Vec<LogRow>, Summary) {
+    let mut log = MemLog::default();
+    let report = run(s, plant, &mut log, RunOptions::default()).unwrap();
+    assert!(matches!(report.stop, Stop::Completed), "{:?}", report.stop);
+    (log.0, report.summary)
+}
+
+/// Flies `s` at each log rate and checks every log against the first at
+/// the instants they share (every 1/rates[0] s), and every summary against
+/// the first (but for the log rate it records).
+fn check_passive(s: &Scenario, rates: &[f64], mut plant: impl FnMut(&Scenario) -> Box<dyn Plant>) {
+    let runs: Vec<(f64, Vec<LogRow>, Summary)> = rates
+        .iter()
+        .map(|&r| {
+            let mut s = s.clone();
+            s.log_rate_hz = r;
+            let mut p = plant(&s);
+            let (rows, summary) = fly(&s, p.as_mut());
+            (r, rows, summary)
+        })
+        .collect();
+    let (base_rate, base, base_summary) = &runs[0];
+    // The common instants: the slowest log's rows.
+    assert!(base.len() > 100, "{} rows", base.len());
+    for (rate, rows, summary) in &runs[1..] {
+        let every = (rate / base_rate).round() as usize;
+        assert_eq!(
+            rows.len(),
+            (base.len() - 1) * every + 1,
+            "{rate} Hz: row count"
+        );
+        for (k, want) in base.iter().enumerate() {
+            let got = &rows[k * every];
+            assert_eq!(
+                got, want,
+                "{rate} Hz differs from {base_rate} Hz at t = {} s",
+                want.t_s
+            );
+        }
+        let mut same = summary.clone();
+        same.log_rate_hz = *base_rate;
+        assert_eq!(
+            &same, base_summary,
+            "{rate} Hz: the summary changed with the log rate"
+        );
+    }
+}
+
+/// The kinematic plant steps at 50 Hz: 5, 10, 25 and 50 Hz logs.
+#[test]
+fn kinematic_log_rate_changes_nothing() {
+    let s = load(&script("paper_flight_test.toml")).unwrap();
+    check_passive(&s, &[5.0, 10.0, 25.0, 50.0], |s| {
+        Box::new(KinematicPlant::new(s))
+    });
+}
+
+/// The 6-DOF plant steps at 120 Hz: 5, 10, 20 and 60 Hz logs, the paper
+/// flight in full (its link loss, jitter and GPS noise all drawn).
+#[test]
+fn six_dof_log_rate_changes_nothing() {
+    let s = load(&script("paper_flight_test.toml")).unwrap();
+    check_passive(&s, &[5.0, 10.0, 20.0, 60.0], |s| {
+        Box::new(JsbsimPlant::new(s).unwrap())
+    });
+}
+
+/// 20 Hz on the kinematic plant's 50 Hz and 50 Hz on the 6-DOF plant's
+/// 120 Hz do not fall on whole steps; 1000 Hz exceeds both. Each is refused
+/// before the flight, naming the script's line and the rates allowed.
+#[test]
+fn a_log_rate_off_the_plant_step_is_refused() {
+    let mut s = load(&script("still_target.toml")).unwrap();
+    for rate in [20.0, 1000.0] {
+        s.log_rate_hz = rate;
+        let mut p = KinematicPlant::new(&s);
+        let err = run(&s, &mut p, &mut MemLog::default(), RunOptions::default()).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                SetupError::Rate {
+                    field: "log_rate_hz",
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        assert!(err.to_string().contains("50 Hz step rate"), "{err}");
+    }
+    let dir = TempDir::new("lograte");
+    let bad = dir.path().join("bad_rate.toml");
+    let text = std::fs::read_to_string(script("still_target.toml"))
+        .unwrap()
+        .replacen("duration_s = 600", "duration_s = 600\nlog_rate_hz = 50", 1);
+    assert!(text.contains("log_rate_hz = 50"));
+    std::fs::write(&bad, &text).unwrap();
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("log_rate_hz"))
+        .unwrap()
+        + 1;
+    let o = gtt(&[
+        "fly",
+        bad.to_str().unwrap(),
+        "--out",
+        dir.path().join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains(&format!("bad_rate.toml:{line}:"))
+            && e.contains("field `log_rate_hz`")
+            && e.contains("120 Hz step rate")
+            && e.contains("60"),
+        "{e}"
+    );
+}
