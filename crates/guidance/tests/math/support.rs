@@ -131,26 +131,21 @@ pub fn rk4_step(
     (out, terms)
 }
 
-/// A small deterministic generator (SplitMix64) so that the closed-loop
-/// cases are the same on every run.
-pub struct Cases(u64);
+/// Deterministic cases: gtt's generator (xoshiro256++ seeded by
+/// SplitMix64, `gtt_sim::rng`), so that the closed-loop cases are the same
+/// on every run.
+pub struct Cases(rand_xoshiro::Xoshiro256PlusPlus);
 
 impl Cases {
     pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        use rand_core::SeedableRng;
+        Self(rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed))
     }
 
     /// Uniform in [lo, hi).
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        let u = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        use rand_core::RngCore;
+        let u = (self.0.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
         lo + (hi - lo) * u
     }
 }
