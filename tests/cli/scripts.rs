@@ -124,3 +124,40 @@ fn every_shipped_script_loads() {
         }
     }
 }
+
+/// A law's own parameters belong to it: `k_orbit` with the moving-path
+/// law is an error at its line naming the law's fields, and the same
+/// field with `law = "orbit"` is accepted (the registry's tagged enum).
+#[test]
+fn a_field_of_another_law_is_rejected() {
+    let base = "duration_s = 10\n[aircraft]\nairspeed_mps = 18\naltitude_m = 200\n\
+                [target]\n[[target.leg]]\ncourse_deg = 0\nspeed_mps = 0\nduration_s = 10\n\
+                [guidance]\nradius_m = 200\n";
+    let file = std::path::Path::new("law.toml");
+    let err = gtt_sim::scenario::parse_str(&format!("{base}law = \"moving-path\"\nk_orbit = 2\n"), file)
+        .unwrap_err();
+    let e = &err.errors()[0];
+    assert_eq!((e.line, e.field.as_str()), (13, "guidance.k_orbit"), "{err}");
+    let text = err.to_string();
+    assert!(
+        text.contains("unknown field `k_orbit`")
+            && text.contains("law = \"moving-path\" takes g1, g2, ground_speed, turn"),
+        "{text}"
+    );
+    let s = gtt_sim::scenario::parse_str(&format!("{base}law = \"orbit\"\nk_orbit = 3\n"), file)
+        .unwrap();
+    assert!(
+        matches!(s.guidance.law, gtt_sim::laws::LawSpec::Orbit(o) if o.k_orbit.to_bits() == 3f64.to_bits())
+    );
+    // A law nobody registered: its line, and the names there are.
+    let err = gtt_sim::scenario::parse_str(&format!("{base}law = \"pursuit\"\n"), file).unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains("law.toml:") && text.contains("`pursuit`") && text.contains("moving-path"),
+        "{text}"
+    );
+    // A wrong type inside the law's fields keeps its field and line.
+    let err = gtt_sim::scenario::parse_str(&format!("{base}g1 = \"fast\"\n"), file).unwrap_err();
+    let e = &err.errors()[0];
+    assert_eq!((e.line, e.field.as_str()), (12, "guidance.g1"), "{err}");
+}

@@ -75,6 +75,19 @@ macro_rules! register_laws {
             pub fn factory(&self) -> &dyn LawFactory {
                 match self { $(LawSpec::$variant(s) => s,)* }
             }
+
+            /// The law called `name` from its fields (the rest of
+            /// `[guidance]`): an error names the field at fault as
+            /// "at `field`: …".
+            pub(crate) fn from_table<E: serde::de::Error>(
+                name: &str,
+                table: toml::Table,
+            ) -> Result<Self, E> {
+                match name {
+                    $($name => crate::scenario::from_table::<$spec, E>(table).map(LawSpec::$variant),)*
+                    other => Err(E::custom(unknown_law(other))),
+                }
+            }
         }
     };
 }
@@ -83,6 +96,21 @@ register_laws! {
     "moving-path" => MovingPath(MovingPathSpec),
     "lgvf" => Lgvf(LgvfSpec),
     "orbit" => Orbit(OrbitSpec),
+}
+
+/// The message for a law nobody registered.
+fn unknown_law(name: &str) -> String {
+    let nearest = LawSpec::NAMES
+        .iter()
+        .map(|c| (strsim::jaro_winkler(name, c), *c))
+        .filter(|(score, _)| *score > 0.7)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, c)| format!(" (did you mean {c:?}?)"))
+        .unwrap_or_default();
+    format!(
+        "at `law`: unknown law `{name}`{nearest}; the laws are {}",
+        LawSpec::NAMES.join(", ")
+    )
 }
 
 impl Default for LawSpec {

@@ -39,7 +39,7 @@ const SHARED: [&str; 3] = ["radius_m", "direction", "bank_limit_deg"];
 
 /// Deserializes `T` from a TOML table. An error inside names its field as
 /// `at `path`: …`, which the script loader turns into a located error.
-fn from_table<T: serde::de::DeserializeOwned, E: serde::de::Error>(
+pub(crate) fn from_table<T: serde::de::DeserializeOwned, E: serde::de::Error>(
     table: toml::Table,
 ) -> Result<T, E> {
     serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
@@ -63,11 +63,18 @@ impl<'de> Deserialize<'de> for Guidance {
             }
         }
         let s: Shared = from_table(shared)?;
-        if !rest.contains_key("law") {
-            rest.insert("law".into(), LawSpec::default().name().into());
-        }
-        let law: LawSpec = from_table::<LawSpec, D::Error>(rest.clone())
-            .map_err(|e| explain_unknown_field::<D::Error>(&e.to_string(), &rest))?;
+        let name = match rest.remove("law") {
+            None => LawSpec::default().name().to_owned(),
+            Some(toml::Value::String(s)) => s,
+            Some(other) => {
+                return Err(serde::de::Error::custom(format!(
+                    "at `law`: expected the name of a law ({}), got {other}",
+                    LawSpec::NAMES.join(", ")
+                )));
+            }
+        };
+        let law = LawSpec::from_table::<D::Error>(&name, rest)
+            .map_err(|e| explain_unknown_field::<D::Error>(&e.to_string(), &name))?;
         Ok(Self {
             radius_m: s.radius_m,
             direction: s.direction,
@@ -80,15 +87,16 @@ impl<'de> Deserialize<'de> for Guidance {
 /// Rewrites serde's "unknown field `x`, expected …" of a law's fields so
 /// that it names the law, lists the shared fields too and suggests the
 /// nearest name.
-fn explain_unknown_field<E: serde::de::Error>(message: &str, table: &toml::Table) -> E {
+fn explain_unknown_field<E: serde::de::Error>(message: &str, law: &str) -> E {
+    // The field's path prefix ("at `k_orbit`: "), if any, stays in front.
+    let (at, message) = match message.split_once("`: ") {
+        Some((p, rest)) if p.starts_with("at `") => (&message[..p.len() + 3], rest),
+        _ => ("", message),
+    };
     let Some(rest) = message.strip_prefix("unknown field `") else {
-        return E::custom(message);
+        return E::custom(format!("{at}{message}"));
     };
     let field = rest.split('`').next().unwrap_or_default();
-    let law = table
-        .get("law")
-        .and_then(|v| v.as_str())
-        .unwrap_or_default();
     let own: Vec<&str> = rest
         .split_once("expected")
         .map(|(_, list)| list.split('`').skip(1).step_by(2).collect())
@@ -102,7 +110,7 @@ fn explain_unknown_field<E: serde::de::Error>(message: &str, table: &toml::Table
         .map(|(_, c)| format!(" (did you mean `{c}`?)"))
         .unwrap_or_default();
     E::custom(format!(
-        "unknown field `{field}`{nearest}: law = \"{law}\" takes {}; every law takes {}",
+        "{at}unknown field `{field}`{nearest}: law = \"{law}\" takes {}; every law takes {}",
         if own.is_empty() {
             "no fields of its own".to_owned()
         } else {

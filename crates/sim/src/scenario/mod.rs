@@ -17,6 +17,7 @@ use gtt_guidance::Direction;
 use serde::Deserialize;
 
 pub use guidance::Guidance;
+pub(crate) use guidance::from_table;
 pub use load::{
     LoadError, ScriptError, load, locate_field, locate_issues, parse_located, parse_str,
 };
