@@ -8,6 +8,7 @@ mod env;
 mod fidelity;
 mod fly;
 mod law;
+mod logfile;
 mod paper_flight;
 mod plot;
 mod recorder;

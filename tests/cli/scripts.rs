@@ -134,10 +134,15 @@ fn a_field_of_another_law_is_rejected() {
                 [target]\n[[target.leg]]\ncourse_deg = 0\nspeed_mps = 0\nduration_s = 10\n\
                 [guidance]\nradius_m = 200\n";
     let file = std::path::Path::new("law.toml");
-    let err = gtt_sim::scenario::parse_str(&format!("{base}law = \"moving-path\"\nk_orbit = 2\n"), file)
-        .unwrap_err();
+    let err =
+        gtt_sim::scenario::parse_str(&format!("{base}law = \"moving-path\"\nk_orbit = 2\n"), file)
+            .unwrap_err();
     let e = &err.errors()[0];
-    assert_eq!((e.line, e.field.as_str()), (13, "guidance.k_orbit"), "{err}");
+    assert_eq!(
+        (e.line, e.field.as_str()),
+        (13, "guidance.k_orbit"),
+        "{err}"
+    );
     let text = err.to_string();
     assert!(
         text.contains("unknown field `k_orbit`")
@@ -150,7 +155,8 @@ fn a_field_of_another_law_is_rejected() {
         matches!(s.guidance.law, gtt_sim::laws::LawSpec::Orbit(o) if o.k_orbit.to_bits() == 3f64.to_bits())
     );
     // A law nobody registered: its line, and the names there are.
-    let err = gtt_sim::scenario::parse_str(&format!("{base}law = \"pursuit\"\n"), file).unwrap_err();
+    let err =
+        gtt_sim::scenario::parse_str(&format!("{base}law = \"pursuit\"\n"), file).unwrap_err();
     let text = err.to_string();
     assert!(
         text.contains("law.toml:") && text.contains("`pursuit`") && text.contains("moving-path"),

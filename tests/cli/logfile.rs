@@ -1,0 +1,110 @@
+//! `log.csv` as other tools read it (regression: 4–8 float columns were
+//! written as whole numbers in every row of a run, so pandas read them as
+//! int64; course and heading were wrapped differently).
+//!
+//! Every float column holds a float literal (or nothing) in every row, on
+//! every plant; course and heading are both in (−π, π]; and where pandas
+//! is installed, it reads every float column as float64.
+
+use std::process::Command;
+
+use crate::support::{TempDir, run, script, stderr};
+
+/// The columns that are not floats: flags, names and an index.
+const NOT_FLOAT: [&str; 5] = [
+    "link_up",
+    "watchdog_state",
+    "guard",
+    "target_leg",
+    "bank_saturated",
+];
+
+fn fly(plant: &str, dir: &TempDir) -> std::path::PathBuf {
+    let out = dir.path().join(plant);
+    let o = run(&[
+        "fly",
+        script("paper_flight_test.toml").to_str().unwrap(),
+        "--plant",
+        plant,
+        "--duration",
+        "200",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    out.join("log.csv")
+}
+
+#[test]
+fn float_columns_are_floats_in_every_row() {
+    let dir = TempDir::new("logfile");
+    for plant in ["ideal", "kinematic", "jsbsim"] {
+        let path = fly(plant, &dir);
+        let mut rdr = csv::Reader::from_path(&path).unwrap();
+        let header: Vec<String> = rdr.headers().unwrap().iter().map(str::to_owned).collect();
+        assert_eq!(header, gtt_sim::log::columns(), "{plant}: header");
+        let (course, heading) = (
+            header.iter().position(|c| c == "course_rad").unwrap(),
+            header.iter().position(|c| c == "heading_rad").unwrap(),
+        );
+        let mut rows = 0;
+        for rec in rdr.records() {
+            let rec = rec.unwrap();
+            rows += 1;
+            for (name, cell) in header.iter().zip(rec.iter()) {
+                if NOT_FLOAT.contains(&name.as_str()) || cell.is_empty() {
+                    continue;
+                }
+                assert!(
+                    cell.contains('.')
+                        || cell.contains('e')
+                        || cell.contains("inf")
+                        || cell == "NaN",
+                    "{plant}: column {name} holds {cell:?}, not a float literal"
+                );
+                assert!(cell.parse::<f64>().is_ok(), "{plant}: {name} = {cell:?}");
+            }
+            for k in [course, heading] {
+                let a: f64 = rec[k].parse().unwrap();
+                assert!(
+                    a > -std::f64::consts::PI && a <= std::f64::consts::PI,
+                    "{plant}: {} = {a} outside (-pi, pi]",
+                    header[k]
+                );
+            }
+        }
+        assert_eq!(rows, 2001, "{plant}: 200 s at 10 Hz");
+        pandas_reads_floats(&path, &header);
+    }
+}
+
+/// pandas, where the machine has it: every float column is float64.
+fn pandas_reads_floats(path: &std::path::Path, header: &[String]) {
+    let probe = Command::new("python3")
+        .args(["-c", "import pandas"])
+        .output();
+    if !probe.is_ok_and(|o| o.status.success()) {
+        eprintln!(
+            "note: pandas is not installed for python3; its dtype check is skipped (.ci/run installs it)"
+        );
+        return;
+    }
+    let code = format!(
+        "import pandas, sys\nd = pandas.read_csv({:?})\nprint('\\n'.join(f'{{c}} {{t}}' for c, t in d.dtypes.items()))",
+        path.display().to_string()
+    );
+    let o = Command::new("python3")
+        .args(["-c", &code])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    for line in text.lines() {
+        let (col, dtype) = line.split_once(' ').unwrap();
+        if NOT_FLOAT.contains(&col) {
+            continue;
+        }
+        assert!(header.iter().any(|h| h == col));
+        assert_eq!(dtype, "float64", "pandas reads {col} as {dtype}");
+    }
+}
