@@ -180,7 +180,12 @@ impl<W: Write> CsvLog<W> {
     /// A log writing to `out`; the header goes with the first row.
     pub fn new(out: W) -> io::Result<Self> {
         Ok(Self {
-            out: csv::WriterBuilder::new().from_writer(out),
+            // No cell of a row needs quoting (numbers and names without
+            // commas), so the writer need not scan for it.
+            out: csv::WriterBuilder::new()
+                .quote_style(csv::QuoteStyle::Never)
+                .buffer_capacity(1 << 16)
+                .from_writer(out),
             rows: 0,
         })
     }

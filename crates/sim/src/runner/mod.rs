@@ -219,7 +219,7 @@ impl<'a> Schedule<'a> {
         log: &'a mut dyn LogSink,
         bus: &mut Bus,
     ) -> Result<Self, SetupError> {
-        let metric = MovingPathLaw::new(metric_params(s))?;
+        let metric = stages::metrics::Yardstick::new(MovingPathLaw::new(metric_params(s))?);
         let trace = s
             .link
             .latency_csv
@@ -255,7 +255,7 @@ impl<'a> Schedule<'a> {
             plant,
             stages,
             metrics: stages::metrics::MetricsObserver::new(
-                metric,
+                metric.clone(),
                 s.metrics.rate_hz,
                 clock,
                 TrackingStats::new(&s.metrics),

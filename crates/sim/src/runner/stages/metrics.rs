@@ -1,6 +1,9 @@
 //! The summary's samples: y₁ and ψ̃ measured against the truth with the
 //! moving-path yardstick (whatever law flies), at `metrics.rate_hz`.
 
+use std::cell::Cell;
+use std::rc::Rc;
+
 use gtt_guidance::{MovingPathLaw, TrackingInput};
 
 use super::{Bus, Observer, RunFailure, Tick};
@@ -9,25 +12,53 @@ use crate::sensing::TargetEstimator;
 use crate::stats::{Sample, TrackingStats};
 
 /// The errors the truth shows: y₁ and ψ̃ of the moving-path error space,
-/// from the true target, wind and aircraft state.
-pub fn yardstick(metric: &MovingPathLaw, bus: &Bus) -> Option<(f64, f64)> {
-    let p = &bus.aircraft;
-    let input = TrackingInput {
-        uav_n_m: p.n_m,
-        uav_e_m: p.e_m,
-        course_rad: p.course_rad,
-        airspeed_mps: p.airspeed_mps.max(1.0),
-        wind_n_mps: bus.wind[0],
-        wind_e_mps: bus.wind[1],
-        target: TargetEstimator::Truth.estimate(bus.t_s, &bus.target)?,
-    };
-    let terms = metric.evaluate(&input).ok()?;
-    Some((terms.y1_m, terms.psi_tilde_rad))
+/// from the true target, wind and aircraft state. Shared by the observers
+/// that sample it, and evaluated once per tick whoever asks first.
+pub struct Yardstick {
+    law: MovingPathLaw,
+    last: Cell<Option<(Tick, Option<(f64, f64)>)>>,
+}
+
+impl Yardstick {
+    /// Measures with `law`'s error space.
+    pub fn new(law: MovingPathLaw) -> Rc<Self> {
+        Rc::new(Self {
+            law,
+            last: Cell::new(None),
+        })
+    }
+
+    /// (y₁, ψ̃) at tick `now`, or `None` where the error space is undefined.
+    pub fn at(&self, now: Tick, bus: &Bus) -> Option<(f64, f64)> {
+        if let Some((k, errors)) = self.last.get()
+            && k == now
+        {
+            return errors;
+        }
+        let errors = self.measure(bus);
+        self.last.set(Some((now, errors)));
+        errors
+    }
+
+    fn measure(&self, bus: &Bus) -> Option<(f64, f64)> {
+        let p = &bus.aircraft;
+        let input = TrackingInput {
+            uav_n_m: p.n_m,
+            uav_e_m: p.e_m,
+            course_rad: p.course_rad,
+            airspeed_mps: p.airspeed_mps.max(1.0),
+            wind_n_mps: bus.wind[0],
+            wind_e_mps: bus.wind[1],
+            target: TargetEstimator::Truth.estimate(bus.t_s, &bus.target)?,
+        };
+        let terms = self.law.evaluate(&input).ok()?;
+        Some((terms.y1_m, terms.psi_tilde_rad))
+    }
 }
 
 /// Feeds the summary's statistics.
 pub struct MetricsObserver {
-    metric: MovingPathLaw,
+    metric: Rc<Yardstick>,
     clock: Clock,
     tick: Every,
     /// The statistics so far.
@@ -36,7 +67,7 @@ pub struct MetricsObserver {
 
 impl MetricsObserver {
     /// Samples at `rate_hz` into `stats`.
-    pub fn new(metric: MovingPathLaw, rate_hz: f64, clock: Clock, stats: TrackingStats) -> Self {
+    pub fn new(metric: Rc<Yardstick>, rate_hz: f64, clock: Clock, stats: TrackingStats) -> Self {
         Self {
             metric,
             clock,
@@ -51,9 +82,9 @@ impl Observer for MetricsObserver {
         self.tick.due(now, &self.clock)
     }
 
-    fn observe(&mut self, _now: Tick, bus: &Bus) -> Result<(), RunFailure> {
+    fn observe(&mut self, now: Tick, bus: &Bus) -> Result<(), RunFailure> {
         self.tick.fire();
-        if let Some((y1, psi_tilde)) = yardstick(&self.metric, bus) {
+        if let Some((y1, psi_tilde)) = self.metric.at(now, bus) {
             self.stats.push(Sample {
                 t_s: bus.t_s,
                 y1_m: y1,

@@ -1,8 +1,8 @@
 //! The log: one row per log tick, read off the bus.
 
-use gtt_guidance::MovingPathLaw;
+use std::rc::Rc;
 
-use super::metrics::yardstick;
+use super::metrics::Yardstick;
 use super::{Bus, Observer, RunFailure, Tick};
 use crate::log::{LogRow, LogSink};
 use crate::runner::clock::{Clock, Every};
@@ -11,7 +11,7 @@ use crate::watchdog::WatchdogState;
 /// Writes log rows.
 pub struct Recorder<'a> {
     sink: &'a mut dyn LogSink,
-    metric: MovingPathLaw,
+    metric: Rc<Yardstick>,
     clock: Clock,
     tick: Every,
     row: LogRow,
@@ -23,7 +23,7 @@ impl<'a> Recorder<'a> {
     /// Logs into `sink` at `rate_hz`.
     pub fn new(
         sink: &'a mut dyn LogSink,
-        metric: MovingPathLaw,
+        metric: Rc<Yardstick>,
         rate_hz: f64,
         clock: Clock,
     ) -> Self {
@@ -42,10 +42,10 @@ impl<'a> Recorder<'a> {
         self.sink.flush()
     }
 
-    fn fill(&mut self, bus: &Bus) {
+    fn fill(&mut self, now: Tick, bus: &Bus) {
         let p = &bus.aircraft;
         let o = &bus.onboard;
-        let errors = yardstick(&self.metric, bus);
+        let errors = self.metric.at(now, bus);
         let est = bus.estimator.estimate(bus.t_s, &bus.target);
         let r = &mut self.row;
         r.t_s = bus.t_s;
@@ -89,9 +89,9 @@ impl Observer for Recorder<'_> {
         self.tick.due(now, &self.clock)
     }
 
-    fn observe(&mut self, _now: Tick, bus: &Bus) -> Result<(), RunFailure> {
+    fn observe(&mut self, now: Tick, bus: &Bus) -> Result<(), RunFailure> {
         self.tick.fire();
-        self.fill(bus);
+        self.fill(now, bus);
         self.sink.record(&self.row)?;
         self.rows += 1;
         Ok(())
