@@ -262,6 +262,16 @@ pub struct RunInput<'a> {
     pub limits: Limits,
 }
 
+/// antex_x02's limits, for tests that need some: 15° linear range;
+/// travel 20°, 26°, 20°; a 25° bank limit.
+#[cfg(test)]
+pub(crate) fn test_limits() -> Limits {
+    Limits {
+        linear_deg: [15.0; 3],
+        travel_deg: [20.0, 26.0, 20.0, 25.0],
+    }
+}
+
 /// The time at which `log`'s target leg `leg` starts.
 pub fn leg_start(log: &RunLog, leg: usize) -> Option<f64> {
     log.rows()
@@ -449,10 +459,7 @@ mod tests {
     }
 
     fn limits() -> Limits {
-        Limits {
-            linear_deg: [15.0; 3],
-            travel_deg: [20.0, 26.0, 20.0, 25.0],
-        }
+        test_limits()
     }
 
     fn input<'a>(name: &'a str, log: &'a RunLog) -> RunInput<'a> {

@@ -324,12 +324,7 @@ mod tests {
         )
     }
 
-    fn limits() -> Limits {
-        Limits {
-            linear_deg: [15.0; 3],
-            travel_deg: [20.0, 26.0, 20.0, 25.0],
-        }
-    }
+    use crate::compare::test_limits as limits;
 
     fn tolerance() -> Tolerance {
         let mut absolute = BTreeMap::new();
