@@ -11,12 +11,15 @@ use crate::runner::clock::{Clock, Every};
 use crate::sensing::TargetEstimator;
 use crate::stats::{Sample, TrackingStats};
 
+/// (y₁, ψ̃), m and rad, or `None` where the error space is undefined.
+pub type Errors = Option<(f64, f64)>;
+
 /// The errors the truth shows: y₁ and ψ̃ of the moving-path error space,
 /// from the true target, wind and aircraft state. Shared by the observers
 /// that sample it, and evaluated once per tick whoever asks first.
 pub struct Yardstick {
     law: MovingPathLaw,
-    last: Cell<Option<(Tick, Option<(f64, f64)>)>>,
+    last: Cell<Option<(Tick, Errors)>>,
 }
 
 impl Yardstick {
@@ -29,7 +32,7 @@ impl Yardstick {
     }
 
     /// (y₁, ψ̃) at tick `now`, or `None` where the error space is undefined.
-    pub fn at(&self, now: Tick, bus: &Bus) -> Option<(f64, f64)> {
+    pub fn at(&self, now: Tick, bus: &Bus) -> Errors {
         if let Some((k, errors)) = self.last.get()
             && k == now
         {
@@ -40,7 +43,7 @@ impl Yardstick {
         errors
     }
 
-    fn measure(&self, bus: &Bus) -> Option<(f64, f64)> {
+    fn measure(&self, bus: &Bus) -> Errors {
         let p = &bus.aircraft;
         let input = TrackingInput {
             uav_n_m: p.n_m,
