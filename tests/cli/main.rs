@@ -3,6 +3,7 @@
 
 #![allow(clippy::unwrap_used, missing_docs)]
 
+mod airspeed;
 mod determinism;
 mod env;
 mod fidelity;

@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use gtt_sim::geo::ne_to_geodetic;
+use gtt_sim::geo::LocalFrame;
 use gtt_sim::log::{LogRow, read_rows};
 use gtt_sim::summary::{Frame, Summary};
 
@@ -47,6 +47,11 @@ pub fn write(log: &Path, summary: &Summary, path: &Path) -> Result<(), KmlError>
 
 /// The KML text of these rows.
 pub fn to_string(rows: &[LogRow], frame: &Frame, name: &str) -> String {
+    let local = LocalFrame::new(
+        frame.origin_lat_deg,
+        frame.origin_lon_deg,
+        frame.ground_elevation_m,
+    );
     let coords = |pos: fn(&LogRow) -> (f64, f64), alt: Option<fn(&LogRow) -> f64>| {
         let mut s = String::new();
         for r in rows {
@@ -54,8 +59,9 @@ pub fn to_string(rows: &[LogRow], frame: &Frame, name: &str) -> String {
             if !(n.is_finite() && e.is_finite()) {
                 continue;
             }
-            let (lat, lon) = ne_to_geodetic(frame.origin_lat_deg, frame.origin_lon_deg, n, e);
-            let h = alt.map_or(0.0, |a| frame.ground_elevation_m + a(r));
+            let above = alt.map_or(0.0, |a| a(r));
+            let (lat, lon) = local.to_degrees(n, e, above);
+            let h = frame.ground_elevation_m + above;
             let _ = write!(s, "{lon:.7},{lat:.7},{h:.1} ");
         }
         s

@@ -139,7 +139,7 @@ const DEG: f64 = 180.0 / std::f64::consts::PI;
 type Extract = fn(&LogRow) -> Option<f64>;
 
 /// Every time series the figures draw, read in one pass over the log.
-const SERIES: [(&str, Extract); 15] = [
+const SERIES: [(&str, Extract); 16] = [
     ("aileron", |r| r.aileron_rad.map(|v| v * DEG)),
     ("elevator", |r| r.elevator_rad.map(|v| v * DEG)),
     ("rudder", |r| r.rudder_rad.map(|v| v * DEG)),
@@ -154,7 +154,8 @@ const SERIES: [(&str, Extract); 15] = [
     ("latency", |r| r.link_latency_s),
     ("link_up", |r| Some(f64::from(u8::from(r.link_up)))),
     ("airspeed_cmd", |r| Some(r.airspeed_cmd_mps)),
-    ("airspeed", |r| Some(r.airspeed_mps)),
+    ("airspeed", |r| Some(r.airspeed_cas_mps)),
+    ("airspeed_tas", |r| Some(r.airspeed_tas_mps)),
     ("bank_cmd", |r| Some(r.bank_cmd_rad * DEG)),
     ("bank", |r| Some(r.bank_rad * DEG)),
 ];
@@ -306,8 +307,9 @@ fn figures(data: &RunData, frame: &Frame, name: &str) -> Vec<(&'static str, Figu
                 Panel::of(
                     "airspeed (m/s)",
                     [
-                        data.line("airspeed_cmd", "reference", ORANGE),
-                        data.line("airspeed", "actual", BLUE_),
+                        data.line("airspeed_cmd", "reference (calibrated)", ORANGE),
+                        data.line("airspeed", "calibrated", BLUE_),
+                        data.line("airspeed_tas", "true", GREEN_),
                     ],
                 ),
                 Panel::of(

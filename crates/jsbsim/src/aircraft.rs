@@ -18,7 +18,9 @@
 //!    resets the wind at `run_ic` and trim, see
 //!    [`WindControl`](crate::wind::WindControl)); the wind then ramps in
 //!    over `start.wind_ramp_s` and the autopilot settles for
-//!    `start.wind_settle_s` more.
+//!    `start.wind_settle_s` more, holding the initial heading through its
+//!    bank reference ([`HEADING_HOLD_GAIN`]) so that the wind does not
+//!    turn it away.
 
 use std::path::Path;
 
@@ -73,6 +75,14 @@ pub struct StartOptions {
     pub wind_ned_mps: [f64; 3],
 }
 
+/// Bank reference per radian of heading error while the wind comes in
+/// (limited to ±[`HEADING_HOLD_BANK_RAD`]): ψ̇ = g tan φ / V makes the
+/// heading a first-order lag of ≈ 4 s at 18 m/s, slow against the bank
+/// loop's 0.5 s.
+pub const HEADING_HOLD_GAIN: f64 = 0.5;
+/// The heading hold's bank limit, rad (10°).
+pub const HEADING_HOLD_BANK_RAD: f64 = 0.174_532_925_199_432_95;
+
 /// A trimmed model in flight with its autopilot engaged.
 pub struct Started {
     /// The FDM.
@@ -124,14 +134,21 @@ pub fn start(vehicle: &Vehicle, opts: &StartOptions) -> Result<Started, BridgeEr
     ap.engage.set(1.0)?;
     if opts.wind_ned_mps.iter().any(|w| *w != 0.0) {
         let wind = crate::wind::WindControl::new(&fdm)?;
+        let psi = fdm.property("attitude/psi-rad")?;
         let per = (0.1 / dt).round().max(1.0) as u32;
-        let ticks = (a.start.wind_ramp_s * 10.0).round().max(1.0) as u32;
-        for k in 1..=ticks {
-            let f = f64::from(k) / f64::from(ticks);
-            wind.set_steady(opts.wind_ned_mps.map(|w| w * f))?;
+        let ramp = (a.start.wind_ramp_s * 10.0).round().max(1.0) as u32;
+        let settle = (a.start.wind_settle_s * 10.0).round() as u32;
+        for k in 1..=ramp + settle {
+            if k <= ramp {
+                let f = f64::from(k) / f64::from(ramp);
+                wind.set_steady(opts.wind_ned_mps.map(|w| w * f))?;
+            }
+            let err = gtt_guidance::angle::wrap_pi(opts.ic.heading_rad - psi.get()?);
+            ap.bank_cmd.set(
+                (HEADING_HOLD_GAIN * err).clamp(-HEADING_HOLD_BANK_RAD, HEADING_HOLD_BANK_RAD),
+            )?;
             fdm.step(per)?;
         }
-        fdm.step((a.start.wind_settle_s / dt).round() as u32)?;
     }
     Ok(Started { fdm, autopilot: ap })
 }

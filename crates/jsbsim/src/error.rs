@@ -83,6 +83,9 @@ pub enum BridgeError {
     /// A call made before a model was loaded.
     #[error("no JSBSim model is loaded: call load_model first")]
     NoModel,
+    /// The aircraft could not be started as the script says.
+    #[error("start: {0}")]
+    Start(String),
 }
 
 fn jsbsim_log(log: &[String]) -> String {

@@ -3,10 +3,16 @@
 //!
 //! - Start: the script's initial state, trimmed, autopilot engaged
 //!   ([`aircraft::start`](crate::aircraft::start), as the model's adaptor
-//!   says); a starting wind is brought in after the trim during a pre-roll,
-//!   after which the local frame is shifted so that the UAV is at the
-//!   script's initial position at t = 0 (the air mass is uniform, so the
-//!   shift changes nothing else).
+//!   says). A starting wind is brought in after the trim during a pre-roll
+//!   that holds the script's heading; the pre-roll is flown from a point
+//!   chosen so that it ends at the script's position (a first pre-roll
+//!   measures how far it carries the aircraft; the second starts that far
+//!   back): at t = 0 the UAV is where and as the script says, within
+//!   [`START_TOLERANCE_M`] and [`START_TOLERANCE_RAD`], in the frame in
+//!   which JSBSim itself flies.
+//! - Position: geodetic latitude, longitude and height from JSBSim, in the
+//!   origin's local NED frame through [`gtt_sim::geo`] (valid across the
+//!   antimeridian and near the poles).
 //! - Commands: bank, airspeed and altitude references are written to the
 //!   adaptor's reference properties only when they change.
 //! - State: read once per advance (one interpreter entry), cached for the
@@ -18,6 +24,7 @@
 //! - Air data for the onboard wind estimator: heading and true airspeed.
 
 use gtt_guidance::angle::wrap_pi;
+use gtt_sim::geo::LocalFrame;
 use gtt_sim::plant::{
     AutopilotCommand, Environment, Plant, PlantEntry, PlantError, PlantState, Surfaces,
 };
@@ -44,6 +51,11 @@ pub const PLANT: PlantEntry = PlantEntry {
     },
 };
 
+/// How close to the script's position the start must put the aircraft, m.
+pub const START_TOLERANCE_M: f64 = 0.5;
+/// How close to the script's heading, rad (0.5°).
+pub const START_TOLERANCE_RAD: f64 = 0.008_726_646_259_971_648;
+
 /// State properties every JSBSim model has, then the adaptor's surfaces.
 const STATE: [&str; 10] = [
     "position/lat-geod-rad",
@@ -67,9 +79,8 @@ pub struct JsbsimPlant {
     names: Vec<String>,
     props: Vec<Property>,
     raw: [f64; N_PROPS],
-    origin: (f64, f64),
-    per_rad: (f64, f64),
-    offset_ne: (f64, f64),
+    frame: LocalFrame,
+    ground_elevation_m: f64,
     state: PlantState,
     last_cmd: Option<AutopilotCommand>,
     last_wind: [f64; 3],
@@ -90,26 +101,66 @@ impl JsbsimPlant {
     /// t = 0.
     pub fn new(s: &Scenario) -> Result<Self, BridgeError> {
         let a = &s.aircraft;
-        let o = &s.origin;
         let vehicle = s.vehicle();
         let wind_at_0 = WindField::new(&s.wind).at(0.0);
-        let origin = (o.lat_deg.to_radians(), o.lon_deg.to_radians());
-        let per_rad = gtt_sim::geo::metres_per_radian(origin.0);
-        let ic = InitialConditions {
-            latitude_rad: origin.0 + a.north_m / per_rad.0,
-            longitude_rad: origin.1 + a.east_m / per_rad.1,
-            terrain_elevation_m: o.ground_elevation_m,
-            altitude_msl_m: o.ground_elevation_m + a.altitude_m,
-            calibrated_airspeed_mps: a.airspeed_mps,
-            heading_rad: a.heading_deg.to_radians(),
+        let frame = s.origin.frame();
+        let heading = a.heading_deg.to_radians();
+        // Where the pre-roll starts, in the local frame; moved back by what
+        // it carried the aircraft, until it ends where the script says.
+        let mut from = (a.north_m, a.east_m);
+        let mut attempt = 0;
+        let plant = loop {
+            attempt += 1;
+            let (lat, lon, _) = frame.to_geodetic(from.0, from.1, -a.altitude_m);
+            let ic = InitialConditions {
+                latitude_rad: lat,
+                longitude_rad: lon,
+                terrain_elevation_m: s.origin.ground_elevation_m,
+                altitude_msl_m: s.origin.ground_elevation_m + a.altitude_m,
+                calibrated_airspeed_mps: a.airspeed_mps,
+                heading_rad: heading,
+            };
+            let started = start(
+                vehicle,
+                &StartOptions {
+                    ic,
+                    wind_ned_mps: wind_at_0,
+                },
+            )?;
+            let plant = Self::wrap(s, started, frame, wind_at_0)?;
+            let st = plant.state;
+            let off = (a.north_m - st.n_m, a.east_m - st.e_m);
+            let heading_err = wrap_pi(heading - st.heading_rad).abs();
+            if off.0.hypot(off.1) <= START_TOLERANCE_M && heading_err <= START_TOLERANCE_RAD {
+                break plant;
+            }
+            if attempt == 3 {
+                return Err(BridgeError::Start(format!(
+                    "after three pre-rolls the aircraft starts {:.2} m from the script's \
+                     position and {:.2} deg from its heading (tolerances {START_TOLERANCE_M} m, \
+                     0.5 deg): the wind at t = 0 ({:.1} m/s) or the autopilot keeps it from \
+                     holding its heading while the wind comes in",
+                    off.0.hypot(off.1),
+                    heading_err.to_degrees(),
+                    wind_at_0[0].hypot(wind_at_0[1])
+                )));
+            }
+            from = (from.0 + off.0, from.1 + off.1);
         };
-        let started = start(
-            vehicle,
-            &StartOptions {
-                ic,
-                wind_ned_mps: wind_at_0,
-            },
-        )?;
+        plant
+            .check()
+            .map_err(|e| BridgeError::Start(e.to_string()))?;
+        Ok(plant)
+    }
+
+    /// The plant around a started FDM: turbulence on, properties looked up,
+    /// the state read.
+    fn wrap(
+        s: &Scenario,
+        started: crate::aircraft::Started,
+        frame: LocalFrame,
+        wind_at_0: [f64; 3],
+    ) -> Result<Self, BridgeError> {
         let fdm = started.fdm;
         let wind = WindControl::new(&fdm)?;
         if let Some(t) = &s.wind.turbulence {
@@ -119,7 +170,7 @@ impl JsbsimPlant {
                 seed: t.seed.unwrap_or((s.seed & 0x7fff_ffff) as u32),
             }))?;
         }
-        let sf = &vehicle.adaptor.surfaces;
+        let sf = &s.vehicle().adaptor.surfaces;
         let names: Vec<String> = STATE
             .iter()
             .map(|n| (*n).to_owned())
@@ -145,9 +196,8 @@ impl JsbsimPlant {
             names,
             props,
             raw: [0.0; N_PROPS],
-            origin,
-            per_rad,
-            offset_ne: (0.0, 0.0),
+            frame,
+            ground_elevation_m: s.origin.ground_elevation_m,
             state: PlantState::default(),
             last_cmd: None,
             last_wind: wind_at_0,
@@ -155,10 +205,6 @@ impl JsbsimPlant {
             t_s: 0.0,
         };
         plant.read()?;
-        // Shift the frame: the UAV is at the script's initial position now.
-        plant.offset_ne = (a.north_m - plant.state.n_m, a.east_m - plant.state.e_m);
-        plant.state.n_m = a.north_m;
-        plant.state.e_m = a.east_m;
         Ok(plant)
     }
 
@@ -182,13 +228,17 @@ impl JsbsimPlant {
             rud,
             thr,
         ] = self.raw;
+        let [n, e, _] = self.frame.to_ned(lat, lon, self.ground_elevation_m + h);
         self.state = PlantState {
-            n_m: (lat - self.origin.0) * self.per_rad.0 + self.offset_ne.0,
-            e_m: (lon - self.origin.1) * self.per_rad.1 + self.offset_ne.1,
+            n_m: n,
+            e_m: e,
+            lat_deg: lat.to_degrees(),
+            lon_deg: wrap_pi(lon).to_degrees(),
             alt_m: h,
             course_rad: ve.atan2(vn),
             heading_rad: wrap_pi(psi),
-            airspeed_mps: vc,
+            cas_mps: vc,
+            tas_mps: vt,
             ground_speed_mps: vn.hypot(ve),
             bank_rad: phi,
             air_velocity_ne_mps: [vt * psi.cos(), vt * psi.sin()],

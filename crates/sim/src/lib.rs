@@ -8,6 +8,7 @@
 //! the summary.
 
 pub mod adaptor;
+pub mod atmosphere;
 pub mod csvin;
 pub mod field_path;
 pub mod geo;

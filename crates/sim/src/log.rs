@@ -34,15 +34,17 @@ pub struct LogRow {
     pub course_rad: f64,
     /// Heading, rad.
     pub heading_rad: f64,
-    /// Airspeed as the plant reports it, m/s.
-    pub airspeed_mps: f64,
+    /// Calibrated airspeed (what the autopilot holds), m/s.
+    pub airspeed_cas_mps: f64,
+    /// True airspeed (what the law is told), m/s.
+    pub airspeed_tas_mps: f64,
     /// Ground speed, m/s.
     pub ground_speed_mps: f64,
     /// Bank, rad.
     pub bank_rad: f64,
     /// Bank reference applied onboard, rad.
     pub bank_cmd_rad: f64,
-    /// Airspeed reference applied onboard, m/s.
+    /// Calibrated airspeed reference applied onboard, m/s.
     pub airspeed_cmd_mps: f64,
     /// Target north (truth), m.
     pub target_n_m: f64,
@@ -96,6 +98,12 @@ pub struct LogRow {
     /// Whether the applied bank reference is at the bank limit.
     #[serde(with = "bit")]
     pub bank_saturated: bool,
+    /// Altitude reference applied onboard, m above the origin's ground.
+    pub altitude_cmd_m: f64,
+    /// UAV geodetic latitude, deg (the plant's own).
+    pub uav_lat_deg: f64,
+    /// UAV longitude, deg, in (−180, 180].
+    pub uav_lon_deg: f64,
 }
 
 impl LogRow {

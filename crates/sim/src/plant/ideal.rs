@@ -22,6 +22,11 @@ pub struct IdealPlant {
     e: f64,
     course: f64,
     alt: f64,
+    /// The origin's ground elevation above mean sea level, m.
+    ground_elevation_m: f64,
+    /// True over calibrated airspeed at the held altitude (ISA).
+    tas_per_cas: f64,
+    frame: crate::geo::LocalFrame,
     cmd: AutopilotCommand,
     wind: [f64; 3],
 }
@@ -39,6 +44,12 @@ impl IdealPlant {
             e: a.east_m,
             course: wrap_pi(a.heading_deg.to_radians()),
             alt: a.altitude_m,
+            ground_elevation_m: s.origin.ground_elevation_m,
+            tas_per_cas: crate::atmosphere::tas_from_cas(
+                1.0,
+                s.origin.ground_elevation_m + a.altitude_m,
+            ),
+            frame: s.origin.frame(),
             cmd: AutopilotCommand {
                 bank_rad: 0.0,
                 airspeed_mps: a.airspeed_mps,
@@ -48,10 +59,16 @@ impl IdealPlant {
         }
     }
 
+    /// The true airspeed of the commanded calibrated airspeed at the held
+    /// altitude (ISA).
+    fn tas(&self) -> f64 {
+        self.cmd.airspeed_mps * self.tas_per_cas
+    }
+
     fn ground_speed(&self, course: f64) -> f64 {
-        let (v, _, _) =
-            self.model
-                .ground_speed(course, self.cmd.airspeed_mps, self.wind[0], self.wind[1]);
+        let (v, _, _) = self
+            .model
+            .ground_speed(course, self.tas(), self.wind[0], self.wind[1]);
         v.max(0.0)
     }
 }
@@ -67,13 +84,17 @@ impl Plant for IdealPlant {
 
     fn state(&self) -> PlantState {
         let v = self.ground_speed(self.course);
+        let (lat_deg, lon_deg) = self.frame.to_degrees(self.n, self.e, self.alt);
         PlantState {
             n_m: self.n,
             e_m: self.e,
+            lat_deg,
+            lon_deg,
             alt_m: self.alt,
             course_rad: self.course,
             heading_rad: self.course,
-            airspeed_mps: self.cmd.airspeed_mps,
+            cas_mps: self.cmd.airspeed_mps,
+            tas_mps: self.tas(),
             ground_speed_mps: v,
             bank_rad: self.cmd.bank_rad,
             // The seed's kinematics have no heading: the air data are
@@ -88,12 +109,16 @@ impl Plant for IdealPlant {
 
     fn command(&mut self, cmd: &AutopilotCommand) {
         self.cmd = *cmd;
-        self.alt = cmd.altitude_m;
+        if self.alt.to_bits() != cmd.altitude_m.to_bits() {
+            self.alt = cmd.altitude_m;
+            self.tas_per_cas =
+                crate::atmosphere::tas_from_cas(1.0, self.ground_elevation_m + self.alt);
+        }
     }
 
     fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError> {
         self.wind = env.wind_ned_mps;
-        let rate = self.gravity * self.cmd.bank_rad.tan() / self.cmd.airspeed_mps;
+        let rate = self.gravity * self.cmd.bank_rad.tan() / self.tas();
         for _ in 0..steps {
             // ψ̇ constant over the step: exact arc for the course; RK4 on the
             // position (V_t varies with ψ through the wind).

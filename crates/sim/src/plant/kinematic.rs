@@ -1,7 +1,9 @@
 //! A kinematic aircraft: air velocity U along the heading plus the wind,
 //! coordinated turn ψ̇ = g tan φ / U, bank following its reference as a
-//! first-order lag with a roll-rate limit, airspeed as a first-order lag,
-//! altitude held. Fast, for sweeps.
+//! first-order lag with a roll-rate limit, calibrated airspeed as a
+//! first-order lag toward its reference, altitude held. U is the true
+//! airspeed of that calibrated airspeed at the altitude (ISA,
+//! [`crate::atmosphere`]). Fast, for sweeps.
 
 use gtt_guidance::angle::wrap_pi;
 
@@ -24,8 +26,14 @@ pub struct KinematicPlant {
     e: f64,
     heading: f64,
     bank: f64,
+    /// Calibrated airspeed, m/s.
     airspeed: f64,
     alt: f64,
+    /// The origin's ground elevation above mean sea level, m.
+    ground_elevation_m: f64,
+    /// True over calibrated airspeed at the held altitude.
+    tas_per_cas: f64,
+    frame: crate::geo::LocalFrame,
     cmd: AutopilotCommand,
     wind: [f64; 3],
 }
@@ -57,6 +65,12 @@ impl KinematicPlant {
             bank: 0.0,
             airspeed: a.airspeed_mps,
             alt: a.altitude_m,
+            ground_elevation_m: s.origin.ground_elevation_m,
+            tas_per_cas: crate::atmosphere::tas_from_cas(
+                1.0,
+                s.origin.ground_elevation_m + a.altitude_m,
+            ),
+            frame: s.origin.frame(),
             cmd: AutopilotCommand {
                 bank_rad: 0.0,
                 airspeed_mps: a.airspeed_mps,
@@ -69,19 +83,24 @@ impl KinematicPlant {
     fn deriv(&self, x: &X) -> X {
         let roll_rate = ((self.cmd.bank_rad - x.bank) / self.bank_tau_s)
             .clamp(-self.roll_rate_max_rps, self.roll_rate_max_rps);
+        let tas = x.airspeed * self.tas_per_cas;
         X {
-            n: x.airspeed * x.heading.cos() + self.wind[0],
-            e: x.airspeed * x.heading.sin() + self.wind[1],
-            heading: self.gravity * x.bank.tan() / x.airspeed,
+            n: tas * x.heading.cos() + self.wind[0],
+            e: tas * x.heading.sin() + self.wind[1],
+            heading: self.gravity * x.bank.tan() / tas,
             bank: roll_rate,
             airspeed: (self.cmd.airspeed_mps - x.airspeed) / self.airspeed_tau_s,
         }
     }
 
+    fn tas(&self) -> f64 {
+        self.airspeed * self.tas_per_cas
+    }
+
     fn ground_velocity(&self) -> (f64, f64) {
         (
-            self.airspeed * self.heading.cos() + self.wind[0],
-            self.airspeed * self.heading.sin() + self.wind[1],
+            self.tas() * self.heading.cos() + self.wind[0],
+            self.tas() * self.heading.sin() + self.wind[1],
         )
     }
 }
@@ -107,18 +126,22 @@ impl Plant for KinematicPlant {
 
     fn state(&self) -> PlantState {
         let (vn, ve) = self.ground_velocity();
+        let (lat_deg, lon_deg) = self.frame.to_degrees(self.n, self.e, self.alt);
         PlantState {
             n_m: self.n,
             e_m: self.e,
+            lat_deg,
+            lon_deg,
             alt_m: self.alt,
             course_rad: ve.atan2(vn),
             heading_rad: self.heading,
-            airspeed_mps: self.airspeed,
+            cas_mps: self.airspeed,
+            tas_mps: self.tas(),
             ground_speed_mps: vn.hypot(ve),
             bank_rad: self.bank,
             air_velocity_ne_mps: [
-                self.airspeed * self.heading.cos(),
-                self.airspeed * self.heading.sin(),
+                self.tas() * self.heading.cos(),
+                self.tas() * self.heading.sin(),
             ],
             surfaces: None,
         }
@@ -126,7 +149,11 @@ impl Plant for KinematicPlant {
 
     fn command(&mut self, cmd: &AutopilotCommand) {
         self.cmd = *cmd;
-        self.alt = cmd.altitude_m;
+        if self.alt.to_bits() != cmd.altitude_m.to_bits() {
+            self.alt = cmd.altitude_m;
+            self.tas_per_cas =
+                crate::atmosphere::tas_from_cas(1.0, self.ground_elevation_m + self.alt);
+        }
     }
 
     fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError> {
@@ -193,15 +220,18 @@ mod tests {
         p.advance(1000, &Environment::default()).unwrap();
         // First-order lag τ = 0.8 s: after 20 s the bank is at its reference.
         assert!((p.state().bank_rad - bank).abs() < 1e-9);
-        let r = 18.0 * 18.0 / (9.80665 * bank.tan());
-        let period = std::f64::consts::TAU * r / 18.0;
+        // 18 m/s calibrated is 18.18 m/s true at 200 m (ISA).
+        let v = p.state().tas_mps;
+        assert!((v - crate::atmosphere::tas_from_cas(18.0, 200.0)).abs() < 1e-12);
+        let r = v * v / (9.80665 * bank.tan());
+        let period = std::f64::consts::TAU * r / v;
         let steps = (period / STEP_S).round() as u32;
         let s0 = p.state();
         p.advance(steps, &Environment::default()).unwrap();
         let s1 = p.state();
         // One full circle returns to the start (to the step's rounding).
         assert!(
-            (s1.n_m - s0.n_m).hypot(s1.e_m - s0.e_m) < 18.0 * STEP_S,
+            (s1.n_m - s0.n_m).hypot(s1.e_m - s0.e_m) < v * STEP_S,
             "{s0:?} {s1:?}"
         );
     }
@@ -217,8 +247,9 @@ mod tests {
         )
         .unwrap();
         let s = p.state();
+        let v = s.tas_mps;
         assert!(s.heading_rad.abs() < 1e-12);
-        assert!((s.course_rad - (5f64 / 18.0).atan()).abs() < 1e-12);
-        assert!((s.ground_speed_mps - 18f64.hypot(5.0)).abs() < 1e-12);
+        assert!((s.course_rad - (5.0 / v).atan()).abs() < 1e-12);
+        assert!((s.ground_speed_mps - v.hypot(5.0)).abs() < 1e-12);
     }
 }

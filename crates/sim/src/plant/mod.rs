@@ -20,7 +20,7 @@ use crate::wind::WindNed;
 pub struct AutopilotCommand {
     /// Bank reference, rad.
     pub bank_rad: f64,
-    /// Indicated airspeed reference, m/s.
+    /// Calibrated (indicated) airspeed reference, m/s.
     pub airspeed_mps: f64,
     /// Altitude reference above the origin's ground, m.
     pub altitude_m: f64,
@@ -43,18 +43,25 @@ pub struct Surfaces {
 /// plants).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PlantState {
-    /// North, m.
+    /// North of the origin in its local frame, m.
     pub n_m: f64,
     /// East, m.
     pub e_m: f64,
+    /// Geodetic latitude, deg (the 6-DOF model's own; the kinematic
+    /// plants' from their local position).
+    pub lat_deg: f64,
+    /// Longitude, deg, in (−180, 180].
+    pub lon_deg: f64,
     /// Altitude above the origin's ground, m.
     pub alt_m: f64,
     /// Course over ground, rad, in (−π, π].
     pub course_rad: f64,
     /// Heading (air-relative direction of the nose), rad, in (−π, π].
     pub heading_rad: f64,
-    /// Airspeed as the autopilot holds it, m/s.
-    pub airspeed_mps: f64,
+    /// Calibrated airspeed (what the autopilot holds), m/s.
+    pub cas_mps: f64,
+    /// True airspeed, m/s.
+    pub tas_mps: f64,
     /// Ground speed (horizontal), m/s.
     pub ground_speed_mps: f64,
     /// Bank, rad.

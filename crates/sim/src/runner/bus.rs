@@ -127,13 +127,13 @@ pub struct Bus {
 }
 
 impl Bus {
-    /// The bus before the first tick: the script's nominal references,
-    /// nothing sensed or sent yet (the stages publish their initial state
+    /// The bus before the first tick: the wind at t = 0, the script's
+    /// nominal references, nothing sensed or sent yet (the stages publish their initial state
     /// when they are built).
     pub fn new(s: &Scenario) -> Self {
         Self {
             t_s: 0.0,
-            wind: [0.0; 3],
+            wind: crate::wind::WindField::new(&s.wind).at(0.0),
             target: TargetState::default(),
             aircraft: PlantState::default(),
             estimator: TargetEstimator::new(&s.target),

@@ -99,6 +99,9 @@ pub enum RunFailure {
     /// The log could not be written.
     #[error("writing the log: {0}")]
     Log(#[from] std::io::Error),
+    /// The plant's state left what an aircraft can do.
+    #[error("{0}")]
+    Envelope(String),
 }
 
 /// A finished (or stopped) run.
@@ -242,7 +245,6 @@ impl<'a> Schedule<'a> {
             )),
             Box::new(stages::ground::GroundStation::new(
                 s.guidance.factory().build(&s.guidance)?,
-                s.aircraft.airspeed_mps,
             )),
             Box::new(stages::uplink::Uplink::new(
                 Channel::new(&s.link, trace, s.seed, "uplink"),

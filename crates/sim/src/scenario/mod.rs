@@ -90,6 +90,13 @@ pub struct Origin {
     pub ground_elevation_m: f64,
 }
 
+impl Origin {
+    /// The local NED frame at the origin, on its ground.
+    pub fn frame(&self) -> crate::geo::LocalFrame {
+        crate::geo::LocalFrame::new(self.lat_deg, self.lon_deg, self.ground_elevation_m)
+    }
+}
+
 impl Default for Origin {
     fn default() -> Self {
         // The Portuguese Air Force Academy, Sintra: the seed's home field.
@@ -135,6 +142,27 @@ pub struct Aircraft {
     /// default 4.
     #[serde(default = "defaults::airspeed_time_constant_s")]
     pub airspeed_time_constant_s: f64,
+    /// The onboard wind estimate the telemetry carries: `air-data`
+    /// (default: ground velocity minus true airspeed along the heading,
+    /// low-passed, as a Piccolo-class autopilot without flow vanes does)
+    /// or `truth` (the true wind, to isolate other effects).
+    #[serde(default)]
+    pub wind_estimator: WindEstimatorKind,
+}
+
+/// How the onboard computer knows the wind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WindEstimatorKind {
+    /// Ground velocity minus the air velocity the air data give (true
+    /// airspeed along the heading), low-passed with the adaptor's
+    /// `onboard.wind_estimate_tau_s`. In a turn the air velocity points
+    /// α·sin φ + β·cos φ off the heading (0.66° in antex_x02's 9.5° orbit),
+    /// which this estimate reads as a wind rotating with the aircraft.
+    #[default]
+    AirData,
+    /// The true wind.
+    Truth,
 }
 
 /// Steady wind plus gust steps. Directions are meteorological: the

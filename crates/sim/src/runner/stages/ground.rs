@@ -1,7 +1,7 @@
 //! The ground station: the law, evaluated for every telemetry packet that
-//! arrives, on the target estimate predicted to that instant; every packet
-//! is answered, so that the link's health is visible onboard even before
-//! the target estimate exists.
+//! arrives, on the target estimate predicted to that instant and the
+//! telemetry's true airspeed; every packet is answered, so that the link's
+//! health is visible onboard even before the target estimate exists.
 
 use gtt_guidance::{TrackingInput, TrackingLaw};
 
@@ -11,19 +11,13 @@ use crate::runner::bus::CommandPacket;
 /// The ground station.
 pub struct GroundStation {
     law: Box<dyn TrackingLaw>,
-    /// The commanded airspeed the law is told the UAV flies, m/s.
-    airspeed_mps: f64,
     seq: u64,
 }
 
 impl GroundStation {
-    /// Runs `law` for an aircraft commanded to `airspeed_mps`.
-    pub fn new(law: Box<dyn TrackingLaw>, airspeed_mps: f64) -> Self {
-        Self {
-            law,
-            airspeed_mps,
-            seq: 0,
-        }
+    /// Runs `law`.
+    pub fn new(law: Box<dyn TrackingLaw>) -> Self {
+        Self { law, seq: 0 }
     }
 }
 
@@ -39,7 +33,7 @@ impl Stage for GroundStation {
                     uav_n_m: pkt.state.n_m,
                     uav_e_m: pkt.state.e_m,
                     course_rad: pkt.state.course_rad,
-                    airspeed_mps: self.airspeed_mps,
+                    airspeed_mps: pkt.state.tas_mps.max(1.0),
                     wind_n_mps: pkt.wind_est_ne_mps[0],
                     wind_e_mps: pkt.wind_est_ne_mps[1],
                     target,

@@ -49,7 +49,7 @@ impl Yardstick {
             uav_n_m: p.n_m,
             uav_e_m: p.e_m,
             course_rad: p.course_rad,
-            airspeed_mps: p.airspeed_mps.max(1.0),
+            airspeed_mps: p.tas_mps.max(1.0),
             wind_n_mps: bus.wind[0],
             wind_e_mps: bus.wind[1],
             target: TargetEstimator::Truth.estimate(bus.t_s, &bus.target)?,

@@ -28,9 +28,8 @@ pub struct Onboard {
     applied: AutopilotCommand,
     last_applied_seq: u64,
     loiter_bank_rad: f64,
-    /// The airspeed the loiter law assumes, m/s.
-    airspeed_mps: f64,
     wind_tau_s: f64,
+    wind_truth: bool,
     wind_est: Option<[f64; 2]>,
     last_run_s: f64,
 }
@@ -61,8 +60,8 @@ impl Onboard {
             applied: nominal,
             last_applied_seq: 0,
             loiter_bank_rad: 0.0,
-            airspeed_mps: nominal.airspeed_mps,
             wind_tau_s,
+            wind_truth: false,
             wind_est: None,
             last_run_s: 0.0,
         };
@@ -81,7 +80,7 @@ impl Onboard {
             bank_limit_rad: s.guidance.bank_limit_deg.to_radians(),
             ..OrbitParams::new(lc.radius_m, lc.direction)
         })?;
-        Ok(Self::new(
+        let mut o = Self::new(
             clock,
             onboard.rate_hz,
             Watchdog::new(1.0 / s.link.rate_hz, s.link.hold_s, s.link.recovery_packets),
@@ -94,7 +93,12 @@ impl Onboard {
             bus.onboard.reference,
             onboard.wind_estimate_tau_s,
             bus,
-        ))
+        );
+        if s.aircraft.wind_estimator == crate::scenario::WindEstimatorKind::Truth {
+            o.wind_truth = true;
+            bus.onboard.wind_est_ne_mps = o.estimate_wind(bus);
+        }
+        Ok(o)
     }
 
     /// Applies the commands that arrived (the newest wins).
@@ -110,8 +114,12 @@ impl Onboard {
         }
     }
 
-    /// Ground velocity minus the air data's air velocity, low-passed.
+    /// Ground velocity minus the air data's air velocity, low-passed (or
+    /// the truth, if the script asks).
     fn estimate_wind(&mut self, bus: &Bus) -> [f64; 2] {
+        if self.wind_truth {
+            return [bus.wind[0], bus.wind[1]];
+        }
         let a = &bus.aircraft;
         let g = a.ground_velocity_ne_mps();
         let raw = [
@@ -133,7 +141,7 @@ impl Onboard {
             uav_n_m: p.n_m,
             uav_e_m: p.e_m,
             course_rad: p.course_rad,
-            airspeed_mps: self.airspeed_mps,
+            airspeed_mps: p.tas_mps.max(1.0),
             wind_n_mps: bus.onboard.wind_est_ne_mps[0],
             wind_e_mps: bus.onboard.wind_est_ne_mps[1],
             target: self.loiter_centre,

@@ -1,8 +1,31 @@
 //! The plant, between events: the onboard references applied, then the
-//! airframe and its inner loop advanced in the wind.
+//! airframe and its inner loop advanced in the wind, and its new state
+//! checked against what an aircraft can do.
 
 use super::{Bus, Continuous, RunFailure, Tick};
-use crate::plant::{Environment, Plant};
+use crate::plant::{Environment, Plant, PlantState};
+
+/// How far past its ground speed an aircraft may be found after an
+/// advance, m/s: gusts, turbulence and a turn's change of speed stay well
+/// inside it; a frame error (a longitude jump, a reset) does not.
+pub const ENVELOPE_MARGIN_MPS: f64 = 50.0;
+
+/// Whether the move from `a` to `b` over `span_s` could have been flown,
+/// and what was wrong if not.
+pub fn plausible_move(a: &PlantState, b: &PlantState, span_s: f64) -> Result<(), String> {
+    let moved = (b.n_m - a.n_m).hypot(b.e_m - a.e_m);
+    let reach = (a.ground_speed_mps.max(b.ground_speed_mps) + ENVELOPE_MARGIN_MPS) * span_s + 1.0;
+    if moved.is_finite() && moved <= reach {
+        return Ok(());
+    }
+    Err(format!(
+        "the aircraft's position jumped {moved:.1} m in {span_s:.3} s, from ({:.1}, {:.1}) to \
+         ({:.1}, {:.1}) m north and east (lat {:.6}, lon {:.6} to lat {:.6}, lon {:.6} deg), \
+         where it could fly at most {reach:.1} m: the state left the plausible envelope, \
+         and no figure after this is trustworthy",
+        a.n_m, a.e_m, b.n_m, b.e_m, a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg
+    ))
+}
 
 /// The plant stage: the only holder of the plant.
 pub struct PlantStage<'a> {
@@ -30,7 +53,9 @@ impl Continuous for PlantStage<'_> {
             wind_ned_mps: bus.wind,
         };
         self.plant.advance(steps, &env)?;
+        let before = bus.aircraft;
         bus.aircraft = self.plant.state();
-        Ok(())
+        let span_s = f64::from(steps) * self.plant.step_s();
+        plausible_move(&before, &bus.aircraft, span_s).map_err(RunFailure::Envelope)
     }
 }
