@@ -68,7 +68,7 @@ fn the_antimeridian_changes_nothing() {
         (w.min(r.uav_e_m), e.max(r.uav_e_m))
     });
     assert!(west < -433.0 && east > 9.0, "west {west}, east {east}");
-    for lon in [179.995, -179.995, 179.9999] {
+    for (lon, crosses) in [(179.995, false), (-179.995, true), (179.9999, true)] {
         let (rows, other) = fly_at(&s, lat, lon);
         let gap = track_gap(&sintra, &rows);
         let crossed = rows
@@ -84,9 +84,7 @@ fn the_antimeridian_changes_nothing() {
                 .abs()
                 < 0.05
         );
-        if lon != 179.995 {
-            assert!(crossed, "origin lon {lon}: the UAV never crossed");
-        }
+        assert_eq!(crossed, crosses, "origin lon {lon}: crossed the antimeridian?");
     }
 }
 
