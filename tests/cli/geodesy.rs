@@ -84,7 +84,10 @@ fn the_antimeridian_changes_nothing() {
                 .abs()
                 < 0.05
         );
-        assert_eq!(crossed, crosses, "origin lon {lon}: crossed the antimeridian?");
+        assert_eq!(
+            crossed, crosses,
+            "origin lon {lon}: crossed the antimeridian?"
+        );
     }
 }
 

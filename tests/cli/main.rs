@@ -14,6 +14,7 @@ mod logfile;
 mod paper_flight;
 mod plot;
 mod recorder;
+mod replay;
 mod runner;
 mod scripts;
 mod sixdof;

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result, bail};
-use gtt_sim::log::CsvLog;
+use gtt_sim::log::{CsvCommands, CsvLog};
 use gtt_sim::runner::{self, RunOptions, SetupError, Stop};
 use gtt_sim::scenario::{self, locate_field};
 
@@ -35,9 +35,11 @@ pub struct FlyArgs {
 }
 
 /// Files `fly` writes; `--force` replaces exactly these.
-const OUTPUTS: [&str; 15] = [
+const OUTPUTS: [&str; 17] = [
     "log.csv",
     "summary.json",
+    "commands.csv",
+    "replay.json",
     "tracks.kml",
     "fig07_tracks.png",
     "fig07_tracks.svg",
@@ -146,6 +148,11 @@ fn fly(args: FlyArgs) -> Result<u8> {
     let mut log = CsvLog::new(BufWriter::with_capacity(1 << 16, file))
         .with_context(|| format!("writing {}", log_path.display()))?;
 
+    let commands_path = out.join("commands.csv");
+    let commands_file = File::create(&commands_path)
+        .with_context(|| format!("creating {}", commands_path.display()))?;
+    let mut commands = CsvCommands::new(BufWriter::new(commands_file));
+
     let interrupt = Arc::new(AtomicBool::new(false));
     {
         let flag = Arc::clone(&interrupt);
@@ -163,12 +170,18 @@ fn fly(args: FlyArgs) -> Result<u8> {
         RunOptions {
             interrupt: Some(&interrupt),
             progress: Some(&mut on_tick),
+            commands: Some(&mut commands),
         },
     ) {
         Ok(r) => r,
         Err(e) => return Err(located_setup_error(&args.script, &s, e)),
     };
     bar.finish();
+
+    for (name, bytes) in plant.files() {
+        let p = out.join(name);
+        std::fs::write(&p, bytes).with_context(|| format!("writing {}", p.display()))?;
+    }
 
     let summary_path = out.join("summary.json");
     let mut f = File::create(&summary_path)

@@ -1,8 +1,10 @@
 //! One JSBSim flight dynamics model: created with its paths, a model
 //! loaded, initial conditions set, trimmed, stepped, reset, dropped.
 
+use std::cell::RefCell;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
+use std::rc::Rc;
 
 use pyo3::prelude::*;
 
@@ -58,6 +60,74 @@ pub struct Property {
     get: Py<PyAny>,
     set: Py<PyAny>,
     to_si: f64,
+    journal: Journal,
+}
+
+/// One thing done to an FDM that changes it, in JSBSim's own units.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "op", rename_all = "snake_case")]
+pub enum JournalEntry {
+    /// `set_property_value(name, value)`.
+    Set {
+        /// The property.
+        name: String,
+        /// The value written, in the property's JSBSim unit.
+        value: f64,
+    },
+    /// `run_ic()`.
+    RunIc,
+    /// `run()`, `steps` times.
+    Run {
+        /// How many steps.
+        steps: u64,
+    },
+    /// `reset_to_initial_conditions(0)`.
+    Reset,
+}
+
+/// The record of every write, `run_ic` and step made to an FDM, in order:
+/// what a plain jsbsim script needs to fly the same flight, bit for bit.
+#[derive(Debug, Clone, Default)]
+pub struct Journal(Rc<RefCell<Vec<JournalEntry>>>);
+
+impl Journal {
+    fn push(&self, e: JournalEntry) {
+        let mut v = self.0.borrow_mut();
+        if let (JournalEntry::Run { steps }, Some(JournalEntry::Run { steps: last })) =
+            (&e, v.last_mut())
+        {
+            *last += steps;
+            return;
+        }
+        v.push(e);
+    }
+
+    /// The entries so far.
+    pub fn entries(&self) -> Vec<JournalEntry> {
+        self.0.borrow().clone()
+    }
+
+    /// How many entries so far.
+    pub fn len(&self) -> usize {
+        self.0.borrow().len()
+    }
+
+    /// Whether nothing was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.0.borrow().is_empty()
+    }
+
+    /// The steps run so far.
+    pub fn steps(&self) -> u64 {
+        self.0
+            .borrow()
+            .iter()
+            .map(|e| match e {
+                JournalEntry::Run { steps } => *steps,
+                _ => 0,
+            })
+            .sum()
+    }
 }
 
 impl Property {
@@ -86,11 +156,21 @@ impl Property {
     }
 
     pub(crate) fn set_with(&self, py: Python<'_>, value_si: f64) -> Result<(), BridgeError> {
+        let value = value_si / self.to_si;
         self.set
             .bind(py)
-            .call1((self.name.as_str(), value_si / self.to_si))
-            .map(|_| ())
-            .map_err(|e| from_pyerr(py, format!("writing {}", self.name), &e))
+            .call1((self.name.as_str(), value))
+            .map_err(|e| from_pyerr(py, format!("writing {}", self.name), &e))?;
+        self.journal.push(JournalEntry::Set {
+            name: self.name.clone(),
+            value,
+        });
+        Ok(())
+    }
+
+    /// SI per JSBSim unit of this property.
+    pub fn to_si(&self) -> f64 {
+        self.to_si
     }
 }
 
@@ -154,6 +234,7 @@ pub struct Fdm {
     model: Option<String>,
     catalog: BTreeSet<String>,
     runtime: &'static Runtime,
+    journal: Journal,
 }
 
 impl Fdm {
@@ -190,6 +271,7 @@ impl Fdm {
                 model: None,
                 catalog: BTreeSet::new(),
                 runtime,
+                journal: Journal::default(),
             })
         })
     }
@@ -283,6 +365,7 @@ impl Fdm {
                 get: get.unbind(),
                 set: set.unbind(),
                 to_si: Unit::of(name).to_si(),
+                journal: self.journal.clone(),
             })
         })
     }
@@ -305,7 +388,14 @@ impl Fdm {
 
     /// Applies the initial conditions.
     pub fn run_ic(&self) -> Result<(), BridgeError> {
-        self.call0("run_ic").map(|_| ())
+        self.call0("run_ic")?;
+        self.journal.push(JournalEntry::RunIc);
+        Ok(())
+    }
+
+    /// Everything done to this FDM so far that changed it.
+    pub fn journal(&self) -> &Journal {
+        &self.journal
     }
 
     /// Trims; a failed trim is [`BridgeError::TrimFailed`].
@@ -330,13 +420,15 @@ impl Fdm {
     /// Steps `n` times at the model's rate. Does no Python work beyond
     /// `run()`; JSBSim returning false (it stopped) is an error.
     pub fn step(&self, n: u32) -> Result<(), BridgeError> {
-        Python::attach(|py| {
+        let mut done = 0u64;
+        let result = Python::attach(|py| {
             let run = self.run.bind(py);
             for _ in 0..n {
                 let more = run
                     .call0()
                     .and_then(|r| r.is_truthy())
                     .map_err(|e| from_pyerr(py, "FGFDMExec.run()", &e))?;
+                done += 1;
                 if !more {
                     return Err(BridgeError::Diverged {
                         what: "stopped (run() returned false)".into(),
@@ -346,7 +438,11 @@ impl Fdm {
                 }
             }
             Ok(())
-        })
+        });
+        if done > 0 {
+            self.journal.push(JournalEntry::Run { steps: done });
+        }
+        result
     }
 
     /// Simulation time, s.
@@ -381,7 +477,9 @@ impl Fdm {
                 .call_method1("reset_to_initial_conditions", (0,))
                 .map(|_| ())
                 .map_err(|e| from_pyerr(py, "reset_to_initial_conditions", &e))
-        })
+        })?;
+        self.journal.push(JournalEntry::Reset);
+        Ok(())
     }
 
     /// Checks the state: finite attitude, rates, speed and altitude, and

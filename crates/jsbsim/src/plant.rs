@@ -86,6 +86,12 @@ pub struct JsbsimPlant {
     last_wind: [f64; 3],
     dt: f64,
     t_s: f64,
+    /// Journal entries of the start (before t = 0 of the flight).
+    start_entries: usize,
+    /// The steady wind written during the flight: (t, NED m/s).
+    wind_writes: Vec<(f64, [f64; 3])>,
+    model: String,
+    paths: crate::fdm::FdmPaths,
 }
 
 fn failed(t_s: f64, e: BridgeError) -> PlantError {
@@ -203,9 +209,62 @@ impl JsbsimPlant {
             last_wind: wind_at_0,
             dt,
             t_s: 0.0,
+            start_entries: 0,
+            wind_writes: Vec::new(),
+            model: s.vehicle().model.clone(),
+            paths: crate::aircraft::model_paths(&s.vehicle().dir, &s.vehicle().model),
         };
         plant.read()?;
+        plant.start_entries = plant.fdm.journal().len();
         Ok(plant)
+    }
+
+    /// The recipe to fly this run again in plain jsbsim (`replay.json`):
+    /// the FDM's paths and model, every write, `run_ic` and step of the
+    /// start in order, the step at which the flight's t = 0 falls, the
+    /// reference properties with their units, and the wind written during
+    /// the flight. The references themselves are in `commands.csv`.
+    /// `scripts/replay_jsbsim.py` flies it; aircraft/README.md says how.
+    pub fn replay(&self) -> serde_json::Value {
+        let journal = self.fdm.journal().entries();
+        let start = &journal[..self.start_entries.min(journal.len())];
+        let start_steps: u64 = start
+            .iter()
+            .map(|e| match e {
+                crate::fdm::JournalEntry::Run { steps } => *steps,
+                _ => 0,
+            })
+            .sum();
+        let prop = |p: &Property| serde_json::json!({ "property": p.name(), "to_si": p.to_si() });
+        serde_json::json!({
+            "format": "gtt-jsbsim-replay-1",
+            "jsbsim": crate::env::JSBSIM_VERSION,
+            "root_dir": self.paths.root_dir,
+            "aircraft_path": self.paths.aircraft,
+            "engine_path": self.paths.engine,
+            "systems_path": self.paths.systems,
+            "model": self.model,
+            "dt_s": self.dt,
+            "start": start,
+            "flight_start_step": start_steps,
+            "flight_start_s": start_steps as f64 * self.dt,
+            "references": {
+                "bank_cmd_rad": prop(&self.ap.bank_cmd),
+                "airspeed_cmd_mps": prop(&self.ap.airspeed_cmd),
+                "altitude_cmd_m": prop(&self.ap.altitude_cmd),
+            },
+            "wind": {
+                "properties": self.wind.property_names(),
+                "to_si": 0.3048,
+                "writes": self.wind_writes.iter().map(|(t, w)| serde_json::json!({
+                    "t_s": t, "north_mps": w[0], "east_mps": w[1], "down_mps": w[2]
+                })).collect::<Vec<_>>(),
+            },
+            "position": {
+                "latitude": "position/lat-geod-rad",
+                "longitude": "position/long-gc-rad",
+            },
+        })
     }
 
     /// Reads every property once and rebuilds the cached state.
@@ -313,6 +372,11 @@ impl Plant for JsbsimPlant {
         }
     }
 
+    fn files(&self) -> Vec<(&'static str, Vec<u8>)> {
+        let text = serde_json::to_string_pretty(&self.replay()).unwrap_or_default();
+        vec![("replay.json", text.into_bytes())]
+    }
+
     fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError> {
         // Exact comparison on purpose: any change of the wind is written.
         if env.wind_ned_mps.map(f64::to_bits) != self.last_wind.map(f64::to_bits) {
@@ -320,6 +384,7 @@ impl Plant for JsbsimPlant {
                 .set_steady(env.wind_ned_mps)
                 .map_err(|e| failed(self.t_s, e))?;
             self.last_wind = env.wind_ned_mps;
+            self.wind_writes.push((self.t_s, env.wind_ned_mps));
         }
         self.fdm.step(steps).map_err(|e| failed(self.t_s, e))?;
         self.t_s += f64::from(steps) * self.dt;

@@ -73,6 +73,11 @@ impl WindControl {
         }
     }
 
+    /// The steady wind's properties: north, east, down (fps).
+    pub fn property_names(&self) -> [&str; 3] {
+        [self.north.name(), self.east.name(), self.down.name()]
+    }
+
     /// The steady wind as JSBSim has it, NED m/s.
     pub fn steady(&self) -> Result<[f64; 3], BridgeError> {
         Ok([self.north.get()?, self.east.get()?, self.down.get()?])

@@ -145,6 +145,61 @@ mod bit {
     }
 }
 
+/// One reference written into the autopilot (`commands.csv`): when, and
+/// all three references then in force. A log cannot replay a flight (the
+/// references change between its rows); this file can.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct CommandRow {
+    /// Simulation time of the plant step at which the references were
+    /// written (on the 6-DOF plant: JSBSim's clock reads the replay
+    /// recipe's `flight_start_s` plus this), s.
+    pub t_s: f64,
+    /// Bank reference, rad.
+    pub bank_cmd_rad: f64,
+    /// Calibrated airspeed reference, m/s.
+    pub airspeed_cmd_mps: f64,
+    /// Altitude reference above the origin's ground, m.
+    pub altitude_cmd_m: f64,
+}
+
+/// Where command rows go.
+pub trait CommandSink {
+    /// Records one row.
+    fn record(&mut self, row: &CommandRow) -> io::Result<()>;
+    /// Flushes buffered rows.
+    fn flush(&mut self) -> io::Result<()>;
+}
+
+/// Writes command rows as CSV.
+pub struct CsvCommands<W: Write> {
+    out: csv::Writer<W>,
+}
+
+impl<W: Write> CsvCommands<W> {
+    /// Commands written to `out`.
+    pub fn new(out: W) -> Self {
+        Self {
+            out: csv::WriterBuilder::new()
+                .quote_style(csv::QuoteStyle::Never)
+                .from_writer(out),
+        }
+    }
+
+    /// The writer back, flushed.
+    pub fn into_inner(self) -> io::Result<W> {
+        self.out.into_inner().map_err(|e| e.into_error())
+    }
+}
+
+impl<W: Write> CommandSink for CsvCommands<W> {
+    fn record(&mut self, row: &CommandRow) -> io::Result<()> {
+        self.out.serialize(row).map_err(to_io)
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        self.out.flush()
+    }
+}
+
 /// Where log rows go.
 pub trait LogSink {
     /// Records one row.

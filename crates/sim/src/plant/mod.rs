@@ -132,6 +132,12 @@ pub trait Plant {
     fn command(&mut self, cmd: &AutopilotCommand);
     /// Advances `steps` native steps in the given environment.
     fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError>;
+    /// Files about the run only the plant can write, as (file name,
+    /// contents): the 6-DOF plant's recipe to replay the flight in plain
+    /// JSBSim. None by default.
+    fn files(&self) -> Vec<(&'static str, Vec<u8>)> {
+        Vec::new()
+    }
 }
 
 /// A plant a script can name (`plant = "kinematic"`), for the registry in

@@ -58,6 +58,9 @@ pub enum SetupError {
     /// A latency trace could not be read.
     #[error("link.latency_csv: {0}")]
     LatencyTrace(#[from] crate::csvin::CsvError),
+    /// The command file could not be written at the start.
+    #[error("writing the commands: {0}")]
+    Commands(String),
     /// A rate does not fit the plant's step.
     #[error("{field} = {rate_hz} Hz: {message}")]
     Rate {
@@ -123,6 +126,9 @@ pub struct RunOptions<'a> {
     pub interrupt: Option<&'a AtomicBool>,
     /// Called at every event with the simulation time.
     pub progress: Option<&'a mut dyn FnMut(f64)>,
+    /// Where every change of the references given to the plant goes
+    /// (`commands.csv`).
+    pub commands: Option<&'a mut dyn crate::log::CommandSink>,
 }
 
 /// The moving-path parameters of the yardstick every law's y₁ and ψ̃ are
@@ -170,11 +176,11 @@ fn check_rate(clock: &Clock, field: &'static str, rate_hz: f64) -> Result<(), Se
 /// rates that do not fit the plant's step) are errors; everything after
 /// that — completion, interruption, plant failure — is a [`RunReport`]
 /// whose summary covers what was simulated.
-pub fn run(
+pub fn run<'a>(
     s: &Scenario,
-    plant: &mut dyn Plant,
-    log: &mut dyn LogSink,
-    opts: RunOptions<'_>,
+    plant: &'a mut dyn Plant,
+    log: &'a mut dyn LogSink,
+    opts: RunOptions<'a>,
 ) -> Result<RunReport, SetupError> {
     let clock = Clock::new(plant.step_s());
     check_rate(&clock, "log_rate_hz", s.log_rate_hz)?;
@@ -185,9 +191,15 @@ pub fn run(
         s.vehicle().adaptor.onboard.rate_hz,
     )?;
     let mut bus = Bus::new(s);
-    let mut schedule = Schedule::build(s, clock, plant, log, &mut bus)?;
+    let mut opts = opts;
+    let commands = opts.commands.take();
+    let mut schedule = Schedule::build(s, clock, plant, commands, log, &mut bus)?;
     let (stop, end) = schedule.fly(clock.tick_at(s.duration_s), &mut bus, opts);
-    let stop = match (stop, schedule.recorder.flush()) {
+    let flushed = schedule
+        .recorder
+        .flush()
+        .and_then(|()| schedule.plant.flush());
+    let stop = match (stop, flushed) {
         (Stop::Completed, Err(e)) => Stop::Failed {
             t_s: clock.time(end),
             error: e.into(),
@@ -219,6 +231,7 @@ impl<'a> Schedule<'a> {
         s: &Scenario,
         clock: Clock,
         plant: &'a mut dyn Plant,
+        commands: Option<&'a mut dyn crate::log::CommandSink>,
         log: &'a mut dyn LogSink,
         bus: &mut Bus,
     ) -> Result<Self, SetupError> {
@@ -230,7 +243,8 @@ impl<'a> Schedule<'a> {
             .map(read_latency_trace)
             .transpose()?;
         let target = stages::target::TargetTruth::new(target::build(&s.target)?, clock.dt_s(), bus);
-        let plant = stages::plant::PlantStage::new(plant, bus);
+        let plant = stages::plant::PlantStage::new(plant, commands, bus)
+            .map_err(|e| SetupError::Commands(e.to_string()))?;
         let onboard = stages::onboard::Onboard::for_scenario(s, clock, bus)?;
         let stages: Vec<Box<dyn Stage>> = vec![
             Box::new(stages::wind::WindStage::new(WindField::new(&s.wind), clock)),

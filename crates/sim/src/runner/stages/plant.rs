@@ -3,7 +3,8 @@
 //! checked against what an aircraft can do.
 
 use super::{Bus, Continuous, RunFailure, Tick};
-use crate::plant::{Environment, Plant, PlantState};
+use crate::log::{CommandRow, CommandSink};
+use crate::plant::{AutopilotCommand, Environment, Plant, PlantState};
 
 /// How far past its ground speed an aircraft may be found after an
 /// advance, m/s: gusts, turbulence and a turn's change of speed stay well
@@ -30,14 +31,53 @@ pub fn plausible_move(a: &PlantState, b: &PlantState, span_s: f64) -> Result<(),
 /// The plant stage: the only holder of the plant.
 pub struct PlantStage<'a> {
     plant: &'a mut dyn Plant,
+    commands: Option<&'a mut dyn CommandSink>,
+    written: Option<AutopilotCommand>,
+    dt_s: f64,
 }
 
 impl<'a> PlantStage<'a> {
-    /// Wraps `plant`; publishes its initial state on `bus`.
-    pub fn new(plant: &'a mut dyn Plant, bus: &mut Bus) -> Self {
-        plant.command(&bus.onboard.reference);
-        bus.aircraft = plant.state();
-        Self { plant }
+    /// Wraps `plant`, recording into `commands` every change of the
+    /// references it is given; publishes its initial state on `bus`.
+    pub fn new(
+        plant: &'a mut dyn Plant,
+        commands: Option<&'a mut dyn CommandSink>,
+        bus: &mut Bus,
+    ) -> Result<Self, RunFailure> {
+        let dt_s = plant.step_s();
+        let mut stage = Self {
+            plant,
+            commands,
+            written: None,
+            dt_s,
+        };
+        stage.apply(0, bus)?;
+        bus.aircraft = stage.plant.state();
+        Ok(stage)
+    }
+
+    /// Gives the plant the onboard references, recording them if they
+    /// changed.
+    fn apply(&mut self, now: Tick, bus: &Bus) -> Result<(), RunFailure> {
+        let r = bus.onboard.reference;
+        self.plant.command(&r);
+        if self.written != Some(r) {
+            self.written = Some(r);
+            if let Some(c) = self.commands.as_deref_mut() {
+                c.record(&CommandRow {
+                    t_s: now as f64 * self.dt_s,
+                    bank_cmd_rad: r.bank_rad,
+                    airspeed_cmd_mps: r.airspeed_mps,
+                    altitude_cmd_m: r.altitude_m,
+                })?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Flushes the command file.
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        self.commands.as_deref_mut().map_or(Ok(()), |c| c.flush())
     }
 
     /// The plant's name.
@@ -47,8 +87,8 @@ impl<'a> PlantStage<'a> {
 }
 
 impl Continuous for PlantStage<'_> {
-    fn advance(&mut self, _now: Tick, steps: u32, bus: &mut Bus) -> Result<(), RunFailure> {
-        self.plant.command(&bus.onboard.reference);
+    fn advance(&mut self, now: Tick, steps: u32, bus: &mut Bus) -> Result<(), RunFailure> {
+        self.apply(now, bus)?;
         let env = Environment {
             wind_ned_mps: bus.wind,
         };
