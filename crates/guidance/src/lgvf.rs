@@ -15,11 +15,31 @@
 //! `cw` field and d = −1 gives `ccw` (DESIGN §10 warned the signs were
 //! unchecked; `tests/math` flies both).
 //!
-//! The desired ground velocity is f + v_r (the target's velocity as
-//! feed-forward); the commanded course rate turns the course toward it,
-//! ψ̇ = k_χ wrap(χ_d − χ) + d V_g/r_d · 2 r r_d/(r² + r_d²), the second term
-//! the field's own turn rate on the circle (fading away from it). The wind
-//! enters through the course: χ and V_g are ground-relative.
+//! The desired ground velocity is g = V_g f̂ + v_r (the target's velocity
+//! as feed-forward), its direction χ_d; the commanded course rate turns the
+//! course toward it and follows it as it turns,
+//! χ̇ = k_χ wrap(χ_d − χ) + χ̇_d, and goes into a bank as the wind requires
+//! (as the orbit follower's does). The wind enters through the course: χ
+//! and V_g are ground-relative.
+//!
+//! # The field's turn rate
+//!
+//! In polar form about the target, f̂ = a e_r + b e_θ with
+//! a = −(r² − r_d²)/(r² + r_d²) and b = 2 d r r_d/(r² + r_d²) (a² + b² = 1),
+//! so its direction is θ + β(r) with β′ = a b′ − b a′ = 2 d r_d/(r² + r_d²).
+//! Flown at speed V along the field of a still target, ṙ = V a and
+//! θ̇ = V b/r, so the desired course turns at
+//!
+//! χ̇_d = V b/r + β′ V a = 4 d V r_d³/(r² + r_d²)²,
+//!
+//! V/r_d on the circle, 4V/r_d at the target, 4V r_d³/r⁴ far away. (The
+//! first version of this law used d V/r_d · 2 r r_d/(r² + r_d²), right on
+//! the circle only: 0.08 of the field's rate at r_d/4, 4× it at 2r_d.) For
+//! a moving target this law differentiates g itself along the UAV's motion:
+//! ġ = V_g (∇f̂) ṗ + v̇_r with ṗ the UAV's velocity relative to the target
+//! and v̇_r the target's acceleration (from its speed rate and course
+//! rate), and χ̇_d = (g × ġ)/|g|² (V_g is held constant over the
+//! derivative).
 //!
 //! # References
 //!
@@ -31,9 +51,9 @@ use crate::angle::wrap_pi;
 use crate::error::{GuidanceError, positive};
 use crate::law::{
     Direction, Guard, Guards, STANDARD_GRAVITY_MPS2, TrackingInput, TrackingLaw, TurnCommand,
-    check_bank_limit, coordinated_bank,
+    check_bank_limit,
 };
-use crate::moving_path::{guard_limits, guarded_ground_speed};
+use crate::moving_path::{bank_for_course_rate, guard_limits, guarded_ground_speed};
 
 /// Parameters of [`LgvfLaw`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -100,6 +120,54 @@ impl LgvfLaw {
     }
 }
 
+impl LgvfLaw {
+    /// The rate of the desired course χ_d = direction of V_g f̂(p) + v_r
+    /// along the UAV's motion (see the module docs), rad/s; `None` where
+    /// the desired velocity vanishes (the target's velocity cancels the
+    /// field's).
+    pub fn desired_course_rate(&self, input: &TrackingInput, v_g: f64) -> Option<f64> {
+        let rd = self.params.radius_m;
+        let d = self.params.direction.sign();
+        let t = &input.target;
+        let (x, y) = (input.uav_n_m - t.n_m, input.uav_e_m - t.e_m);
+        let r = libm::hypot(x, y).max(guard_limits::OVER_TARGET_FRACTION * rd);
+        let (fx, fy) = self.field(x, y);
+        let (gx, gy) = (v_g * fx + t.vn_mps, v_g * fy + t.ve_mps);
+        let g2 = gx * gx + gy * gy;
+        if g2 < 1e-6 {
+            return None;
+        }
+        // The UAV's velocity relative to the target, in polar components.
+        let (sc, cc) = (libm::sin(input.course_rad), libm::cos(input.course_rad));
+        let (pn, pe) = (v_g * cc - t.vn_mps, v_g * sc - t.ve_mps);
+        let (ern, ere) = (x / r, y / r);
+        let (etn, ete) = (-ere, ern);
+        let (ur, ut) = (ern * pn + ere * pe, etn * pn + ete * pe);
+        let dd = r * r + rd * rd;
+        let a = -(r * r - rd * rd) / dd;
+        let b = 2.0 * d * r * rd / dd;
+        let da = -4.0 * r * rd * rd / (dd * dd);
+        let db = 2.0 * d * rd * (rd * rd - r * r) / (dd * dd);
+        // (∇f̂)ṗ = (a′ u_r − b u_θ/r) e_r + (b′ u_r + a u_θ/r) e_θ.
+        let cr = da * ur - b * ut / r;
+        let ct = db * ur + a * ut / r;
+        let (dfn, dfe) = (cr * ern + ct * etn, cr * ere + ct * ete);
+        // The target's acceleration from its speed and course rates.
+        let vr = libm::hypot(t.vn_mps, t.ve_mps);
+        let (an, ae) = if vr > 1e-9 {
+            let (cn, ce) = (t.vn_mps / vr, t.ve_mps / vr);
+            (
+                t.speed_rate_mps2 * cn - vr * t.course_rate_rps * ce,
+                t.speed_rate_mps2 * ce + vr * t.course_rate_rps * cn,
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        let (gdn, gde) = (v_g * dfn + an, v_g * dfe + ae);
+        Some((gx * gde - gy * gdn) / g2)
+    }
+}
+
 impl TrackingLaw for LgvfLaw {
     fn name(&self) -> &'static str {
         "lgvf"
@@ -108,7 +176,6 @@ impl TrackingLaw for LgvfLaw {
     fn command(&self, input: &TrackingInput) -> Result<TurnCommand, GuidanceError> {
         input.validate()?;
         let p = &self.params;
-        let d = p.direction.sign();
         let mut guards = Guards::NONE;
         let (x, y) = (
             input.uav_n_m - input.target.n_m,
@@ -127,11 +194,13 @@ impl TrackingLaw for LgvfLaw {
             v_g * fy + input.target.ve_mps,
         );
         let chi_d = libm::atan2(de, dn);
-        let rd = p.radius_m;
-        let circulation = d * v_g / rd * (2.0 * r * rd / (r * r + rd * rd));
-        let psidot = p.k_course_rps * wrap_pi(chi_d - input.course_rad) + circulation;
+        let turn = self.desired_course_rate(input, v_g).unwrap_or_else(|| {
+            guards.insert(Guard::TargetOutruns);
+            0.0
+        });
+        let psidot = p.k_course_rps * wrap_pi(chi_d - input.course_rad) + turn;
         let (bank, saturated) =
-            coordinated_bank(psidot, input.airspeed_mps, p.gravity_mps2, p.bank_limit_rad);
+            bank_for_course_rate(psidot, input, p.gravity_mps2, p.bank_limit_rad, &mut guards);
         Ok(TurnCommand {
             psidot_cmd_rps: psidot,
             bank_cmd_rad: bank,

@@ -435,6 +435,38 @@ pub fn heading_rate_for_course_rate(
     Some(course_rate_rps * v_g * v_g / denom)
 }
 
+/// The bank that turns the course at `course_rate_rps` in the input's
+/// wind: the heading rate of [`heading_rate_for_course_rate`] through the
+/// coordinated turn, tan φ = ḣ U₀/g = χ̇ V_g/(g cos(χ − ψ)), clamped to
+/// ±`bank_limit_rad`. Where the wind triangle has no solution the course
+/// rate is taken as the heading rate and [`Guard::GroundSpeed`] is
+/// inserted. Returns the bank and whether the limit clipped it.
+pub(crate) fn bank_for_course_rate(
+    course_rate_rps: f64,
+    input: &TrackingInput,
+    gravity_mps2: f64,
+    bank_limit_rad: f64,
+    guards: &mut Guards,
+) -> (f64, bool) {
+    let heading_rate = heading_rate_for_course_rate(
+        course_rate_rps,
+        input.course_rad,
+        input.airspeed_mps,
+        input.wind_n_mps,
+        input.wind_e_mps,
+    )
+    .unwrap_or_else(|| {
+        guards.insert(Guard::GroundSpeed);
+        course_rate_rps
+    });
+    coordinated_bank(
+        heading_rate,
+        input.airspeed_mps,
+        gravity_mps2,
+        bank_limit_rad,
+    )
+}
+
 impl TrackingLaw for MovingPathLaw {
     fn name(&self) -> &'static str {
         "moving-path"

@@ -3,8 +3,23 @@
 //!
 //! The commanded course is χ_c = λ + d(π/2 + atan(k_orbit (ρ − R)/R)), with
 //! λ the bearing of the UAV from the centre; the course rate is
-//! ψ̇ = k_χ wrap(χ_c − χ) + d V_g/R (the circle's turn rate as
-//! feed-forward), turned into a bank by the coordinated-turn relation.
+//! χ̇ = k_χ wrap(χ_c − χ) + d V_g/R (the circle's turn rate as
+//! feed-forward), turned into a bank as the wind requires.
+//!
+//! # The feed-forward bank in wind
+//!
+//! With air velocity V_a along the heading ψ plus a constant wind, the
+//! ground velocity V_g (cos χ, sin χ) turns at χ̇ = ψ̇ V_a cos(χ − ψ)/V_g,
+//! and the coordinated turn gives ψ̇ = g tan φ / V_a: so
+//! χ̇ = g tan φ cos(χ − ψ)/V_g. A ground track of radius R needs
+//! χ̇ = d V_g/R, hence the book's feed-forward
+//!
+//! φ_ff = d · atan(V_g² / (g R cos(χ − ψ))),
+//!
+//! which this law commands on the circle (χ = χ_c) exactly: its course-rate
+//! command goes through the same relation. In calm air it is the familiar
+//! atan(V²/(gR)). (rosplane's `path_follower_example.cpp` writes V_a² in
+//! place of V_g²: right in calm air only.)
 //!
 //! It serves two roles: the onboard lost-comm loiter of the simulated
 //! autopilot, and a rival law for comparisons.
@@ -20,9 +35,9 @@ use crate::angle::wrap_pi;
 use crate::error::{GuidanceError, positive};
 use crate::law::{
     Direction, Guard, Guards, STANDARD_GRAVITY_MPS2, TrackingInput, TrackingLaw, TurnCommand,
-    check_bank_limit, coordinated_bank,
+    check_bank_limit,
 };
-use crate::moving_path::{guard_limits, guarded_ground_speed};
+use crate::moving_path::{bank_for_course_rate, guard_limits, guarded_ground_speed};
 
 /// Parameters of [`OrbitFollower`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -111,7 +126,7 @@ impl TrackingLaw for OrbitFollower {
         let v_g = guarded_ground_speed(input, &mut guards);
         let psidot = p.k_course_rps * wrap_pi(chi_c - input.course_rad) + d * v_g / p.radius_m;
         let (bank, saturated) =
-            coordinated_bank(psidot, input.airspeed_mps, p.gravity_mps2, p.bank_limit_rad);
+            bank_for_course_rate(psidot, input, p.gravity_mps2, p.bank_limit_rad, &mut guards);
         Ok(TurnCommand {
             psidot_cmd_rps: psidot,
             bank_cmd_rad: bank,

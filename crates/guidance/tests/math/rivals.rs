@@ -79,3 +79,154 @@ fn lgvf_and_orbit_converge_on_a_still_target() {
         }
     }
 }
+
+/// The orbit follower on its commanded course (χ = χ_c) commands Beard &
+/// McLain's wind-corrected feed-forward bank φ_ff = d·atan(V_g²/(g R
+/// cos(χ − ψ))), V_g and ψ from the wind triangle, on 1000 random states:
+/// positions, courses, airspeeds, winds up to half the airspeed.
+#[test]
+fn orbit_feed_forward_is_the_books_wind_corrected_bank() {
+    let mut rng = crate::support::Cases::new(101);
+    let g = 9.80665;
+    let mut checked = 0;
+    for k in 0..1000 {
+        let direction = if k % 2 == 0 {
+            Direction::Cw
+        } else {
+            Direction::Ccw
+        };
+        let d = direction.sign();
+        let r = rng.uniform(100.0, 600.0);
+        let mut p = OrbitParams::new(r, direction);
+        p.bank_limit_rad = 1.5; // no clipping: compare the formula itself
+        let law = OrbitFollower::new(p).unwrap();
+        let rho = rng.uniform(0.3 * r, 3.0 * r);
+        let lam = rng.uniform(-3.1, 3.1);
+        let (x, y) = (rho * lam.cos(), rho * lam.sin());
+        let va = rng.uniform(12.0, 30.0);
+        let (ws, wd) = (rng.uniform(0.0, 0.5 * va), rng.uniform(-3.1, 3.1));
+        let (wn, we) = (ws * wd.cos(), ws * wd.sin());
+        let chi = lam + d * (FRAC_PI_2 + (p.k_orbit * (rho - r) / r).atan());
+        // The wind triangle along χ: V_g and the heading.
+        let (s, c) = chi.sin_cos();
+        let w_t = wn * c + we * s;
+        let w_n = -wn * s + we * c;
+        let vg = w_t + (va * va - w_n * w_n).sqrt();
+        let psi = (vg * s - we).atan2(vg * c - wn);
+        let want = d * (vg * vg / (g * r * (chi - psi).cos())).atan();
+        let cmd = law
+            .command(&TrackingInput {
+                uav_n_m: x,
+                uav_e_m: y,
+                course_rad: chi,
+                airspeed_mps: va,
+                wind_n_mps: wn,
+                wind_e_mps: we,
+                ..Default::default()
+            })
+            .unwrap();
+        assert!(
+            (cmd.bank_cmd_rad - want).abs() < 1e-9,
+            "state {k}: bank {} against the book's {want}",
+            cmd.bank_cmd_rad
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 1000);
+}
+
+/// The vector field, flown along itself around a still target in calm
+/// air, commands the field's own turn rate 4 d V r_d³/(r² + r_d²)² (derived
+/// in the module docs), on 1000 random states from r_d/20 to 10 r_d.
+#[test]
+fn lgvf_feed_forward_is_the_fields_own_turn_rate() {
+    let mut rng = crate::support::Cases::new(202);
+    for k in 0..1000 {
+        let direction = if k % 2 == 0 {
+            Direction::Cw
+        } else {
+            Direction::Ccw
+        };
+        let d = direction.sign();
+        let rd = rng.uniform(100.0, 600.0);
+        let law = LgvfLaw::new(LgvfParams::new(rd, direction)).unwrap();
+        let r = rd * rng.uniform(0.05, 10.0);
+        let th = rng.uniform(-3.1, 3.1);
+        let (x, y) = (r * th.cos(), r * th.sin());
+        let v = rng.uniform(12.0, 30.0);
+        let (fx, fy) = law.field(x, y);
+        let input = TrackingInput {
+            uav_n_m: x,
+            uav_e_m: y,
+            course_rad: fy.atan2(fx),
+            airspeed_mps: v,
+            ..Default::default()
+        };
+        let want = d * 4.0 * v * rd.powi(3) / (r * r + rd * rd).powi(2);
+        let got = law.desired_course_rate(&input, v).unwrap();
+        assert!(
+            (got - want).abs() <= 1e-9 * want.abs().max(1e-6),
+            "state {k} at r = {:.2} r_d: {got} against {want}",
+            r / rd
+        );
+        let cmd = law.command(&input).unwrap();
+        assert!((cmd.psidot_cmd_rps - want).abs() <= 1e-9 * want.abs().max(1e-6));
+    }
+}
+
+/// For a moving, accelerating, turning target and a UAV off the field, the
+/// analytic rate of the desired course matches its finite difference along
+/// the motion (target and UAV moved by their velocities over ±1 ms).
+#[test]
+fn lgvf_desired_course_rate_matches_finite_differences() {
+    use gtt_guidance::TargetKinematics;
+    let mut rng = crate::support::Cases::new(303);
+    for k in 0..1000 {
+        let direction = if k % 2 == 0 {
+            Direction::Cw
+        } else {
+            Direction::Ccw
+        };
+        let rd = rng.uniform(100.0, 600.0);
+        let law = LgvfLaw::new(LgvfParams::new(rd, direction)).unwrap();
+        let r = rd * rng.uniform(0.1, 5.0);
+        let th = rng.uniform(-3.1, 3.1);
+        let v = rng.uniform(14.0, 30.0);
+        let (vr, cr) = (rng.uniform(0.0, 0.6 * v), rng.uniform(-3.1, 3.1));
+        let (sr, wr) = (rng.uniform(-0.5, 0.5), rng.uniform(-0.05, 0.05));
+        let course = rng.uniform(-3.1, 3.1);
+        let at = |h: f64| {
+            // Target: speed and course changing at their rates.
+            let (s, c) = (vr + sr * h, cr + wr * h);
+            let (tn, te) = (vr * cr.cos() * h, vr * cr.sin() * h);
+            TrackingInput {
+                uav_n_m: r * th.cos() + v * course.cos() * h,
+                uav_e_m: r * th.sin() + v * course.sin() * h,
+                course_rad: course,
+                airspeed_mps: v,
+                target: TargetKinematics {
+                    n_m: tn,
+                    e_m: te,
+                    vn_mps: s * c.cos(),
+                    ve_mps: s * c.sin(),
+                    speed_rate_mps2: sr,
+                    course_rate_rps: wr,
+                },
+                ..Default::default()
+            }
+        };
+        let chi_d = |i: &TrackingInput| {
+            let (fx, fy) = law.field(i.uav_n_m - i.target.n_m, i.uav_e_m - i.target.e_m);
+            (v * fy + i.target.ve_mps).atan2(v * fx + i.target.vn_mps)
+        };
+        let h = 1e-3;
+        let numeric = wrap_pi(chi_d(&at(h)) - chi_d(&at(-h))) / (2.0 * h);
+        let Some(analytic) = law.desired_course_rate(&at(0.0), v) else {
+            continue;
+        };
+        assert!(
+            (analytic - numeric).abs() < 1e-5 * (1.0 + numeric.abs()),
+            "state {k}: analytic {analytic}, finite difference {numeric}"
+        );
+    }
+}
