@@ -17,6 +17,42 @@
 //! ([`MovingPathParams::DEFAULT_G1`], [`MovingPathParams::DEFAULT_G2`]) are
 //! derived there.
 //!
+//! # The two options: where each wins and loses
+//!
+//! [`GroundSpeedModel`] and [`TurnConversion`], measured on the paper
+//! flight in 6-DOF (`scripts/sweeps/ground_speed_turn.toml`), y₁ RMS after
+//! convergence, m (the 15 m/s leg's in brackets; target-outruns guards):
+//!
+//! | ground speed | turn | noisy 3G target estimate | target known exactly |
+//! |---|---|---|---|
+//! | seed | seed | 14.79 (15.9; 0) | 9.02 (9.4; 0) |
+//! | seed | heading-rate | **12.09** (14.3; 0) | **4.26** (5.6; 0) |
+//! | wind-triangle | seed | 16.43 (18.0; 3) | 9.25 (9.4; 0) |
+//! | wind-triangle | heading-rate | 14.26 (15.0; 3) | 4.58 (5.7; 0) |
+//!
+//! - `turn = "heading-rate"` wins everywhere: in the paper's 3 m/s wind the
+//!   seed's Eq. 46 mistakes the course rate for the heading rate by up to
+//!   17 % around the orbit, a y₁ oscillation of about 12 m (derived in
+//!   `tests/cli/paper_flight.rs`); the conversion removes it (9.0 → 4.3 m
+//!   with the target known).
+//! - `ground_speed = "wind-triangle"` changes V_t by W_n²/(2U₀) at most,
+//!   0.25 m/s in a 3 m/s wind at 18 m/s: with the target known the two
+//!   models are within 0.3 m. It loses with the noisy estimate, by 0.5–2 m,
+//!   all of it where the target's normal speed v_n nears V_t (the 15 m/s
+//!   leg and the minute after it): the exact model's V_t is the lower one,
+//!   so the estimate's ±1 m/s of noise crosses |v_n| ≥ 0.99 V_t more often
+//!   (3 guard actions against none), and there S = √(1 − (v_n/V_t)²) is
+//!   small, so P = ρ'/(V_t S) passes the estimate's noisy rates on
+//!   amplified. The seed's slightly high V_t is a margin against that
+//!   singularity; the exact one is not wrong, but it is closer to it.
+//! - Before the airspeed fix (the law was told the 18 m/s calibrated
+//!   airspeed for the 18.18 m/s true one) the same sweep gave 16.25,
+//!   13.26, 23.61 and 26.78 m, with 36–50 guard actions and 48–60 m of
+//!   RMS on the fast leg for the wind triangle: V_t was 1 % low, and the
+//!   wind triangle's lower value put the 15 m/s target "faster than the
+//!   UAV" most of that leg. That was the unexplained result; it was the
+//!   airspeed, not the wind triangle.
+//!
 //! # References
 //!
 //! - T. Oliveira, P. Encarnação, "Ground Target Tracking Control System for
