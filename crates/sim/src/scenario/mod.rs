@@ -117,7 +117,10 @@ pub struct Aircraft {
     /// `antex_x02`.
     #[serde(default = "defaults::model")]
     pub model: String,
-    /// Commanded (and initial) airspeed U₀, m/s, in [5, 80].
+    /// Commanded (and initial) calibrated airspeed, m/s, in [5, 80]: what
+    /// the autopilot holds. Every plant flies the true airspeed this gives
+    /// at its altitude (ISA), and the law is told the measured true
+    /// airspeed.
     pub airspeed_mps: f64,
     /// Commanded (and initial) altitude above the origin's ground, m, in
     /// [10, 5000].
