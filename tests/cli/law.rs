@@ -90,3 +90,119 @@ fn bad_lines_are_reported_and_the_rest_still_run() {
         (Some(1), Some(8))
     );
 }
+
+fn law_bytes(input: &[u8]) -> std::process::Output {
+    let mut child = gtt()
+        .arg("law")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let input = input.to_vec();
+    let writer = std::thread::spawn(move || stdin.write_all(&input));
+    let o = child.wait_with_output().unwrap();
+    writer.join().unwrap().unwrap();
+    o
+}
+
+const NOMINAL: &str = r#"{"x_m":-500,"y_m":0,"course_rad":0,"airspeed_mps":18,"wind_n_mps":0,"wind_e_mps":0,"target_n_m":0,"target_e_m":0,"target_vn_mps":0,"target_ve_mps":0,"target_accel_mps2":0,"target_course_rate_rps":0,"radius_m":200,"direction":"cw","g1":0.25,"g2":3e-5,"bank_limit_rad":0.4363}"#;
+
+#[test]
+fn a_line_that_is_not_utf8_fails_alone() {
+    let mut input = Vec::new();
+    for bad in [&b"\xff\xfe{}"[..], b"{\"x_m\":\xc3\x28}"] {
+        input.extend_from_slice(NOMINAL.as_bytes());
+        input.push(b'\n');
+        input.extend_from_slice(bad);
+        input.push(b'\n');
+    }
+    input.extend_from_slice(NOMINAL.as_bytes());
+    input.push(b'\n');
+    let o = law_bytes(&input);
+    assert_eq!(o.status.code(), Some(1));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 3, "{out}");
+    for (k, n) in [1, 3, 5].iter().enumerate() {
+        assert!(lines[k].starts_with(&format!("{{\"line\":{n},")), "{out}");
+    }
+    let e = stderr(&o);
+    assert!(
+        e.contains("stdin line 2: not UTF-8") && e.contains("stdin line 4: not UTF-8"),
+        "{e}"
+    );
+}
+
+#[test]
+fn extreme_finite_inputs_never_give_a_non_finite_output() {
+    // 10 000 lines, each with a few fields set to extreme finite values.
+    let fields = [
+        "x_m",
+        "y_m",
+        "course_rad",
+        "airspeed_mps",
+        "wind_n_mps",
+        "wind_e_mps",
+        "target_n_m",
+        "target_e_m",
+        "target_vn_mps",
+        "target_ve_mps",
+        "target_accel_mps2",
+        "target_course_rate_rps",
+        "radius_m",
+        "g1",
+        "g2",
+    ];
+    let extremes = [
+        "1.7e308", "-1.7e308", "1e300", "1e154", "-1e154", "1e-300", "5e-324", "1e9", "-1e9",
+        // Large but inside the domain.
+        "1e4", "-1e4", "1e6", "-1e7", "1e-8", "0.0",
+    ];
+    let base: serde_json::Map<String, serde_json::Value> = serde_json::from_str(NOMINAL).unwrap();
+    let mut text = String::new();
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = |n: usize| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state % n as u64) as usize
+    };
+    for _ in 0..10_000 {
+        let mut line = base.clone();
+        for _ in 0..1 + next(3) {
+            let f = fields[next(fields.len())];
+            let v: serde_json::Value =
+                serde_json::from_str(extremes[next(extremes.len())]).unwrap();
+            line.insert(f.to_owned(), v);
+        }
+        text.push_str(&serde_json::to_string(&line).unwrap());
+        text.push('\n');
+    }
+    let o = law_bytes(text.as_bytes());
+    let out = stdout(&o);
+    let e = stderr(&o);
+    let answered = out.lines().count();
+    let refused = e.lines().count();
+    assert_eq!(answered + refused, 10_000, "every line answered once");
+    assert!(
+        answered > 1_000 && refused > 1_000,
+        "{answered} / {refused}"
+    );
+    for l in out.lines() {
+        let v: serde_json::Value = serde_json::from_str(l).unwrap();
+        for (k, x) in v.as_object().unwrap() {
+            assert!(
+                x.is_string() || x.as_f64().is_some_and(f64::is_finite),
+                "{k} = {x} in {l}"
+            );
+        }
+    }
+    for l in e.lines() {
+        assert!(
+            l.contains("outside the law's numeric domain: `") || l.contains("must be > 0"),
+            "{l}"
+        );
+    }
+}

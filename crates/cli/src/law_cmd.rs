@@ -5,8 +5,8 @@ use std::io::{BufRead, Write};
 
 use gtt_guidance::law::STANDARD_GRAVITY_MPS2;
 use gtt_guidance::{
-    Direction, GroundSpeedModel, MovingPathLaw, MovingPathParams, TargetKinematics, TrackingInput,
-    TurnConversion,
+    Direction, GroundSpeedModel, GuidanceError, MovingPathLaw, MovingPathParams, TargetKinematics,
+    TrackingInput, TurnConversion,
 };
 use serde::{Deserialize, Serialize};
 
@@ -23,8 +23,10 @@ x_m and y_m are the UAV's north and east position.
 Output: one JSON object per good line, with its input line number and
   psi_sf_rad y1_m psibar_rad psibar_d_rad psi_tilde_rad sdot_mps p gamma
   psidot_cmd_rps bank_cmd_rad ground_speed_mps guard
-A bad line gets an error on stderr naming its line and field; the other lines
-still run, and the exit code is 1 if any line failed.
+A bad line (not UTF-8, not JSON, a field missing, unknown or given twice, a
+value outside the law's numeric domain, which names every such field) gets an
+error on stderr naming its line and field; the other lines still run, no
+output value is ever non-finite, and the exit code is 1 if any line failed.
 
 Example:
   echo '{\"x_m\":-500,\"y_m\":0,\"course_rad\":0,\"airspeed_mps\":18,\"wind_n_mps\":0,\"wind_e_mps\":0,\"target_n_m\":0,\"target_e_m\":0,\"target_vn_mps\":0,\"target_ve_mps\":0,\"target_accel_mps2\":0,\"target_course_rate_rps\":0,\"radius_m\":200,\"direction\":\"cw\",\"g1\":0.25,\"g2\":3e-5,\"bank_limit_rad\":0.4363}' | gtt law";
@@ -146,17 +148,6 @@ fn evaluate(line_no: usize, text: &str) -> Result<Output, String> {
     // Duplicate keys are lost in a Value: parse the text itself.
     let i: Input = serde_path_to_error::deserialize(&mut serde_json::Deserializer::from_str(text))
         .map_err(|e| field_error(&e.path().to_string(), e.inner()))?;
-    let law = MovingPathLaw::new(MovingPathParams {
-        radius_m: i.radius_m.0,
-        direction: i.direction,
-        g1: i.g1.0,
-        g2: i.g2.0,
-        bank_limit_rad: i.bank_limit_rad.0,
-        ground_speed: i.ground_speed,
-        turn: i.turn,
-        gravity_mps2: STANDARD_GRAVITY_MPS2,
-    })
-    .map_err(|e| e.to_string())?;
     let input = TrackingInput {
         uav_n_m: i.x_m.0,
         uav_e_m: i.y_m.0,
@@ -172,6 +163,27 @@ fn evaluate(line_no: usize, text: &str) -> Result<Output, String> {
             speed_rate_mps2: i.target_accel_mps2.0,
             course_rate_rps: i.target_course_rate_rps.0,
         },
+    };
+    let law = MovingPathLaw::new(MovingPathParams {
+        radius_m: i.radius_m.0,
+        direction: i.direction,
+        g1: i.g1.0,
+        g2: i.g2.0,
+        bank_limit_rad: i.bank_limit_rad.0,
+        ground_speed: i.ground_speed,
+        turn: i.turn,
+        gravity_mps2: STANDARD_GRAVITY_MPS2,
+    });
+    // Name every field outside the numeric domain, the parameters' and the
+    // state's together.
+    let law = match (law, input.validate()) {
+        (
+            Err(GuidanceError::OutsideDomain { fields: a }),
+            Err(GuidanceError::OutsideDomain { fields: b }),
+        ) => {
+            return Err(GuidanceError::OutsideDomain { fields: a.union(b) }.to_string());
+        }
+        (law, _) => law.map_err(|e| e.to_string())?,
     };
     let t = law.evaluate(&input).map_err(|e| e.to_string())?;
     Ok(Output {
@@ -196,19 +208,36 @@ pub fn run() -> u8 {
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     let mut failed = 0usize;
-    for (i, line) in stdin.lock().lines().enumerate() {
-        let line_no = i + 1;
-        let text = match line {
-            Ok(t) => t,
+    let mut input = stdin.lock();
+    let mut bytes = Vec::new();
+    let mut line_no = 0usize;
+    loop {
+        bytes.clear();
+        match input.read_until(b'\n', &mut bytes) {
+            Ok(0) => break,
+            Ok(_) => {}
             Err(e) => {
-                eprintln!("stdin line {line_no}: cannot read: {e}");
+                eprintln!("stdin line {}: cannot read: {e}", line_no + 1);
                 return exit::FAILED;
+            }
+        }
+        line_no += 1;
+        // A line that is not UTF-8 is that line's error; the next still run.
+        let text = match std::str::from_utf8(&bytes) {
+            Ok(t) => t.trim_end_matches(['\n', '\r']),
+            Err(e) => {
+                failed += 1;
+                eprintln!(
+                    "stdin line {line_no}: not UTF-8 text (invalid byte at column {})",
+                    e.valid_up_to() + 1
+                );
+                continue;
             }
         };
         if text.trim().is_empty() {
             continue;
         }
-        match evaluate(line_no, &text) {
+        match evaluate(line_no, text) {
             Ok(o) => {
                 let json = serde_json::to_string(&o).unwrap_or_default();
                 if writeln!(out, "{json}").is_err() {

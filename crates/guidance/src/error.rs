@@ -39,6 +39,13 @@ pub enum GuidanceError {
         /// What made the geometry singular.
         reason: &'static str,
     },
+    /// Finite values outside the laws' numeric domain ([`crate::domain`]),
+    /// where a term would overflow.
+    #[error("outside the law's numeric domain: {fields}")]
+    OutsideDomain {
+        /// The fields out of bounds.
+        fields: crate::domain::Fields,
+    },
     /// A name that is not one of the allowed ones.
     #[error("unknown {what}: expected {expected}")]
     Unknown {

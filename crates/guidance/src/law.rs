@@ -79,7 +79,9 @@ pub struct TrackingInput {
 }
 
 impl TrackingInput {
-    /// Rejects non-finite fields and a non-positive airspeed.
+    /// Rejects non-finite fields, a non-positive airspeed, and fields
+    /// outside the laws' numeric domain ([`crate::domain`]), naming them
+    /// all.
     pub fn validate(&self) -> Result<(), GuidanceError> {
         finite("x_m", self.uav_n_m)?;
         finite("y_m", self.uav_e_m)?;
@@ -93,7 +95,21 @@ impl TrackingInput {
         finite("target_ve_mps", self.target.ve_mps)?;
         finite("target_accel_mps2", self.target.speed_rate_mps2)?;
         finite("target_course_rate_rps", self.target.course_rate_rps)?;
-        Ok(())
+        use crate::domain::Fields;
+        let mut out = Fields::NONE;
+        out.check("x_m", self.uav_n_m);
+        out.check("y_m", self.uav_e_m);
+        out.check("course_rad", self.course_rad);
+        out.check("airspeed_mps", self.airspeed_mps);
+        out.check("wind_n_mps", self.wind_n_mps);
+        out.check("wind_e_mps", self.wind_e_mps);
+        out.check("target_n_m", self.target.n_m);
+        out.check("target_e_m", self.target.e_m);
+        out.check("target_vn_mps", self.target.vn_mps);
+        out.check("target_ve_mps", self.target.ve_mps);
+        out.check("target_accel_mps2", self.target.speed_rate_mps2);
+        out.check("target_course_rate_rps", self.target.course_rate_rps);
+        out.into_result()
     }
 }
 

@@ -33,6 +33,7 @@
 #![cfg_attr(not(test), no_std)]
 
 pub mod angle;
+pub mod domain;
 pub mod error;
 pub mod law;
 pub mod lgvf;

@@ -63,7 +63,7 @@
 use core::f64::consts::FRAC_PI_2;
 
 use crate::angle::{one_minus_cos_over_x, sin_over_x, wrap_pi};
-use crate::error::{GuidanceError, positive};
+use crate::error::{GuidanceError, finite, positive};
 use crate::law::{
     Direction, Guard, Guards, STANDARD_GRAVITY_MPS2, TrackingInput, TrackingLaw, TurnCommand,
     check_bank_limit, coordinated_bank,
@@ -291,6 +291,12 @@ impl MovingPathLaw {
         positive("g2", params.g2)?;
         positive("gravity_mps2", params.gravity_mps2)?;
         check_bank_limit(params.bank_limit_rad)?;
+        let mut out = crate::domain::Fields::NONE;
+        out.check("radius_m", params.radius_m);
+        out.check("g1", params.g1);
+        out.check("g2", params.g2);
+        out.check("gravity_mps2", params.gravity_mps2);
+        out.into_result()?;
         Ok(Self { params })
     }
 
@@ -407,6 +413,22 @@ impl MovingPathLaw {
         };
         let (bank_cmd, bank_saturated) =
             coordinated_bank(bank_turn_rate, u0, p.gravity_mps2, p.bank_limit_rad);
+        // Inside the numeric domain every term is finite (tested on the
+        // domain's corners); should one not be, it is an error, never a
+        // NaN command.
+        for (field, value) in [
+            ("y1_m", y1),
+            ("ground_speed_mps", v_t),
+            ("psibar_d_rad", psibar_d),
+            ("psi_tilde_rad", psi_tilde),
+            ("sdot_mps", sdot),
+            ("p", p_term),
+            ("gamma", gamma),
+            ("psidot_cmd_rps", psidot_cmd),
+            ("bank_cmd_rad", bank_cmd),
+        ] {
+            finite(field, value)?;
+        }
 
         Ok(MovingPathTerms {
             rho_m: rho_raw,

@@ -5,6 +5,7 @@
 #![allow(clippy::unwrap_used, clippy::float_cmp, missing_docs)]
 
 mod closed_loop;
+mod domain;
 mod error_space;
 mod law_bounds;
 mod rivals;
