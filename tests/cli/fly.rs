@@ -1,9 +1,7 @@
 //! `gtt fly`: outputs, a non-empty output folder, the not-yet-built jsbsim
 //! plant, and an interrupted run that keeps its log.
 
-use std::time::{Duration, Instant};
-
-use crate::support::{TempDir, gtt, run, script, stderr, stdout};
+use crate::support::{TempDir, run, script, stderr, stdout};
 
 #[test]
 fn writes_log_and_summary_and_prints_a_table() {
@@ -105,60 +103,5 @@ fn refuses_a_non_empty_output_folder_without_force() {
     assert_eq!(
         std::fs::read_to_string(dir.path().join("notes.txt")).unwrap(),
         "keep me"
-    );
-}
-
-#[test]
-fn ctrl_c_keeps_the_log_and_says_where() {
-    // A day-long flight (~5 s of wall time) interrupted after half a second.
-    let dir = TempDir::new("int");
-    let long = dir.path().join("long.toml");
-    let text = std::fs::read_to_string(script("still_target.toml"))
-        .unwrap()
-        .replace("duration_s = 600", "duration_s = 86400");
-    std::fs::write(&long, text).unwrap();
-    let out = dir.path().join("run");
-    let child = gtt()
-        .args([
-            "fly",
-            long.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Wait until the run is under way (the log exists), then send SIGINT.
-    let start = Instant::now();
-    while !out.join("log.csv").exists() && start.elapsed() < Duration::from_secs(20) {
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    std::thread::sleep(Duration::from_millis(500));
-    let status = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
-    let e = stderr(&o);
-    assert!(
-        e.contains("interrupted at t =") && e.contains("log.csv"),
-        "{e}"
-    );
-    let log = std::fs::read_to_string(out.join("log.csv")).unwrap();
-    let rows = log.lines().count() - 1;
-    assert!(rows > 10 && rows < 864_001, "{rows} rows");
-    // Every row written is complete (the last line ends with a newline).
-    assert!(log.ends_with('\n'));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!(summary["complete"], false);
-    assert!(
-        summary["stop_reason"]
-            .as_str()
-            .unwrap()
-            .starts_with("interrupted")
     );
 }

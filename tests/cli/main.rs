@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 mod airspeed;
+mod batch;
 mod determinism;
 mod env;
 mod fidelity;

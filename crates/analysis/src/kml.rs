@@ -39,9 +39,9 @@ pub fn write(log: &Path, summary: &Summary, path: &Path) -> Result<(), KmlError>
         rows.push(r?);
     }
     let text = to_string(&rows.into_points(), &summary.frame, &summary.scenario);
-    std::fs::write(path, text).map_err(|source| KmlError::Io {
+    gtt_sim::files::write_atomic(path, text.as_bytes()).map_err(|e| KmlError::Io {
         file: path.to_owned(),
-        source,
+        source: e.source,
     })
 }
 

@@ -597,23 +597,37 @@ pub fn write_overlays(
     Ok(written)
 }
 
-/// Renders `fig` as `stem`.png and `stem`.svg.
+/// Renders `fig` as `stem`.png and `stem`.svg, each drawn under a
+/// temporary name and renamed when whole ([`gtt_sim::files`]).
 fn render(fig: &Figure, stem: &Path, size: (u32, u32)) -> Result<Vec<PathBuf>, PlotError> {
     let png = stem.with_extension("png");
-    draw(&BitMapBackend::new(&png, size).into_drawing_area(), fig).map_err(|message| {
-        PlotError::Draw {
-            file: png.clone(),
-            message,
-        }
-    })?;
+    let tmp = gtt_sim::files::partial_path(&png);
+    let drawn = draw(&BitMapBackend::new(&tmp, size).into_drawing_area(), fig);
+    finish(drawn, &tmp, &png)?;
     let svg = stem.with_extension("svg");
-    draw(&SVGBackend::new(&svg, size).into_drawing_area(), fig).map_err(|message| {
-        PlotError::Draw {
-            file: svg.clone(),
-            message,
-        }
-    })?;
+    let tmp = gtt_sim::files::partial_path(&svg);
+    let drawn = draw(&SVGBackend::new(&tmp, size).into_drawing_area(), fig);
+    finish(drawn, &tmp, &svg)?;
     Ok(vec![png, svg])
+}
+
+/// Renames a drawn figure to its name, or removes what was drawn of it.
+fn finish(drawn: Result<(), String>, tmp: &Path, file: &Path) -> Result<(), PlotError> {
+    match drawn {
+        Ok(()) if tmp.is_file() => gtt_sim::files::commit(tmp, file).map_err(|e| PlotError::Draw {
+            file: file.to_owned(),
+            message: e.source.to_string(),
+        }),
+        other => {
+            let _ = std::fs::remove_file(tmp);
+            Err(PlotError::Draw {
+                file: file.to_owned(),
+                message: other
+                    .err()
+                    .unwrap_or_else(|| "nothing was written".to_owned()),
+            })
+        }
+    }
 }
 
 /// One panel of [`write_xy`]: its y label and its labelled (x, y) lines.

@@ -1,17 +1,17 @@
 //! `gtt fly`: one flight, its log and its summary.
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
-use anyhow::{Context, Result, bail};
+use anyhow::anyhow;
+use gtt_sim::files::{RowFile, write_atomic};
 use gtt_sim::log::{CsvCommands, CsvLog};
+use gtt_sim::plant::{Plant, PlantEntry, PlantError};
 use gtt_sim::runner::{self, RunOptions, SetupError, Stop};
 use gtt_sim::scenario::{self, locate_field};
 
 use crate::exit;
+use crate::rundir::RunDir;
+use crate::signals::{self, Stops};
 
 /// `gtt fly --help`'s epilogue: the plants and examples.
 pub fn help() -> String {
@@ -20,7 +20,7 @@ pub fn help() -> String {
          gtt fly scripts/paper_flight_test.toml\n  \
          gtt fly scripts/still_target.toml --plant ideal --out runs/still --force\n  \
          gtt fly scripts/link_outage.toml --seed 3\n\n\
-         Exit codes: 0 done, 1 the run failed (log kept), 2 bad input, 130 interrupted (log kept).",
+         Exit codes: 0 done, 1 the run or a write failed (log kept), 2 bad input,\n  130/143/129 stopped by SIGINT/SIGTERM/SIGHUP (log and summary kept).",
         crate::plants::help()
     )
 }
@@ -55,29 +55,6 @@ const OUTPUTS: [&str; 17] = [
     "fig12_airspeed_bank.svg",
 ];
 
-fn prepare_out_dir(dir: &Path, force: bool) -> Result<()> {
-    if dir.exists() {
-        let non_empty = std::fs::read_dir(dir)
-            .with_context(|| format!("reading output folder {}", dir.display()))?
-            .next()
-            .is_some();
-        if non_empty && !force {
-            bail!(
-                "output folder {} is not empty; pass --force to overwrite its log, summary, figures and map, or choose another --out",
-                dir.display()
-            );
-        }
-        for f in OUTPUTS {
-            let p = dir.join(f);
-            if p.exists() {
-                std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
-            }
-        }
-    }
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("creating output folder {}", dir.display()))
-}
-
 /// A setup error, located in the file that holds the field at fault.
 fn located_setup_error(script: &Path, s: &scenario::Scenario, e: SetupError) -> anyhow::Error {
     match &e {
@@ -97,136 +74,231 @@ fn located_setup_error(script: &Path, s: &scenario::Scenario, e: SetupError) -> 
     }
 }
 
+/// Why `fly` stopped short, with its exit code: 2 when an input is at fault
+/// (the message names the file and field), 1 when the run or a write
+/// failed (the message names the file).
+struct Fail {
+    code: u8,
+    error: anyhow::Error,
+}
+
+fn bad(error: impl Into<anyhow::Error>) -> Fail {
+    Fail {
+        code: exit::USAGE,
+        error: error.into(),
+    }
+}
+
+fn failed(error: impl Into<anyhow::Error>) -> Fail {
+    Fail {
+        code: exit::FAILED,
+        error: error.into(),
+    }
+}
+
 pub fn run(args: FlyArgs) -> u8 {
     match fly(args) {
         Ok(code) => code,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            exit::USAGE
+        Err(Fail { code, error }) => {
+            eprintln!("error: {error:#}");
+            code
         }
     }
 }
 
-fn fly(args: FlyArgs) -> Result<u8> {
-    let mut s = scenario::load(&args.script).map_err(anyhow::Error::from)?;
+/// The script with its overrides, checked, and the plant to fly it on.
+fn prepare(args: &FlyArgs) -> Result<(scenario::Scenario, &'static PlantEntry), Fail> {
+    let mut s = scenario::load(&args.script).map_err(bad)?;
     if let Some(seed) = args.seed {
         s.seed = seed;
     }
     if let Some(d) = args.duration {
         if !d.is_finite() || d <= 0.0 || d > 86_400.0 {
-            bail!("--duration {d}: must be in (0, 86400] s");
+            return Err(bad(anyhow!("--duration {d}: must be in (0, 86400] s")));
         }
         s.duration_s = d;
     }
-    let entry = match crate::plants::chosen(args.plant.as_deref(), s.plant.as_deref()) {
-        Ok(e) => e,
+    let entry = crate::plants::chosen(args.plant.as_deref(), s.plant.as_deref())
         // A name from the script is located in it; one from --plant was
         // checked by clap already.
-        Err(msg) => return Err(locate_field(&args.script, "plant", msg).into()),
-    };
+        .map_err(|msg| bad(locate_field(&args.script, "plant", msg)))?;
+    // Track and latency files, law parameters: refused before a plant
+    // starts or a file is written.
+    runner::preflight(&s).map_err(|e| bad(located_setup_error(&args.script, &s, e)))?;
+    Ok((s, entry))
+}
+
+/// Starts the plant; a start that fails because of an input field is that
+/// field's error (exit 2), any other is the installation's (exit 1).
+fn start(
+    args: &FlyArgs,
+    s: &scenario::Scenario,
+    entry: &PlantEntry,
+) -> Result<Box<dyn Plant>, Fail> {
+    (entry.build)(s).map_err(|e| match &e {
+        PlantError::Start {
+            field: Some(field), ..
+        } => {
+            let file = if field.starts_with("aircraft.") || field.starts_with("wind") {
+                args.script.as_path()
+            } else {
+                s.vehicle().adaptor_path.as_path()
+            };
+            bad(locate_field(file, field, e.to_string()))
+        }
+        _ => failed(anyhow::Error::new(e).context(format!(
+            "{} ({} in {})",
+            args.script.display(),
+            s.aircraft.model,
+            s.vehicle().dir.display()
+        ))),
+    })
+}
+
+fn fly(args: FlyArgs) -> Result<u8, Fail> {
+    let (s, entry) = prepare(&args)?;
     if !entry.turbulence && s.wind.turbulence.is_some() {
         eprintln!(
             "note: wind.turbulence applies to the jsbsim plant only; the {} plant ignores it",
             entry.name
         );
     }
-    let mut plant = (entry.build)(&s).with_context(|| {
-        format!(
-            "{} ({} in {})",
-            args.script.display(),
-            s.aircraft.model,
-            s.vehicle().dir.display()
-        )
-    })?;
     let out = args
         .out
+        .clone()
         .unwrap_or_else(|| PathBuf::from("runs").join(s.display_name()));
-    prepare_out_dir(&out, args.force)?;
-    let log_path = out.join("log.csv");
-    let file =
-        File::create(&log_path).with_context(|| format!("creating {}", log_path.display()))?;
-    let mut log = CsvLog::new(BufWriter::with_capacity(1 << 16, file))
-        .with_context(|| format!("writing {}", log_path.display()))?;
+    // Held until the figures are drawn: no other run writes here meanwhile.
+    let dir = RunDir::open(&out, args.force, &OUTPUTS).map_err(bad)?;
+    let mut plant = start(&args, &s, entry)?;
 
-    let commands_path = out.join("commands.csv");
-    let commands_file = File::create(&commands_path)
-        .with_context(|| format!("creating {}", commands_path.display()))?;
-    let mut commands = CsvCommands::new(BufWriter::new(commands_file));
+    let mut log_file = RowFile::create(&dir.join("log.csv")).map_err(failed)?;
+    let mut commands_file = RowFile::create(&dir.join("commands.csv")).map_err(failed)?;
+    let mut log = CsvLog::new(&mut log_file).map_err(failed)?;
+    let mut commands = CsvCommands::new(&mut commands_file);
 
-    let interrupt = Arc::new(AtomicBool::new(false));
-    {
-        let flag = Arc::clone(&interrupt);
-        // Failing to install the handler only loses graceful Ctrl-C.
-        if let Err(e) = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed)) {
-            eprintln!("warning: Ctrl-C will not stop the run gracefully: {e}");
-        }
-    }
+    let stops = Stops::install();
     let mut bar = crate::progress::Progress::new(s.duration_s);
     let mut on_tick = |t: f64| bar.update(t);
-    let report = match runner::run(
+    let report = runner::run(
         &s,
         plant.as_mut(),
         &mut log,
         RunOptions {
-            interrupt: Some(&interrupt),
+            interrupt: Some(&stops.flag),
             progress: Some(&mut on_tick),
             commands: Some(&mut commands),
         },
-    ) {
-        Ok(r) => r,
-        Err(e) => return Err(located_setup_error(&args.script, &s, e)),
-    };
+    );
+    let mut rows = log.rows();
+    // The runner flushed both already; a failure here shows as a cut file.
+    drop(log.into_inner());
+    drop(commands.into_inner());
+    // Whole rows only, under the final names, whatever happened.
+    let (log_path, log_cut) = finish_rows(log_file)?;
+    let (commands_path, commands_cut) = finish_rows(commands_file)?;
+    if let Some(whole) = log_cut {
+        rows = whole;
+    }
+    let report = report.map_err(|e| bad(located_setup_error(&args.script, &s, e)))?;
     bar.finish();
 
-    for (name, bytes) in plant.files() {
-        let p = out.join(name);
-        std::fs::write(&p, bytes).with_context(|| format!("writing {}", p.display()))?;
+    let mut summary = report.summary.clone();
+    if let (Stop::Interrupted { t_s }, Some(sig)) = (&report.stop, stops.signal()) {
+        summary.stop_reason = Some(format!(
+            "interrupted by {} at t = {t_s:.2} s",
+            signals::name(sig)
+        ));
+    }
+    let summary_path = dir.join("summary.json");
+    let kept = format!(
+        "the log is kept: {} ({rows} whole rows), commands: {}",
+        log_path.display(),
+        commands_path.display(),
+    );
+    let written = plant
+        .files()
+        .into_iter()
+        .try_for_each(|(name, bytes)| write_atomic(&dir.join(name), &bytes))
+        .and_then(|()| write_atomic(&summary_path, summary.to_json().as_bytes()));
+    if let Err(e) = written {
+        return Err(failed(anyhow!("{e}\n{kept}")));
+    }
+    let kept = format!("{kept}, summary of what ran: {}", summary_path.display());
+    if log_cut.is_some() || commands_cut.is_some() {
+        return Err(failed(anyhow!(
+            "a write failed during the run (see above); {kept}"
+        )));
     }
 
-    let summary_path = out.join("summary.json");
-    let mut f = File::create(&summary_path)
-        .with_context(|| format!("creating {}", summary_path.display()))?;
-    f.write_all(report.summary.to_json().as_bytes())?;
-
-    // Figures and the map beside the log; a failure here is not the run's.
-    let plotted = crate::plot_cmd::draw(&out);
-    if let Err(e) = &plotted {
-        eprintln!(
-            "warning: figures not drawn: {e:#}; redraw them with `gtt plot {}`",
-            out.display()
-        );
-    }
-    out!("{}", crate::report::table(&report.summary));
-    Ok(match report.stop {
+    out!("{}", crate::report::table(&summary));
+    let kept = format!(
+        "the log is kept: {} ({rows} rows), commands: {}, summary of what ran: {}",
+        log_path.display(),
+        commands_path.display(),
+        summary_path.display()
+    );
+    let code = match &report.stop {
         Stop::Completed => {
+            // Figures and the map are part of a completed run: one that
+            // cannot be drawn fails it, naming the figure.
+            let drawn = crate::plot_cmd::draw(dir.path()).map_err(|e| {
+                failed(e.context(format!(
+                    "drawing the figures in {} (the log and summary are written; retry with `gtt plot {}`)",
+                    dir.path().display(),
+                    dir.path().display()
+                )))
+            })?;
             outln!(
-                "wrote {} ({} rows), {}{}",
+                "wrote {} ({rows} rows), {} and {} figure and map files",
                 log_path.display(),
-                report.rows,
                 summary_path.display(),
-                plotted
-                    .map(|f| format!(" and {} figure and map files", f.len()))
-                    .unwrap_or_default()
+                drawn.len()
             );
             exit::OK
         }
         Stop::Interrupted { t_s } => {
+            let by = stops.signal();
             eprintln!(
-                "interrupted at t = {t_s:.1} s; the log is kept: {} ({} rows), summary of what ran: {}",
-                log_path.display(),
-                report.rows,
-                summary_path.display()
+                "interrupted by {} at t = {t_s:.1} s; {kept}",
+                by.map_or("a stop request", signals::name)
             );
-            exit::INTERRUPTED
+            by.map_or(exit::INTERRUPTED, signals::exit_code)
         }
         Stop::Failed { t_s, error } => {
-            eprintln!(
-                "error: the run failed at t = {t_s:.2} s: {error}\nthe log is kept: {} ({} rows), summary of what ran: {}",
-                log_path.display(),
-                report.rows,
-                summary_path.display()
-            );
+            eprintln!("error: the run failed at t = {t_s:.2} s: {error}\n{kept}");
             exit::FAILED
         }
-    })
+    };
+    Ok(code)
+}
+
+/// Cuts a streamed file to whole rows and gives it its final name. Returns
+/// the name and, if rows had to be cut after a failed write, how many whole
+/// rows (after the header) it keeps.
+fn finish_rows(file: RowFile) -> Result<(PathBuf, Option<usize>), Fail> {
+    let (path, cut) = file.finish().map_err(failed)?;
+    if !cut {
+        return Ok((path, None));
+    }
+    let bytes = std::fs::read(&path)
+        .map_err(|e| failed(anyhow!("reading back {}: {e}", path.display())))?;
+    if bytes.is_empty() {
+        // Not even the header was whole: no file rather than an empty one.
+        let _ = std::fs::remove_file(&path);
+        eprintln!(
+            "warning: nothing whole reached {} before a write failed; it is not kept",
+            path.display()
+        );
+        return Ok((path, Some(0)));
+    }
+    let whole = bytes
+        .iter()
+        .filter(|c| **c == b'\n')
+        .count()
+        .saturating_sub(1);
+    eprintln!(
+        "warning: {} was cut back to its last whole row ({whole}) after a failed write",
+        path.display()
+    );
+    Ok((path, Some(whole)))
 }

@@ -27,6 +27,8 @@ mod plants;
 mod plot_cmd;
 mod progress;
 mod report;
+mod rundir;
+mod signals;
 mod sweep;
 
 use std::path::PathBuf;

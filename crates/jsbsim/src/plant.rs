@@ -46,10 +46,28 @@ pub const PLANT: PlantEntry = PlantEntry {
             .map(|p| Box::new(p) as Box<dyn Plant>)
             .map_err(|e| PlantError::Start {
                 plant: "jsbsim",
+                field: input_at_fault(&e),
                 source: Box::new(e),
             })
     },
 };
+
+/// The script field whose value makes a start fail this way, if one does:
+/// a trim that does not converge is the airspeed (or the altitude it is
+/// flown at) the airframe cannot hold; a model that is missing or does not
+/// load is `aircraft.model`. Anything else (no Python, a broken install)
+/// is not the script's fault.
+fn input_at_fault(e: &BridgeError) -> Option<&'static str> {
+    match e {
+        BridgeError::TrimFailed { .. } => Some("aircraft.airspeed_mps"),
+        BridgeError::ModelNotFound { .. } | BridgeError::ModelInvalid { .. } => {
+            Some("aircraft.model")
+        }
+        BridgeError::UnknownProperty { .. } => Some("aircraft.model"),
+        BridgeError::Start(_) => Some("wind"),
+        _ => None,
+    }
+}
 
 /// How close to the script's position the start must put the aircraft, m.
 pub const START_TOLERANCE_M: f64 = 0.5;

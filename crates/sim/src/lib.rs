@@ -11,6 +11,7 @@ pub mod adaptor;
 pub mod atmosphere;
 pub mod csvin;
 pub mod field_path;
+pub mod files;
 pub mod geo;
 pub mod laws;
 pub mod link;

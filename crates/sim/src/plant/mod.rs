@@ -109,6 +109,11 @@ pub enum PlantError {
     Start {
         /// Plant name.
         plant: &'static str,
+        /// The script field whose value caused it (`aircraft.airspeed_mps`
+        /// for a trim that fails, `aircraft.model` for a model that does
+        /// not load), if an input caused it; `None` for a fault of the
+        /// installation or the plant itself.
+        field: Option<&'static str>,
         /// Why.
         source: Box<dyn std::error::Error + Send + Sync>,
     },

@@ -170,6 +170,19 @@ fn check_rate(clock: &Clock, field: &'static str, rate_hz: f64) -> Result<(), Se
     })
 }
 
+/// Reads and checks everything a run reads besides the plant (the track
+/// and latency files, the law's and the yardstick's parameters), so that
+/// a bad input is refused before a plant starts or a file is written.
+pub fn preflight(s: &Scenario) -> Result<(), SetupError> {
+    MovingPathLaw::new(metric_params(s))?;
+    if let Some(path) = s.link.latency_csv.as_deref() {
+        read_latency_trace(path)?;
+    }
+    target::build(&s.target)?;
+    s.guidance.factory().build(&s.guidance)?;
+    Ok(())
+}
+
 /// Runs a scenario on a plant, writing rows to `log`.
 ///
 /// Setup problems (bad law parameters, unreadable track or latency files,

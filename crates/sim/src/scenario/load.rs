@@ -102,6 +102,25 @@ pub fn parse_located<T: serde::de::DeserializeOwned>(
                 format!("{field}.{name}")
             }
         };
+        // TOML's own "duplicate key" names no key, and the document does
+        // not parse, so the locator knows no path: read the key at the
+        // error's span and the table header above it.
+        if message == "duplicate key"
+            && let Some(span) = e.span()
+        {
+            let key = text.get(span.clone()).unwrap_or_default().trim();
+            let table = text[..span.start]
+                .lines()
+                .rev()
+                .map(str::trim)
+                .find(|l| l.starts_with('['))
+                .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_owned());
+            field = match table {
+                Some(t) if !t.is_empty() => join(&t, key),
+                _ => key.to_owned(),
+            };
+            message = format!("duplicate key `{key}`: a key may be given once in its table");
+        }
         // A custom deserializer reports a nested field as "at `a.b`: …"
         // (its span is the enclosing table's).
         if let Some((inner, rest)) = message

@@ -9,6 +9,11 @@ use gtt_guidance::angle::wrap_pi;
 use super::{TargetError, TargetMotion, TargetState};
 use crate::csvin::{CsvError, read_numeric};
 
+/// The fastest a replayed ground target may move between two rows, m/s
+/// (216 km/h: faster than any road vehicle a 10 kg UAV tracks, slower
+/// than any units slip such as degrees read as metres).
+pub const MAX_TRACK_SPEED_MPS: f64 = 60.0;
+
 #[derive(Debug, Clone, Copy)]
 struct Row {
     t: f64,
@@ -65,11 +70,33 @@ impl ReplayMotion {
                     ),
                 });
             }
+            if let Some(prev) = rows.last() {
+                let speed = (v[1] - prev.n).hypot(v[2] - prev.e) / (v[0] - prev.t);
+                if speed.is_nan() || speed > MAX_TRACK_SPEED_MPS {
+                    return Err(TargetError::Track {
+                        file: path.to_owned(),
+                        line: *line,
+                        message: format!(
+                            "the target would move at {speed:.3e} m/s from the previous row \
+                             (t = {} s) to this one; a ground target's track is refused above \
+                             {MAX_TRACK_SPEED_MPS} m/s (a units slip or a bad fix?)",
+                            prev.t
+                        ),
+                    });
+                }
+            }
             rows.push(Row {
                 t: v[0],
                 n: v[1],
                 e: v[2],
                 leg: leg as usize,
+            });
+        }
+        if rows.is_empty() {
+            return Err(TargetError::Track {
+                file: path.to_owned(),
+                line: 1,
+                message: "no rows: a track needs at least one `t_s,north_m,east_m` row".into(),
             });
         }
         Ok(Self {

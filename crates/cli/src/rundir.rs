@@ -1,0 +1,101 @@
+//! A run's output folder, held by one run at a time: an exclusive lock on
+//! `DIR/.gtt.lock` (which also records the holder's PID) for as long as the
+//! run and its figures take. A second `gtt fly` into the same folder fails
+//! at once, naming the folder and the holder.
+
+use std::fs::{File, OpenOptions};
+use std::io::{Read, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+
+/// The lock file's name in a run folder.
+pub const LOCK: &str = ".gtt.lock";
+
+/// A locked output folder.
+pub struct RunDir {
+    dir: PathBuf,
+    _lock: File,
+}
+
+impl RunDir {
+    /// Creates `dir` if needed and locks it. If it already holds files
+    /// other than gtt's lock and temporary files, they are kept and the
+    /// folder is refused unless `force`, in which case exactly `outputs`
+    /// are removed.
+    pub fn open(dir: &Path, force: bool, outputs: &[&str]) -> Result<Self> {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("creating output folder {}", dir.display()))?;
+        let lock_path = dir.join(LOCK);
+        let mut lock = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&lock_path)
+            .with_context(|| format!("opening {}", lock_path.display()))?;
+        match lock.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                let mut holder = String::new();
+                let _ = lock.read_to_string(&mut holder);
+                let holder = holder.trim();
+                bail!(
+                    "output folder {} is in use by another gtt run ({}); wait for it to finish or choose another --out",
+                    dir.display(),
+                    if holder.is_empty() {
+                        "its PID is not recorded yet".to_owned()
+                    } else {
+                        format!("PID {holder}")
+                    }
+                );
+            }
+            Err(std::fs::TryLockError::Error(e)) => {
+                return Err(e).with_context(|| format!("locking {}", lock_path.display()));
+            }
+        }
+        lock.set_len(0)
+            .and_then(|()| lock.seek(SeekFrom::Start(0)).map(|_| ()))
+            .and_then(|()| writeln!(lock, "{}", std::process::id()))
+            .with_context(|| format!("writing {}", lock_path.display()))?;
+        let others = std::fs::read_dir(dir)
+            .with_context(|| format!("reading output folder {}", dir.display()))?
+            .flatten()
+            .any(|e| {
+                let name = e.file_name().to_string_lossy().into_owned();
+                name != LOCK && !name.contains(".partial")
+            });
+        if others && !force {
+            bail!(
+                "output folder {} is not empty; pass --force to overwrite its log, summary, figures and map, or choose another --out",
+                dir.display()
+            );
+        }
+        for f in outputs {
+            let p = dir.join(f);
+            if p.exists() {
+                std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
+            }
+        }
+        // Temporary files of an earlier run that was killed.
+        for e in std::fs::read_dir(dir)?.flatten() {
+            if e.file_name().to_string_lossy().contains(".partial") {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+        Ok(Self {
+            dir: dir.to_owned(),
+            _lock: lock,
+        })
+    }
+
+    /// The folder.
+    pub fn path(&self) -> &Path {
+        &self.dir
+    }
+
+    /// A file in it.
+    pub fn join(&self, name: &str) -> PathBuf {
+        self.dir.join(name)
+    }
+}
