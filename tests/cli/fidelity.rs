@@ -1,6 +1,37 @@
 //! `gtt fidelity`, `gtt compare` and golden profiles through the binary.
 
+use std::path::Path;
+
 use crate::support::{TempDir, repo, run, script, stderr, stdout};
+
+/// Validates a junit.xml with xmllint against the public schemas that
+/// `scripts/provision-test-tools.sh` fetches (Ant/Jenkins `JUnit.xsd`,
+/// Jenkins' `jenkins-junit.xsd`, pytest's `junit-10.xsd`). Without them
+/// the check is skipped with a message, except under CI, where it fails.
+fn validate_junit(file: &Path) {
+    let schemas = repo().join("target/test-tools/schemas");
+    let have_xmllint = std::process::Command::new("xmllint")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !schemas.join("junit-10.xsd").is_file() || !have_xmllint {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must run scripts/provision-test-tools.sh first"
+        );
+        eprintln!("skipped the schema check: run scripts/provision-test-tools.sh");
+        return;
+    }
+    for xsd in ["JUnit.xsd", "jenkins-junit.xsd", "junit-10.xsd"] {
+        let o = std::process::Command::new("xmllint")
+            .args(["--noout", "--schema"])
+            .arg(schemas.join(xsd))
+            .arg(file)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{xsd}: {}", stderr(&o));
+    }
+}
 
 /// The smoke suite (what the nightly suite is, in small) passes, and writes
 /// a Markdown report and JUnit XML.
@@ -18,12 +49,23 @@ fn smoke_suite_passes_and_reports() {
         "2",
     ]);
     assert!(o.status.success(), "{}\n{}", stdout(&o), stderr(&o));
-    assert!(stdout(&o).contains("10 checks, 0 failed"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("12 checks, 0 failed"), "{}", stdout(&o));
     let junit = std::fs::read_to_string(dir.path().join("junit.xml")).unwrap();
     assert!(
-        junit.contains("<testsuite name=\"gtt-fidelity\" tests=\"10\" failures=\"0\">"),
+        junit.contains("<testsuite name=\"paper_flight_120s\"")
+            && junit.contains("tests=\"7\" failures=\"0\" errors=\"0\""),
         "{junit}"
     );
+    // The flight's wall time is reported, not zero.
+    let flight = junit
+        .split("<testcase name=\"flight\"")
+        .nth(1)
+        .and_then(|r| r.split("time=\"").nth(1))
+        .and_then(|r| r.split('"').next())
+        .and_then(|t| t.parse::<f64>().ok())
+        .unwrap();
+    assert!(flight > 0.0, "{junit}");
+    validate_junit(&dir.path().join("junit.xml"));
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     assert!(
         md.contains("## paper_flight_120s") && md.contains("fig07_tracks.png"),
@@ -56,12 +98,53 @@ fn a_violated_bound_fails_the_suite() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let junit = std::fs::read_to_string(dir.path().join("out/junit.xml")).unwrap();
     assert!(junit.contains("failures=\"1\""), "{junit}");
+    assert!(junit.contains("type=\"bound\""), "{junit}");
+    validate_junit(&dir.path().join("out/junit.xml"));
     // The kinematic still-target run converges near 180–200 s: the check
     // names the path, the value and the range.
     assert!(
         junit.contains("convergence.time_s = 1") && junit.contains("outside [0, 10]"),
         "{junit}"
     );
+}
+
+/// A bound on a key no summary has is the suite's error, located, before
+/// anything flies; a key that exists but has no value in this run (never
+/// converged) is a failure of the check.
+#[test]
+fn a_bound_on_a_key_no_summary_has_is_a_suite_error() {
+    let dir = TempDir::new("fidkey");
+    let suite = dir.path().join("suite.toml");
+    let s = script("still_target.toml");
+    std::fs::write(
+        &suite,
+        format!(
+            "[[case]]\nname = \"still\"\nscript = \"{}\"\nplant = \"kinematic\"\n[case.bounds]\n\"convergence.time_s\" = [0, 1000]\n\"after_convergence.y1_rms\" = [0, 10]\n\"legs[3].whole_leg.y1_max_m\" = [0, 1000]\n\"frame.surfaces.flaperon.travel_deg\" = [0, 30]\n",
+            s.display()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = run(&[
+        "fidelity",
+        "--suite",
+        suite.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("suite.toml:") && e.contains("`after_convergence.y1_rms` is not a number"),
+        "{e}"
+    );
+    assert!(
+        e.contains("did you mean `after_convergence.y1_rms_m`"),
+        "{e}"
+    );
+    // Any leg and any surface name are keys a summary can have.
+    assert!(!e.contains("legs[3]") && !e.contains("flaperon"), "{e}");
+    assert!(!out.join("still").exists(), "it flew");
 }
 
 #[test]

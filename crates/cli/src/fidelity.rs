@@ -5,6 +5,11 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant, SystemTime};
+
+use chrono::{DateTime, Utc};
+use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, BytesText, Event};
 
 use anyhow::{Context, Result};
 use gtt_analysis::RunLog;
@@ -15,7 +20,7 @@ use gtt_sim::summary::Summary;
 use serde::Deserialize;
 
 use crate::exit;
-use crate::jobs::{Job, run_jobs};
+use crate::jobs::{Job, Outcome, run_jobs};
 
 pub const HELP: &str = "A suite file (TOML) lists cases and agreements; paths are relative to it:
 
@@ -88,8 +93,166 @@ struct Agreement {
 struct Check {
     case: String,
     name: String,
-    failure: Option<String>,
+    /// What went wrong, if anything: its kind (`bound`, `golden`, …) and
+    /// message.
+    failure: Option<Failure>,
     detail: String,
+    /// The wall time it took (a flight's, for the flight check).
+    time: Duration,
+}
+
+/// A check that did not pass.
+struct Failure {
+    /// `failure`: the check ran and its condition is not met; `error`: it
+    /// could not be evaluated (a file missing or unreadable).
+    error: bool,
+    /// The kind of check, as JUnit's failure `type`.
+    kind: &'static str,
+    message: String,
+}
+
+impl Failure {
+    fn failed(kind: &'static str, message: String) -> Option<Self> {
+        Some(Self {
+            error: false,
+            kind,
+            message,
+        })
+    }
+    fn error(kind: &'static str, message: String) -> Option<Self> {
+        Some(Self {
+            error: true,
+            kind,
+            message,
+        })
+    }
+}
+
+/// A case's checks: its flight, then each bound, then its golden profile.
+fn case_checks(c: &Case, job: &Job, flown: &Outcome, checks: &mut Vec<Check>) {
+    let check = |name: String, failure, detail, time| Check {
+        case: c.name.clone(),
+        name,
+        failure,
+        detail,
+        time,
+    };
+    if let Err(e) = &flown.result {
+        checks.push(check(
+            "flight".into(),
+            Failure::failed("flight", e.clone()),
+            String::new(),
+            flown.wall,
+        ));
+        return;
+    }
+    let started = Instant::now();
+    let summary = match Summary::read(&job.out.join("summary.json")) {
+        Ok(s) => s,
+        Err(e) => {
+            checks.push(check(
+                "flight".into(),
+                Failure::error("summary", e.to_string()),
+                String::new(),
+                flown.wall + started.elapsed(),
+            ));
+            return;
+        }
+    };
+    checks.push(check(
+        "flight".into(),
+        None,
+        format!("flown in {:.1} s", flown.wall.as_secs_f64()),
+        flown.wall + started.elapsed(),
+    ));
+    let value = summary.to_value();
+    for (path, [lo, hi]) in &c.bounds {
+        let started = Instant::now();
+        let v = FieldPath::parse(path)
+            .ok()
+            .and_then(|p| p.get_json(&value).and_then(|v| v.as_f64()));
+        let (failure, detail) = match v {
+            Some(x) if (*lo..=*hi).contains(&x) => (None, format!("{x:.4} in [{lo}, {hi}]")),
+            Some(x) => (
+                Failure::failed("bound", format!("{path} = {x:.4}, outside [{lo}, {hi}]")),
+                format!("{x:.4} not in [{lo}, {hi}]"),
+            ),
+            // The key exists in the summary's schema (checked when the
+            // suite was read), but this run has no value for it (never
+            // converged, no such leg): the bound is not met.
+            None => (
+                Failure::failed(
+                    "bound",
+                    format!("{path}: this run's summary.json has no number there"),
+                ),
+                "missing".into(),
+            ),
+        };
+        checks.push(check(path.clone(), failure, detail, started.elapsed()));
+    }
+    if let Some(g) = &c.golden {
+        let started = Instant::now();
+        let outcome = RunLog::read(&job.out.join("log.csv"))
+            .map_err(|e| e.to_string())
+            .and_then(|log| {
+                let tol = golden::read_tolerance(&g.tolerance).map_err(|e| e.to_string())?;
+                golden::check(&log, &g.dir, &tol, Limits::from_frame(&summary.frame))
+                    .map_err(|e| e.to_string())
+            });
+        let (failure, detail) = match outcome {
+            Ok(ch) if ch.drifts.is_empty() => {
+                (None, format!("{} metrics within tolerance", ch.compared))
+            }
+            Ok(ch) => (
+                Failure::failed("golden", ch.describe()),
+                format!("{} of {} metrics drifted", ch.drifts.len(), ch.compared),
+            ),
+            Err(e) => (Failure::error("golden", e.clone()), e),
+        };
+        checks.push(check(
+            format!("golden {}", g.dir.display()),
+            failure,
+            detail,
+            started.elapsed(),
+        ));
+    }
+}
+
+/// The kinematic and 6-DOF tracks of an agreement, within its distance.
+fn agreement_check(g: &Agreement, jobs: [&Job; 2], flown: [&Outcome; 2]) -> Check {
+    let started = Instant::now();
+    let outcome = (|| -> Result<(f64, f64), String> {
+        flown[0].result.clone()?;
+        flown[1].result.clone()?;
+        let a = RunLog::read(&jobs[0].out.join("log.csv")).map_err(|e| e.to_string())?;
+        let b = RunLog::read(&jobs[1].out.join("log.csv")).map_err(|e| e.to_string())?;
+        max_track_distance(&a, &b, g.horizon_s)
+            .ok_or_else(|| "the logs have no common samples".to_owned())
+    })();
+    let (failure, detail) = match outcome {
+        Ok((t, d)) if d <= g.max_distance_m => (
+            None,
+            format!(
+                "max distance {d:.1} m (at {t:.1} s) ≤ {} m",
+                g.max_distance_m
+            ),
+        ),
+        Ok((t, d)) => (
+            Failure::failed(
+                "agreement",
+                format!("tracks {d:.1} m apart at {t:.1} s > {} m", g.max_distance_m),
+            ),
+            format!("max distance {d:.1} m"),
+        ),
+        Err(e) => (Failure::failed("agreement", e.clone()), e),
+    };
+    Check {
+        case: g.name.clone(),
+        name: format!("kinematic vs 6-DOF over {} s", g.horizon_s),
+        failure,
+        detail,
+        time: flown[0].wall + flown[1].wall + started.elapsed(),
+    }
 }
 
 fn load_suite(path: &Path) -> Result<Suite> {
@@ -133,8 +296,26 @@ fn load_suite(path: &Path) -> Result<Suite> {
                     format!("{k:?} = [{lo}, {hi}]: both finite, min not above max"),
                 ));
             }
-            if let Err(e) = FieldPath::parse(k) {
-                issues.push((format!("case[{i}].bounds"), e.to_string()));
+            match FieldPath::parse(k) {
+                Err(e) => issues.push((format!("case[{i}].bounds"), e.to_string())),
+                Ok(p) if !Summary::has_numeric_key(&p) => {
+                    let keys = Summary::numeric_keys();
+                    let nearest = keys
+                        .iter()
+                        .map(|n| (strsim::jaro_winkler(k, n), n))
+                        .max_by(|a, b| a.0.total_cmp(&b.0))
+                        .filter(|(score, _)| *score > 0.8)
+                        .map(|(_, n)| format!(" (did you mean `{n}`?)"))
+                        .unwrap_or_default();
+                    issues.push((
+                        format!("case[{i}].bounds"),
+                        format!(
+                            "`{k}` is not a number in any summary.json{nearest}; \
+                             the keys are the numeric ones of a run's summary.json"
+                        ),
+                    ));
+                }
+                Ok(_) => {}
             }
         }
         if let Some(g) = &mut c.golden {
@@ -221,6 +402,7 @@ pub fn run(a: FidelityArgs) -> u8 {
 }
 
 fn fidelity(a: FidelityArgs) -> Result<u8> {
+    let started = SystemTime::now();
     let suite = load_suite(&a.suite)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let mut jobs = Vec::new();
@@ -230,6 +412,7 @@ fn fidelity(a: FidelityArgs) -> Result<u8> {
             a.out.join(&c.name),
             c.plant.as_deref(),
             c.duration_s,
+            true,
         ));
     }
     for g in &suite.agreement {
@@ -239,6 +422,7 @@ fn fidelity(a: FidelityArgs) -> Result<u8> {
                 a.out.join(format!("{}-{plant}", g.name)),
                 Some(plant),
                 Some(g.horizon_s),
+                true,
             ));
         }
     }
@@ -246,113 +430,23 @@ fn fidelity(a: FidelityArgs) -> Result<u8> {
     let results = run_jobs(&jobs, a.jobs);
     let mut checks = Vec::new();
     for (c, (job, r)) in suite.case.iter().zip(jobs.iter().zip(&results)) {
-        if let Err(e) = r {
-            checks.push(Check {
-                case: c.name.clone(),
-                name: "flight".into(),
-                failure: Some(e.clone()),
-                detail: String::new(),
-            });
-            continue;
-        }
-        let summary = match Summary::read(&job.out.join("summary.json")) {
-            Ok(s) => s,
-            Err(e) => {
-                checks.push(Check {
-                    case: c.name.clone(),
-                    name: "summary".into(),
-                    failure: Some(e.to_string()),
-                    detail: String::new(),
-                });
-                continue;
-            }
-        };
-        let value = summary.to_value();
-        for (path, [lo, hi]) in &c.bounds {
-            let v = FieldPath::parse(path)
-                .ok()
-                .and_then(|p| p.get_json(&value).and_then(|v| v.as_f64()));
-            let (failure, detail) = match v {
-                Some(x) if (*lo..=*hi).contains(&x) => (None, format!("{x:.4} in [{lo}, {hi}]")),
-                Some(x) => (
-                    Some(format!("{path} = {x:.4}, outside [{lo}, {hi}]")),
-                    format!("{x:.4} not in [{lo}, {hi}]"),
-                ),
-                None => (
-                    Some(format!("{path}: no number in summary.json")),
-                    "missing".into(),
-                ),
-            };
-            checks.push(Check {
-                case: c.name.clone(),
-                name: path.clone(),
-                failure,
-                detail,
-            });
-        }
-        if let Some(g) = &c.golden {
-            let outcome = RunLog::read(&job.out.join("log.csv"))
-                .map_err(|e| e.to_string())
-                .and_then(|log| {
-                    let tol = golden::read_tolerance(&g.tolerance).map_err(|e| e.to_string())?;
-                    golden::check(&log, &g.dir, &tol, Limits::from_frame(&summary.frame))
-                        .map_err(|e| e.to_string())
-                });
-            let (failure, detail) = match outcome {
-                Ok(ch) if ch.drifts.is_empty() => {
-                    (None, format!("{} metrics within tolerance", ch.compared))
-                }
-                Ok(ch) => (
-                    Some(ch.describe()),
-                    format!("{} of {} metrics drifted", ch.drifts.len(), ch.compared),
-                ),
-                Err(e) => (Some(e.clone()), e),
-            };
-            checks.push(Check {
-                case: c.name.clone(),
-                name: format!("golden {}", g.dir.display()),
-                failure,
-                detail,
-            });
-        }
+        case_checks(c, job, r, &mut checks);
     }
     let offset = suite.case.len();
     for (k, g) in suite.agreement.iter().enumerate() {
-        let (kin, six) = (&jobs[offset + 2 * k], &jobs[offset + 2 * k + 1]);
-        let outcome = (|| -> Result<(f64, f64), String> {
-            results[offset + 2 * k].clone()?;
-            results[offset + 2 * k + 1].clone()?;
-            let a = RunLog::read(&kin.out.join("log.csv")).map_err(|e| e.to_string())?;
-            let b = RunLog::read(&six.out.join("log.csv")).map_err(|e| e.to_string())?;
-            max_track_distance(&a, &b, g.horizon_s)
-                .ok_or_else(|| "the logs have no common samples".to_owned())
-        })();
-        let (failure, detail) = match outcome {
-            Ok((t, d)) if d <= g.max_distance_m => (
-                None,
-                format!(
-                    "max distance {d:.1} m (at {t:.1} s) ≤ {} m",
-                    g.max_distance_m
-                ),
-            ),
-            Ok((t, d)) => (
-                Some(format!(
-                    "tracks {d:.1} m apart at {t:.1} s > {} m",
-                    g.max_distance_m
-                )),
-                format!("max distance {d:.1} m"),
-            ),
-            Err(e) => (Some(e.clone()), e),
-        };
-        checks.push(Check {
-            case: g.name.clone(),
-            name: format!("kinematic vs 6-DOF over {} s", g.horizon_s),
-            failure,
-            detail,
-        });
+        let pair = [offset + 2 * k, offset + 2 * k + 1];
+        checks.push(agreement_check(
+            g,
+            [&jobs[pair[0]], &jobs[pair[1]]],
+            [&results[pair[0]], &results[pair[1]]],
+        ));
     }
     let failed = checks.iter().filter(|c| c.failure.is_some()).count();
-    write_reports(&a.out, &suite, &checks)?;
+    let suite_name = a
+        .suite
+        .file_stem()
+        .map_or_else(|| "suite".into(), |n| n.to_string_lossy().into_owned());
+    write_reports(&a.out, &suite_name, &suite, &checks, started)?;
     for c in &checks {
         eprintln!(
             "{} {} / {}: {}",
@@ -363,7 +457,7 @@ fn fidelity(a: FidelityArgs) -> Result<u8> {
             },
             c.case,
             c.name,
-            c.failure.as_deref().unwrap_or(&c.detail)
+            c.failure.as_ref().map_or(&c.detail, |f| &f.message)
         );
     }
     outln!(
@@ -376,14 +470,13 @@ fn fidelity(a: FidelityArgs) -> Result<u8> {
     Ok(if failed == 0 { exit::OK } else { exit::FAILED })
 }
 
-fn xml(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-fn write_reports(out: &Path, suite: &Suite, checks: &[Check]) -> Result<()> {
+fn write_reports(
+    out: &Path,
+    suite_name: &str,
+    suite: &Suite,
+    checks: &[Check],
+    started: SystemTime,
+) -> Result<()> {
     let failed = checks.iter().filter(|c| c.failure.is_some()).count();
     let mut md = format!(
         "# Fidelity report\n\n{} checks, {} failed.\n",
@@ -408,8 +501,8 @@ fn write_reports(out: &Path, suite: &Suite, checks: &[Check]) -> Result<()> {
                     "**FAIL**"
                 },
                 c.failure
-                    .as_deref()
-                    .unwrap_or(&c.detail)
+                    .as_ref()
+                    .map_or(&c.detail, |f| &f.message)
                     .replace('\n', "<br>")
             );
         }
@@ -425,31 +518,117 @@ fn write_reports(out: &Path, suite: &Suite, checks: &[Check]) -> Result<()> {
         }
     }
     std::fs::write(out.join("report.md"), md)?;
-    let mut j = format!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites tests=\"{}\" failures=\"{failed}\">\n  <testsuite name=\"gtt-fidelity\" tests=\"{}\" failures=\"{failed}\">\n",
-        checks.len(),
-        checks.len()
-    );
+    let junit = junit(suite_name, checks, started)?;
+    gtt_sim::files::write_atomic(&out.join("junit.xml"), junit.as_bytes())?;
+    Ok(())
+}
+
+/// The checks as JUnit XML, written with quick-xml: one `testsuite` per
+/// case (its checks as test cases, with their wall times; an unmet
+/// condition a `failure`, a check that could not be evaluated an `error`,
+/// each with its kind as `type`). The document is valid against both
+/// schemas dashboards go by: the Ant/Jenkins one (every `testsuite` with
+/// `timestamp` (UTC, no zone, as it requires), `hostname`, `time`,
+/// `errors`, `package` and `id`; `properties`, `system-out`, `system-err`;
+/// a bare `testsuites`) and pytest's `junit-10.xsd`. (quick-junit 0.8
+/// cannot be: it writes `skipped` and `timestamp` on `testsuites` and a
+/// zoned timestamp with milliseconds, which both refuse.)
+fn junit(suite_name: &str, checks: &[Check], started: SystemTime) -> Result<String> {
+    let stamp = DateTime::<Utc>::from(started)
+        .format("%Y-%m-%dT%H:%M:%S")
+        .to_string();
+    let host = hostname();
+    let mut cases: Vec<&str> = Vec::new();
     for c in checks {
-        let _ = write!(
-            j,
-            "    <testcase classname=\"{}\" name=\"{}\"",
-            xml(&c.case),
-            xml(&c.name)
-        );
-        match &c.failure {
-            None => j.push_str("/>\n"),
-            Some(f) => {
-                let _ = writeln!(
-                    j,
-                    "><failure message=\"{}\">{}</failure></testcase>",
-                    xml(f.lines().next().unwrap_or("")),
-                    xml(f)
-                );
-            }
+        if !cases.contains(&c.case.as_str()) {
+            cases.push(&c.case);
         }
     }
-    j.push_str("  </testsuite>\n</testsuites>\n");
-    std::fs::write(out.join("junit.xml"), j)?;
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    w.create_element("testsuites").write_inner_content(|w| {
+        for (id, case) in cases.iter().enumerate() {
+            let mine: Vec<&Check> = checks.iter().filter(|c| c.case == *case).collect();
+            let count = |error: bool| {
+                mine.iter()
+                    .filter(|c| c.failure.as_ref().is_some_and(|f| f.error == error))
+                    .count()
+                    .to_string()
+            };
+            let time: Duration = mine.iter().map(|c| c.time).sum();
+            w.create_element("testsuite")
+                .with_attributes([
+                    ("name", *case),
+                    ("package", &format!("gtt.fidelity.{suite_name}")),
+                    ("id", &id.to_string()),
+                    ("timestamp", &stamp),
+                    ("hostname", &host),
+                    ("tests", &mine.len().to_string()),
+                    ("failures", &count(false)),
+                    ("errors", &count(true)),
+                    ("time", &seconds(time)),
+                ])
+                .write_inner_content(|w| {
+                    w.create_element("properties").write_inner_content(|w| {
+                        w.create_element("property")
+                            .with_attributes([("name", "suite"), ("value", suite_name)])
+                            .write_empty()?;
+                        Ok(())
+                    })?;
+                    for c in &mine {
+                        test_case(w, suite_name, c)?;
+                    }
+                    w.create_element("system-out").write_empty()?;
+                    w.create_element("system-err").write_empty()?;
+                    Ok(())
+                })?;
+        }
+        Ok(())
+    })?;
+    String::from_utf8(w.into_inner()).context("junit.xml is not UTF-8")
+}
+
+/// One check as a `testcase`; what it measured goes in the message of a
+/// failure, or nowhere (Ant's schema allows no output in a test case).
+fn test_case(w: &mut Writer<Vec<u8>>, suite_name: &str, c: &Check) -> std::io::Result<()> {
+    let el = w.create_element("testcase").with_attributes([
+        ("name", c.name.as_str()),
+        (
+            "classname",
+            &format!("gtt.fidelity.{suite_name}.{}", c.case),
+        ),
+        ("time", &seconds(c.time)),
+    ]);
+    match &c.failure {
+        None => {
+            el.write_empty()?;
+        }
+        Some(f) => {
+            el.write_inner_content(|w| {
+                w.create_element(if f.error { "error" } else { "failure" })
+                    .with_attributes([
+                        ("message", f.message.lines().next().unwrap_or_default()),
+                        ("type", f.kind),
+                    ])
+                    .write_text_content(BytesText::new(&f.message))?;
+                Ok(())
+            })?;
+        }
+    }
     Ok(())
+}
+
+/// A duration as JUnit's decimal seconds.
+fn seconds(d: Duration) -> String {
+    format!("{:.3}", d.as_secs_f64())
+}
+
+/// This machine's name, for JUnit's `hostname`.
+fn hostname() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .map(|h| h.trim().to_owned())
+        .filter(|h| !h.is_empty())
+        .unwrap_or_else(|| "localhost".into())
 }

@@ -32,6 +32,8 @@ pub struct FlyArgs {
     pub seed: Option<u64>,
     pub force: bool,
     pub duration: Option<f64>,
+    /// Draw the figures and the map after a completed run.
+    pub figures: bool,
 }
 
 /// Files `fly` writes; `--force` replaces exactly these.
@@ -238,6 +240,15 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
         summary_path.display()
     );
     let code = match &report.stop {
+        Stop::Completed if !args.figures => {
+            outln!(
+                "wrote {} ({rows} rows) and {} (no figures: draw them with `gtt plot {}`)",
+                log_path.display(),
+                summary_path.display(),
+                dir.path().display()
+            );
+            exit::OK
+        }
         Stop::Completed => {
             // Figures and the map are part of a completed run: one that
             // cannot be drawn fails it, naming the figure.

@@ -88,6 +88,10 @@ enum Command {
         /// Fly only this many seconds of the script (in (0, 86400]).
         #[arg(long, value_name = "S")]
         duration: Option<f64>,
+        /// Write the log and summary only: no figures, no map (`gtt plot`
+        /// draws them later).
+        #[arg(long)]
+        no_figures: bool,
     },
     /// Evaluate the moving-path law on JSON lines from stdin: golden vectors
     /// for ports of the law.
@@ -157,8 +161,10 @@ enum Command {
         /// Flights at a time.
         #[arg(long, value_name = "J", default_value_t = 2)]
         jobs: usize,
-        /// Run only shard K of N (every N-th run from the K-th).
-        #[arg(long, value_name = "K/N")]
+        /// Run only shard K of N (every N-th run from the K-th); `slurm`
+        /// takes K and N from the Slurm job array the command runs in
+        /// (SLURM_ARRAY_TASK_ID within SLURM_ARRAY_TASK_MIN..MAX).
+        #[arg(long, value_name = "K/N|slurm")]
         shard: Option<String>,
     },
     /// Redraw a run's figures (the seed's Fig. 7-12, PNG and SVG) and its
@@ -190,8 +196,10 @@ fn main() -> ExitCode {
             seed,
             force,
             duration,
+            no_figures,
         } => fly::run(fly::FlyArgs {
             duration,
+            figures: !no_figures,
             script,
             plant,
             out,

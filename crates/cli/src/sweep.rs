@@ -36,7 +36,8 @@ pub const HELP: &str = "A sweep file (TOML; paths relative to it):
 Each run goes to DIR/runs/rNNNN/ (its script, params.json, log, summary, figures). A run whose
 summary is complete is skipped, so an interrupted sweep restarted goes on where it stopped; a
 failing run leaves error.txt and does not stop the sweep. --shard K/N runs every N-th run from
-the K-th, so a Slurm job array or GNU parallel can spread shards over machines; `gtt sweep
+the K-th, so GNU parallel can spread shards over machines; --shard slurm takes K and N from the
+Slurm job array it runs in (`sbatch --array=0-7 …`, see the README); `gtt sweep
 merge DIR...` joins them into DIR/merged.csv and plots each metric against each parameter.
 
 Examples:
@@ -58,6 +59,10 @@ struct SweepFile {
     samples: Option<usize>,
     #[serde(default)]
     seed: u64,
+    /// Draw each run's figures and map (off: a sweep is read through its
+    /// merged table; `gtt plot` draws any run's later).
+    #[serde(default)]
+    figures: bool,
     parameter: Vec<Parameter>,
 }
 
@@ -259,7 +264,46 @@ pub fn run(a: SweepArgs) -> u8 {
     }
 }
 
+/// The shard of a Slurm job array: task `SLURM_ARRAY_TASK_ID` of the
+/// array `SLURM_ARRAY_TASK_MIN..=SLURM_ARRAY_TASK_MAX` (any first index,
+/// `--array=0-3` or `1-4`; a step such as `0-6:2` is refused, since its
+/// tasks would not cover every shard).
+fn slurm_shard(var: impl Fn(&str) -> Option<String>) -> Result<(usize, usize)> {
+    let get = |name: &str| -> Result<usize> {
+        let v = var(name).with_context(|| {
+            format!("--shard slurm: {name} is not set; run it inside `sbatch --array=…`")
+        })?;
+        v.trim()
+            .parse()
+            .with_context(|| format!("--shard slurm: {name} = {v:?} is not an index"))
+    };
+    let (id, min, max) = (
+        get("SLURM_ARRAY_TASK_ID")?,
+        get("SLURM_ARRAY_TASK_MIN")?,
+        get("SLURM_ARRAY_TASK_MAX")?,
+    );
+    if let Some(step) = var("SLURM_ARRAY_TASK_STEP")
+        && step.trim() != "1"
+    {
+        bail!("--shard slurm: the array's step is {step}; give a contiguous --array such as 0-7");
+    }
+    if let Some(count) = var("SLURM_ARRAY_TASK_COUNT")
+        && count.trim().parse::<usize>().ok() != Some(max.saturating_sub(min) + 1)
+    {
+        bail!(
+            "--shard slurm: the array has {count} tasks from {min} to {max}; give a contiguous --array such as 0-7"
+        );
+    }
+    if id < min || id > max {
+        bail!("--shard slurm: SLURM_ARRAY_TASK_ID {id} is outside {min}..{max}");
+    }
+    Ok((id - min + 1, max - min + 1))
+}
+
 fn parse_shard(s: &str) -> Result<(usize, usize)> {
+    if s == "slurm" {
+        return slurm_shard(|name| std::env::var(name).ok());
+    }
     let (k, n) = s.split_once('/').context("--shard K/N")?;
     let (k, n): (usize, usize) = (
         k.parse().context("--shard K/N: K")?,
@@ -329,7 +373,13 @@ fn sweep(a: SweepArgs) -> Result<u8> {
             serde_json::to_string_pretty(&params)?,
         )?;
         let _ = std::fs::remove_file(dir.join("error.txt"));
-        jobs.push(Job::fly(&script, dir, s.plant.as_deref(), s.duration_s));
+        jobs.push(Job::fly(
+            &script,
+            dir,
+            s.plant.as_deref(),
+            s.duration_s,
+            s.figures,
+        ));
     }
     eprintln!(
         "gtt sweep: {} runs in all; shard {k}/{n}: {} to fly, {skipped} already done; {} at a time",
@@ -340,7 +390,7 @@ fn sweep(a: SweepArgs) -> Result<u8> {
     let results = run_jobs(&jobs, a.jobs);
     let mut failed = 0;
     for (j, r) in jobs.iter().zip(&results) {
-        if let Err(e) = r {
+        if let Err(e) = &r.result {
             failed += 1;
             std::fs::write(j.out.join("error.txt"), e)?;
             eprintln!(
@@ -524,6 +574,7 @@ mod tests {
             design: design.into(),
             samples,
             seed: 3,
+            figures: false,
             parameter: params,
         }
     }
@@ -620,6 +671,36 @@ mod tests {
     #[test]
     fn shard_syntax() {
         assert_eq!(parse_shard("2/3").unwrap(), (2, 3));
+        let env = |pairs: &'static [(&'static str, &'static str)]| {
+            move |name: &str| {
+                pairs
+                    .iter()
+                    .find(|(k, _)| *k == name)
+                    .map(|(_, v)| (*v).to_owned())
+            }
+        };
+        let array = [
+            ("SLURM_ARRAY_TASK_MIN", "0"),
+            ("SLURM_ARRAY_TASK_MAX", "3"),
+            ("SLURM_ARRAY_TASK_COUNT", "4"),
+        ];
+        for id in 0..4usize {
+            let mut vars = array.to_vec();
+            let ids = ["0", "1", "2", "3"];
+            vars.push(("SLURM_ARRAY_TASK_ID", ids[id]));
+            let vars: &'static [(&str, &str)] = Box::leak(vars.into_boxed_slice());
+            assert_eq!(slurm_shard(env(vars)).unwrap(), (id + 1, 4));
+        }
+        assert!(slurm_shard(env(&[("SLURM_ARRAY_TASK_ID", "2")])).is_err());
+        assert!(
+            slurm_shard(env(&[
+                ("SLURM_ARRAY_TASK_ID", "2"),
+                ("SLURM_ARRAY_TASK_MIN", "0"),
+                ("SLURM_ARRAY_TASK_MAX", "6"),
+                ("SLURM_ARRAY_TASK_STEP", "2"),
+            ]))
+            .is_err()
+        );
         assert!(
             parse_shard("0/3").is_err() && parse_shard("4/3").is_err() && parse_shard("x").is_err()
         );

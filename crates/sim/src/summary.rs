@@ -154,6 +154,9 @@ pub struct Summary {
     pub frame: Frame,
 }
 
+/// The surface name [`Summary::example`] uses.
+const EXAMPLE_SURFACE: &str = "aileron";
+
 /// Why a summary could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum SummaryError {
@@ -176,6 +179,122 @@ pub enum SummaryError {
 }
 
 impl Summary {
+    /// A summary with every optional part present (each statistic, a leg,
+    /// every guard, a surface): the schema of the keys a summary can have,
+    /// for checking a key named elsewhere (a fidelity bound) before a run.
+    pub fn example() -> Self {
+        let stats = ErrorStats {
+            samples: 1,
+            y1_rms_m: 0.0,
+            y1_p95_m: 0.0,
+            y1_max_m: 0.0,
+            psi_tilde_rms_rad: 0.0,
+            psi_tilde_max_rad: 0.0,
+            bank_saturation_fraction: 0.0,
+        };
+        let surface = SurfaceLimits {
+            travel_deg: 0.0,
+            linear_deg: 0.0,
+        };
+        Self {
+            scenario: String::new(),
+            plant: String::new(),
+            seed: 0,
+            generator: String::new(),
+            duration_s: 0.0,
+            simulated_s: 0.0,
+            complete: true,
+            stop_reason: Some(String::new()),
+            plant_step_s: 0.0,
+            log_rate_hz: 0.0,
+            metrics_rate_hz: 0.0,
+            convergence: Convergence {
+                converged: true,
+                time_s: Some(0.0),
+                y1_bound_m: 0.0,
+                psi_tilde_bound_rad: 0.0,
+                hold_s: 0.0,
+            },
+            after_convergence: Some(stats),
+            whole_run: Some(stats),
+            after_settling: Some(stats),
+            law_evaluations: 0,
+            guards: gtt_guidance::law::Guard::ALL
+                .iter()
+                .map(|g| (g.name().to_owned(), 0))
+                .collect(),
+            link: LinkSummary::default(),
+            legs: vec![LegSummary {
+                leg: 0,
+                start_s: 0.0,
+                end_s: 0.0,
+                after_convergence: Some(stats),
+                whole_leg: Some(stats),
+            }],
+            frame: Frame {
+                origin_lat_deg: 0.0,
+                origin_lon_deg: 0.0,
+                ground_elevation_m: 0.0,
+                radius_m: 0.0,
+                bank_limit_deg: 0.0,
+                model: String::new(),
+                surfaces: [(EXAMPLE_SURFACE.to_owned(), surface)].into(),
+            },
+        }
+    }
+
+    /// Every numeric key a summary can have, as dotted paths (`legs[0]…`
+    /// for any leg, `frame.surfaces.SURFACE…` for any surface).
+    pub fn numeric_keys() -> Vec<String> {
+        fn walk(v: &serde_json::Value, at: String, out: &mut Vec<String>) {
+            match v {
+                serde_json::Value::Object(m) => {
+                    for (k, x) in m {
+                        let name = if at.is_empty() {
+                            k.clone()
+                        } else {
+                            format!("{at}.{k}")
+                        };
+                        walk(x, name, out);
+                    }
+                }
+                serde_json::Value::Array(a) => {
+                    if let Some(x) = a.first() {
+                        walk(x, format!("{at}[0]"), out);
+                    }
+                }
+                serde_json::Value::Number(_) => out.push(at),
+                _ => {}
+            }
+        }
+        let mut out = Vec::new();
+        walk(&Self::example().to_value(), String::new(), &mut out);
+        out.iter()
+            .map(|k| k.replace(&format!("surfaces.{EXAMPLE_SURFACE}."), "surfaces.SURFACE."))
+            .collect()
+    }
+
+    /// Whether `path` names a numeric key some summary has: any index of
+    /// `legs`, any surface name.
+    pub fn has_numeric_key(path: &crate::field_path::FieldPath) -> bool {
+        use crate::field_path::Segment;
+        let mut text = String::new();
+        let mut after_surfaces = false;
+        for seg in path.segments() {
+            match seg {
+                Segment::Index(_) => text.push_str("[0]"),
+                Segment::Key(k) => {
+                    if !text.is_empty() {
+                        text.push('.');
+                    }
+                    text.push_str(if after_surfaces { "SURFACE" } else { k });
+                    after_surfaces = text == "frame.surfaces";
+                }
+            }
+        }
+        Self::numeric_keys().contains(&text)
+    }
+
     /// Reads a `summary.json`.
     pub fn read(path: &Path) -> Result<Self, SummaryError> {
         let text = std::fs::read_to_string(path).map_err(|source| SummaryError::Io {

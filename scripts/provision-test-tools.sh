@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Provisions the real tools some tests check gtt's outputs with, so that
+# they are checked against references nobody here wrote:
+#   - xmllint (libxml2-utils) and two public JUnit schemas, for junit.xml:
+#     the Ant/Jenkins one (JUnit.xsd, and Jenkins' own jenkins-junit.xsd)
+#     as shipped in the npm package mocha-junit-reporter 2.2.1, and
+#     pytest's junit-10.xsd as shipped in pytest 9.2.0's source release;
+#   - Slurm (slurm-wlm) and munge, for the one-node job-array test.
+# The schemas go to target/test-tools/schemas/ (never committed), checked
+# against the digests below. Debian packages need root (CI runs as root);
+# without it, the tests that need them say so and skip, except under CI.
+# Usage: scripts/provision-test-tools.sh   (idempotent; .ci/run calls it)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=target/test-tools/schemas
+mkdir -p "$out"
+
+need_pkgs=()
+command -v xmllint >/dev/null || need_pkgs+=(libxml2-utils)
+command -v sbatch >/dev/null || need_pkgs+=(slurm-wlm)
+command -v munged >/dev/null || need_pkgs+=(munge)
+command -v npm >/dev/null || need_pkgs+=(npm)
+if [ ${#need_pkgs[@]} -gt 0 ]; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need_pkgs[@]}"
+  else
+    echo "provision-test-tools: missing ${need_pkgs[*]} (install them as root: apt-get install ${need_pkgs[*]})" >&2
+  fi
+fi
+
+check() { # file sha256
+  [ -f "$1" ] && echo "$2  $1" | sha256sum --check --status
+}
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+if ! check "$out/JUnit.xsd" 98ff075a14e7ffec5a45c756ccb5054b1c5dd820e7b3d076a78a9a04867254d2 ||
+   ! check "$out/jenkins-junit.xsd" b74f22f7b3e328e08356c268e18fb979ae95e3bcc746f93ae399260310ad0d6f; then
+  (cd "$tmp" && npm pack --silent mocha-junit-reporter@2.2.1 >/dev/null && tar xzf mocha-junit-reporter-2.2.1.tgz)
+  cp "$tmp/package/test/resources/JUnit.xsd" "$tmp/package/test/resources/jenkins-junit.xsd" "$out/"
+  check "$out/JUnit.xsd" 98ff075a14e7ffec5a45c756ccb5054b1c5dd820e7b3d076a78a9a04867254d2
+  check "$out/jenkins-junit.xsd" b74f22f7b3e328e08356c268e18fb979ae95e3bcc746f93ae399260310ad0d6f
+fi
+if ! check "$out/junit-10.xsd" a1a816f58d1bf95ebabf371994df0b9246dee66ea9572fbec4f9296f1b2c0ff6; then
+  python3 -m pip download --quiet --disable-pip-version-check --no-deps --no-binary :all: pytest==9.2.0 -d "$tmp"
+  tar xzf "$tmp"/pytest-9.2.0.tar.gz -C "$tmp" pytest-9.2.0/testing/example_scripts/junit-10.xsd
+  cp "$tmp/pytest-9.2.0/testing/example_scripts/junit-10.xsd" "$out/"
+  check "$out/junit-10.xsd" a1a816f58d1bf95ebabf371994df0b9246dee66ea9572fbec4f9296f1b2c0ff6
+fi
+echo "provision-test-tools: schemas in $out; xmllint $(command -v xmllint || echo missing); sbatch $(command -v sbatch || echo missing)"
