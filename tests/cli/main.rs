@@ -18,6 +18,7 @@ mod recorder;
 mod replay;
 mod runner;
 mod scripts;
+mod slurm;
 mod sixdof;
 mod start;
 mod support;
