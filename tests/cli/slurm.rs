@@ -42,8 +42,11 @@ impl Cluster {
         }
         let key = dir.join("munge/munge.key");
         let mut random = vec![0u8; 1024];
-        std::io::Read::read_exact(&mut std::fs::File::open("/dev/urandom").unwrap(), &mut random)
-            .unwrap();
+        std::io::Read::read_exact(
+            &mut std::fs::File::open("/dev/urandom").unwrap(),
+            &mut random,
+        )
+        .unwrap();
         std::fs::write(&key, random).unwrap();
         chmod(&key, 0o400);
         chmod(&dir.join("munge"), 0o700);
@@ -52,8 +55,14 @@ impl Cluster {
             .arg("--force")
             .arg(format!("--key-file={}", key.display()))
             .arg(format!("--socket={}", socket.display()))
-            .arg(format!("--pid-file={}", dir.join("munge/munged.pid").display()))
-            .arg(format!("--log-file={}", dir.join("munge/munged.log").display()))
+            .arg(format!(
+                "--pid-file={}",
+                dir.join("munge/munged.pid").display()
+            ))
+            .arg(format!(
+                "--log-file={}",
+                dir.join("munge/munged.log").display()
+            ))
             .arg(format!("--seed-file={}", dir.join("munge/seed").display()))
             .status()
             .unwrap();
@@ -237,8 +246,8 @@ fn the_headline_sweep_as_a_slurm_job_array_matches_the_unsharded_sweep() {
     let mut shards = Vec::new();
     for task in 0..4 {
         let out = tmp.path().join(format!("slurm-{id}_{task}.out"));
-        let text = std::fs::read_to_string(&out)
-            .unwrap_or_else(|e| panic!("{}: {e}", out.display()));
+        let text =
+            std::fs::read_to_string(&out).unwrap_or_else(|e| panic!("{}: {e}", out.display()));
         let shard = text
             .split("shard ")
             .nth(1)
@@ -269,8 +278,13 @@ fn the_headline_sweep_as_a_slurm_job_array_matches_the_unsharded_sweep() {
     let (a, b) = (merged(&sharded), merged(&unsharded));
     // 9 ratios × 3 laws, each run once.
     assert_eq!(a.len(), 1 + 27, "{a:?}");
-    let ids: std::collections::BTreeSet<&str> =
-        a[1..].iter().map(|l| l.split(',').next().unwrap()).collect();
+    let ids: std::collections::BTreeSet<&str> = a[1..]
+        .iter()
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
     assert_eq!(ids.len(), 27, "a run appears twice");
-    assert_eq!(a, b, "the array's results differ from the unsharded sweep's");
+    assert_eq!(
+        a, b,
+        "the array's results differ from the unsharded sweep's"
+    );
 }

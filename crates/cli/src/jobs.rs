@@ -1,9 +1,9 @@
 //! Flights as parallel `gtt fly` processes (JSBSim's Python binding holds
 //! the GIL in `run()`, so parallel flights are processes, not threads).
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, ExitStatus, Stdio};
+use std::process::{Command, Stdio};
+use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 /// A flight to run: its output folder and `gtt fly` arguments.
@@ -49,17 +49,19 @@ pub struct Outcome {
 }
 
 /// Runs `jobs`, at most `parallel` at once; a slot freed by any job is
-/// refilled at once (the children are polled, not waited on in order).
+/// refilled the moment it ends (each child is waited on by its own thread,
+/// which reports on a channel: no polling, no waiting in job order).
 /// Outcomes are in job order.
 pub fn run_jobs(jobs: &[Job], parallel: usize) -> Vec<Outcome> {
     let exe = std::env::current_exe().unwrap_or_else(|_| PathBuf::from("gtt"));
     let mut outcomes: Vec<Option<Outcome>> = (0..jobs.len()).map(|_| None).collect();
-    let mut running: Vec<Running> = Vec::new();
+    let (done_tx, done_rx) = mpsc::channel::<(usize, Outcome)>();
+    let mut running = 0usize;
     let mut next = 0;
-    while next < jobs.len() || !running.is_empty() {
-        while running.len() < parallel.max(1) && next < jobs.len() {
-            match Running::spawn(&exe, next, &jobs[next]) {
-                Ok(r) => running.push(r),
+    while next < jobs.len() || running > 0 {
+        while running < parallel.max(1) && next < jobs.len() {
+            match spawn(&exe, next, &jobs[next], done_tx.clone()) {
+                Ok(()) => running += 1,
                 Err(e) => {
                     outcomes[next] = Some(Outcome {
                         result: Err(e),
@@ -69,20 +71,17 @@ pub fn run_jobs(jobs: &[Job], parallel: usize) -> Vec<Outcome> {
             }
             next += 1;
         }
-        let before = running.len();
-        let mut k = 0;
-        while k < running.len() {
-            match running[k].child.try_wait() {
-                Ok(None) => k += 1,
-                done => {
-                    let r = running.swap_remove(k);
-                    let index = r.index;
-                    outcomes[index] = Some(r.finish(done.map(|s| s.ok_or(()))));
-                }
-            }
+        if running == 0 {
+            continue;
         }
-        if running.len() == before && !running.is_empty() {
-            std::thread::sleep(POLL);
+        match done_rx.recv() {
+            Ok((i, outcome)) => {
+                outcomes[i] = Some(outcome);
+                running -= 1;
+            }
+            // Every waiter holds a sender and sends before it ends, and
+            // this function holds one too: recv cannot fail while any run.
+            Err(_) => break,
         }
     }
     outcomes
@@ -96,51 +95,38 @@ pub fn run_jobs(jobs: &[Job], parallel: usize) -> Vec<Outcome> {
         .collect()
 }
 
-/// How often running children are polled: far below a flight's second or
-/// more, far above the cost of a `waitpid`.
-const POLL: Duration = Duration::from_millis(5);
-
-/// A running child, its stderr drained by a thread so that a chatty child
-/// never blocks on a full pipe while it waits its turn to be polled.
-struct Running {
+/// Starts job `index` and a thread that waits for it (draining its stderr,
+/// so a chatty child never blocks on a full pipe) and reports its outcome.
+fn spawn(
+    exe: &Path,
     index: usize,
-    child: Child,
-    stderr: Option<std::thread::JoinHandle<String>>,
-    started: Instant,
-}
-
-impl Running {
-    fn spawn(exe: &Path, index: usize, job: &Job) -> Result<Self, String> {
-        let mut child = Command::new(exe)
-            .args(&job.args)
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .map_err(|e| format!("cannot start {}: {e}", exe.display()))?;
-        let stderr = child.stderr.take().map(|mut pipe| {
-            std::thread::spawn(move || {
-                let mut text = String::new();
-                let _ = pipe.read_to_string(&mut text);
-                text
-            })
-        });
-        Ok(Self {
-            index,
-            child,
-            stderr,
-            started: Instant::now(),
-        })
-    }
-
-    fn finish(self, status: std::io::Result<Result<ExitStatus, ()>>) -> Outcome {
-        let wall = self.started.elapsed();
-        let stderr = self.stderr.and_then(|h| h.join().ok()).unwrap_or_default();
-        let result = match status {
-            Ok(Ok(s)) if s.success() => Ok(()),
-            Ok(Ok(s)) => Err(format!("gtt fly exited with {s}: {}", stderr.trim())),
-            Ok(Err(())) => Err("the child vanished".into()),
+    job: &Job,
+    done: mpsc::Sender<(usize, Outcome)>,
+) -> Result<(), String> {
+    let child = Command::new(exe)
+        .args(&job.args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|e| format!("cannot start {}: {e}", exe.display()))?;
+    let started = Instant::now();
+    std::thread::spawn(move || {
+        let result = match child.wait_with_output() {
+            Ok(o) if o.status.success() => Ok(()),
+            Ok(o) => Err(format!(
+                "gtt fly exited with {}: {}",
+                o.status,
+                String::from_utf8_lossy(&o.stderr).trim()
+            )),
             Err(e) => Err(e.to_string()),
         };
-        Outcome { result, wall }
-    }
+        let _ = done.send((
+            index,
+            Outcome {
+                result,
+                wall: started.elapsed(),
+            },
+        ));
+    });
+    Ok(())
 }
