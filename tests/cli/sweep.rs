@@ -114,3 +114,46 @@ fn a_malformed_sweep_names_file_line_and_field() {
         "{e}"
     );
 }
+
+/// A slot freed by a short run is refilled at once, not when the oldest
+/// run ends: with two jobs, a day-long run first and two short ones after
+/// it, the third run finishes long before the first.
+#[test]
+fn a_freed_slot_is_refilled_at_once() {
+    let dir = TempDir::new("pool");
+    let base = repo().join("scripts/sweeps/ratio_base.toml");
+    let f = dir.path().join("sweep.toml");
+    std::fs::write(
+        &f,
+        format!(
+            "base = \"{}\"\nplant = \"kinematic\"\n[[parameter]]\nfield = \"duration_s\"\nvalues = [86400, 60, 60]\n",
+            base.display()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = run(&[
+        "sweep",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let done = |run: &str| {
+        std::fs::metadata(out.join("runs").join(run).join("summary.json"))
+            .unwrap()
+            .modified()
+            .unwrap()
+    };
+    let (long, third) = (done("r0000"), done("r0002"));
+    let ahead = long.duration_since(third).unwrap_or_default();
+    assert!(
+        ahead > std::time::Duration::from_millis(200),
+        "the third run ended {ahead:?} before the day-long first"
+    );
+    // Sweep runs draw no figures unless asked.
+    assert!(!out.join("runs/r0001/fig07_tracks.png").exists());
+    assert!(out.join("runs/r0001/log.csv").exists());
+}
