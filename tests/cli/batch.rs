@@ -9,6 +9,18 @@ use std::time::{Duration, Instant};
 
 use crate::support::{TempDir, gtt, run, script, stderr};
 
+/// `gtt fly SCRIPT --plant kinematic --out OUT`.
+fn fly_kinematic(script: &Path, out: &Path) -> Output {
+    run(&[
+        "fly",
+        script.to_str().unwrap(),
+        "--plant",
+        "kinematic",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
 /// `still_target.toml` with `edit` applied, written into `dir`.
 fn edited(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
     let text = std::fs::read_to_string(script("still_target.toml")).unwrap();
@@ -259,14 +271,7 @@ fn bad_csvs_are_refused_before_anything_is_written() {
         let p = dir.path().join("track.toml");
         std::fs::write(&p, text).unwrap();
         let out = dir.path().join("run");
-        let o = run(&[
-            "fly",
-            p.to_str().unwrap(),
-            "--plant",
-            "kinematic",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let o = fly_kinematic(&p, &out);
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{csv:?}: {e}");
         assert!(e.contains(place) && e.contains(what), "{csv:?}: {e}");
@@ -338,14 +343,7 @@ fn a_full_disk_fails_the_run_naming_the_file_and_keeps_whole_rows() {
         }
         let _unmount = Unmount(&out);
         let s = script("still_target.toml");
-        let o = run(&[
-            "fly",
-            s.to_str().unwrap(),
-            "--plant",
-            "kinematic",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let o = fly_kinematic(&s, &out);
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(1), "{size}: {e}");
         assert!(

@@ -8,20 +8,7 @@ use crate::support::{gtt, stderr, stdout};
 const BASE: &str = r#""course_rad":1.5707963267948966,"airspeed_mps":18,"wind_n_mps":0,"wind_e_mps":0,"target_n_m":0,"target_e_m":0,"target_vn_mps":0,"target_ve_mps":0,"target_accel_mps2":0,"target_course_rate_rps":0,"radius_m":200,"direction":"cw","g1":0.25,"g2":3e-5,"bank_limit_rad":0.4363323129985824"#;
 
 fn law(input: &str) -> std::process::Output {
-    let mut child = gtt()
-        .arg("law")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    child.wait_with_output().unwrap()
+    law_bytes(input.as_bytes())
 }
 
 #[test]
@@ -91,6 +78,8 @@ fn bad_lines_are_reported_and_the_rest_still_run() {
     );
 }
 
+/// `gtt law` on `input`, written from a thread so that a large input
+/// cannot deadlock against a full stdout pipe.
 fn law_bytes(input: &[u8]) -> std::process::Output {
     let mut child = gtt()
         .arg("law")
