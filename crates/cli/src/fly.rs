@@ -169,6 +169,9 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs").join(s.display_name()));
+    // From here a stop signal is the run's to handle: before the first
+    // output file exists, so no signal finds files without a handler.
+    let stops = Stops::install();
     // Held until the figures are drawn: no other run writes here meanwhile.
     let dir = RunDir::open(&out, args.force, &OUTPUTS).map_err(bad)?;
     let mut plant = start(&args, &s, entry)?;
@@ -178,7 +181,6 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
     let mut log = CsvLog::new(&mut log_file).map_err(failed)?;
     let mut commands = CsvCommands::new(&mut commands_file);
 
-    let stops = Stops::install();
     let mut bar = crate::progress::Progress::new(s.duration_s);
     let mut on_tick = |t: f64| bar.update(t);
     let report = runner::run(
