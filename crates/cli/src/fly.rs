@@ -213,43 +213,68 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
             signals::name(sig)
         ));
     }
-    let summary_path = dir.join("summary.json");
-    let kept = format!(
-        "the log is kept: {} ({rows} whole rows), commands: {}",
-        log_path.display(),
-        commands_path.display(),
-    );
-    let written = plant
+    let written = Written {
+        log: log_path,
+        commands: commands_path,
+        summary: dir.join("summary.json"),
+        rows,
+    };
+    plant
         .files()
         .into_iter()
         .try_for_each(|(name, bytes)| write_atomic(&dir.join(name), &bytes))
-        .and_then(|()| write_atomic(&summary_path, summary.to_json().as_bytes()));
-    if let Err(e) = written {
-        return Err(failed(anyhow!("{e}\n{kept}")));
-    }
-    let kept = format!("{kept}, summary of what ran: {}", summary_path.display());
+        .and_then(|()| write_atomic(&written.summary, summary.to_json().as_bytes()))
+        .map_err(|e| failed(anyhow!("{e}\nthe log is kept: {}", written.log.display())))?;
     if log_cut.is_some() || commands_cut.is_some() {
         return Err(failed(anyhow!(
-            "a write failed during the run (see above); {kept}"
+            "a write failed during the run (see above); {}",
+            written.kept()
         )));
     }
-
     out!("{}", crate::report::table(&summary));
-    let kept = format!(
-        "the log is kept: {} ({rows} rows), commands: {}, summary of what ran: {}",
-        log_path.display(),
-        commands_path.display(),
-        summary_path.display()
-    );
-    let code = match &report.stop {
+    conclude(&args, &dir, &report.stop, stops.signal(), &written)
+}
+
+/// What a run left, under final names.
+struct Written {
+    log: PathBuf,
+    commands: PathBuf,
+    summary: PathBuf,
+    /// Whole rows in the log.
+    rows: usize,
+}
+
+impl Written {
+    fn kept(&self) -> String {
+        format!(
+            "the log is kept: {} ({} whole rows), commands: {}, summary of what ran: {}",
+            self.log.display(),
+            self.rows,
+            self.commands.display(),
+            self.summary.display()
+        )
+    }
+}
+
+/// Draws the figures of a completed run (unless not asked to), says how
+/// the run ended and where its files are, and gives the exit code.
+fn conclude(
+    args: &FlyArgs,
+    dir: &RunDir,
+    stop: &Stop,
+    signal: Option<i32>,
+    w: &Written,
+) -> Result<u8, Fail> {
+    match stop {
         Stop::Completed if !args.figures => {
             outln!(
-                "wrote {} ({rows} rows) and {} (no figures: draw them with `gtt plot {}`)",
-                log_path.display(),
-                summary_path.display(),
+                "wrote {} ({} rows) and {} (no figures: draw them with `gtt plot {}`)",
+                w.log.display(),
+                w.rows,
+                w.summary.display(),
                 dir.path().display()
             );
-            exit::OK
+            Ok(exit::OK)
         }
         Stop::Completed => {
             // Figures and the map are part of a completed run: one that
@@ -262,27 +287,30 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
                 )))
             })?;
             outln!(
-                "wrote {} ({rows} rows), {} and {} figure and map files",
-                log_path.display(),
-                summary_path.display(),
+                "wrote {} ({} rows), {} and {} figure and map files",
+                w.log.display(),
+                w.rows,
+                w.summary.display(),
                 drawn.len()
             );
-            exit::OK
+            Ok(exit::OK)
         }
         Stop::Interrupted { t_s } => {
-            let by = stops.signal();
             eprintln!(
-                "interrupted by {} at t = {t_s:.1} s; {kept}",
-                by.map_or("a stop request", signals::name)
+                "interrupted by {} at t = {t_s:.1} s; {}",
+                signal.map_or("a stop request", signals::name),
+                w.kept()
             );
-            by.map_or(exit::INTERRUPTED, signals::exit_code)
+            Ok(signal.map_or(exit::INTERRUPTED, signals::exit_code))
         }
         Stop::Failed { t_s, error } => {
-            eprintln!("error: the run failed at t = {t_s:.2} s: {error}\n{kept}");
-            exit::FAILED
+            eprintln!(
+                "error: the run failed at t = {t_s:.2} s: {error}\n{}",
+                w.kept()
+            );
+            Ok(exit::FAILED)
         }
-    };
-    Ok(code)
+    }
 }
 
 /// Cuts a streamed file to whole rows and gives it its final name. Returns
