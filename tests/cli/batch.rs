@@ -44,17 +44,21 @@ fn long_flight(dir: &Path, out: &Path) -> Child {
         .unwrap()
 }
 
-/// Waits until the run is under way (its partial log exists).
+/// Waits until the run is under way: its partial log has rows on disk
+/// (the writer's first 64 KiB flushed, some hundred rows), however slowly
+/// a loaded machine starts the process.
 fn wait_for_log(out: &Path) {
+    let partial = out.join(".log.partial.csv");
     let start = Instant::now();
-    while !out.join(".log.partial.csv").exists() && start.elapsed() < Duration::from_secs(30) {
+    while std::fs::metadata(&partial).map_or(0, |m| m.len()) == 0
+        && start.elapsed() < Duration::from_secs(60)
+    {
         std::thread::sleep(Duration::from_millis(20));
     }
     assert!(
-        out.join(".log.partial.csv").exists(),
-        "the run never started"
+        std::fs::metadata(&partial).is_ok_and(|m| m.len() > 0),
+        "the run never wrote a row"
     );
-    std::thread::sleep(Duration::from_millis(400));
 }
 
 fn signal(child: &Child, sig: &str) {
