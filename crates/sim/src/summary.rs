@@ -321,3 +321,22 @@ impl Summary {
         serde_json::to_value(self).unwrap_or(serde_json::Value::Null)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A summary read back is the summary written, to the bit: serde_json
+    /// parses floats exactly (`float_roundtrip`), which its default parser
+    /// does not (441.90000000000003 = 22095 × 0.02 read back as 441.9).
+    #[test]
+    fn a_summary_reads_back_to_the_bit() {
+        let mut s = Summary::example();
+        s.simulated_s = 22_095.0 * 0.02;
+        s.duration_s = 0.1 + 0.2;
+        let back: Summary = serde_json::from_str(&s.to_json()).unwrap();
+        assert_eq!(back.simulated_s.to_bits(), s.simulated_s.to_bits());
+        assert_eq!(back.duration_s.to_bits(), s.duration_s.to_bits());
+        assert_eq!(back, s);
+    }
+}
