@@ -82,6 +82,26 @@ impl PlantState {
             self.ground_speed_mps * self.course_rad.sin(),
         ]
     }
+
+    /// A law's input from this state, a wind (north, east, m/s) and a
+    /// target. The airspeed is the true airspeed, floored at 1 m/s so that
+    /// a plant momentarily reporting ~0 (a 6-DOF start transient) never
+    /// makes a law refuse its input.
+    pub fn tracking_input(
+        &self,
+        wind_ne_mps: [f64; 2],
+        target: gtt_guidance::TargetKinematics,
+    ) -> gtt_guidance::TrackingInput {
+        gtt_guidance::TrackingInput {
+            uav_n_m: self.n_m,
+            uav_e_m: self.e_m,
+            course_rad: self.course_rad,
+            airspeed_mps: self.tas_mps.max(1.0),
+            wind_n_mps: wind_ne_mps[0],
+            wind_e_mps: wind_ne_mps[1],
+            target,
+        }
+    }
 }
 
 /// The wind the plant flies in over the next advance.

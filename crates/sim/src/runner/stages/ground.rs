@@ -3,7 +3,7 @@
 //! telemetry's true airspeed; every packet is answered, so that the link's
 //! health is visible onboard even before the target estimate exists.
 
-use gtt_guidance::{TrackingInput, TrackingLaw};
+use gtt_guidance::TrackingLaw;
 
 use super::{Bus, RunFailure, Stage, Tick};
 use crate::runner::bus::CommandPacket;
@@ -29,15 +29,7 @@ impl Stage for GroundStation {
     fn run(&mut self, _now: Tick, bus: &mut Bus) -> Result<(), RunFailure> {
         for pkt in std::mem::take(&mut bus.ground_inbox) {
             if let Some(target) = bus.estimator.estimate(bus.t_s, &bus.target) {
-                let input = TrackingInput {
-                    uav_n_m: pkt.state.n_m,
-                    uav_e_m: pkt.state.e_m,
-                    course_rad: pkt.state.course_rad,
-                    airspeed_mps: pkt.state.tas_mps.max(1.0),
-                    wind_n_mps: pkt.wind_est_ne_mps[0],
-                    wind_e_mps: pkt.wind_est_ne_mps[1],
-                    target,
-                };
+                let input = pkt.state.tracking_input(pkt.wind_est_ne_mps, target);
                 // Inputs are finite by construction; an error keeps the last
                 // command (and is counted as a guard of its own).
                 let g = &mut bus.ground;

@@ -4,7 +4,7 @@
 use std::cell::Cell;
 use std::rc::Rc;
 
-use gtt_guidance::{MovingPathLaw, TrackingInput};
+use gtt_guidance::MovingPathLaw;
 
 use super::{Bus, Observer, RunFailure, Tick};
 use crate::runner::clock::{Clock, Every};
@@ -44,16 +44,10 @@ impl Yardstick {
     }
 
     fn measure(&self, bus: &Bus) -> Errors {
-        let p = &bus.aircraft;
-        let input = TrackingInput {
-            uav_n_m: p.n_m,
-            uav_e_m: p.e_m,
-            course_rad: p.course_rad,
-            airspeed_mps: p.tas_mps.max(1.0),
-            wind_n_mps: bus.wind[0],
-            wind_e_mps: bus.wind[1],
-            target: TargetEstimator::Truth.estimate(bus.t_s, &bus.target)?,
-        };
+        let target = TargetEstimator::Truth.estimate(bus.t_s, &bus.target)?;
+        let input = bus
+            .aircraft
+            .tracking_input([bus.wind[0], bus.wind[1]], target);
         let terms = self.law.evaluate(&input).ok()?;
         Some((terms.y1_m, terms.psi_tilde_rad))
     }

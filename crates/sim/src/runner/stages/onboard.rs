@@ -3,9 +3,7 @@
 //! watchdog (hold the last command, then the lost-comm loiter, then
 //! recovery), estimates the wind, and sets the inner loop's references.
 
-use gtt_guidance::{
-    GuidanceError, OrbitFollower, OrbitParams, TargetKinematics, TrackingInput, TrackingLaw,
-};
+use gtt_guidance::{GuidanceError, OrbitFollower, OrbitParams, TargetKinematics, TrackingLaw};
 
 use super::{Bus, RunFailure, Stage, Tick};
 use crate::plant::AutopilotCommand;
@@ -136,16 +134,9 @@ impl Onboard {
     }
 
     fn loiter_bank(&self, bus: &Bus) -> Option<f64> {
-        let p = &bus.aircraft;
-        let input = TrackingInput {
-            uav_n_m: p.n_m,
-            uav_e_m: p.e_m,
-            course_rad: p.course_rad,
-            airspeed_mps: p.tas_mps.max(1.0),
-            wind_n_mps: bus.onboard.wind_est_ne_mps[0],
-            wind_e_mps: bus.onboard.wind_est_ne_mps[1],
-            target: self.loiter_centre,
-        };
+        let input = bus
+            .aircraft
+            .tracking_input(bus.onboard.wind_est_ne_mps, self.loiter_centre);
         self.loiter.command(&input).ok().map(|c| c.bank_cmd_rad)
     }
 }
