@@ -140,14 +140,7 @@ fn start(
     (entry.build)(s).map_err(|e| match &e {
         PlantError::Start {
             field: Some(field), ..
-        } => {
-            let file = if field.starts_with("aircraft.") || field.starts_with("wind") {
-                args.script.as_path()
-            } else {
-                s.vehicle().adaptor_path.as_path()
-            };
-            bad(locate_field(file, field, e.to_string()))
-        }
+        } => bad(locate_field(&args.script, field, e.to_string())),
         _ => failed(anyhow::Error::new(e).context(format!(
             "{} ({} in {})",
             args.script.display(),
