@@ -175,16 +175,18 @@ fn evaluate(line_no: usize, text: &str) -> Result<Output, String> {
         gravity_mps2: STANDARD_GRAVITY_MPS2,
     });
     // Name every field outside the numeric domain, the parameters' and the
-    // state's together.
-    let law = match (law, input.validate()) {
-        (
-            Err(GuidanceError::OutsideDomain { fields: a }),
-            Err(GuidanceError::OutsideDomain { fields: b }),
-        ) => {
-            return Err(GuidanceError::OutsideDomain { fields: a.union(b) }.to_string());
+    // state's together (the state is validated here only when the
+    // parameters already failed; otherwise `evaluate` does it).
+    let law = law.map_err(|e| {
+        match (e, input.validate()) {
+            (
+                GuidanceError::OutsideDomain { fields: a },
+                Err(GuidanceError::OutsideDomain { fields: b }),
+            ) => GuidanceError::OutsideDomain { fields: a.union(b) },
+            (e, _) => e,
         }
-        (law, _) => law.map_err(|e| e.to_string())?,
-    };
+        .to_string()
+    })?;
     let t = law.evaluate(&input).map_err(|e| e.to_string())?;
     Ok(Output {
         line: line_no,
