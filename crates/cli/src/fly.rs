@@ -199,8 +199,8 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
     let report = report.map_err(|e| bad(located_setup_error(&args.script, &s, e)))?;
     bar.finish();
 
-    let mut summary = report.summary.clone();
-    if let (Stop::Interrupted { t_s }, Some(sig)) = (&report.stop, stops.signal()) {
+    let (mut summary, stop) = (report.summary, report.stop);
+    if let (Stop::Interrupted { t_s }, Some(sig)) = (&stop, stops.signal()) {
         summary.stop_reason = Some(format!(
             "interrupted by {} at t = {t_s:.2} s",
             signals::name(sig)
@@ -225,7 +225,7 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
         )));
     }
     out!("{}", crate::report::table(&summary));
-    conclude(&args, &dir, &report.stop, stops.signal(), &written)
+    conclude(&args, &dir, &stop, stops.signal(), &written)
 }
 
 /// What a run left, under final names.
