@@ -49,11 +49,11 @@ fn smoke_suite_passes_and_reports() {
         "2",
     ]);
     assert!(o.status.success(), "{}\n{}", stdout(&o), stderr(&o));
-    assert!(stdout(&o).contains("12 checks, 0 failed"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("22 checks, 0 failed"), "{}", stdout(&o));
     let junit = std::fs::read_to_string(dir.path().join("junit.xml")).unwrap();
     assert!(
         junit.contains("<testsuite name=\"paper_flight_120s\"")
-            && junit.contains("tests=\"7\" failures=\"0\" errors=\"0\""),
+            && junit.contains("tests=\"17\" failures=\"0\" errors=\"0\""),
         "{junit}"
     );
     // The flight's wall time is reported, not zero.
@@ -67,6 +67,11 @@ fn smoke_suite_passes_and_reports() {
     assert!(flight > 0.0, "{junit}");
     validate_junit(&dir.path().join("junit.xml"));
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    // Both kinds of bound, counted apart.
+    assert!(
+        md.contains("16 physical bounds (0 failed), 2 regression bounds (0 failed)"),
+        "{md}"
+    );
     assert!(
         md.contains("## paper_flight_120s") && md.contains("fig07_tracks.png"),
         "{md}"
@@ -74,7 +79,8 @@ fn smoke_suite_passes_and_reports() {
 }
 
 /// A bound the flight cannot meet fails the suite: exit 1, the check named
-/// with its value in the JUnit failure.
+/// with its kind and value in the JUnit failure (`[case.bounds]`, the older
+/// name, is a regression bound).
 #[test]
 fn a_violated_bound_fails_the_suite() {
     let dir = TempDir::new("fidfail");
@@ -98,7 +104,11 @@ fn a_violated_bound_fails_the_suite() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let junit = std::fs::read_to_string(dir.path().join("out/junit.xml")).unwrap();
     assert!(junit.contains("failures=\"1\""), "{junit}");
-    assert!(junit.contains("type=\"bound\""), "{junit}");
+    assert!(junit.contains("type=\"regression\""), "{junit}");
+    assert!(
+        junit.contains("name=\"regression: convergence.time_s\""),
+        "{junit}"
+    );
     validate_junit(&dir.path().join("out/junit.xml"));
     // The kinematic still-target run converges near 180–200 s: the check
     // names the path, the value and the range.
@@ -189,7 +199,7 @@ fn a_malformed_suite_names_file_line_and_field() {
 
 /// The golden check through the CLI: the committed golden profile of the
 /// paper flight's first 120 s passes for a fresh run; the same run with its
-/// aileron scaled by 1.5 fails, naming the metric.
+/// aileron's RMS scaled by 1.5 fails, naming the span and the metric.
 #[test]
 fn golden_profile_regression() {
     let dir = TempDir::new("gold");
@@ -220,30 +230,27 @@ fn golden_profile_regression() {
     let o = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
     assert!(o.status.success(), "{}\n{}", stdout(&o), stderr(&o));
     assert!(stdout(&o).contains("within tolerance"), "{}", stdout(&o));
-    // Perturb: aileron × 1.5 in the log.
-    let text = std::fs::read_to_string(d.join("log.csv")).unwrap();
-    let mut lines = text.lines();
-    let header = lines.next().unwrap();
-    let k = header.split(',').position(|c| c == "aileron_rad").unwrap();
-    let mut out = format!("{header}\n");
-    for l in lines {
-        let mut cells: Vec<String> = l.split(',').map(str::to_owned).collect();
-        if let Ok(v) = cells[k].parse::<f64>() {
-            cells[k] = (1.5 * v).to_string();
-        }
-        out.push_str(&cells.join(","));
-        out.push('\n');
+    // Perturb: the aileron's RMS × 1.5 in the summary (whole run and legs);
+    // the log is left alone (the figures are the summary's, not the log's).
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    let scale = |ch: &mut serde_json::Value| {
+        let rms = ch["aileron"]["rms"].as_f64().unwrap();
+        ch["aileron"]["rms"] = serde_json::json!(1.5 * rms);
+    };
+    scale(&mut v["surfaces"]["whole_run"]);
+    for leg in v["surfaces"]["legs"].as_array_mut().unwrap() {
+        scale(&mut leg["channels"]);
     }
     let p = dir.path().join("perturbed");
     std::fs::create_dir_all(&p).unwrap();
-    std::fs::write(p.join("log.csv"), out).unwrap();
-    // The run's summary says which model's limits judge it.
-    std::fs::copy(d.join("summary.json"), p.join("summary.json")).unwrap();
+    std::fs::copy(d.join("log.csv"), p.join("log.csv")).unwrap();
+    std::fs::write(p.join("summary.json"), v.to_string()).unwrap();
     let a = args(&p);
     let o = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
     assert!(
-        stdout(&o).contains("aileron rms: golden") && stdout(&o).contains("> allowed"),
+        stdout(&o).contains("whole run aileron rms: golden") && stdout(&o).contains("> allowed"),
         "{}",
         stdout(&o)
     );
@@ -297,7 +304,9 @@ fn compare_runs_of_different_lengths_and_plants() {
     assert!(o.status.success(), "{}", stderr(&o));
     let t = stdout(&o);
     assert!(
-        t.contains("differ in length") && t.contains("common 60.0 s"),
+        t.contains("differ in length")
+            && t.contains("six 100.0 s, kin 60.0 s")
+            && t.contains("different plant rates"),
         "{t}"
     );
     assert!(t.contains("kin has no aileron data"), "{t}");
@@ -320,4 +329,96 @@ fn compare_runs_of_different_lengths_and_plants() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("no target leg 9"), "{}", stderr(&o));
+}
+
+/// Copies the folder `from` into `to`, recursively.
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let dest = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_dir(&e.path(), &dest);
+        } else {
+            std::fs::copy(e.path(), dest).unwrap();
+        }
+    }
+}
+
+/// Issue 17: each new physical bound can fail. The smoke suite's paper
+/// flight case, its bounds as committed, flown on a copy of antex_x02 whose
+/// roll-rate gain is 13× too high (0.45 → 6 in a copy of its system file,
+/// named by path in a copy of the script): the aileron chatters at its
+/// servo's rate limit (measured 96 % of the time, against 0.02 % for the
+/// shipped gain), which the surface bound catches, while the bank still
+/// follows its reference and every y₁ bound passes.
+#[test]
+fn a_mistuned_autopilot_fails_the_surface_bounds_not_the_tracking_ones() {
+    let dir = TempDir::new("mistuned");
+    let model = dir.path().join("aircraft/antex_x02");
+    copy_dir(&repo().join("aircraft/antex_x02"), &model);
+    let system = model.join("Systems/piccolo_autopilot.xml");
+    let xml = std::fs::read_to_string(&system).unwrap();
+    let tuned = "<property value=\"0.45\"> ap/gain/roll-rate-kp </property>";
+    assert!(xml.contains(tuned), "the shipped roll-rate gain moved");
+    std::fs::write(
+        &system,
+        xml.replace(
+            tuned,
+            "<property value=\"6.0\"> ap/gain/roll-rate-kp </property>",
+        ),
+    )
+    .unwrap();
+    // The script, flying the copy by its folder's path.
+    let text = std::fs::read_to_string(script("paper_flight_test.toml")).unwrap();
+    let text = text.replacen(
+        "model = \"antex_x02\"",
+        "model = \"./aircraft/antex_x02\"",
+        1,
+    );
+    assert!(text.contains("./aircraft/antex_x02"));
+    std::fs::write(dir.path().join("mistuned.toml"), text).unwrap();
+    // The smoke suite's first case, without its golden profile (another
+    // check), on the mistuned script.
+    let smoke = std::fs::read_to_string(repo().join("tests/fidelity/smoke.toml")).unwrap();
+    let first = smoke.split("\n[[case]]").nth(1).unwrap();
+    let case = first
+        .split("\n[case.golden]")
+        .next()
+        .unwrap()
+        .replace("../../scripts/paper_flight_test.toml", "mistuned.toml");
+    assert!(case.contains("script = \"mistuned.toml\""), "{case}");
+    let suite = dir.path().join("suite.toml");
+    std::fs::write(&suite, format!("[[case]]{case}")).unwrap();
+    let out = dir.path().join("out");
+    let o = run(&[
+        "fidelity",
+        "--suite",
+        suite.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    let verdict = |check: &str| {
+        e.lines()
+            .find(|l| l.contains(&format!("/ {check}:")))
+            .unwrap_or_else(|| panic!("no check {check}: {e}"))
+            .trim_start()
+            .starts_with("pass")
+    };
+    assert!(
+        !verdict("physical: surfaces.whole_run.aileron.at_rate_limit_fraction"),
+        "{e}"
+    );
+    for tracking in [
+        "physical: legs[0].after_convergence.y1_rms_m",
+        "physical: legs[0].after_convergence.y1_max_m",
+        "physical: after_convergence.bank_saturation_fraction",
+    ] {
+        assert!(verdict(tracking), "{tracking}: {e}");
+    }
+    // The report says which kind failed.
+    let junit = std::fs::read_to_string(out.join("junit.xml")).unwrap();
+    assert!(junit.contains("type=\"physical\""), "{junit}");
 }

@@ -13,7 +13,7 @@
 use gtt_jsbsim::plant::JsbsimPlant;
 use gtt_sim::log::LogRow;
 use gtt_sim::plant::{
-    AutopilotCommand, Environment, KinematicPlant, Plant, PlantError, PlantState,
+    AutopilotCommand, Environment, KinematicPlant, Plant, PlantError, PlantState, StepSample,
 };
 use gtt_sim::runner::{RunFailure, RunOptions, Stop, run};
 use gtt_sim::scenario::{Scenario, load};
@@ -159,9 +159,14 @@ impl Plant for JumpingPlant {
     fn command(&mut self, cmd: &AutopilotCommand) {
         self.0.command(cmd);
     }
-    fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError> {
+    fn advance(
+        &mut self,
+        steps: u32,
+        env: &Environment,
+        trace: &mut Vec<StepSample>,
+    ) -> Result<(), PlantError> {
         self.1 += f64::from(steps) * self.step_s();
-        self.0.advance(steps, env)
+        self.0.advance(steps, env, trace)
     }
 }
 

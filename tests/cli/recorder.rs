@@ -8,6 +8,7 @@
 //! the plant's step rate is not a whole multiple of is refused, located in
 //! the script.
 
+use gtt_analysis::RunLog;
 use gtt_jsbsim::plant::JsbsimPlant;
 use gtt_sim::log::LogRow;
 use gtt_sim::plant::{KinematicPlant, Plant};
@@ -82,6 +83,52 @@ fn six_dof_log_rate_changes_nothing() {
     check_passive(&s, &[5.0, 10.0, 20.0, 60.0], |s| {
         Box::new(JsbsimPlant::new(s).unwrap())
     });
+}
+
+/// Issue 17: the surface figures are the plant's, not the log's. The
+/// 6-DOF paper flight's first 160 s (two legs) logged at 5, 10 and 120 Hz has the same
+/// figures to the bit; measured from the 120 Hz log (every plant step) by
+/// `gtt compare`'s meter they are the summary's exactly, and from the
+/// 10 Hz log they understate the aileron's wear (why the summary measures
+/// at every step).
+#[test]
+fn surface_figures_do_not_depend_on_the_log_rate() {
+    let mut s = load(&script("paper_flight_test.toml")).unwrap();
+    s.duration_s = 160.0;
+    let runs: Vec<(Vec<LogRow>, Summary)> = [5.0, 10.0, 120.0]
+        .into_iter()
+        .map(|rate| {
+            let mut s = s.clone();
+            s.log_rate_hz = rate;
+            fly(&s, &mut JsbsimPlant::new(&s).unwrap())
+        })
+        .collect();
+    let base = &runs[0].1.surfaces;
+    assert!(
+        (base.sample_rate_hz - 120.0).abs() < 1e-9,
+        "{}",
+        base.sample_rate_hz
+    );
+    let aileron = base.whole_run.aileron.expect("6-DOF runs have an aileron");
+    assert_eq!(aileron.samples, 160 * 120 + 1);
+    assert_eq!(base.legs.len(), 2, "legs in 160 s");
+    for (rows, summary) in &runs[1..] {
+        assert_eq!(&summary.surfaces, base, "{} rows", rows.len());
+    }
+    let limits = gtt_analysis::compare::limits_of(&runs[0].1.frame);
+    let full = gtt_analysis::compare::from_log(&RunLog::from_rows(runs[2].0.clone()), &limits);
+    assert_eq!(full, base.whole_run, "the 120 Hz log measured by compare");
+    let coarse = gtt_analysis::compare::from_log(&RunLog::from_rows(runs[1].0.clone()), &limits)
+        .aileron
+        .unwrap();
+    assert!(
+        coarse.tv_per_min < 0.9 * aileron.tv_per_min && coarse.rate_rms < 0.9 * aileron.rate_rms,
+        "10 Hz log: TV {:.1} vs {:.1} deg/min, rate RMS {:.2} vs {:.2} deg/s",
+        coarse.tv_per_min,
+        aileron.tv_per_min,
+        coarse.rate_rms,
+        aileron.rate_rms
+    );
 }
 
 /// 20 Hz on the kinematic plant's 50 Hz and 50 Hz on the 6-DOF plant's

@@ -2,7 +2,7 @@
 //! around a scripted outage, and a plant failure that keeps the log.
 
 use gtt_sim::plant::{
-    AutopilotCommand, Environment, KinematicPlant, Plant, PlantError, PlantState,
+    AutopilotCommand, Environment, KinematicPlant, Plant, PlantError, PlantState, StepSample,
 };
 use gtt_sim::runner::{RunOptions, Stop, run};
 use gtt_sim::scenario::load;
@@ -59,7 +59,12 @@ impl Plant for FailingPlant {
     fn command(&mut self, cmd: &AutopilotCommand) {
         self.inner.command(cmd);
     }
-    fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError> {
+    fn advance(
+        &mut self,
+        steps: u32,
+        env: &Environment,
+        trace: &mut Vec<StepSample>,
+    ) -> Result<(), PlantError> {
         self.t_s += f64::from(steps) * self.step_s();
         if self.t_s > self.fail_at_s {
             return Err(PlantError::Diverged {
@@ -68,7 +73,7 @@ impl Plant for FailingPlant {
                 reason: "test failure".into(),
             });
         }
-        self.inner.advance(steps, env)
+        self.inner.advance(steps, env, trace)
     }
 }
 

@@ -1,23 +1,34 @@
-//! Golden surface-deflection profiles: a small decimated CSV of a reference
-//! run, and a check of a new run against it with per-metric tolerances.
+//! Golden surface-deflection profiles: the full-rate surface figures of a
+//! reference run (`surfaces.json`, overall and per leg, as its summary
+//! measured them at every plant step) with a 1 Hz profile beside them for
+//! the eye (`profile.csv`), and a check of a new run's figures against
+//! them with per-metric tolerances.
 //!
-//! Both sides are judged on the same 1 Hz decimation (rate and total
-//! variation depend on sampling), over the golden profile's time span.
-//! Golden files are written only by an explicit `gtt golden` command.
+//! Both sides are the runner's own figures ([`gtt_sim::surfaces`]), so a
+//! golden check compares what the model did at its own rate, not what a
+//! log's sampling kept of it. Golden files are written only by an explicit
+//! `gtt golden` command, and reviewed in the diff.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use gtt_sim::summary::Summary;
+use gtt_sim::surfaces::{Channel, ChannelFigures, ChannelSet, SurfaceSummary};
 use serde::{Deserialize, Serialize};
 
-use crate::compare::{Channel, ChannelMetrics, Limits, metrics};
 use crate::runlog::RunLog;
 
-/// The decimation of golden profiles, s.
-pub const GOLDEN_STEP_S: f64 = 1.0;
+/// The decimation of the eye profile, s.
+pub const PROFILE_STEP_S: f64 = 1.0;
+
+/// The figures file of a golden folder.
+pub const FIGURES_FILE: &str = "surfaces.json";
+
+/// The eye profile of a golden folder.
+pub const PROFILE_FILE: &str = "profile.csv";
 
 /// Per-metric tolerances: a metric passes if |run − golden| ≤ absolute +
-/// relative·|golden|. Units are the report's (deg, deg/s, deg/min, a
+/// relative·|golden|. Units are the figures' (deg, deg/s, deg/min, a
 /// fraction, s).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -29,29 +40,24 @@ pub struct Tolerance {
     pub relative: BTreeMap<String, f64>,
 }
 
-/// Metric names a tolerance file may use.
-pub const METRICS: [&str; 8] = [
-    "max_abs",
-    "rms",
-    "p95_abs",
-    "rate_rms",
-    "tv_per_min",
-    "frac_beyond_linear",
-    "time_at_limit_s",
-    "integral",
-];
+/// Metric names a tolerance file may use: the figures'
+/// ([`ChannelFigures::NAMES`]).
+pub const METRICS: [&str; ChannelFigures::NAMES.len()] = ChannelFigures::NAMES;
 
-fn metric_value(m: &ChannelMetrics, name: &str) -> f64 {
-    match name {
-        "max_abs" => m.max_abs,
-        "rms" => m.rms,
-        "p95_abs" => m.p95_abs,
-        "rate_rms" => m.rate_rms,
-        "tv_per_min" => m.tv_per_min,
-        "frac_beyond_linear" => m.frac_beyond_linear,
-        "time_at_limit_s" => m.time_at_limit_s,
-        _ => m.integral,
-    }
+/// What a golden folder keeps of its reference run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoldenFigures {
+    /// The reference run's scenario.
+    pub scenario: String,
+    /// Its plant.
+    pub plant: String,
+    /// Its seed.
+    pub seed: u64,
+    /// Time it simulated, s.
+    pub simulated_s: f64,
+    /// Its figures, at its plant's rate.
+    pub surfaces: SurfaceSummary,
 }
 
 /// Why golden data could not be read or written.
@@ -114,94 +120,96 @@ struct ProfileRow {
     throttle: Option<f64>,
 }
 
-impl ProfileRow {
-    fn values(&self) -> [f64; 5] {
-        [
-            self.aileron_deg,
-            self.elevator_deg,
-            self.rudder_deg,
-            self.bank_deg,
-            self.throttle,
-        ]
-        .map(|v| v.unwrap_or(f64::NAN))
-    }
-}
-
-/// Rounds to 4 decimals, the golden file's precision.
+/// Rounds to 4 decimals, the eye profile's precision.
 fn round4(v: f64) -> f64 {
     (v * 1e4).round() / 1e4
 }
 
-/// The decimated profile: rows of (t, one value per channel, report units).
-fn decimate(log: &RunLog) -> Vec<(f64, [f64; 5])> {
-    let mut out = Vec::new();
-    let mut next = log.rows().first().map_or(0.0, |r| r.t_s);
-    for r in log.rows() {
-        if r.t_s + 1e-9 >= next {
-            let row = Channel::ALL.map(|c| c.value(r).map_or(f64::NAN, |v| v * c.scale()));
-            out.push((r.t_s, row));
-            next += GOLDEN_STEP_S;
-        }
+fn io_error(file: &Path, e: impl std::fmt::Display) -> GoldenError {
+    GoldenError::Io {
+        file: file.to_owned(),
+        source: std::io::Error::other(e.to_string()),
     }
-    out
 }
 
-/// Writes the golden profile of `log` into `dir` (`profile.csv`).
-pub fn write(log: &RunLog, dir: &Path) -> Result<PathBuf, GoldenError> {
+/// Writes the golden folder of a run into `dir`: the summary's full-rate
+/// figures (`surfaces.json`) and the log decimated to 1 Hz
+/// (`profile.csv`, for the eye and for overlays). Returns the files.
+pub fn write(summary: &Summary, log: &RunLog, dir: &Path) -> Result<Vec<PathBuf>, GoldenError> {
     std::fs::create_dir_all(dir).map_err(|source| GoldenError::Io {
         file: dir.to_owned(),
         source,
     })?;
-    let path = dir.join("profile.csv");
-    let io = |e: csv::Error| GoldenError::Io {
-        file: path.clone(),
-        source: std::io::Error::other(e.to_string()),
+    let figures = GoldenFigures {
+        scenario: summary.scenario.clone(),
+        plant: summary.plant.clone(),
+        seed: summary.seed,
+        simulated_s: summary.simulated_s,
+        surfaces: summary.surfaces.clone(),
     };
-    let mut w = csv::Writer::from_path(&path).map_err(io)?;
-    for (t, v) in decimate(log) {
-        let cell = |x: f64| x.is_finite().then(|| round4(x));
+    let fig_path = dir.join(FIGURES_FILE);
+    let mut text = serde_json::to_string_pretty(&figures).map_err(|e| io_error(&fig_path, e))?;
+    text.push('\n');
+    gtt_sim::files::write_atomic(&fig_path, text.as_bytes()).map_err(|e| GoldenError::Io {
+        file: e.path,
+        source: e.source,
+    })?;
+    let path = dir.join(PROFILE_FILE);
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut next = log.rows().first().map_or(0.0, |r| r.t_s);
+    for r in log.rows() {
+        if r.t_s + 1e-9 < next {
+            continue;
+        }
+        next += PROFILE_STEP_S;
+        let cell = |ch: Channel, v: Option<f64>| {
+            v.map(|v| round4(v * ch.scale())).filter(|v| v.is_finite())
+        };
         w.serialize(ProfileRow {
-            t_s: t,
-            aileron_deg: cell(v[0]),
-            elevator_deg: cell(v[1]),
-            rudder_deg: cell(v[2]),
-            bank_deg: cell(v[3]),
-            throttle: cell(v[4]),
+            t_s: r.t_s,
+            aileron_deg: cell(Channel::Aileron, r.aileron_rad),
+            elevator_deg: cell(Channel::Elevator, r.elevator_rad),
+            rudder_deg: cell(Channel::Rudder, r.rudder_rad),
+            bank_deg: cell(Channel::Bank, Some(r.bank_rad)),
+            throttle: cell(Channel::Throttle, r.throttle),
         })
-        .map_err(io)?;
+        .map_err(|e| io_error(&path, e))?;
     }
-    w.flush().map_err(|source| GoldenError::Io {
+    let bytes = w.into_inner().map_err(|e| io_error(&path, e))?;
+    gtt_sim::files::write_atomic(&path, &bytes).map_err(|e| GoldenError::Io {
+        file: e.path,
+        source: e.source,
+    })?;
+    Ok(vec![fig_path, path])
+}
+
+/// Reads a golden folder's figures.
+pub fn read(dir: &Path) -> Result<GoldenFigures, GoldenError> {
+    let path = dir.join(FIGURES_FILE);
+    let text = std::fs::read_to_string(&path).map_err(|source| GoldenError::Io {
         file: path.clone(),
         source,
     })?;
-    Ok(path)
-}
-
-fn read_profile(dir: &Path) -> Result<Vec<(f64, [f64; 5])>, GoldenError> {
-    let path = dir.join("profile.csv");
-    let mut rdr = csv::Reader::from_path(&path).map_err(|e| GoldenError::Io {
-        file: path.clone(),
-        source: std::io::Error::other(e.to_string()),
-    })?;
-    rdr.deserialize::<ProfileRow>()
-        .map(|r| {
-            r.map(|r| (r.t_s, r.values())).map_err(|e| {
-                GoldenError::Format(gtt_sim::csvin::CsvError::from_csv(&path, &e).to_string())
-            })
-        })
-        .collect()
+    serde_json::from_str(&text).map_err(|e| {
+        GoldenError::Format(format!(
+            "{}: not a golden figures file (written by gtt golden): {e}",
+            path.display()
+        ))
+    })
 }
 
 /// One metric out of tolerance.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Drift {
+    /// What span: `whole run` or `leg N`.
+    pub over: String,
     /// Channel.
     pub channel: &'static str,
     /// Metric.
     pub metric: String,
-    /// Golden value.
+    /// Golden value (NaN where the golden run has none).
     pub golden: f64,
-    /// The run's value.
+    /// The run's value (NaN where the run has none).
     pub run: f64,
     /// Allowed |difference|.
     pub allowed: f64,
@@ -222,76 +230,110 @@ impl GoldenCheck {
         self.drifts
             .iter()
             .map(|d| {
-                format!(
-                    "{} {}: golden {:.4}, run {:.4}, |diff| {:.4} > allowed {:.4}",
-                    d.channel,
-                    d.metric,
-                    d.golden,
-                    d.run,
-                    (d.run - d.golden).abs(),
-                    d.allowed
-                )
+                if d.golden.is_nan() || d.run.is_nan() {
+                    format!(
+                        "{} {} {}: golden {}, run {}",
+                        d.over,
+                        d.channel,
+                        d.metric,
+                        if d.golden.is_nan() {
+                            "has none"
+                        } else {
+                            "has it"
+                        },
+                        if d.run.is_nan() { "has none" } else { "has it" },
+                    )
+                } else {
+                    format!(
+                        "{} {} {}: golden {:.4}, run {:.4}, |diff| {:.4} > allowed {:.4}",
+                        d.over,
+                        d.channel,
+                        d.metric,
+                        d.golden,
+                        d.run,
+                        (d.run - d.golden).abs(),
+                        d.allowed
+                    )
+                }
             })
             .collect::<Vec<_>>()
             .join("\n")
     }
+
+    fn channels(&mut self, over: &str, golden: &ChannelSet, run: &ChannelSet, tol: &Tolerance) {
+        for ch in Channel::ALL {
+            let (g, r) = (golden.get(ch), run.get(ch));
+            for (name, abs) in &tol.absolute {
+                let (gv, rv) = (g.and_then(|f| f.get(name)), r.and_then(|f| f.get(name)));
+                let (gv, rv) = match (gv, rv) {
+                    (None, None) => continue,
+                    (gv, rv) => (gv.unwrap_or(f64::NAN), rv.unwrap_or(f64::NAN)),
+                };
+                let allowed = abs + tol.relative.get(name).copied().unwrap_or(0.0) * gv.abs();
+                self.compared += 1;
+                // NaN on either side (one has the figure, one not) fails.
+                let within = (rv - gv).abs() <= allowed;
+                if !within {
+                    self.drifts.push(Drift {
+                        over: over.to_owned(),
+                        channel: ch.name(),
+                        metric: name.clone(),
+                        golden: gv,
+                        run: rv,
+                        allowed,
+                    });
+                }
+            }
+        }
+    }
 }
 
-/// Checks `log` against the golden profile in `dir`.
-pub fn check(
-    log: &RunLog,
-    dir: &Path,
-    tol: &Tolerance,
-    limits: Limits,
-) -> Result<GoldenCheck, GoldenError> {
-    let golden = read_profile(dir)?;
-    let (Some(first), Some(last)) = (golden.first(), golden.last()) else {
+/// Checks the full-rate figures in `summary` against the golden folder
+/// `dir`: over the whole run and over each of the golden run's legs.
+/// A run of another plant, length or rate than the golden one cannot be
+/// compared with it: that is an error, not a drift.
+pub fn check(summary: &Summary, dir: &Path, tol: &Tolerance) -> Result<GoldenCheck, GoldenError> {
+    let golden = read(dir)?;
+    let file = dir.join(FIGURES_FILE);
+    let (g, r) = (&golden.surfaces, &summary.surfaces);
+    let step = 1.0 / g.sample_rate_hz.max(1e-9);
+    if golden.plant != summary.plant
+        || (golden.simulated_s - summary.simulated_s).abs() > 0.5 * step
+        || (g.sample_rate_hz - r.sample_rate_hz).abs() > 1e-9
+    {
         return Err(GoldenError::Format(format!(
-            "{}: the golden profile is empty",
-            dir.join("profile.csv").display()
+            "{}: the golden run is {:.2} s of the {} plant measured at {} Hz; this run is \
+             {:.2} s of the {} plant at {} Hz: a golden profile judges a run of the same \
+             case (script, plant, duration)",
+            file.display(),
+            golden.simulated_s,
+            golden.plant,
+            g.sample_rate_hz,
+            summary.simulated_s,
+            summary.plant,
+            r.sample_rate_hz
         )));
-    };
-    let span = (first.0, last.0);
-    let run: Vec<(f64, [f64; 5])> = decimate(log)
-        .into_iter()
-        .filter(|(t, _)| *t >= span.0 - 1e-9 && *t <= span.1 + 1e-9)
-        .collect();
+    }
     let mut out = GoldenCheck {
         compared: 0,
         drifts: Vec::new(),
     };
-    for (k, ch) in Channel::ALL.into_iter().enumerate() {
-        let (linear, limit) = (limits.linear(k), limits.travel(k));
-        let series = |rows: &[(f64, [f64; 5])]| {
-            let t: Vec<f64> = rows.iter().map(|r| r.0).collect();
-            let v: Vec<f64> = rows.iter().map(|r| r.1[k]).collect();
-            metrics(&t, &v, linear, limit)
-        };
-        match (series(&golden), series(&run)) {
-            (Some(g), Some(r)) => {
-                for (name, abs) in &tol.absolute {
-                    let (gv, rv) = (metric_value(&g, name), metric_value(&r, name));
-                    let allowed = abs + tol.relative.get(name).copied().unwrap_or(0.0) * gv.abs();
-                    out.compared += 1;
-                    if (rv - gv).abs() > allowed {
-                        out.drifts.push(Drift {
-                            channel: ch.name(),
-                            metric: name.clone(),
-                            golden: gv,
-                            run: rv,
-                            allowed,
-                        });
-                    }
-                }
+    out.channels("whole run", &g.whole_run, &r.whole_run, tol);
+    for gl in &g.legs {
+        let over = format!("leg {}", gl.leg);
+        match r.legs.iter().find(|l| l.leg == gl.leg) {
+            Some(rl) => out.channels(&over, &gl.channels, &rl.channels, tol),
+            None => {
+                out.compared += 1;
+                out.drifts.push(Drift {
+                    over,
+                    channel: "all",
+                    metric: "the leg".into(),
+                    golden: 0.0,
+                    run: f64::NAN,
+                    allowed: 0.0,
+                });
             }
-            (Some(_), None) => out.drifts.push(Drift {
-                channel: ch.name(),
-                metric: "data".into(),
-                golden: 1.0,
-                run: 0.0,
-                allowed: 0.0,
-            }),
-            _ => {}
         }
     }
     Ok(out)
@@ -300,31 +342,44 @@ pub fn check(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use gtt_sim::surfaces::{StepSample, SurfaceMeter};
 
-    fn log(amplitude: f64) -> RunLog {
-        RunLog::from_rows(
-            (0..=3000)
-                .map(|k| {
-                    let t = f64::from(k) * 0.1;
-                    let a = amplitude * (0.2 * t).sin();
-                    let mut r = gtt_sim::log::LogRow {
-                        t_s: t,
-                        bank_rad: 2.0 * a,
-                        ..Default::default()
-                    };
-                    r.set_surfaces(Some(gtt_sim::plant::Surfaces {
-                        aileron_rad: a,
-                        elevator_rad: 0.5 * a,
-                        rudder_rad: 0.1 * a,
-                        throttle: 0.4,
-                    }));
-                    r
-                })
-                .collect(),
-        )
+    /// A run whose aileron swings with `amplitude` rad (bank twice it) over
+    /// 300 s at 10 Hz, in two legs.
+    fn run(amplitude: f64) -> (Summary, RunLog) {
+        let rows: Vec<gtt_sim::log::LogRow> = (0..=3000)
+            .map(|k| {
+                let t = f64::from(k) * 0.1;
+                let a = amplitude * (0.2 * t).sin();
+                let mut r = gtt_sim::log::LogRow {
+                    t_s: t,
+                    bank_rad: 2.0 * a,
+                    target_leg: usize::from(t >= 150.0),
+                    ..Default::default()
+                };
+                r.set_surfaces(Some(gtt_sim::plant::Surfaces {
+                    aileron_rad: a,
+                    elevator_rad: 0.5 * a,
+                    rudder_rad: 0.1 * a,
+                    throttle: 0.4,
+                }));
+                r
+            })
+            .collect();
+        let mut m = SurfaceMeter::new(crate::compare::test_limits(), 0.1);
+        for r in &rows {
+            let s = StepSample {
+                bank_rad: r.bank_rad,
+                surfaces: r.surfaces(),
+            };
+            m.push(r.t_s, r.target_leg, &s);
+        }
+        let mut s = Summary::example();
+        s.plant = "jsbsim".into();
+        s.simulated_s = 300.0;
+        s.surfaces = m.summary();
+        (s, RunLog::from_rows(rows))
     }
-
-    use crate::compare::test_limits as limits;
 
     fn tolerance() -> Tolerance {
         let mut absolute = BTreeMap::new();
@@ -339,39 +394,44 @@ mod tests {
     #[test]
     fn passes_within_tolerance_and_fails_beyond() {
         let dir = std::env::temp_dir().join(format!("gtt-golden-{}", std::process::id()));
-        let golden = log(0.1); // 5.7° aileron amplitude
-        write(&golden, &dir).unwrap();
-        let same = check(&golden, &dir, &tolerance(), limits()).unwrap();
-        assert!(same.drifts.is_empty() && same.compared == 10, "{same:?}");
+        let (gs, glog) = run(0.1); // 5.7° aileron amplitude
+        let files = write(&gs, &glog, &dir).unwrap();
+        assert_eq!(files.len(), 2);
+        let same = check(&gs, &dir, &tolerance()).unwrap();
+        // 2 metrics × 5 channels × (whole run + 2 legs).
+        assert!(same.drifts.is_empty() && same.compared == 30, "{same:?}");
         // +0.3° amplitude on the aileron: max |δ| moves 0.3 < 0.5, RMS 0.21 <
-        // 0.3: within. Bank moves twice as much: out.
-        let near = check(
-            &log(0.1 + 0.3f64.to_radians()),
-            &dir,
-            &tolerance(),
-            limits(),
-        )
-        .unwrap();
+        // 0.3: within. Bank moves twice as much: out, in the run and in
+        // each leg.
+        let (near, _) = run(0.1 + 0.3f64.to_radians());
+        let near = check(&near, &dir, &tolerance()).unwrap();
         let failing: Vec<_> = near
             .drifts
             .iter()
-            .map(|d| (d.channel, d.metric.as_str()))
+            .map(|d| (d.over.as_str(), d.channel, d.metric.as_str()))
             .collect();
         assert!(
-            !failing.contains(&("aileron", "max_abs")),
+            !failing.iter().any(|f| f.1 == "aileron"),
             "{}",
             near.describe()
         );
+        for over in ["whole run", "leg 0", "leg 1"] {
+            assert!(
+                failing.contains(&(over, "bank", "max_abs")),
+                "{}",
+                near.describe()
+            );
+        }
         assert!(
-            failing.contains(&("bank", "max_abs")) && failing.contains(&("bank", "rms")),
+            near.describe().contains("whole run bank max_abs: golden"),
             "{}",
             near.describe()
         );
-        assert!(
-            near.describe().contains("bank max_abs: golden"),
-            "{}",
-            near.describe()
-        );
+        // Another length: an error that says what differs.
+        let (mut other, _) = run(0.1);
+        other.simulated_s = 120.0;
+        let e = check(&other, &dir, &tolerance()).unwrap_err().to_string();
+        assert!(e.contains("300.00 s") && e.contains("120.00 s"), "{e}");
         let _ = std::fs::remove_dir_all(&dir);
     }
 

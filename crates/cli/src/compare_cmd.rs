@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use gtt_analysis::RunLog;
-use gtt_analysis::compare::{Align, Channel, Comparison, Limits, RunInput, compare, leg_start};
+use gtt_analysis::compare::{
+    Align, Channel, ChannelFigures, Comparison, RunInput, compare, leg_start,
+};
 use gtt_analysis::golden;
 use gtt_sim::summary::Summary;
 
@@ -19,10 +21,12 @@ pub const HELP: &str = "Examples:
 
 Metrics per channel (aileron, elevator, rudder, bank; throttle): max |d|, RMS, p95 |d|, RMS of the
 rate, total variation per minute (a wear proxy), fraction beyond the linear range, time at the
-travel limit, and the throttle integral (an energy proxy). Each run is judged by its own model's
-limits (its adaptor file, aircraft/<model>/gtt.toml, recorded in the run's summary.json) and its
-script's bank limit. Exit codes: 0 done (and within tolerance), 1 a golden check failed, 2 bad
-input.";
+travel limit, and the throttle integral (an energy proxy). They are each run's own, measured at
+every plant step and kept in its summary.json (not from the log, whose rate would change them):
+the whole flights with --align time, leg N with --align leg:N (the overlays are aligned on its
+start). Each run is judged by its own model's limits (its adaptor file, recorded in the
+summary) and its script's bank limit. Exit codes: 0 done (and within tolerance), 1 a golden
+check failed, 2 bad input.";
 
 pub fn parse_align(s: &str) -> Result<Align> {
     if s == "time" {
@@ -36,11 +40,11 @@ pub fn parse_align(s: &str) -> Result<Align> {
     bail!("--align {s:?}: expected `time` or `leg:N` (N a target leg index)")
 }
 
-/// A run folder: its name, log and limits.
+/// A run folder: its name, log and summary.
 struct Run {
     name: String,
     log: RunLog,
-    limits: Limits,
+    summary: Summary,
 }
 
 fn load(dir: &Path) -> Result<Run> {
@@ -50,24 +54,28 @@ fn load(dir: &Path) -> Result<Run> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| dir.display().to_string());
-    Ok(Run {
-        name,
-        log,
-        limits: Limits::from_frame(&summary.frame),
-    })
+    Ok(Run { name, log, summary })
 }
 
 /// The side-by-side table and its Markdown twin.
 fn tables(c: &Comparison) -> (String, String) {
     let names: Vec<&str> = c.runs.iter().map(|r| r.name.as_str()).collect();
     let w = names.iter().map(|n| n.len() + 2).max().unwrap_or(0).max(12);
-    let mut term = format!(
-        "window {:.1}–{:.1} s (aligned)\n",
-        c.window_s.0, c.window_s.1
-    );
+    let spans = c
+        .runs
+        .iter()
+        .map(|r| {
+            format!(
+                "{} {:.1}–{:.1} s at {:.0} Hz",
+                r.name, r.span_s.0, r.span_s.1, r.sample_rate_hz
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ");
+    let mut term = format!("over the {}: {spans}\n", c.over);
     let mut md = format!(
-        "# Surface-deflection profiles\n\nWindow {:.1}–{:.1} s (aligned).\n\n",
-        c.window_s.0, c.window_s.1
+        "# Surface-deflection profiles\n\nOver the {}, measured at every plant step: {spans}.\n\n",
+        c.over
     );
     let _ = writeln!(
         term,
@@ -83,19 +91,23 @@ fn tables(c: &Comparison) -> (String, String) {
         "---|".repeat(names.len())
     );
     // Labels: {u} is the channel's unit (deg, or nothing for throttle).
-    type Metric = fn(&gtt_analysis::compare::ChannelMetrics) -> f64;
+    type Metric = fn(&ChannelFigures) -> Option<f64>;
     let rows: [(&str, Metric); 8] = [
-        ("max |d| ({u})", |m| m.max_abs),
-        ("RMS ({u})", |m| m.rms),
-        ("p95 |d| ({u})", |m| m.p95_abs),
-        ("rate RMS ({u}/s)", |m| m.rate_rms),
-        ("TV per min ({u})", |m| m.tv_per_min),
-        ("beyond linear (%)", |m| 100.0 * m.frac_beyond_linear),
-        ("at limit (s)", |m| m.time_at_limit_s),
-        ("integral ({u}·s)", |m| m.integral),
+        ("max |d| ({u})", |m| Some(m.max_abs)),
+        ("RMS ({u})", |m| Some(m.rms)),
+        ("p95 |d| ({u})", |m| Some(m.p95_abs)),
+        ("rate RMS ({u}/s)", |m| Some(m.rate_rms)),
+        ("TV per min ({u})", |m| Some(m.tv_per_min)),
+        ("beyond linear (%)", |m| {
+            m.beyond_linear_fraction.map(|f| 100.0 * f)
+        }),
+        ("at limit (s)", |m| m.at_limit_s),
+        ("integral ({u}·s)", |m| Some(m.integral)),
     ];
-    for (k, ch) in Channel::ALL.into_iter().enumerate() {
+    for ch in Channel::ALL {
         for (label, f) in rows {
+            // Throttle has no linear range or travel limit; its level and
+            // integral say what its use does.
             if ch == Channel::Throttle
                 && (label.contains('%')
                     || label.contains("limit")
@@ -108,9 +120,10 @@ fn tables(c: &Comparison) -> (String, String) {
                 .runs
                 .iter()
                 .map(|r| {
-                    r.channels[k]
-                        .1
-                        .map(|m| format!("{:.3}", f(&m)))
+                    r.channels
+                        .get(ch)
+                        .and_then(f)
+                        .map(|v| format!("{v:.3}"))
                         .unwrap_or_else(|| "n/a".into())
                 })
                 .collect();
@@ -164,8 +177,7 @@ fn compare_runs(a: CompareArgs) -> Result<u8> {
             .iter()
             .map(|r| RunInput {
                 name: &r.name,
-                log: &r.log,
-                limits: r.limits,
+                summary: &r.summary,
             })
             .collect();
         let c = compare(&inputs, align)?;
@@ -205,8 +217,8 @@ fn compare_runs(a: CompareArgs) -> Result<u8> {
             .as_deref()
             .context("--golden needs --tolerance FILE")?;
         let tol = golden::read_tolerance(tol_path)?;
-        for Run { name, log, limits } in &runs {
-            let check = golden::check(log, g, &tol, *limits)?;
+        for Run { name, summary, .. } in &runs {
+            let check = golden::check(summary, g, &tol)?;
             if check.drifts.is_empty() {
                 outln!(
                     "{name}: within tolerance of {} ({} metrics)",
@@ -230,12 +242,21 @@ fn compare_runs(a: CompareArgs) -> Result<u8> {
 
 /// `gtt golden RUN_DIR --to DIR`: the only way golden profiles are written.
 pub fn write_golden(run_dir: &Path, to: &Path) -> u8 {
-    let result = RunLog::read(&run_dir.join("log.csv"))
-        .map_err(anyhow::Error::from)
-        .and_then(|log| Ok(golden::write(&log, to)?));
+    let result = load(run_dir).and_then(|r| {
+        if !r.summary.complete {
+            bail!(
+                "{}: the run did not complete ({}): a golden profile is of a whole run",
+                run_dir.display(),
+                r.summary.stop_reason.as_deref().unwrap_or("stopped early")
+            );
+        }
+        Ok(golden::write(&r.summary, &r.log, to)?)
+    });
     match result {
-        Ok(p) => {
-            outln!("wrote {}", p.display());
+        Ok(files) => {
+            for p in files {
+                outln!("wrote {}", p.display());
+            }
             exit::OK
         }
         Err(e) => {

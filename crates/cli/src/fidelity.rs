@@ -13,7 +13,6 @@ use quick_xml::events::{BytesDecl, BytesText, Event};
 
 use anyhow::{Context, Result};
 use gtt_analysis::RunLog;
-use gtt_analysis::compare::Limits;
 use gtt_analysis::golden;
 use gtt_sim::field_path::FieldPath;
 use gtt_sim::summary::Summary;
@@ -29,9 +28,11 @@ pub const HELP: &str = "A suite file (TOML) lists cases and agreements; paths ar
   script = \"../../scripts/paper_flight_test.toml\"
   plant = \"jsbsim\"            # optional: the script's plant otherwise
   duration_s = 300            # optional: fly only this long
-  [case.bounds]               # summary.json paths, [min, max]
+  [case.physical]             # summary.json paths, [min, max]: what the aircraft and
+  \"legs[0].after_convergence.y1_rms_m\" = [0, 19]              # the law can do, derived
+  \"surfaces.whole_run.aileron.beyond_linear_fraction\" = [0, 0.01]
+  [case.regression]           # the same, guarding against change (measured + margin)
   \"convergence.time_s\" = [0, 150]
-  \"legs[0].after_convergence.y1_rms_m\" = [0, 19]
   [case.golden]               # optional
   dir = \"../golden/paper_flight_300s\"
   tolerance = \"../golden/tolerance.toml\"
@@ -67,10 +68,29 @@ struct Case {
     plant: Option<String>,
     #[serde(default)]
     duration_s: Option<f64>,
+    /// Bounds that state what the aircraft and the law can do (derived,
+    /// with their derivation in the suite's comments).
     #[serde(default)]
-    bounds: BTreeMap<String, [f64; 2]>,
+    physical: BTreeMap<String, [f64; 2]>,
+    /// Bounds that guard against change (a measured figure plus a margin).
+    /// `bounds` is the older name.
+    #[serde(default, alias = "bounds")]
+    regression: BTreeMap<String, [f64; 2]>,
     #[serde(default)]
     golden: Option<GoldenRef>,
+}
+
+/// The two kinds of bound, as suites, reports and JUnit name them.
+const BOUND_KINDS: [&str; 2] = ["physical", "regression"];
+
+impl Case {
+    /// The bounds of each kind, physical first.
+    fn bounds(&self) -> [(&'static str, &BTreeMap<String, [f64; 2]>); 2] {
+        [
+            (BOUND_KINDS[0], &self.physical),
+            (BOUND_KINDS[1], &self.regression),
+        ]
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -166,39 +186,23 @@ fn case_checks(c: &Case, job: &Job, flown: &Outcome, checks: &mut Vec<Check>) {
         flown.wall + started.elapsed(),
     ));
     let value = summary.to_value();
-    for (path, [lo, hi]) in &c.bounds {
-        let started = Instant::now();
-        let v = FieldPath::parse(path)
-            .ok()
-            .and_then(|p| p.get_json(&value).and_then(|v| v.as_f64()));
-        let (failure, detail) = match v {
-            Some(x) if (*lo..=*hi).contains(&x) => (None, format!("{x:.4} in [{lo}, {hi}]")),
-            Some(x) => (
-                Failure::failed("bound", format!("{path} = {x:.4}, outside [{lo}, {hi}]")),
-                format!("{x:.4} not in [{lo}, {hi}]"),
-            ),
-            // The key exists in the summary's schema (checked when the
-            // suite was read), but this run has no value for it (never
-            // converged, no such leg): the bound is not met.
-            None => (
-                Failure::failed(
-                    "bound",
-                    format!("{path}: this run's summary.json has no number there"),
-                ),
-                "missing".into(),
-            ),
-        };
-        checks.push(check(path.clone(), failure, detail, started.elapsed()));
+    for (kind, bounds) in c.bounds() {
+        for (path, [lo, hi]) in bounds {
+            let started = Instant::now();
+            let (failure, detail) = bound_check(kind, &value, path, *lo, *hi);
+            checks.push(check(
+                format!("{kind}: {path}"),
+                failure,
+                detail,
+                started.elapsed(),
+            ));
+        }
     }
     if let Some(g) = &c.golden {
         let started = Instant::now();
-        let outcome = RunLog::read(&job.out.join("log.csv"))
-            .map_err(|e| e.to_string())
-            .and_then(|log| {
-                let tol = golden::read_tolerance(&g.tolerance).map_err(|e| e.to_string())?;
-                golden::check(&log, &g.dir, &tol, Limits::from_frame(&summary.frame))
-                    .map_err(|e| e.to_string())
-            });
+        let outcome = golden::read_tolerance(&g.tolerance)
+            .and_then(|tol| golden::check(&summary, &g.dir, &tol))
+            .map_err(|e| e.to_string());
         let (failure, detail) = match outcome {
             Ok(ch) if ch.drifts.is_empty() => {
                 (None, format!("{} metrics within tolerance", ch.compared))
@@ -215,6 +219,35 @@ fn case_checks(c: &Case, job: &Job, flown: &Outcome, checks: &mut Vec<Check>) {
             detail,
             started.elapsed(),
         ));
+    }
+}
+
+/// One bound of `kind` on the summary `value`: met, not met, or not
+/// evaluable because this run has no number there (never converged, no
+/// such leg): a bound on a missing figure is not met.
+fn bound_check(
+    kind: &'static str,
+    value: &serde_json::Value,
+    path: &str,
+    lo: f64,
+    hi: f64,
+) -> (Option<Failure>, String) {
+    let v = FieldPath::parse(path)
+        .ok()
+        .and_then(|p| p.get_json(value).and_then(|v| v.as_f64()));
+    match v {
+        Some(x) if (lo..=hi).contains(&x) => (None, format!("{x:.4} in [{lo}, {hi}]")),
+        Some(x) => (
+            Failure::failed(kind, format!("{path} = {x:.4}, outside [{lo}, {hi}]")),
+            format!("{x:.4} not in [{lo}, {hi}]"),
+        ),
+        None => (
+            Failure::failed(
+                kind,
+                format!("{path}: this run's summary.json has no number there"),
+            ),
+            "missing".into(),
+        ),
     }
 }
 
@@ -289,33 +322,11 @@ fn load_suite(path: &Path) -> Result<Suite> {
                 format!("= {d}: must be in (0, 86400] s"),
             ));
         }
-        for (k, [lo, hi]) in &c.bounds {
-            if !lo.is_finite() || !hi.is_finite() || lo > hi {
-                issues.push((
-                    format!("case[{i}].bounds"),
-                    format!("{k:?} = [{lo}, {hi}]: both finite, min not above max"),
-                ));
-            }
-            match FieldPath::parse(k) {
-                Err(e) => issues.push((format!("case[{i}].bounds"), e.to_string())),
-                Ok(p) if !Summary::has_numeric_key(&p) => {
-                    let keys = Summary::numeric_keys();
-                    let nearest = keys
-                        .iter()
-                        .map(|n| (strsim::jaro_winkler(k, n), n))
-                        .max_by(|a, b| a.0.total_cmp(&b.0))
-                        .filter(|(score, _)| *score > 0.8)
-                        .map(|(_, n)| format!(" (did you mean `{n}`?)"))
-                        .unwrap_or_default();
-                    issues.push((
-                        format!("case[{i}].bounds"),
-                        format!(
-                            "`{k}` is not a number in any summary.json{nearest}; \
-                             the keys are the numeric ones of a run's summary.json"
-                        ),
-                    ));
+        for (kind, bounds) in c.bounds() {
+            for (k, [lo, hi]) in bounds {
+                if let Some(msg) = bound_issue(k, *lo, *hi) {
+                    issues.push((format!("case[{i}].{kind}"), msg));
                 }
-                Ok(_) => {}
             }
         }
         if let Some(g) = &mut c.golden {
@@ -360,6 +371,34 @@ fn load_suite(path: &Path) -> Result<Suite> {
         Ok(suite)
     } else {
         Err(gtt_sim::scenario::locate_issues(&text, path, issues).into())
+    }
+}
+
+/// What is wrong with the bound `key = [lo, hi]`, if anything: limits
+/// not finite or crossed, or a key no summary has (with the nearest one).
+fn bound_issue(k: &str, lo: f64, hi: f64) -> Option<String> {
+    if !lo.is_finite() || !hi.is_finite() || lo > hi {
+        return Some(format!(
+            "{k:?} = [{lo}, {hi}]: both finite, min not above max"
+        ));
+    }
+    match FieldPath::parse(k) {
+        Err(e) => Some(e.to_string()),
+        Ok(p) if !Summary::has_numeric_key(&p) => {
+            let keys = Summary::numeric_keys();
+            let nearest = keys
+                .iter()
+                .map(|n| (strsim::jaro_winkler(k, n), n))
+                .max_by(|a, b| a.0.total_cmp(&b.0))
+                .filter(|(score, _)| *score > 0.8)
+                .map(|(_, n)| format!(" (did you mean `{n}`?)"))
+                .unwrap_or_default();
+            Some(format!(
+                "`{k}` is not a number in any summary.json{nearest}; \
+                 the keys are the numeric ones of a run's summary.json"
+            ))
+        }
+        Ok(_) => None,
     }
 }
 
@@ -482,6 +521,23 @@ fn write_reports(
         "# Fidelity report\n\n{} checks, {} failed.\n",
         checks.len(),
         failed
+    );
+    let kinds: Vec<String> = BOUND_KINDS
+        .iter()
+        .map(|kind| {
+            let mine = checks
+                .iter()
+                .filter(|c| c.name.starts_with(&format!("{kind}: ")));
+            let n = mine.clone().count();
+            let bad = mine.filter(|c| c.failure.is_some()).count();
+            format!("{n} {kind} bounds ({bad} failed)")
+        })
+        .collect();
+    let _ = writeln!(
+        md,
+        "\n{}. Physical bounds state what the aircraft and the law can do (derived in \
+         the suite's comments); regression bounds guard against change.",
+        kinds.join(", ")
     );
     let mut cases: Vec<&str> = checks.iter().map(|c| c.case.as_str()).collect();
     cases.dedup();

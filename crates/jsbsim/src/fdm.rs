@@ -420,6 +420,18 @@ impl Fdm {
     /// Steps `n` times at the model's rate. Does no Python work beyond
     /// `run()`; JSBSim returning false (it stopped) is an error.
     pub fn step(&self, n: u32) -> Result<(), BridgeError> {
+        self.step_sampling(n, &[], &mut Vec::new())
+    }
+
+    /// Steps `n` times, reading `sample` after each step and appending
+    /// the values (SI, in `sample`'s order) to `out`: `n × sample.len()`
+    /// values on success, all in one interpreter entry.
+    pub fn step_sampling(
+        &self,
+        n: u32,
+        sample: &[&Property],
+        out: &mut Vec<f64>,
+    ) -> Result<(), BridgeError> {
         let mut done = 0u64;
         let result = Python::attach(|py| {
             let run = self.run.bind(py);
@@ -429,6 +441,9 @@ impl Fdm {
                     .and_then(|r| r.is_truthy())
                     .map_err(|e| from_pyerr(py, "FGFDMExec.run()", &e))?;
                 done += 1;
+                for p in sample {
+                    out.push(p.get_with(py)?);
+                }
                 if !more {
                     return Err(BridgeError::Diverged {
                         what: "stopped (run() returned false)".into(),

@@ -16,7 +16,8 @@
 //! - Commands: bank, airspeed and altitude references are written to the
 //!   adaptor's reference properties only when they change.
 //! - State: read once per advance (one interpreter entry), cached for the
-//!   runner's several reads at an event; positions from geodetic latitude
+//!   runner's several reads at an event; bank, surfaces and throttle also
+//!   after every step, for the surface figures; positions from geodetic latitude
 //!   and longitude about the script's origin (WGS-84 radii at the origin);
 //!   the surfaces and throttle the adaptor names.
 //! - Wind: the script's steady wind and gust steps are written when they
@@ -26,7 +27,7 @@
 use gtt_guidance::angle::wrap_pi;
 use gtt_sim::geo::LocalFrame;
 use gtt_sim::plant::{
-    AutopilotCommand, Environment, Plant, PlantEntry, PlantError, PlantState, Surfaces,
+    AutopilotCommand, Environment, Plant, PlantEntry, PlantError, PlantState, StepSample, Surfaces,
 };
 use gtt_sim::scenario::Scenario;
 use gtt_sim::wind::WindField;
@@ -89,6 +90,10 @@ const STATE: [&str; 10] = [
 ];
 const N_PROPS: usize = STATE.len() + 4;
 
+/// The properties read after every step, as indices into the plant's
+/// properties: bank, then aileron, elevator, rudder and throttle.
+const PER_STEP: [usize; 5] = [6, 10, 11, 12, 13];
+
 /// The JSBSim plant.
 pub struct JsbsimPlant {
     fdm: Fdm,
@@ -110,6 +115,8 @@ pub struct JsbsimPlant {
     wind_writes: Vec<(f64, [f64; 3])>,
     model: String,
     paths: crate::fdm::FdmPaths,
+    /// Values read after each step of an advance ([`PER_STEP`]).
+    per_step: Vec<f64>,
 }
 
 fn failed(t_s: f64, e: BridgeError) -> PlantError {
@@ -231,6 +238,7 @@ impl JsbsimPlant {
             wind_writes: Vec::new(),
             model: s.vehicle().model.clone(),
             paths: crate::aircraft::model_paths(&s.vehicle().dir, &s.vehicle().model),
+            per_step: Vec::new(),
         };
         plant.read()?;
         plant.start_entries = plant.fdm.journal().len();
@@ -395,7 +403,12 @@ impl Plant for JsbsimPlant {
         vec![("replay.json", text.into_bytes())]
     }
 
-    fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError> {
+    fn advance(
+        &mut self,
+        steps: u32,
+        env: &Environment,
+        trace: &mut Vec<StepSample>,
+    ) -> Result<(), PlantError> {
         // Exact comparison on purpose: any change of the wind is written.
         if env.wind_ned_mps.map(f64::to_bits) != self.last_wind.map(f64::to_bits) {
             self.wind
@@ -404,7 +417,24 @@ impl Plant for JsbsimPlant {
             self.last_wind = env.wind_ned_mps;
             self.wind_writes.push((self.t_s, env.wind_ned_mps));
         }
-        self.fdm.step(steps).map_err(|e| failed(self.t_s, e))?;
+        let sample = PER_STEP.map(|i| &self.props[i]);
+        self.per_step.clear();
+        self.fdm
+            .step_sampling(steps, &sample, &mut self.per_step)
+            .map_err(|e| failed(self.t_s, e))?;
+        trace.extend(
+            self.per_step
+                .chunks_exact(PER_STEP.len())
+                .map(|v| StepSample {
+                    bank_rad: v[0],
+                    surfaces: Some(Surfaces {
+                        aileron_rad: v[1],
+                        elevator_rad: v[2],
+                        rudder_rad: v[3],
+                        throttle: v[4],
+                    }),
+                }),
+        );
         self.t_s += f64::from(steps) * self.dt;
         self.read().map_err(|e| failed(self.t_s, e))?;
         self.check()

@@ -79,6 +79,11 @@ pub struct SurfaceSpec {
     /// Where its aerodynamic effect stops being linear, deg, in (0,
     /// travel]: a plain flap's is about 15°.
     pub linear_deg: f64,
+    /// Its servo's slew-rate limit, deg/s, if the model has one: the
+    /// surface figures count the time it slews at it (a servo at its rate
+    /// limit most of the time is in a limit cycle, wearing its gears).
+    #[serde(default)]
+    pub rate_deg_s: Option<f64>,
 }
 
 /// The throttle.
@@ -213,6 +218,15 @@ impl Adaptor {
                 End::Closed(s.travel_deg.max(f64::MIN_POSITIVE)),
                 "deg (at most the travel)",
             );
+            if let Some(r) = s.rate_deg_s {
+                v.range(
+                    format!("{p}.rate_deg_s"),
+                    r,
+                    End::Open(0.0),
+                    End::Closed(10_000.0),
+                    "deg/s",
+                );
+            }
         }
         v.property(
             "surfaces.throttle.property",
@@ -297,15 +311,42 @@ pub struct Vehicle {
     pub adaptor: Adaptor,
 }
 
+/// Whether `model` names a model folder by path (it has a path separator
+/// or is `.`-relative) rather than by name in the project's `aircraft/`.
+pub fn is_model_path(model: &str) -> bool {
+    model.contains('/') || model.contains(std::path::MAIN_SEPARATOR) || model.starts_with('.')
+}
+
 impl Vehicle {
     /// Resolves `model` in the project's `aircraft/` folder and reads its
     /// adaptor.
     pub fn resolve(model: &str) -> Result<Self, LoadError> {
-        let dir = crate::paths::aircraft_dir().join(model);
+        Self::at(crate::paths::aircraft_dir().join(model))
+    }
+
+    /// Resolves `model` as a script at `base` names it: a folder path
+    /// (absolute, or relative to `base`) if it is one
+    /// ([`is_model_path`]), else a name in the project's `aircraft/`.
+    pub fn resolve_from(model: &str, base: &Path) -> Result<Self, LoadError> {
+        if is_model_path(model) {
+            let dir = base.join(model);
+            Self::at(dir.canonicalize().unwrap_or(dir))
+        } else {
+            Self::resolve(model)
+        }
+    }
+
+    /// The model in folder `dir` (`…/<model>/<model>.xml` with its
+    /// `gtt.toml`).
+    fn at(dir: PathBuf) -> Result<Self, LoadError> {
+        let model = dir
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let adaptor_path = dir.join(FILE_NAME);
         let adaptor = Adaptor::load(&adaptor_path)?;
         Ok(Self {
-            model: model.to_owned(),
+            model,
             dir,
             adaptor_path,
             adaptor,

@@ -24,6 +24,7 @@ pub mod scenario;
 pub mod sensing;
 pub mod stats;
 pub mod summary;
+pub mod surfaces;
 pub mod target;
 pub mod watchdog;
 pub mod wind;

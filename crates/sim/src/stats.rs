@@ -80,6 +80,16 @@ impl Sketch {
 }
 
 impl Quantiles {
+    /// Quantiles held in the sketch from the first value: a few kB
+    /// whatever the count, within [`SKETCH_RELATIVE_ERROR`] of exact (for
+    /// series sampled at a plant's rate, split many ways).
+    pub fn sketched() -> Self {
+        Self {
+            exact: Vec::new(),
+            sketch: Some(Sketch::new()),
+        }
+    }
+
     /// Adds a value (≥ 0).
     pub fn push(&mut self, x: f64) {
         match &mut self.sketch {
@@ -132,6 +142,8 @@ pub struct Sample {
     pub psi_tilde_rad: f64,
     /// Bank reference at the limit.
     pub saturated: bool,
+    /// Altitude minus the altitude reference, m.
+    pub altitude_error_m: f64,
     /// Target leg.
     pub leg: usize,
 }
@@ -146,6 +158,8 @@ pub struct ErrorAccumulator {
     max_p: f64,
     saturated: usize,
     abs_y: Quantiles,
+    sum_h2: f64,
+    max_h: f64,
 }
 
 impl ErrorAccumulator {
@@ -158,6 +172,8 @@ impl ErrorAccumulator {
         self.max_p = self.max_p.max(s.psi_tilde_rad.abs());
         self.saturated += usize::from(s.saturated);
         self.abs_y.push(s.y1_m.abs());
+        self.sum_h2 += s.altitude_error_m * s.altitude_error_m;
+        self.max_h = self.max_h.max(s.altitude_error_m.abs());
     }
 
     /// The statistics, or `None` with no samples.
@@ -171,6 +187,8 @@ impl ErrorAccumulator {
             psi_tilde_rms_rad: (self.sum_p2 / n as f64).sqrt(),
             psi_tilde_max_rad: self.max_p,
             bank_saturation_fraction: self.saturated as f64 / n as f64,
+            altitude_error_rms_m: (self.sum_h2 / n as f64).sqrt(),
+            altitude_error_max_m: self.max_h,
         })
     }
 }
@@ -324,6 +342,7 @@ mod tests {
             y1_m: y,
             psi_tilde_rad: p,
             saturated: y > 50.0,
+            altitude_error_m: 0.01 * y,
             leg,
         }
     }

@@ -12,6 +12,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::link::ChannelStats;
+use crate::surfaces::{ChannelFigures, ChannelSet, LegSurfaces, SurfaceSummary};
 
 /// Error statistics over a set of samples.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -31,6 +32,11 @@ pub struct ErrorStats {
     pub psi_tilde_max_rad: f64,
     /// Fraction of samples with the bank reference at its limit.
     pub bank_saturation_fraction: f64,
+    /// RMS of the altitude minus its reference, m (how well the inner
+    /// loop holds altitude through the turns).
+    pub altitude_error_rms_m: f64,
+    /// Maximum |altitude − reference|, m.
+    pub altitude_error_max_m: f64,
 }
 
 /// When the run converged.
@@ -87,6 +93,9 @@ pub struct SurfaceLimits {
     pub travel_deg: f64,
     /// End of the linear range, deg.
     pub linear_deg: f64,
+    /// The servo's slew-rate limit, deg/s, if the model states one.
+    #[serde(default)]
+    pub rate_deg_s: Option<f64>,
 }
 
 /// What the plots, the KML and `gtt compare` need to know of the run's
@@ -150,6 +159,10 @@ pub struct Summary {
     pub link: LinkSummary,
     /// Per target leg.
     pub legs: Vec<LegSummary>,
+    /// Surface, bank and throttle figures, measured at every plant step
+    /// (not from the log: they do not depend on `log_rate_hz`), overall
+    /// and per leg.
+    pub surfaces: SurfaceSummary,
     /// The run's frame (for plots and maps).
     pub frame: Frame,
 }
@@ -191,10 +204,34 @@ impl Summary {
             psi_tilde_rms_rad: 0.0,
             psi_tilde_max_rad: 0.0,
             bank_saturation_fraction: 0.0,
+            altitude_error_rms_m: 0.0,
+            altitude_error_max_m: 0.0,
         };
         let surface = SurfaceLimits {
             travel_deg: 0.0,
             linear_deg: 0.0,
+            rate_deg_s: Some(0.0),
+        };
+        let figures = Some(ChannelFigures {
+            samples: 0,
+            duration_s: 0.0,
+            max_abs: 0.0,
+            p95_abs: 0.0,
+            rms: 0.0,
+            rate_rms: 0.0,
+            tv_per_min: 0.0,
+            beyond_linear_fraction: Some(0.0),
+            at_limit_fraction: Some(0.0),
+            at_limit_s: Some(0.0),
+            at_rate_limit_fraction: Some(0.0),
+            integral: 0.0,
+        });
+        let channels = ChannelSet {
+            aileron: figures,
+            elevator: figures,
+            rudder: figures,
+            bank: figures,
+            throttle: figures,
         };
         Self {
             scenario: String::new(),
@@ -231,6 +268,16 @@ impl Summary {
                 after_convergence: Some(stats),
                 whole_leg: Some(stats),
             }],
+            surfaces: SurfaceSummary {
+                sample_rate_hz: 0.0,
+                whole_run: channels,
+                legs: vec![LegSurfaces {
+                    leg: 0,
+                    start_s: 0.0,
+                    end_s: 0.0,
+                    channels,
+                }],
+            },
             frame: Frame {
                 origin_lat_deg: 0.0,
                 origin_lon_deg: 0.0,

@@ -5,7 +5,9 @@
 use gtt_guidance::GroundSpeedModel;
 use gtt_guidance::angle::wrap_pi;
 
-use super::{AutopilotCommand, Environment, Plant, PlantError, PlantState, check_finite};
+use super::{
+    AutopilotCommand, Environment, Plant, PlantError, PlantState, StepSample, check_finite,
+};
 use crate::scenario::Scenario;
 use crate::wind::WindField;
 
@@ -116,7 +118,12 @@ impl Plant for IdealPlant {
         }
     }
 
-    fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError> {
+    fn advance(
+        &mut self,
+        steps: u32,
+        env: &Environment,
+        trace: &mut Vec<StepSample>,
+    ) -> Result<(), PlantError> {
         self.wind = env.wind_ned_mps;
         let rate = self.gravity * self.cmd.bank_rad.tan() / self.tas();
         for _ in 0..steps {
@@ -138,6 +145,10 @@ impl Plant for IdealPlant {
             self.e += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
             self.course = wrap_pi(c0 + h * rate);
             self.t_s += h;
+            trace.push(StepSample {
+                bank_rad: self.cmd.bank_rad,
+                surfaces: None,
+            });
         }
         check_finite(
             "ideal",

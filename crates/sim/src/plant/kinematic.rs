@@ -7,7 +7,9 @@
 
 use gtt_guidance::angle::wrap_pi;
 
-use super::{AutopilotCommand, Environment, Plant, PlantError, PlantState, check_finite};
+use super::{
+    AutopilotCommand, Environment, Plant, PlantError, PlantState, StepSample, check_finite,
+};
 use crate::scenario::Scenario;
 use crate::wind::WindField;
 
@@ -156,7 +158,12 @@ impl Plant for KinematicPlant {
         }
     }
 
-    fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError> {
+    fn advance(
+        &mut self,
+        steps: u32,
+        env: &Environment,
+        trace: &mut Vec<StepSample>,
+    ) -> Result<(), PlantError> {
         self.wind = env.wind_ned_mps;
         let h = STEP_S;
         for _ in 0..steps {
@@ -179,6 +186,10 @@ impl Plant for KinematicPlant {
             self.bank += step(k1.bank, k2.bank, k3.bank, k4.bank);
             self.airspeed += step(k1.airspeed, k2.airspeed, k3.airspeed, k4.airspeed);
             self.t_s += h;
+            trace.push(StepSample {
+                bank_rad: self.bank,
+                surfaces: None,
+            });
         }
         check_finite(
             "kinematic",
@@ -217,7 +228,11 @@ mod tests {
             airspeed_mps: 18.0,
             altitude_m: 200.0,
         });
-        p.advance(1000, &Environment::default()).unwrap();
+        let mut trace = Vec::new();
+        p.advance(1000, &Environment::default(), &mut trace)
+            .unwrap();
+        assert_eq!(trace.len(), 1000);
+        assert_eq!(trace[999].bank_rad.to_bits(), p.state().bank_rad.to_bits());
         // First-order lag τ = 0.8 s: after 20 s the bank is at its reference.
         assert!((p.state().bank_rad - bank).abs() < 1e-9);
         // 18 m/s calibrated is 18.18 m/s true at 200 m (ISA).
@@ -227,7 +242,8 @@ mod tests {
         let period = std::f64::consts::TAU * r / v;
         let steps = (period / STEP_S).round() as u32;
         let s0 = p.state();
-        p.advance(steps, &Environment::default()).unwrap();
+        p.advance(steps, &Environment::default(), &mut trace)
+            .unwrap();
         let s1 = p.state();
         // One full circle returns to the start (to the step's rounding).
         assert!(
@@ -244,6 +260,7 @@ mod tests {
             &Environment {
                 wind_ned_mps: [0.0, 5.0, 0.0],
             },
+            &mut Vec::new(),
         )
         .unwrap();
         let s = p.state();

@@ -13,6 +13,7 @@ pub use ideal::IdealPlant;
 pub use kinematic::KinematicPlant;
 
 use crate::scenario::Scenario;
+pub use crate::surfaces::StepSample;
 use crate::wind::WindNed;
 
 /// References for the inner loop.
@@ -144,7 +145,10 @@ pub enum PlantError {
 /// Contract: advancing `n` steps and then `m` is the same as advancing
 /// `n + m` in one call (same references and environment). The runner
 /// splits advances wherever an observer samples the state, and relies on
-/// this for an observer never to change the flight.
+/// this for an observer never to change the flight. An advance of `n`
+/// steps appends exactly `n` [`StepSample`]s, one after each step: the
+/// runner's surface figures are measured from them, at the plant's own
+/// rate whatever the log's.
 pub trait Plant {
     /// Short name (`"ideal"`, `"kinematic"`, `"jsbsim"`).
     fn name(&self) -> &'static str;
@@ -155,8 +159,14 @@ pub trait Plant {
     fn state(&self) -> PlantState;
     /// Sets the inner loop's references, held until changed.
     fn command(&mut self, cmd: &AutopilotCommand);
-    /// Advances `steps` native steps in the given environment.
-    fn advance(&mut self, steps: u32, env: &Environment) -> Result<(), PlantError>;
+    /// Advances `steps` native steps in the given environment, appending
+    /// the bank and surfaces after each step to `trace`.
+    fn advance(
+        &mut self,
+        steps: u32,
+        env: &Environment,
+        trace: &mut Vec<StepSample>,
+    ) -> Result<(), PlantError>;
     /// Files about the run only the plant can write, as (file name,
     /// contents): the 6-DOF plant's recipe to replay the flight in plain
     /// JSBSim. None by default.

@@ -256,7 +256,8 @@ impl<'a> Schedule<'a> {
             .map(read_latency_trace)
             .transpose()?;
         let target = stages::target::TargetTruth::new(target::build(&s.target)?, clock.dt_s(), bus);
-        let plant = stages::plant::PlantStage::new(plant, commands, bus)
+        let limits = crate::surfaces::limits_of(&frame(s));
+        let plant = stages::plant::PlantStage::new(plant, commands, limits, bus)
             .map_err(|e| SetupError::Commands(e.to_string()))?;
         let onboard = stages::onboard::Onboard::for_scenario(s, clock, bus)?;
         let stages: Vec<Box<dyn Stage>> = vec![
@@ -323,6 +324,9 @@ impl<'a> Schedule<'a> {
                 .target
                 .advance(k, steps, bus)
                 .and_then(|()| self.plant.advance(k, steps, bus));
+            if advanced.is_ok() {
+                self.plant.measure(k, self.target.step_legs());
+            }
             k += u64::from(steps);
             if let Err(error) = advanced {
                 break Stop::Failed {
@@ -389,6 +393,7 @@ impl<'a> Schedule<'a> {
                 lost_comm_entries: bus.onboard.lost_comm_entries,
             },
             legs: stats.legs(),
+            surfaces: self.plant.surfaces(),
             frame: frame(s),
         }
     }
@@ -415,6 +420,7 @@ fn frame(s: &Scenario) -> Frame {
                     SurfaceLimits {
                         travel_deg: sp.travel_deg,
                         linear_deg: sp.linear_deg,
+                        rate_deg_s: sp.rate_deg_s,
                     },
                 )
             })

@@ -215,24 +215,27 @@ pub fn parse_str(text: &str, file: &Path) -> Result<Scenario, LoadError> {
     if !issues.is_empty() {
         return Err(locate_issues(text, file, issues));
     }
-    scenario.vehicle = Some(Vehicle::resolve(&scenario.aircraft.model).map_err(|e| {
-        // The adaptor's own errors name its file; say which script asked.
-        match e {
-            LoadError::Io { file: adaptor, .. } => locate_issues(
-                text,
-                file,
-                vec![(
-                    "aircraft.model".to_owned(),
-                    format!(
-                        "{:?}: no model adaptor {} (a model folder under {} with its gtt.toml)",
-                        scenario.aircraft.model,
-                        adaptor.display(),
-                        crate::paths::aircraft_dir().display()
-                    ),
-                )],
-            ),
-            other => other,
-        }
-    })?);
+    scenario.vehicle = Some(
+        Vehicle::resolve_from(&scenario.aircraft.model, base).map_err(|e| {
+            // The adaptor's own errors name its file; say which script asked.
+            match e {
+                LoadError::Io { file: adaptor, .. } => locate_issues(
+                    text,
+                    file,
+                    vec![(
+                        "aircraft.model".to_owned(),
+                        format!(
+                            "{:?}: no model adaptor {} (a model folder under {}, or a model \
+                         folder's path relative to the script, with its gtt.toml)",
+                            scenario.aircraft.model,
+                            adaptor.display(),
+                            crate::paths::aircraft_dir().display()
+                        ),
+                    )],
+                ),
+                other => other,
+            }
+        })?,
+    );
     Ok(scenario)
 }

@@ -154,16 +154,18 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
     );
 
     let a = &s.aircraft;
-    if a.model.is_empty()
-        || !a
-            .model
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    if !crate::adaptor::is_model_path(&a.model)
+        && (a.model.is_empty()
+            || !a
+                .model
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-'))
     {
         v.push(
             "aircraft.model",
             format!(
-                "= {:?}: must be a folder name under aircraft/ (letters, digits, '_' and '-')",
+                "= {:?}: must be a folder name under aircraft/ (letters, digits, '_' and '-') \
+                 or a model folder's path (absolute, or relative to the script: `./my_uav`)",
                 a.model
             ),
         );

@@ -87,6 +87,7 @@ impl Observer for MetricsObserver {
                 y1_m: y1,
                 psi_tilde_rad: psi_tilde,
                 saturated: bus.onboard.saturated(),
+                altitude_error_m: bus.aircraft.alt_m - bus.onboard.reference.altitude_m,
                 leg: bus.target.leg,
             });
         }

@@ -4,7 +4,8 @@
 
 use super::{Bus, Continuous, RunFailure, Tick};
 use crate::log::{CommandRow, CommandSink};
-use crate::plant::{AutopilotCommand, Environment, Plant, PlantState};
+use crate::plant::{AutopilotCommand, Environment, Plant, PlantState, StepSample};
+use crate::surfaces::{SurfaceMeter, SurfaceSummary};
 
 /// How far past its ground speed an aircraft may be found after an
 /// advance, m/s: gusts, turbulence and a turn's change of speed stay well
@@ -28,20 +29,27 @@ pub fn plausible_move(a: &PlantState, b: &PlantState, span_s: f64) -> Result<(),
     ))
 }
 
-/// The plant stage: the only holder of the plant.
+/// The plant stage: the only holder of the plant, and the only place
+/// that sees every one of its steps (so it measures the surfaces).
 pub struct PlantStage<'a> {
     plant: &'a mut dyn Plant,
     commands: Option<&'a mut dyn CommandSink>,
     written: Option<AutopilotCommand>,
     dt_s: f64,
+    trace: Vec<StepSample>,
+    meter: SurfaceMeter,
+    measured_start: bool,
+    start_leg: usize,
 }
 
 impl<'a> PlantStage<'a> {
     /// Wraps `plant`, recording into `commands` every change of the
-    /// references it is given; publishes its initial state on `bus`.
+    /// references it is given and measuring its surfaces against
+    /// `limits`; publishes its initial state on `bus`.
     pub fn new(
         plant: &'a mut dyn Plant,
         commands: Option<&'a mut dyn CommandSink>,
+        limits: crate::surfaces::Limits,
         bus: &mut Bus,
     ) -> Result<Self, RunFailure> {
         let dt_s = plant.step_s();
@@ -50,6 +58,10 @@ impl<'a> PlantStage<'a> {
             commands,
             written: None,
             dt_s,
+            trace: Vec::new(),
+            meter: SurfaceMeter::new(limits, dt_s),
+            measured_start: false,
+            start_leg: bus.target.leg,
         };
         stage.apply(0, bus)?;
         bus.aircraft = stage.plant.state();
@@ -84,6 +96,20 @@ impl<'a> PlantStage<'a> {
     pub fn name(&self) -> &'static str {
         self.plant.name()
     }
+
+    /// Measures the samples of the last advance, which started at tick
+    /// `from`, in the target legs `legs` (one per step).
+    pub fn measure(&mut self, from: Tick, legs: &[usize]) {
+        for (i, (sample, leg)) in self.trace.iter().zip(legs).enumerate() {
+            let t_s = (from + 1 + i as u64) as f64 * self.dt_s;
+            self.meter.push(t_s, *leg, sample);
+        }
+    }
+
+    /// The surface figures so far, measured at every plant step.
+    pub fn surfaces(&self) -> SurfaceSummary {
+        self.meter.summary()
+    }
 }
 
 impl Continuous for PlantStage<'_> {
@@ -92,7 +118,26 @@ impl Continuous for PlantStage<'_> {
         let env = Environment {
             wind_ned_mps: bus.wind,
         };
-        self.plant.advance(steps, &env)?;
+        if !self.measured_start {
+            self.measured_start = true;
+            let s = &bus.aircraft;
+            let first = StepSample {
+                bank_rad: s.bank_rad,
+                surfaces: s.surfaces,
+            };
+            self.meter
+                .push(now as f64 * self.dt_s, self.start_leg, &first);
+        }
+        self.trace.clear();
+        self.plant.advance(steps, &env, &mut self.trace)?;
+        if self.trace.len() != steps as usize {
+            return Err(RunFailure::Envelope(format!(
+                "the {} plant reported {} step samples for an advance of {steps} steps: \
+                 its surface figures would be wrong",
+                self.plant.name(),
+                self.trace.len()
+            )));
+        }
         let before = bus.aircraft;
         bus.aircraft = self.plant.state();
         let span_s = f64::from(steps) * self.plant.step_s();
