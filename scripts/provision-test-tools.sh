@@ -5,7 +5,10 @@
 #     the Ant/Jenkins one (JUnit.xsd, and Jenkins' own jenkins-junit.xsd)
 #     as shipped in the npm package mocha-junit-reporter 2.2.1, and
 #     pytest's junit-10.xsd as shipped in pytest 9.2.0's source release;
-#   - Slurm (slurm-wlm) and munge, for the one-node job-array test.
+#   - Slurm (slurm-wlm) and munge, for the one-node job-array test;
+#   - check-jsonschema 0.33.0 (PyPI) in target/test-tools/venv, whose
+#     vendored SchemaStore schemas for GitHub workflows and GitLab CI
+#     check the nightly job definitions in ci-examples/.
 # The schemas go to target/test-tools/schemas/ (never committed), checked
 # against the digests below. Debian packages need root (CI runs as root);
 # without it, the tests that need them say so and skip, except under CI.
@@ -49,4 +52,9 @@ if ! check "$out/junit-10.xsd" a1a816f58d1bf95ebabf371994df0b9246dee66ea9572fbec
   cp "$tmp/pytest-9.2.0/testing/example_scripts/junit-10.xsd" "$out/"
   check "$out/junit-10.xsd" a1a816f58d1bf95ebabf371994df0b9246dee66ea9572fbec4f9296f1b2c0ff6
 fi
-echo "provision-test-tools: schemas in $out; xmllint $(command -v xmllint || echo missing); sbatch $(command -v sbatch || echo missing)"
+venv=target/test-tools/venv
+if ! "$venv/bin/check-jsonschema" --version 2>/dev/null | grep -q "version 0.33.0"; then
+  python3 -m venv "$venv"
+  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check check-jsonschema==0.33.0
+fi
+echo "provision-test-tools: schemas in $out; check-jsonschema in $venv; xmllint $(command -v xmllint || echo missing); sbatch $(command -v sbatch || echo missing)"

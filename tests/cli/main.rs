@@ -5,6 +5,7 @@
 
 mod airspeed;
 mod batch;
+mod ci_examples;
 mod determinism;
 mod env;
 mod fidelity;

@@ -167,3 +167,40 @@ fn a_field_of_another_law_is_rejected() {
     let e = &err.errors()[0];
     assert_eq!((e.line, e.field.as_str()), (12, "guidance.g1"), "{err}");
 }
+
+/// `[aircraft] model` by folder path: relative to the script, resolved to
+/// the folder's model; a folder without a model adaptor is refused, naming
+/// the script's line, the field and the adaptor it looked for.
+#[test]
+fn a_model_named_by_path_resolves_from_the_script() {
+    let dir = crate::support::TempDir::new("modelpath");
+    let text = std::fs::read_to_string(script("still_target.toml")).unwrap();
+    let repo_model = crate::support::repo().join("aircraft/antex_x02");
+    let by_path = text.replacen(
+        "[aircraft]\n",
+        &format!("[aircraft]\nmodel = \"{}\"\n", repo_model.display()),
+        1,
+    );
+    assert_ne!(by_path, text);
+    let good = dir.path().join("abs.toml");
+    std::fs::write(&good, &by_path).unwrap();
+    let s = load(&good).unwrap();
+    assert_eq!(s.vehicle().model, "antex_x02");
+    assert_eq!(s.vehicle().dir, repo_model.canonicalize().unwrap());
+    std::fs::create_dir_all(dir.path().join("my_uav")).unwrap();
+    let missing = text.replacen("[aircraft]\n", "[aircraft]\nmodel = \"./my_uav\"\n", 1);
+    let bad = dir.path().join("rel.toml");
+    std::fs::write(&bad, &missing).unwrap();
+    let e = load(&bad).unwrap_err().to_string();
+    let line = missing
+        .lines()
+        .position(|l| l.starts_with("model = \"./my_uav\""))
+        .unwrap()
+        + 1;
+    assert!(
+        e.contains(&format!("rel.toml:{line}:"))
+            && e.contains("aircraft.model")
+            && e.contains("my_uav/gtt.toml"),
+        "{e}"
+    );
+}

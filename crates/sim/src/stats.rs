@@ -33,11 +33,15 @@ pub struct Quantiles {
     sketch: Option<Sketch>,
 }
 
+/// The sketch's buckets: dense counts from bucket index `offset` on (the
+/// indices a series spans are contiguous and few: ~5 000 for values from
+/// 10⁻³ to 20 at α = 10⁻³), so that a push is an index, not a tree search.
 #[derive(Debug, Clone)]
 struct Sketch {
     ln_gamma: f64,
     zeros: u64,
-    buckets: BTreeMap<i32, u64>,
+    offset: i32,
+    counts: Vec<u64>,
     n: u64,
 }
 
@@ -47,7 +51,8 @@ impl Sketch {
         Self {
             ln_gamma: ((1.0 + a) / (1.0 - a)).ln(),
             zeros: 0,
-            buckets: BTreeMap::new(),
+            offset: 0,
+            counts: Vec::new(),
             n: 0,
         }
     }
@@ -56,10 +61,22 @@ impl Sketch {
         self.n += 1;
         if x < SKETCH_MIN {
             self.zeros += 1;
-        } else {
-            let k = (x.ln() / self.ln_gamma).ceil() as i32;
-            *self.buckets.entry(k).or_default() += 1;
+            return;
         }
+        let k = (x.ln() / self.ln_gamma).ceil() as i32;
+        if self.counts.is_empty() {
+            self.offset = k;
+        }
+        if k < self.offset {
+            let grow = (self.offset - k) as usize;
+            self.counts.splice(0..0, std::iter::repeat_n(0, grow));
+            self.offset = k;
+        }
+        let i = (k - self.offset) as usize;
+        if i >= self.counts.len() {
+            self.counts.resize(i + 1, 0);
+        }
+        self.counts[i] += 1;
     }
 
     fn quantile(&self, q: f64) -> f64 {
@@ -68,9 +85,10 @@ impl Sketch {
             return 0.0;
         }
         let mut seen = self.zeros;
-        for (&k, &c) in &self.buckets {
+        for (i, &c) in self.counts.iter().enumerate() {
             seen += c;
             if seen >= rank {
+                let k = self.offset + i as i32;
                 let g = self.ln_gamma.exp();
                 return 2.0 * (f64::from(k) * self.ln_gamma).exp() / (g + 1.0);
             }
