@@ -13,6 +13,7 @@ mod fly;
 mod geodesy;
 mod law;
 mod logfile;
+mod native;
 mod paper_flight;
 mod plot;
 mod recorder;

@@ -39,10 +39,13 @@
   hold's feedback raises the nose, so a deceleration meets the stall at
   CLmax rather than being driven past it by the schedule.
 
-  Bumpless engagement: after a trim with ap/engage = 0, the caller writes
-  the trimmed elevator, throttle, pitch and airspeed into ap/trim/*, and
-  the current altitude and airspeed into the references, then sets
-  ap/engage = 1.
+  Bumpless engagement, inside the FCS: on the frame ap/engage goes from 0
+  to 1 the autopilot samples its own trims (ap/trim/*: the elevator,
+  throttle, pitch and indicated airspeed flying at that instant) and holds
+  them until the next engagement. The four reference properties above are
+  all a user sets, with gtt or in plain JSBSim: trim (or fly) with
+  ap/engage = 0, write the references (the current altitude and airspeed
+  for a bump-free start), then ap/engage = 1.
 
   Actuators (servo model): first-order lag of 30 rad/s bandwidth, rate
   limit 4 rad/s (230 deg/s: a loaded hobby-class digital servo's
@@ -59,11 +62,15 @@
   <property value="0"> ap/bank-cmd-rad </property>
   <property value="18"> ap/airspeed-cmd-mps </property>
   <property value="200"> ap/altitude-cmd-m </property>
-  <!-- Trim feed-forwards, written by the caller before engaging. -->
+  <!-- Trim feed-forwards: sampled by the autopilot itself when it engages
+       (channel Engagement); these are their values before the first
+       engagement (18 m/s level flight), which only keep the disengaged
+       schedule finite. -->
   <property value="0"> ap/trim/elevator-rad </property>
-  <property value="0.36"> ap/trim/throttle-norm </property>
+  <property value="0.371"> ap/trim/throttle-norm </property>
   <property value="0"> ap/trim/pitch-rad </property>
   <property value="18"> ap/trim/airspeed-mps </property>
+  <property value="0"> ap/engaged-last </property>
 
   <!-- Gains (see aircraft/README.md for how they were chosen). -->
   <property value="0.436332"> ap/limit/bank-rad </property>
@@ -117,6 +124,40 @@
         </product>
       </function>
     </fcs_function>
+  </channel>
+
+  <channel name="Engagement">
+    <!-- Sample-and-hold of the trims: each switch passes the current value
+         through on the engage edge (ap/engage now on, ap/engaged-last, the
+         previous frame's, off) and otherwise holds its own output. -->
+    <switch name="ap/trim/elevator-rad">
+      <default value="ap/trim/elevator-rad"/>
+      <test logic="AND" value="fcs/elevator-pos-rad">
+        ap/engage GE 0.5
+        ap/engaged-last LT 0.5
+      </test>
+    </switch>
+    <switch name="ap/trim/throttle-norm">
+      <default value="ap/trim/throttle-norm"/>
+      <test logic="AND" value="fcs/throttle-pos-norm">
+        ap/engage GE 0.5
+        ap/engaged-last LT 0.5
+      </test>
+    </switch>
+    <switch name="ap/trim/pitch-rad">
+      <default value="ap/trim/pitch-rad"/>
+      <test logic="AND" value="attitude/theta-rad">
+        ap/engage GE 0.5
+        ap/engaged-last LT 0.5
+      </test>
+    </switch>
+    <switch name="ap/trim/airspeed-mps">
+      <default value="ap/trim/airspeed-mps"/>
+      <test logic="AND" value="ap/airspeed-mps">
+        ap/engage GE 0.5
+        ap/engaged-last LT 0.5
+      </test>
+    </switch>
   </channel>
 
   <channel name="References">
@@ -430,4 +471,14 @@
       <output>fcs/rudder-pos-rad</output>
     </actuator>
   </channel>
+  <channel name="Engagement memory">
+    <!-- ap/engage as this frame leaves it, for the next frame's edge test
+         (the last component, so the Engagement channel reads the previous
+         frame's value). -->
+    <pure_gain name="ap/engaged-last">
+      <input>ap/engage</input>
+      <gain>1</gain>
+    </pure_gain>
+  </channel>
+
 </system>

@@ -11,9 +11,10 @@
 //! 2. **Re-apply the initial conditions** (`run_ic` keeps the propeller's
 //!    speed) and **trim** (`start.trim`): JSBSim's trim marches the engines
 //!    to steady state from there.
-//! 3. **Engage** the autopilot: write the trimmed elevator, throttle, pitch
-//!    and airspeed into `ap/trim/*`, the current altitude and airspeed into
-//!    the references, then the engage property.
+//! 3. **Engage** the autopilot: write the current altitude and airspeed
+//!    into the references, then the engage property; the model's FCS
+//!    samples its own trims on that edge (bumpless engagement is the
+//!    model's, so a plain JSBSim user engages it the same way).
 //! 4. **Bring the wind in**, if any: the trim is done in still air (JSBSim
 //!    resets the wind at `run_ic` and trim, see
 //!    [`WindControl`](crate::wind::WindControl)); the wind then ramps in
@@ -117,17 +118,8 @@ pub fn start(vehicle: &Vehicle, opts: &StartOptions) -> Result<Started, BridgeEr
     let ap = Autopilot::new(&fdm, a)?;
     let read = |name: &str| fdm.property(name)?.get();
     let airspeed = read("velocities/vc-kts")?;
-    for (name, value) in [
-        ("ap/trim/elevator-rad", read(&a.surfaces.elevator.property)?),
-        (
-            "ap/trim/throttle-norm",
-            read(&a.surfaces.throttle.property)?,
-        ),
-        ("ap/trim/pitch-rad", read("attitude/theta-rad")?),
-        ("ap/trim/airspeed-mps", airspeed),
-    ] {
-        fdm.property(name)?.set(value)?;
-    }
+    // The references only: the autopilot samples its trims itself on the
+    // engage edge (bumpless inside the FCS).
     ap.altitude_cmd.set(read("position/h-agl-ft")?)?;
     ap.airspeed_cmd.set(airspeed)?;
     ap.bank_cmd.set(0.0)?;
