@@ -3,6 +3,7 @@
 
 #![allow(clippy::unwrap_used, missing_docs)]
 
+mod aircraft;
 mod airspeed;
 mod batch;
 mod ci_examples;

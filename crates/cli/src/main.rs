@@ -17,6 +17,7 @@ macro_rules! out {
     }};
 }
 
+mod aircraft_cmd;
 mod compare_cmd;
 mod env_cmd;
 mod fidelity;
@@ -167,12 +168,33 @@ enum Command {
         #[arg(long, value_name = "K/N|slurm")]
         shard: Option<String>,
     },
+    /// Check an aircraft model: its validation flights (trim, stall and
+    /// maximum speed, bank step, orbit, airspeed step; calm, in wind and
+    /// in turbulence) judged by its adaptor's design figures.
+    #[command(subcommand)]
+    Aircraft(AircraftCommand),
     /// Redraw a run's figures (the seed's Fig. 7-12, PNG and SVG) and its
     /// KML from RUN_DIR/log.csv and RUN_DIR/summary.json.
     #[command(after_help = "Example:\n  gtt plot runs/paper_flight_test")]
     Plot {
         /// A folder written by `gtt fly`.
         run_dir: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum AircraftCommand {
+    /// Fly MODEL's validation flights; print the table, write
+    /// DIR/validation.md and DIR/validation.json; exit 1 naming each
+    /// bound missed.
+    #[command(after_help = aircraft_cmd::HELP)]
+    Check {
+        /// A model: a folder name in aircraft/, or a model folder's path
+        /// (with its gtt.toml).
+        model: String,
+        /// Output folder (default runs/aircraft-check-MODEL).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
     },
 }
 
@@ -223,6 +245,9 @@ fn main() -> ExitCode {
             tolerance,
         }),
         Command::Golden { run_dir, to } => compare_cmd::write_golden(&run_dir, &to),
+        Command::Aircraft(AircraftCommand::Check { model, out }) => {
+            aircraft_cmd::check(&model, out.as_deref())
+        }
         Command::Fidelity { suite, out, jobs } => {
             fidelity::run(fidelity::FidelityArgs { suite, out, jobs })
         }

@@ -40,6 +40,7 @@ pub mod fdm;
 pub mod plant;
 pub mod runtime;
 pub mod units;
+pub mod validation;
 pub mod wind;
 
 pub use error::BridgeError;

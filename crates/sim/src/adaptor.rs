@@ -52,6 +52,42 @@ pub struct Adaptor {
     pub start: Start,
     /// The onboard computer (watchdog, lost-comm loiter, wind estimator).
     pub onboard: Onboard,
+    /// The model's design figures `gtt aircraft check` judges it by; a
+    /// model without them cannot be checked.
+    #[serde(default)]
+    pub validation: Option<Validation>,
+}
+
+/// A model's design figures, for its validation flights (`gtt aircraft
+/// check`): what the flights are flown at, and the model-specific bounds.
+/// The bounds every model shares (a bank step's rise and overshoot, an
+/// orbit's altitude and airspeed, an airspeed step's settling) are the
+/// check's own.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Validation {
+    /// The indicated airspeed the flights start at, m/s (its cruise).
+    pub cruise_mps: f64,
+    /// Height above the ground they are flown at, m.
+    pub altitude_m: f64,
+    /// The bank of the bank step and the orbit, deg.
+    pub orbit_bank_deg: f64,
+    /// The airspeed the airspeed step goes to, m/s.
+    pub step_to_mps: f64,
+    /// The design stall speed, m/s: measured within ±10 %.
+    pub stall_mps: f64,
+    /// The angle of attack the stall break must have reached, deg (its
+    /// CLmax's, less the 10 Hz sampling's margin): a stall, not the
+    /// autopilot running out of pitch.
+    pub stall_alpha_deg: f64,
+    /// The design maximum level speed, m/s: measured within ±10 %.
+    pub max_level_mps: f64,
+    /// The trim's angle of attack at cruise, deg, [min, max].
+    pub trim_alpha_deg: [f64; 2],
+    /// The largest trim elevator at cruise, |deg|.
+    pub trim_elevator_deg: f64,
+    /// The trim throttle at cruise, [min, max] in [0, 1].
+    pub trim_throttle: [f64; 2],
 }
 
 /// The property names of the reference contract.
@@ -232,6 +268,46 @@ impl Adaptor {
             "surfaces.throttle.property",
             &self.surfaces.throttle.property,
         );
+        if let Some(c) = &self.validation {
+            for (name, value, lo, hi, unit) in [
+                ("cruise_mps", c.cruise_mps, 1.0, 300.0, "m/s"),
+                ("altitude_m", c.altitude_m, 10.0, 10_000.0, "m"),
+                ("orbit_bank_deg", c.orbit_bank_deg, 1.0, 60.0, "deg"),
+                ("step_to_mps", c.step_to_mps, 1.0, 300.0, "m/s"),
+                ("stall_mps", c.stall_mps, 1.0, 300.0, "m/s"),
+                ("stall_alpha_deg", c.stall_alpha_deg, 1.0, 40.0, "deg"),
+                ("max_level_mps", c.max_level_mps, 1.0, 300.0, "m/s"),
+                ("trim_elevator_deg", c.trim_elevator_deg, 0.0, 90.0, "deg"),
+            ] {
+                v.range(
+                    format!("validation.{name}"),
+                    value,
+                    End::Open(lo),
+                    End::Closed(hi),
+                    unit,
+                );
+            }
+            for (name, [lo, hi], max) in [
+                ("trim_alpha_deg", c.trim_alpha_deg, 40.0),
+                ("trim_throttle", c.trim_throttle, 1.0),
+            ] {
+                if !(lo.is_finite() && hi.is_finite() && lo <= hi && -max <= lo && hi <= max) {
+                    v.push(
+                        format!("validation.{name}"),
+                        format!("= [{lo}, {hi}]: [min, max] with min ≤ max, within ±{max}"),
+                    );
+                }
+            }
+            if c.stall_mps >= c.cruise_mps || c.cruise_mps >= c.max_level_mps {
+                v.push(
+                    "validation.cruise_mps",
+                    format!(
+                        "= {}: must lie between stall_mps ({}) and max_level_mps ({})",
+                        c.cruise_mps, c.stall_mps, c.max_level_mps
+                    ),
+                );
+            }
+        }
         let s = &self.start;
         v.range(
             "start.spin_up_throttle",

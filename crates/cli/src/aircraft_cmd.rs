@@ -1,0 +1,124 @@
+//! `gtt aircraft check MODEL`: a model's validation flights, for any
+//! JSBSim model with an adaptor ([`gtt_jsbsim::validation`]).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use gtt_jsbsim::validation::{Condition, Report, check as validate};
+use gtt_sim::adaptor::Vehicle;
+
+use crate::exit;
+
+pub const HELP: &str =
+    "The flights (each calm, in a 3 m/s wind, in light Milspec turbulence), started as
+`gtt fly` starts the model: trim at the cruise airspeed; a slow deceleration to the stall; full
+throttle to the maximum level speed; a bank step to the orbit bank; that orbit held 120 s; an
+airspeed step. The model-specific bounds (cruise, stall and maximum speeds, trim ranges) come
+from the [validation] section of the model's gtt.toml; the others are the check's own (see
+aircraft/README.md). Exit codes: 0 every bound met, 1 a bound missed (each named), 2 bad input
+(no such model, no [validation] section, a flight that cannot start).
+
+Examples:
+  gtt aircraft check antex_x02
+  gtt aircraft check ./my_models/my_uav --out runs/my_uav-check";
+
+/// Runs the check and reports; returns the exit code.
+pub fn check(model: &str, out: Option<&Path>) -> u8 {
+    let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+    let vehicle = match Vehicle::resolve_from(model, &cwd) {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("error: model {model:?}: {e}");
+            return exit::USAGE;
+        }
+    };
+    let report = match validate(&vehicle) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return exit::USAGE;
+        }
+    };
+    let out = out.map_or_else(
+        || PathBuf::from(format!("runs/aircraft-check-{}", vehicle.model)),
+        Path::to_path_buf,
+    );
+    outln!("{}", table(&report));
+    if let Err(e) = write(&report, &vehicle, &out) {
+        eprintln!("error: {e:#}");
+        return exit::FAILED;
+    }
+    let failed: Vec<_> = report.failed().collect();
+    for c in &failed {
+        eprintln!(
+            "missed: {} ({}): {} not in {}",
+            c.metric,
+            c.condition.name(),
+            c.value
+                .map_or("never reached".into(), |v| format!("{v:.3}")),
+            c.bound
+        );
+    }
+    outln!(
+        "{}: {} checks, {} missed; wrote {} and {}",
+        report.model,
+        report.checks.len(),
+        failed.len(),
+        out.join("validation.md").display(),
+        out.join("validation.json").display()
+    );
+    if failed.is_empty() {
+        exit::OK
+    } else {
+        exit::FAILED
+    }
+}
+
+/// The table for a terminal: a row per check, a column per condition.
+fn table(r: &Report) -> String {
+    let rows = r.rows();
+    let w = rows
+        .iter()
+        .map(|(m, _)| m.chars().count())
+        .max()
+        .unwrap_or(10);
+    let mut s = format!("{:<w$}  {:<12}", "check", "bound");
+    for c in Condition::ALL {
+        s.push_str(&format!("  {:>16}", c.name()));
+    }
+    for (metric, bound) in rows {
+        s.push_str(&format!("\n{metric:<w$}  {bound:<12}"));
+        for c in Condition::ALL {
+            let cell = match r.get(metric, c) {
+                None => "–".to_owned(),
+                Some(ch) => {
+                    let v = ch.value.map_or("never".into(), |v| format!("{v:.2}"));
+                    if ch.pass { v } else { format!("{v} MISSED") }
+                }
+            };
+            s.push_str(&format!("  {cell:>16}"));
+        }
+    }
+    s
+}
+
+fn write(r: &Report, v: &Vehicle, out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let md = format!(
+        "# Validation of {}\n\nModel folder `{}`, adaptor `{}`, jsbsim {}; flown by `gtt aircraft \
+         check` (gtt {}).\n\n{}\n{} checks, {} missed.\n",
+        r.model,
+        v.dir.display(),
+        v.adaptor_path.display(),
+        gtt_jsbsim::env::JSBSIM_VERSION,
+        env!("CARGO_PKG_VERSION"),
+        r.markdown(),
+        r.checks.len(),
+        r.failed().count()
+    );
+    gtt_sim::files::write_atomic(&out.join("validation.md"), md.as_bytes())?;
+    let mut json = serde_json::to_string_pretty(r)?;
+    json.push('\n');
+    gtt_sim::files::write_atomic(&out.join("validation.json"), json.as_bytes())?;
+    Ok(())
+}

@@ -1,0 +1,114 @@
+//! `gtt aircraft check MODEL`: the validation flights of any model with an
+//! adaptor, through the binary.
+
+use std::path::Path;
+
+use crate::support::{TempDir, repo, run, stderr, stdout};
+
+/// Copies the folder `from` into `to`, recursively.
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let dest = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_dir(&e.path(), &dest);
+        } else {
+            std::fs::copy(e.path(), dest).unwrap();
+        }
+    }
+}
+
+/// The shipped model passes, and the table and its files say so.
+#[test]
+fn antex_x02_passes_and_writes_its_table() {
+    let dir = TempDir::new("acheck");
+    let out = dir.path().join("out");
+    let o = run(&[
+        "aircraft",
+        "check",
+        "antex_x02",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("58 checks, 0 missed"), "{}", stdout(&o));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("validation.json")).unwrap())
+            .unwrap();
+    let checks = json["checks"].as_array().unwrap();
+    assert_eq!(checks.len(), 58);
+    assert!(checks.iter().all(|c| c["pass"] == true));
+    let md = std::fs::read_to_string(out.join("validation.md")).unwrap();
+    assert!(
+        md.contains("| check | bound | calm | wind | light turbulence |")
+            && md.contains("| stall speed (m/s) | 10.8–13.2 |"),
+        "{md}"
+    );
+}
+
+/// A model whose bank loop's proportional gain is 8× too low (a copy of
+/// antex_x02 named by its path, bank kp 2.5 → 0.3: its integrator then
+/// dominates) overshoots the bank step in every condition (measured 47–87 %
+/// against the 15 % bound): exit 1, each miss named.
+#[test]
+fn a_mistuned_bank_loop_is_named() {
+    let dir = TempDir::new("acheck-slow");
+    let model = dir.path().join("antex_x02");
+    copy_dir(&repo().join("aircraft/antex_x02"), &model);
+    let system = model.join("Systems/piccolo_autopilot.xml");
+    let xml = std::fs::read_to_string(&system).unwrap();
+    let kp = "<property value=\"2.5\"> ap/gain/bank-kp </property>";
+    assert!(xml.contains(kp), "the shipped bank gain moved");
+    std::fs::write(
+        &system,
+        xml.replace(kp, "<property value=\"0.3\"> ap/gain/bank-kp </property>"),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = run(&[
+        "aircraft",
+        "check",
+        model.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+    let e = stderr(&o);
+    for c in ["calm", "wind", "light turbulence"] {
+        assert!(
+            e.contains(&format!("missed: bank step: overshoot (%) ({c})")),
+            "{e}"
+        );
+    }
+    assert!(out.join("validation.md").is_file(), "the table is kept");
+    assert!(
+        std::fs::read_to_string(out.join("validation.md"))
+            .unwrap()
+            .contains("(FAILED)")
+    );
+}
+
+/// A model without design figures, or no model at all: exit 2, naming
+/// the adaptor and what is missing.
+#[test]
+fn a_model_without_design_figures_is_refused() {
+    let dir = TempDir::new("acheck-bad");
+    let model = dir.path().join("antex_x02");
+    copy_dir(&repo().join("aircraft/antex_x02"), &model);
+    let adaptor = model.join("gtt.toml");
+    let text = std::fs::read_to_string(&adaptor).unwrap();
+    let cut = text.find("[validation]").unwrap();
+    std::fs::write(&adaptor, &text[..cut]).unwrap();
+    let o = run(&["aircraft", "check", model.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("gtt.toml: no [validation] section")
+            && stderr(&o).contains("stall_mps"),
+        "{}",
+        stderr(&o)
+    );
+    let o = run(&["aircraft", "check", "no_such_model"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no_such_model"), "{}", stderr(&o));
+}
