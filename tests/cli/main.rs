@@ -6,6 +6,7 @@
 mod aircraft;
 mod airspeed;
 mod batch;
+mod c172x;
 mod ci_examples;
 mod determinism;
 mod env;

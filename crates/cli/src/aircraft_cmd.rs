@@ -82,21 +82,18 @@ fn table(r: &Report) -> String {
         .map(|(m, _)| m.chars().count())
         .max()
         .unwrap_or(10);
-    let mut s = format!("{:<w$}  {:<12}", "check", "bound");
+    let mut s = format!("{:<w$}  {:<26}", "check", "bound");
     for c in Condition::ALL {
-        s.push_str(&format!("  {:>16}", c.name()));
+        s.push_str(&format!("  {:>22}", c.name()));
     }
     for (metric, bound) in rows {
-        s.push_str(&format!("\n{metric:<w$}  {bound:<12}"));
+        s.push_str(&format!("\n{metric:<w$}  {bound:<26}"));
         for c in Condition::ALL {
             let cell = match r.get(metric, c) {
                 None => "–".to_owned(),
-                Some(ch) => {
-                    let v = ch.value.map_or("never".into(), |v| format!("{v:.2}"));
-                    if ch.pass { v } else { format!("{v} MISSED") }
-                }
+                Some(ch) => ch.cell("{} MISSED"),
             };
-            s.push_str(&format!("  {cell:>16}"));
+            s.push_str(&format!("  {cell:>22}"));
         }
     }
     s

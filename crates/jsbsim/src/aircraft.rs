@@ -42,6 +42,123 @@ pub fn model_paths(dir: &Path, model: &str) -> FdmPaths {
     }
 }
 
+/// Where JSBSim finds `vehicle`'s model: its own folder, or (a package
+/// model, or a model with system files to attach) a composed copy.
+pub fn vehicle_paths(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
+    let m = &vehicle.adaptor.model;
+    if m.jsbsim_package.is_none() && m.attach.is_empty() {
+        return Ok(model_paths(&vehicle.dir, &vehicle.model));
+    }
+    compose(vehicle)
+}
+
+/// A JSBSim root holding the model with `<system file=…/>` lines for the
+/// adaptor's attached systems, and the model's engines and systems
+/// reachable from it, in `$TMPDIR/gtt-models/<model>-<digest>/`: the
+/// digest is of every input, so a composition is made once and a changed
+/// input makes a new one. The model's own files (the package's) are never
+/// edited. The root stays, so that a run's `replay.json` can point at it.
+fn compose(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
+    let m = &vehicle.adaptor.model;
+    let model = &vehicle.model;
+    let (src, engine, systems) = match &m.jsbsim_package {
+        Some(name) => {
+            let root = crate::runtime::runtime()?.stock_root_dir()?;
+            (
+                root.join("aircraft").join(name),
+                root.join("engine"),
+                root.join("systems"),
+            )
+        }
+        None => (
+            vehicle.dir.clone(),
+            vehicle.dir.join("Engines"),
+            vehicle.dir.join("Systems"),
+        ),
+    };
+    let start = |e: std::io::Error, what: &str| BridgeError::Start(format!("{what}: {e}"));
+    let xml_path = src.join(format!("{model}.xml"));
+    let xml = std::fs::read_to_string(&xml_path).map_err(|_| BridgeError::ModelNotFound {
+        model: model.clone(),
+        tried: vec![xml_path.clone()],
+        log: Vec::new(),
+    })?;
+    let attached: Vec<(String, String)> = m
+        .attach
+        .iter()
+        .map(|a| {
+            std::fs::read_to_string(vehicle.dir.join(a))
+                .map(|t| (a.clone(), t))
+                .map_err(|e| start(e, &format!("reading {}", vehicle.dir.join(a).display())))
+        })
+        .collect::<Result<_, _>>()?;
+    let digest = {
+        use std::hash::{Hash, Hasher};
+        // Stable across runs of one build (SipHash with fixed keys): the
+        // folder is a cache, not a security boundary.
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        (&xml, &attached, &src, &engine, &systems).hash(&mut h);
+        h.finish()
+    };
+    let root = std::env::temp_dir()
+        .join("gtt-models")
+        .join(format!("{model}-{digest:016x}"));
+    let paths = FdmPaths::standard(&root);
+    if paths.model_file(model).is_file() {
+        return Ok(paths);
+    }
+    let Some(end) = xml.rfind("</fdm_config>") else {
+        return Err(BridgeError::Start(format!(
+            "{}: no </fdm_config>: not a JSBSim model file",
+            xml_path.display()
+        )));
+    };
+    let lines: String = attached
+        .iter()
+        .map(|(a, _)| {
+            format!(
+                "  <!-- attached by gtt ({}) -->\n  <system file=\"{}\"/>\n",
+                vehicle.adaptor_path.display(),
+                a.trim_end_matches(".xml")
+            )
+        })
+        .collect();
+    let composed = format!("{}{lines}{}", &xml[..end], &xml[end..]);
+    // Built beside, then renamed: two runs composing at once both end
+    // with a whole folder.
+    let tmp = root.with_extension(format!("partial-{}", std::process::id()));
+    let build = || -> std::io::Result<()> {
+        let _ = std::fs::remove_dir_all(&tmp);
+        let dir = tmp.join("aircraft").join(model);
+        std::fs::create_dir_all(dir.join("Systems"))?;
+        for e in std::fs::read_dir(&src)? {
+            let e = e?;
+            if e.file_type()?.is_file() {
+                std::fs::copy(e.path(), dir.join(e.file_name()))?;
+            }
+        }
+        std::fs::write(dir.join(format!("{model}.xml")), &composed)?;
+        for (a, text) in &attached {
+            std::fs::write(dir.join("Systems").join(a), text)?;
+        }
+        for (link, target) in [("engine", &engine), ("systems", &systems)] {
+            if target.is_dir() {
+                std::os::unix::fs::symlink(target, tmp.join(link))?;
+            } else {
+                std::fs::create_dir_all(tmp.join(link))?;
+            }
+        }
+        match std::fs::rename(&tmp, &root) {
+            Ok(()) => Ok(()),
+            // Another run made it first: theirs is the same.
+            Err(_) if paths.model_file(model).is_file() => std::fs::remove_dir_all(&tmp),
+            Err(e) => Err(e),
+        }
+    };
+    build().map_err(|e| start(e, &format!("composing {} in {}", model, root.display())))?;
+    Ok(paths)
+}
+
 /// The autopilot's reference properties (DESIGN §5), SI.
 pub struct Autopilot {
     /// Engage.
@@ -95,7 +212,7 @@ pub struct Started {
 /// Loads `vehicle`'s model and starts it as the module docs say.
 pub fn start(vehicle: &Vehicle, opts: &StartOptions) -> Result<Started, BridgeError> {
     let a = &vehicle.adaptor;
-    let mut fdm = Fdm::new(model_paths(&vehicle.dir, &vehicle.model))?;
+    let mut fdm = Fdm::new(vehicle_paths(vehicle)?)?;
     fdm.load_model(&vehicle.model)?;
     fdm.set_initial(&opts.ic)?;
     fdm.property("propulsion/set-running")?.set(-1.0)?;

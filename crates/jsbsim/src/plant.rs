@@ -237,7 +237,7 @@ impl JsbsimPlant {
             start_entries: 0,
             wind_writes: Vec::new(),
             model: s.vehicle().model.clone(),
-            paths: crate::aircraft::model_paths(&s.vehicle().dir, &s.vehicle().model),
+            paths: crate::aircraft::vehicle_paths(s.vehicle())?,
             per_step: Vec::new(),
         };
         plant.read()?;

@@ -27,8 +27,10 @@
 //!   two thirds of its linear range (the aerodynamics of a JSBSim model are
 //!   usually linear in the surfaces; "well inside" is two thirds).
 //! - **Airspeed step** cruise → `step_to_mps`: within ±0.5 m/s of it (a
-//!   small UAV's pitot resolution) from at most 10 s on, to 30 s; an
-//!   altitude loss under 10 m. In turbulence the same gusts are flown
+//!   small UAV's pitot resolution) to 30 s from at most 10 s after the
+//!   time the airframe's own full thrust takes to get there (measured in a
+//!   full-throttle flight from the same state: the hold cannot beat its
+//!   engine); an altitude loss under 10 m. In turbulence the same gusts are flown
 //!   twice, with and without the step, and the response is their
 //!   difference (the gusts move the airspeed as much as the settling).
 
@@ -91,6 +93,25 @@ pub struct Check {
     pub value: Option<f64>,
     /// Whether the bound is met.
     pub pass: bool,
+    /// The bound's value in this condition, where it is measured per
+    /// condition (the airspeed step's full-thrust time).
+    pub limit: Option<f64>,
+}
+
+impl Check {
+    /// The cell of the table: the value, its own bound where it has one,
+    /// and a failure marked.
+    pub fn cell(&self, failed: &str) -> String {
+        let mut v = self.value.map_or("never".into(), |v| format!("{v:.2}"));
+        if let Some(l) = self.limit {
+            v.push_str(&format!(" (≤ {l:.1})"));
+        }
+        if self.pass {
+            v
+        } else {
+            failed.replace("{}", &v)
+        }
+    }
 }
 
 /// The outcome of a model's validation.
@@ -140,14 +161,7 @@ impl Report {
                 .iter()
                 .map(|c| match self.get(metric, *c) {
                     None => "–".into(),
-                    Some(ch) => {
-                        let v = ch.value.map_or("never".into(), |v| format!("{v:.2}"));
-                        if ch.pass {
-                            v
-                        } else {
-                            format!("**{v} (FAILED)**")
-                        }
-                    }
+                    Some(ch) => ch.cell("**{} (FAILED)**"),
                 })
                 .collect();
             // A metric's |x| is text, not a cell boundary.
@@ -326,6 +340,7 @@ impl Checks<'_> {
             condition: self.condition,
             value,
             pass: pass && value.is_some_and(f64::is_finite),
+            limit: None,
         });
     }
 
@@ -571,12 +586,27 @@ fn airspeed_step(v: &Vehicle, d: &Validation, c: &mut Checks<'_>) -> Result<(), 
     let settled = (0..s.len())
         .find(|&i| response[i..].iter().all(|v| (v - to).abs() <= 0.5))
         .map(|i| s[i].t);
+    // What the airframe's own thrust allows: full throttle from the same
+    // state, the time to come within 0.5 m/s of the new airspeed (a light
+    // UAV ~2 s, a Cessna ~20 s). The hold may take 10 s more.
+    let g = Flight::start(v, d, c.condition)?;
+    g.quiet(5.0)?;
+    g.s.autopilot.airspeed_cmd.set(3.0 * d.max_level_mps)?;
+    let full = g.quiet(60.0)?;
+    let t_full = full
+        .iter()
+        .find(|x| x.v >= to - 0.5)
+        .map_or(f64::INFINITY, |x| x.t);
+    let bound = t_full + 10.0;
     c.push(
         "airspeed step: settled within ±0.5 m/s (s)",
-        "≤ 10".into(),
+        "≤ full thrust's time + 10".into(),
         settled,
-        settled.is_some_and(|t| t <= 10.0),
+        settled.is_some_and(|t| t <= bound),
     );
+    if let Some(last) = c.out.last_mut() {
+        last.limit = Some(bound);
+    }
     c.below(
         "airspeed step: altitude loss (m)",
         s.iter().map(|x| h0 - x.h).fold(0.0, f64::max),
@@ -609,6 +639,7 @@ mod tests {
             condition,
             value,
             pass,
+            limit: None,
         };
         let r = Report {
             model: "m".into(),

@@ -56,6 +56,27 @@ pub struct Adaptor {
     /// model without them cannot be checked.
     #[serde(default)]
     pub validation: Option<Validation>,
+    /// Where the JSBSim model is, and what gtt attaches to it.
+    #[serde(default)]
+    pub model: ModelSource,
+}
+
+/// Where an adaptor's JSBSim model comes from, and the system files gtt
+/// attaches to it. By default the model is the one beside the adaptor
+/// (`<folder>/<folder>.xml`) and nothing is attached.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSource {
+    /// A model of the pinned jsbsim package's own aircraft folder, by name
+    /// (`c172x`), flown without editing the package's files.
+    #[serde(default)]
+    pub jsbsim_package: Option<String>,
+    /// System files beside the adaptor (JSBSim `<system>` XML) to attach
+    /// to the model: gtt flies a composed copy of the model with a
+    /// `<system file=…/>` line for each (an inner loop for a model whose
+    /// own autopilot takes no bank reference).
+    #[serde(default)]
+    pub attach: Vec<String>,
 }
 
 /// A model's design figures, for its validation flights (`gtt aircraft
@@ -218,7 +239,19 @@ impl Adaptor {
             source,
         })?;
         let adaptor: Adaptor = parse_located(&text, path)?;
-        let issues = adaptor.issues();
+        let mut issues = adaptor.issues();
+        let dir = path.parent().unwrap_or(Path::new("."));
+        for (i, a) in adaptor.model.attach.iter().enumerate() {
+            if !dir.join(a).is_file() {
+                issues.push((
+                    format!("model.attach[{i}]"),
+                    format!(
+                        "{a:?}: no such file beside the adaptor ({})",
+                        dir.join(a).display()
+                    ),
+                ));
+            }
+        }
         if issues.is_empty() {
             Ok(adaptor)
         } else {
@@ -268,6 +301,25 @@ impl Adaptor {
             "surfaces.throttle.property",
             &self.surfaces.throttle.property,
         );
+        if let Some(p) = &self.model.jsbsim_package
+            && (p.is_empty()
+                || !p
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-'))
+        {
+            v.push(
+                "model.jsbsim_package",
+                format!("= {p:?}: a model name of the jsbsim package (letters, digits, '_', '-')"),
+            );
+        }
+        for (i, a) in self.model.attach.iter().enumerate() {
+            if a.is_empty() || a.contains('/') || a.contains('\\') || !a.ends_with(".xml") {
+                v.push(
+                    format!("model.attach[{i}]"),
+                    format!("= {a:?}: a system file's name beside this adaptor (`my_loop.xml`)"),
+                );
+            }
+        }
         if let Some(c) = &self.validation {
             for (name, value, lo, hi, unit) in [
                 ("cruise_mps", c.cruise_mps, 1.0, 300.0, "m/s"),
@@ -413,14 +465,15 @@ impl Vehicle {
     }
 
     /// The model in folder `dir` (`…/<model>/<model>.xml` with its
-    /// `gtt.toml`).
+    /// `gtt.toml`), or the package model its adaptor names.
     fn at(dir: PathBuf) -> Result<Self, LoadError> {
-        let model = dir
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
         let adaptor_path = dir.join(FILE_NAME);
         let adaptor = Adaptor::load(&adaptor_path)?;
+        let model = adaptor.model.jsbsim_package.clone().unwrap_or_else(|| {
+            dir.file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        });
         Ok(Self {
             model,
             dir,
