@@ -22,7 +22,7 @@
     Practice" (Princeton UP, 2012), Aerosonde parameters of the book's
     Python simulator (mavsim, parameters/aerosonde_parameters.py), per
     radian, rate terms non-dimensionalised with b/2V (p, r) and c/2V (q):
-      lift   CL0 0.23, CLalpha 5.61, CLq 7.95, CLde 0.13
+      lift   CL0 0.23, CLalpha 5.61 (not used: see below), CLq 7.95, CLde 0.13
       drag   CD0 0.043, CDde 0.0135; induced CL^2/(pi e AR), e 0.9
       pitch  Cmalpha -2.74, Cmq -38.21, Cmde -0.99 (Cm0: see below)
       side   CYbeta -0.98, CYda 0.075, CYdr 0.19
@@ -30,16 +30,28 @@
       yaw    Cnbeta 0.073, Cnp 0.069, Cnr -0.095, Cnda -0.011, Cndr -0.069
     (the book's MATLAB simulator differs in CYbeta, Cnp, Clr; we use the
     Python set throughout).
+  Lift slope 4.6 /rad instead of the Aerosonde's 5.61: 5.61 belongs to
+    the Aerosonde's own wing (2.8956 m span on 0.55 m^2, aspect ratio
+    15.2), not to this one (aspect ratio 6.29). Prandtl's lifting line for
+    an aspect ratio A with the section's 2 pi and the span efficiency
+    e = 0.9 this model's induced drag uses gives
+    CLalpha = 2 pi / (1 + 2 pi / (pi e A)) = 6.283 / (1 + 0.353) = 4.64 /rad
+    (and 5.48 for the Aerosonde's 15.2, which the book's 5.61 matches);
+    Helmbold's low-aspect-ratio form, 2 pi A / (2 + sqrt(A^2 / 0.95^2 + 4)),
+    gives 4.43. 4.6 is used. Cmalpha is kept at the book's -2.74: its tail
+    contribution, which dominates, does not depend on the wing's slope.
+    With 4.6 the cruise trims at alpha 3.8 deg instead of 3.1.
   Stall: the book's sigmoid blend (alpha0 0.47 rad) would put CLmax near
     2.9; this model instead breaks the lift curve at CLmax = 1.2 (alpha
-    0.19 rad), the value the wing is sized with, falling to flat-plate lift
+    0.23 rad), the value the wing is sized with, falling to flat-plate lift
     after the stall, with post-stall drag rising to 1.0 at 0.6 rad (our
     choice, for stall behaviour; no published X02 data).
-  Cm0 0.14 instead of the Aerosonde's 0.0135 (our choice: it stands for
-    the X02's tail incidence, which is not published). With 0.0135 this
-    airframe trims at 18 m/s with -7.9 deg of elevator and runs out of
-    elevator before reaching CLmax; 0.14 trims 18 m/s with the elevator
-    neutral, as a designer sets the incidence for the cruise.
+  Cm0 0.181 instead of the Aerosonde's 0.0135 (our choice: it stands for
+    the X02's tail incidence, which is not published): Cmalpha times the
+    cruise trim's alpha (2.74 x 0.0662 rad), so that 18 m/s trims with the
+    elevator neutral, as a designer sets the incidence for the cruise.
+    With 0.0135 this airframe would trim at 18 m/s with about -10 deg of
+    elevator and run out of elevator before reaching CLmax.
   Sideslip drag 0.15 beta^2 (our choice; keeps beta excursions costly).
   Propulsion: Engines/antex_motor.xml, Engines/antex_prop.xml.
   Inner loop: Systems/piccolo_autopilot.xml (a Piccolo-like bank,
@@ -135,8 +147,9 @@
 
   <aerodynamics>
 
-    <!-- Wing lift coefficient against alpha: linear (CL0 + CLalpha alpha)
-         to 0.155 rad, CLmax 1.2 at 0.19 rad, then the stall. -->
+    <!-- Wing lift coefficient against alpha: linear (CL0 + CLalpha alpha,
+         CLalpha 4.6 /rad: see the header) to 0.20 rad, CLmax 1.2 at
+         0.23 rad, then the stall. -->
     <function name="aero/coefficient/CL_alpha">
       <description>Lift coefficient due to alpha, with the stall break</description>
       <table>
@@ -144,18 +157,17 @@
         <tableData>
           -1.00  -0.70
           -0.60  -0.90
-          -0.30  -0.70
-          -0.20  -0.85
-          -0.15  -0.6115
-          -0.10  -0.331
+          -0.30  -0.60
+          -0.20  -0.69
+          -0.10  -0.23
            0.00   0.23
-           0.10   0.791
-           0.155  1.0996
-           0.175  1.175
-           0.19   1.200
-           0.21   1.160
-           0.24   1.020
-           0.30   0.880
+           0.10   0.69
+           0.175  1.035
+           0.20   1.150
+           0.23   1.200
+           0.25   1.160
+           0.28   1.020
+           0.34   0.880
            0.60   0.900
            1.00   0.700
         </tableData>
@@ -220,9 +232,9 @@
               -0.60  0.80
               -0.22  0.05
               -0.18  0.00
-               0.19  0.00
-               0.24  0.05
-               0.35  0.20
+               0.23  0.00
+               0.28  0.05
+               0.39  0.20
                0.60  1.00
                1.00  1.20
             </tableData>
@@ -337,13 +349,13 @@
 
     <axis name="PITCH">
       <function name="aero/moment/pitch_basic">
-        <description>Pitch moment: Cm0 0.14 (see header) + Cmalpha -2.74 alpha</description>
+        <description>Pitch moment: Cm0 0.181 (see header) + Cmalpha -2.74 alpha</description>
         <product>
           <property>aero/qbar-psf</property>
           <property>metrics/Sw-sqft</property>
           <property>metrics/cbarw-ft</property>
           <sum>
-            <value> 0.14 </value>
+            <value> 0.181 </value>
             <product>
               <value> -2.74 </value>
               <property>aero/alpha-rad</property>

@@ -172,7 +172,7 @@
       <description>Level-flight alpha at the airspeed reference minus at the trim airspeed</description>
       <function>
         <product>
-          <value> 31.39 </value> <!-- 176.1 / 5.61 -->
+          <value> 38.28 </value> <!-- 176.1 / 4.6 (CLalpha) -->
           <difference>
             <quotient> <value> 1 </value> <product> <max> <property>ap/airspeed-ref-mps</property> <value> 13 </value> </max> <max> <property>ap/airspeed-ref-mps</property> <value> 13 </value> </max> </product> </quotient>
             <quotient> <value> 1 </value> <product> <property>ap/trim/airspeed-mps</property> <property>ap/trim/airspeed-mps</property> </product> </quotient>
