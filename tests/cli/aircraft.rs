@@ -1,23 +1,7 @@
 //! `gtt aircraft check MODEL`: the validation flights of any model with an
 //! adaptor, through the binary.
 
-use std::path::Path;
-
-use crate::support::{TempDir, repo, run, stderr, stdout};
-
-/// Copies the folder `from` into `to`, recursively.
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let dest = to.join(e.file_name());
-        if e.file_type().unwrap().is_dir() {
-            copy_dir(&e.path(), &dest);
-        } else {
-            std::fs::copy(e.path(), dest).unwrap();
-        }
-    }
-}
+use crate::support::{TempDir, antex_with_gain, copy_dir, repo, run, stderr, stdout};
 
 /// The shipped model passes, and the table and its files say so.
 #[test]
@@ -54,17 +38,7 @@ fn antex_x02_passes_and_writes_its_table() {
 #[test]
 fn a_mistuned_bank_loop_is_named() {
     let dir = TempDir::new("acheck-slow");
-    let model = dir.path().join("antex_x02");
-    copy_dir(&repo().join("aircraft/antex_x02"), &model);
-    let system = model.join("Systems/piccolo_autopilot.xml");
-    let xml = std::fs::read_to_string(&system).unwrap();
-    let kp = "<property value=\"2.5\"> ap/gain/bank-kp </property>";
-    assert!(xml.contains(kp), "the shipped bank gain moved");
-    std::fs::write(
-        &system,
-        xml.replace(kp, "<property value=\"0.3\"> ap/gain/bank-kp </property>"),
-    )
-    .unwrap();
+    let model = antex_with_gain(dir.path(), "ap/gain/bank-kp", "2.5", "0.3");
     let out = dir.path().join("out");
     let o = run(&[
         "aircraft",

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use crate::support::{TempDir, repo, run, script, stderr, stdout};
+use crate::support::{TempDir, antex_with_gain, repo, run, script, stderr, stdout};
 
 /// Validates a junit.xml with xmllint against the public schemas that
 /// `scripts/provision-test-tools.sh` fetches (Ant/Jenkins `JUnit.xsd`,
@@ -331,20 +331,6 @@ fn compare_runs_of_different_lengths_and_plants() {
     assert!(stderr(&o).contains("no target leg 9"), "{}", stderr(&o));
 }
 
-/// Copies the folder `from` into `to`, recursively.
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let dest = to.join(e.file_name());
-        if e.file_type().unwrap().is_dir() {
-            copy_dir(&e.path(), &dest);
-        } else {
-            std::fs::copy(e.path(), dest).unwrap();
-        }
-    }
-}
-
 /// Issue 17: each new physical bound can fail. The smoke suite's paper
 /// flight case, its bounds as committed, flown on a copy of antex_x02 whose
 /// roll-rate gain is 13× too high (0.45 → 6 in a copy of its system file,
@@ -355,20 +341,12 @@ fn copy_dir(from: &Path, to: &Path) {
 #[test]
 fn a_mistuned_autopilot_fails_the_surface_bounds_not_the_tracking_ones() {
     let dir = TempDir::new("mistuned");
-    let model = dir.path().join("aircraft/antex_x02");
-    copy_dir(&repo().join("aircraft/antex_x02"), &model);
-    let system = model.join("Systems/piccolo_autopilot.xml");
-    let xml = std::fs::read_to_string(&system).unwrap();
-    let tuned = "<property value=\"0.45\"> ap/gain/roll-rate-kp </property>";
-    assert!(xml.contains(tuned), "the shipped roll-rate gain moved");
-    std::fs::write(
-        &system,
-        xml.replace(
-            tuned,
-            "<property value=\"6.0\"> ap/gain/roll-rate-kp </property>",
-        ),
-    )
-    .unwrap();
+    antex_with_gain(
+        &dir.path().join("aircraft"),
+        "ap/gain/roll-rate-kp",
+        "0.45",
+        "6.0",
+    );
     // The script, flying the copy by its folder's path.
     let text = std::fs::read_to_string(script("paper_flight_test.toml")).unwrap();
     let text = text.replacen(

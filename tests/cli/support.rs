@@ -117,3 +117,31 @@ pub fn check_outage_sequence(rows: &[LogRow]) -> (f64, f64, f64) {
     );
     (hold, lost, normal)
 }
+
+/// Copies the folder `from` into `to`, recursively.
+pub fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let dest = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_dir(&e.path(), &dest);
+        } else {
+            std::fs::copy(e.path(), dest).unwrap();
+        }
+    }
+}
+
+/// A copy of `aircraft/antex_x02` in `into` whose autopilot gain `gain`
+/// (an `ap/gain/…` property of its system file) is `value` instead of
+/// `shipped`; returns the copy's folder.
+pub fn antex_with_gain(into: &Path, gain: &str, shipped: &str, value: &str) -> PathBuf {
+    let model = into.join("antex_x02");
+    copy_dir(&repo().join("aircraft/antex_x02"), &model);
+    let system = model.join("Systems/piccolo_autopilot.xml");
+    let xml = std::fs::read_to_string(&system).unwrap();
+    let line = |v: &str| format!("<property value=\"{v}\"> {gain} </property>");
+    assert!(xml.contains(&line(shipped)), "the shipped {gain} moved");
+    std::fs::write(&system, xml.replace(&line(shipped), &line(value))).unwrap();
+    model
+}

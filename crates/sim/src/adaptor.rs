@@ -261,6 +261,72 @@ impl Adaptor {
 
     fn issues(&self) -> Vec<(String, String)> {
         let mut v = Issues::default();
+        self.reference_issues(&mut v);
+        self.model_issues(&mut v);
+        if let Some(c) = &self.validation {
+            c.issues(&mut v);
+        }
+        let (s, o) = (&self.start, &self.onboard);
+        type Range = (&'static str, f64, End, End, &'static str);
+        let ranges: [Range; 7] = [
+            (
+                "start.spin_up_throttle",
+                s.spin_up_throttle,
+                End::Closed(0.0),
+                End::Closed(1.0),
+                "",
+            ),
+            (
+                "start.spin_up_s",
+                s.spin_up_s,
+                End::Open(0.0),
+                End::Closed(60.0),
+                "s",
+            ),
+            (
+                "start.spin_up_hold_s",
+                s.spin_up_hold_s,
+                End::Closed(0.0),
+                End::Closed(60.0),
+                "s",
+            ),
+            (
+                "start.wind_ramp_s",
+                s.wind_ramp_s,
+                End::Open(0.0),
+                End::Closed(600.0),
+                "s",
+            ),
+            (
+                "start.wind_settle_s",
+                s.wind_settle_s,
+                End::Closed(0.0),
+                End::Closed(600.0),
+                "s",
+            ),
+            (
+                "onboard.rate_hz",
+                o.rate_hz,
+                End::Open(0.0),
+                End::Closed(1000.0),
+                "Hz",
+            ),
+            (
+                "onboard.wind_estimate_tau_s",
+                o.wind_estimate_tau_s,
+                End::Open(0.0),
+                End::Closed(600.0),
+                "s",
+            ),
+        ];
+        for (name, value, lo, hi, unit) in ranges {
+            v.range(name, value, lo, hi, unit);
+        }
+        v.into_inner()
+    }
+
+    /// The reference properties, surfaces and throttle.
+    fn reference_issues(&self, v: &mut Issues) {
         let a = &self.autopilot;
         for (name, p) in [
             ("bank_cmd", &a.bank_cmd),
@@ -301,6 +367,10 @@ impl Adaptor {
             "surfaces.throttle.property",
             &self.surfaces.throttle.property,
         );
+    }
+
+    /// `[model]`: a package model's name, the attached files' names.
+    fn model_issues(&self, v: &mut Issues) {
         if let Some(p) = &self.model.jsbsim_package
             && (p.is_empty()
                 || !p
@@ -320,97 +390,57 @@ impl Adaptor {
                 );
             }
         }
-        if let Some(c) = &self.validation {
-            for (name, value, lo, hi, unit) in [
-                ("cruise_mps", c.cruise_mps, 1.0, 300.0, "m/s"),
-                ("altitude_m", c.altitude_m, 10.0, 10_000.0, "m"),
-                ("orbit_bank_deg", c.orbit_bank_deg, 1.0, 60.0, "deg"),
-                ("step_to_mps", c.step_to_mps, 1.0, 300.0, "m/s"),
-                ("stall_mps", c.stall_mps, 1.0, 300.0, "m/s"),
-                ("stall_alpha_deg", c.stall_alpha_deg, 1.0, 40.0, "deg"),
-                ("max_level_mps", c.max_level_mps, 1.0, 300.0, "m/s"),
-                ("trim_elevator_deg", c.trim_elevator_deg, 0.0, 90.0, "deg"),
-            ] {
-                v.range(
-                    format!("validation.{name}"),
-                    value,
-                    End::Open(lo),
-                    End::Closed(hi),
-                    unit,
-                );
-            }
-            for (name, [lo, hi], max) in [
-                ("trim_alpha_deg", c.trim_alpha_deg, 40.0),
-                ("trim_throttle", c.trim_throttle, 1.0),
-            ] {
-                if !(lo.is_finite() && hi.is_finite() && lo <= hi && -max <= lo && hi <= max) {
-                    v.push(
-                        format!("validation.{name}"),
-                        format!("= [{lo}, {hi}]: [min, max] with min ≤ max, within ±{max}"),
-                    );
-                }
-            }
-            if c.stall_mps >= c.cruise_mps || c.cruise_mps >= c.max_level_mps {
+    }
+}
+
+impl Validation {
+    /// Each design figure in its range, the trims' ranges well formed, and
+    /// the cruise between the stall and the maximum speed.
+    fn issues(&self, v: &mut Issues) {
+        for (name, value, lo, hi, unit) in [
+            ("cruise_mps", self.cruise_mps, 1.0, 300.0, "m/s"),
+            ("altitude_m", self.altitude_m, 10.0, 10_000.0, "m"),
+            ("orbit_bank_deg", self.orbit_bank_deg, 1.0, 60.0, "deg"),
+            ("step_to_mps", self.step_to_mps, 1.0, 300.0, "m/s"),
+            ("stall_mps", self.stall_mps, 1.0, 300.0, "m/s"),
+            ("stall_alpha_deg", self.stall_alpha_deg, 1.0, 40.0, "deg"),
+            ("max_level_mps", self.max_level_mps, 1.0, 300.0, "m/s"),
+            (
+                "trim_elevator_deg",
+                self.trim_elevator_deg,
+                0.0,
+                90.0,
+                "deg",
+            ),
+        ] {
+            v.range(
+                format!("validation.{name}"),
+                value,
+                End::Open(lo),
+                End::Closed(hi),
+                unit,
+            );
+        }
+        for (name, [lo, hi], max) in [
+            ("trim_alpha_deg", self.trim_alpha_deg, 40.0),
+            ("trim_throttle", self.trim_throttle, 1.0),
+        ] {
+            if !(lo.is_finite() && hi.is_finite() && lo <= hi && -max <= lo && hi <= max) {
                 v.push(
-                    "validation.cruise_mps",
-                    format!(
-                        "= {}: must lie between stall_mps ({}) and max_level_mps ({})",
-                        c.cruise_mps, c.stall_mps, c.max_level_mps
-                    ),
+                    format!("validation.{name}"),
+                    format!("= [{lo}, {hi}]: [min, max] with min ≤ max, within ±{max}"),
                 );
             }
         }
-        let s = &self.start;
-        v.range(
-            "start.spin_up_throttle",
-            s.spin_up_throttle,
-            End::Closed(0.0),
-            End::Closed(1.0),
-            "",
-        );
-        v.range(
-            "start.spin_up_s",
-            s.spin_up_s,
-            End::Open(0.0),
-            End::Closed(60.0),
-            "s",
-        );
-        v.range(
-            "start.spin_up_hold_s",
-            s.spin_up_hold_s,
-            End::Closed(0.0),
-            End::Closed(60.0),
-            "s",
-        );
-        v.range(
-            "start.wind_ramp_s",
-            s.wind_ramp_s,
-            End::Open(0.0),
-            End::Closed(600.0),
-            "s",
-        );
-        v.range(
-            "start.wind_settle_s",
-            s.wind_settle_s,
-            End::Closed(0.0),
-            End::Closed(600.0),
-            "s",
-        );
-        v.range(
-            "onboard.rate_hz",
-            self.onboard.rate_hz,
-            End::Open(0.0),
-            End::Closed(1000.0),
-            "Hz",
-        );
-        v.range(
-            "onboard.wind_estimate_tau_s",
-            self.onboard.wind_estimate_tau_s,
-            End::Open(0.0),
-            End::Closed(600.0),
-            "s",
-        );
-        v.into_inner()
+        if self.stall_mps >= self.cruise_mps || self.cruise_mps >= self.max_level_mps {
+            v.push(
+                "validation.cruise_mps",
+                format!(
+                    "= {}: must lie between stall_mps ({}) and max_level_mps ({})",
+                    self.cruise_mps, self.stall_mps, self.max_level_mps
+                ),
+            );
+        }
     }
 }
 
@@ -512,6 +542,24 @@ mod tests {
         std::fs::write(&p, shipped.replace("trim = ", "trimm = ")).unwrap();
         let e = Adaptor::load(&p).unwrap_err().to_string();
         assert!(e.contains("unknown field `trimm`"), "{e}");
+        // Design figures that contradict each other, and an attached file
+        // that is not there.
+        std::fs::write(
+            &p,
+            shipped.replace("cruise_mps = 18.0", "cruise_mps = 30.0")
+                + "\n[model]\nattach = [\"nowhere.xml\"]\n",
+        )
+        .unwrap();
+        let e = Adaptor::load(&p).unwrap_err().to_string();
+        assert!(
+            e.contains("validation.cruise_mps")
+                && e.contains("between stall_mps (12) and max_level_mps (27.8)"),
+            "{e}"
+        );
+        assert!(
+            e.contains("model.attach[0]") && e.contains("no such file beside the adaptor"),
+            "{e}"
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
