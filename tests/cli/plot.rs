@@ -64,3 +64,56 @@ fn plot_of_a_folder_without_a_run_is_a_clear_error() {
     let e = stderr(&o);
     assert!(e.contains("log.csv") && e.contains("cannot read"), "{e}");
 }
+
+/// Figures need no system font (issue 16): `gtt plot` in a mount
+/// namespace where every system font folder is an empty tmpfs still draws
+/// every figure, its text set in the DejaVu Sans built into the binary.
+/// Skipped (with a message) where namespaces are not allowed, except
+/// under CI.
+#[test]
+fn figures_are_drawn_with_no_system_font() {
+    let dir = TempDir::new("nofont");
+    let s = script("still_target.toml");
+    let d = dir.path().to_str().unwrap();
+    let o = run(&[
+        "fly",
+        s.to_str().unwrap(),
+        "--out",
+        d,
+        "--plant",
+        "kinematic",
+        "--duration",
+        "120",
+        "--no-figures",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let hide = "for f in /usr/share/fonts /usr/local/share/fonts /usr/share/texmf/fonts; do \
+                [ -d $f ] && mount -t tmpfs none $f; done; \
+                test ! -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf || exit 97; \
+                exec \"$0\" plot \"$1\"";
+    let o = std::process::Command::new("unshare")
+        .args(["-m", "--propagation", "private", "sh", "-c", hide])
+        .arg(env!("CARGO_BIN_EXE_gtt"))
+        .arg(d)
+        .env_remove("GTT_PLOT_FONT")
+        .output();
+    let o = match o {
+        Ok(o) if o.status.code() != Some(1) || !stderr(&o).contains("unshare") => o,
+        other => {
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "CI must allow mount namespaces: {other:?}"
+            );
+            eprintln!("skipped: no mount namespace here ({other:?})");
+            return;
+        }
+    };
+    assert_ne!(o.status.code(), Some(97), "the fonts were not hidden");
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["fig07_tracks", "fig10_errors", "fig12_airspeed_bank"] {
+        let len = std::fs::metadata(dir.path().join(format!("{f}.png")))
+            .map(|m| m.len())
+            .unwrap_or(0);
+        assert!(len > 10_000, "{f}.png missing or tiny ({len} bytes)");
+    }
+}

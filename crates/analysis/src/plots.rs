@@ -9,8 +9,10 @@
 //! | `fig11_link` | Fig. 11 | link latency and losses |
 //! | `fig12_airspeed_bank` | Fig. 12 | airspeed and bank, reference and actual |
 //!
-//! Text needs a TrueType font: DejaVu Sans (Debian's `fonts-dejavu-core`)
-//! or the file named by `GTT_PLOT_FONT`.
+//! Text is set in DejaVu Sans 2.37, built into the binary (the `dejavu`
+//! crate; the fonts' licence is Bitstream Vera's, which allows
+//! redistribution and embedding), so no system font is needed on any
+//! platform; `GTT_PLOT_FONT` names another TrueType file to use instead.
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -42,31 +44,36 @@ pub enum PlotError {
     },
 }
 
-const FONT_PATHS: [&str; 3] = [
-    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-    "/usr/local/share/fonts/DejaVuSans.ttf",
-];
+/// Where the plot text's font comes from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum FontSource {
+    /// DejaVu Sans, built into the binary.
+    Embedded,
+    /// The TrueType file `GTT_PLOT_FONT` names.
+    File(PathBuf),
+}
+
+/// The font the figures use: `GTT_PLOT_FONT`'s file if set, else the
+/// embedded DejaVu Sans. Never a system path.
+pub fn font_source() -> FontSource {
+    std::env::var_os("GTT_PLOT_FONT")
+        .filter(|v| !v.is_empty())
+        .map_or(FontSource::Embedded, |p| FontSource::File(PathBuf::from(p)))
+}
 
 fn ensure_font() -> Result<(), PlotError> {
     static FONT: OnceLock<Result<(), String>> = OnceLock::new();
     FONT.get_or_init(|| {
-        let candidates: Vec<PathBuf> = std::env::var_os("GTT_PLOT_FONT")
-            .map(PathBuf::from)
-            .into_iter()
-            .chain(FONT_PATHS.iter().map(PathBuf::from))
-            .collect();
-        for p in &candidates {
-            if let Ok(bytes) = std::fs::read(p) {
-                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-                return plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
-                    .map_err(|_| format!("{} is not a TrueType font", p.display()));
+        let (bytes, name): (&'static [u8], String) = match font_source() {
+            FontSource::Embedded => (dejavu::sans::regular(), "the embedded DejaVu Sans".into()),
+            FontSource::File(p) => {
+                let bytes = std::fs::read(&p)
+                    .map_err(|e| format!("GTT_PLOT_FONT = {}: {e}", p.display()))?;
+                (Box::leak(bytes.into_boxed_slice()), p.display().to_string())
             }
-        }
-        Err(format!(
-            "none of {} exists; install Debian's fonts-dejavu-core or set GTT_PLOT_FONT to a .ttf file",
-            candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
-        ))
+        };
+        plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
+            .map_err(|_| format!("{name} is not a TrueType font"))
     })
     .clone()
     .map_err(PlotError::Font)
@@ -78,6 +85,65 @@ struct Series {
     color: RGBColor,
     points: Vec<(f64, f64)>,
     dots: bool,
+    /// The period of a wrapped angle (360 for ψ̃ in (−180°, 180°]): the
+    /// line is broken where it wraps instead of drawn across the panel.
+    wrap: Option<f64>,
+}
+
+/// `points` cut into runs that each stay on one side of a wrap: a jump of
+/// more than half the period between neighbours is a wrap, not motion.
+fn unwrapped_runs(points: &[(f64, f64)], period: Option<f64>) -> Vec<&[(f64, f64)]> {
+    let Some(p) = period else {
+        return vec![points];
+    };
+    let mut runs = Vec::new();
+    let mut start = 0;
+    for i in 1..points.len() {
+        if (points[i].1 - points[i - 1].1).abs() > 0.5 * p {
+            runs.push(&points[start..i]);
+            start = i;
+        }
+    }
+    runs.push(&points[start..]);
+    runs.retain(|r| !r.is_empty());
+    runs
+}
+
+/// A target leg's time span, for the shading of time-series figures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LegSpan {
+    leg: usize,
+    start_s: f64,
+    end_s: f64,
+}
+
+/// The corner of a panel whose quarter holds the fewest of its points:
+/// where the legend covers the least data.
+fn quiet_corner(
+    points: impl Iterator<Item = (f64, f64)>,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> SeriesLabelPosition {
+    // The legend box spans about a third of the width and of the height.
+    let (xl, xr) = (x0 + (x1 - x0) / 3.0, x1 - (x1 - x0) / 3.0);
+    let (yb, yt) = (y0 + (y1 - y0) / 3.0, y1 - (y1 - y0) / 3.0);
+    let mut n = [0usize; 4]; // upper right, upper left, lower right, lower left
+    for (x, y) in points {
+        let (right, left, top, bottom) = (x >= xr, x <= xl, y >= yt, y <= yb);
+        n[0] += usize::from(right && top);
+        n[1] += usize::from(left && top);
+        n[2] += usize::from(right && bottom);
+        n[3] += usize::from(left && bottom);
+    }
+    let corners = [
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::LowerRight,
+        SeriesLabelPosition::LowerLeft,
+    ];
+    // The first of the emptiest, upper right preferred.
+    let best = (0..4).min_by_key(|&k| (n[k], k)).unwrap_or(0);
+    corners[best].clone()
 }
 
 impl Series {
@@ -88,6 +154,7 @@ impl Series {
             color,
             points,
             dots: false,
+            wrap: None,
         })
     }
 }
@@ -113,6 +180,8 @@ enum Figure {
         title: String,
         x_label: String,
         panels: Vec<Panel>,
+        /// Target legs to shade and label (time-series figures of a run).
+        legs: Vec<LegSpan>,
     },
     Tracks {
         title: String,
@@ -198,7 +267,12 @@ impl RunData {
     }
 }
 
-fn figures(data: &RunData, frame: &Frame, name: &str) -> Vec<(&'static str, Figure)> {
+fn figures(
+    data: &RunData,
+    frame: &Frame,
+    name: &str,
+    legs: &[LegSpan],
+) -> Vec<(&'static str, Figure)> {
     let mut out = Vec::new();
     // Fig. 7: tracks, east to the right, north up.
     let target = &data.target;
@@ -231,6 +305,7 @@ fn figures(data: &RunData, frame: &Frame, name: &str) -> Vec<(&'static str, Figu
             "fig08_surfaces",
             Figure::Time {
                 x_label: "t (s)".into(),
+                legs: legs.to_vec(),
                 title: format!("{name}: control surfaces (cf. seed Fig. 8)"),
                 panels: vec![
                     Panel::of("aileron (deg)", [aileron]),
@@ -250,6 +325,7 @@ fn figures(data: &RunData, frame: &Frame, name: &str) -> Vec<(&'static str, Figu
         "fig09_target_wind",
         Figure::Time {
             x_label: "t (s)".into(),
+            legs: legs.to_vec(),
             title: format!("{name}: target speed and wind (cf. seed Fig. 9)"),
             panels: vec![
                 Panel::of(
@@ -273,10 +349,17 @@ fn figures(data: &RunData, frame: &Frame, name: &str) -> Vec<(&'static str, Figu
         "fig10_errors",
         Figure::Time {
             x_label: "t (s)".into(),
+            legs: legs.to_vec(),
             title: format!("{name}: cross-track and course errors (cf. seed Fig. 10)"),
             panels: vec![
                 Panel::of("y1 (m)", [data.line("y1", "y1", BLUE_)]),
-                Panel::of("psi~ (deg)", [data.line("psi_tilde", "psi~", ORANGE)]),
+                Panel::of(
+                    "psi~ (deg)",
+                    [data.line("psi_tilde", "psi~", ORANGE).map(|mut s| {
+                        s.wrap = Some(360.0);
+                        s
+                    })],
+                ),
             ],
         },
     ));
@@ -288,6 +371,7 @@ fn figures(data: &RunData, frame: &Frame, name: &str) -> Vec<(&'static str, Figu
         "fig11_link",
         Figure::Time {
             x_label: "t (s)".into(),
+            legs: legs.to_vec(),
             title: format!("{name}: link latency and losses (cf. seed Fig. 11)"),
             panels: vec![
                 Panel::of(
@@ -302,6 +386,7 @@ fn figures(data: &RunData, frame: &Frame, name: &str) -> Vec<(&'static str, Figu
         "fig12_airspeed_bank",
         Figure::Time {
             x_label: "t (s)".into(),
+            legs: legs.to_vec(),
             title: format!("{name}: airspeed and bank, reference and actual (cf. seed Fig. 12)"),
             panels: vec![
                 Panel::of(
@@ -359,10 +444,11 @@ where
             title,
             x_label,
             panels,
+            legs,
         } => {
             let root = root.titled(title, ("sans-serif", 22)).map_err(e)?;
             let areas = root.split_evenly((panels.len().max(1), 1));
-            for (area, panel) in areas.iter().zip(panels) {
+            for (k, (area, panel)) in areas.iter().zip(panels).enumerate() {
                 let ((x0, x1), (y0, y1)) =
                     bounds(panel.series.iter().flat_map(|s| s.points.iter().copied()));
                 let mut chart = ChartBuilder::on(area)
@@ -378,6 +464,28 @@ where
                     .label_style(("sans-serif", 13))
                     .draw()
                     .map_err(e)?;
+                // Every other target leg shaded, each labelled in the top
+                // panel, under the data.
+                if legs.len() > 1 {
+                    let shade = RGBColor(225, 225, 235).mix(0.6).filled();
+                    chart
+                        .draw_series(legs.iter().filter(|l| l.leg % 2 == 1).map(|l| {
+                            Rectangle::new([(l.start_s.max(x0), y0), (l.end_s.min(x1), y1)], shade)
+                        }))
+                        .map_err(e)?;
+                    if k == 0 {
+                        let font = ("sans-serif", 13).into_font().color(&RGBColor(90, 90, 110));
+                        chart
+                            .draw_series(legs.iter().filter(|l| l.start_s < x1).map(|l| {
+                                Text::new(
+                                    format!("leg {}", l.leg),
+                                    (l.start_s.max(x0) + 0.005 * (x1 - x0), y1 - 0.02 * (y1 - y0)),
+                                    font.clone(),
+                                )
+                            }))
+                            .map_err(e)?;
+                    }
+                }
                 for s in &panel.series {
                     let color = s.color;
                     if s.dots {
@@ -388,22 +496,33 @@ where
                             .map_err(e)?
                             .label(s.label.as_str())
                             .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
-                    } else {
-                        chart
+                        continue;
+                    }
+                    // A wrapped angle is drawn run by run, never across
+                    // its wrap; only the first run carries the legend.
+                    for (i, run) in unwrapped_runs(&s.points, s.wrap).into_iter().enumerate() {
+                        let drawn = chart
                             .draw_series(LineSeries::new(
-                                s.points.iter().copied(),
+                                run.iter().copied(),
                                 color.stroke_width(2),
                             ))
-                            .map_err(e)?
-                            .label(s.label.as_str())
-                            .legend(move |(x, y)| {
+                            .map_err(e)?;
+                        if i == 0 {
+                            drawn.label(s.label.as_str()).legend(move |(x, y)| {
                                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
                             });
+                        }
                     }
                 }
                 if !panel.series.is_empty() {
+                    let corner = quiet_corner(
+                        panel.series.iter().flat_map(|s| s.points.iter().copied()),
+                        (x0, x1),
+                        (y0, y1),
+                    );
                     chart
                         .configure_series_labels()
+                        .position(corner)
                         .background_style(WHITE.mix(0.85))
                         .border_style(BLACK)
                         .label_font(("sans-serif", 13))
@@ -485,8 +604,10 @@ where
                     .label("start")
                     .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
             }
+            let corner = quiet_corner(uav.iter().chain(target.iter()).copied(), (x0, x1), (y0, y1));
             chart
                 .configure_series_labels()
+                .position(corner)
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
                 .label_font(("sans-serif", 14))
@@ -554,12 +675,14 @@ pub fn write_overlays(
                     .map(|(i, c)| (i as f64 - 29.5, *c as f64 / n as f64))
                     .collect(),
                 dots: false,
+                wrap: None,
             });
             ts.push(Series {
                 label: (*name).to_owned(),
                 color,
                 points: d.points(),
                 dots: false,
+                wrap: None,
             });
         }
         time_panels.push(Panel {
@@ -578,6 +701,7 @@ pub fn write_overlays(
                 title: "surfaces and bank, runs overlaid".into(),
                 x_label: "aligned t (s)".into(),
                 panels: time_panels,
+                legs: Vec::new(),
             },
         ),
         (
@@ -586,6 +710,7 @@ pub fn write_overlays(
                 title: "deflection histograms (1 deg bins)".into(),
                 x_label: "deflection (deg)".into(),
                 panels: hist_panels,
+                legs: Vec::new(),
             },
         ),
     ];
@@ -658,10 +783,12 @@ pub fn write_xy(
                         color: PALETTE[k % PALETTE.len()],
                         points,
                         dots: false,
+                        wrap: None,
                     })
                     .collect(),
             })
             .collect(),
+        legs: Vec::new(),
     };
     let size = (1200, 230 * n + 60);
     render(&fig, stem, size)
@@ -676,7 +803,16 @@ pub fn write_all(log: &Path, summary: &Summary, dir: &Path) -> Result<Vec<PathBu
     ensure_font()?;
     let data = RunData::read(log, summary)?;
     let mut written = Vec::new();
-    for (stem, fig) in figures(&data, &summary.frame, &summary.scenario) {
+    let legs: Vec<LegSpan> = summary
+        .legs
+        .iter()
+        .map(|l| LegSpan {
+            leg: l.leg,
+            start_s: l.start_s,
+            end_s: l.end_s,
+        })
+        .collect();
+    for (stem, fig) in figures(&data, &summary.frame, &summary.scenario, &legs) {
         let size = match fig {
             Figure::Tracks { .. } => (1100, 1000),
             Figure::Time { ref panels, .. } => (1200, 260 * panels.len().max(1) as u32 + 60),
@@ -684,4 +820,112 @@ pub fn write_all(log: &Path, summary: &Summary, dir: &Path) -> Result<Vec<PathBu
         written.extend(render(&fig, &dir.join(stem), size)?);
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_wrapped_angle_is_cut_at_its_wraps_only() {
+        let pts = [
+            (0.0, 170.0),
+            (1.0, 179.0),
+            (2.0, -179.0),
+            (3.0, -170.0),
+            (4.0, 10.0),
+        ];
+        let runs = unwrapped_runs(&pts, Some(360.0));
+        assert_eq!(runs.len(), 2, "{runs:?}");
+        assert_eq!(runs[0], &pts[..2]);
+        // A fast swing of less than half a turn is motion, not a wrap.
+        assert_eq!(runs[1], &pts[2..]);
+        assert_eq!(unwrapped_runs(&pts, None).len(), 1);
+        assert!(unwrapped_runs(&[], Some(360.0)).is_empty());
+    }
+
+    #[test]
+    fn the_legend_goes_where_the_data_is_not() {
+        let x = (0.0, 10.0);
+        let y = (0.0, 10.0);
+        // Data along the top right: the legend goes elsewhere.
+        let busy: Vec<(f64, f64)> = (0..100).map(|i| (9.0 + 0.01 * f64::from(i), 9.5)).collect();
+        let c = quiet_corner(busy.iter().copied(), x, y);
+        assert!(!matches!(c, SeriesLabelPosition::UpperRight), "{c:?}");
+        // Data everywhere but the lower left.
+        let mut most: Vec<(f64, f64)> = busy.clone();
+        most.extend((0..50).map(|i| (0.1 * f64::from(i % 3), 9.0)));
+        most.extend((0..50).map(|i| (9.0 + 0.01 * f64::from(i), 0.5)));
+        let c = quiet_corner(most.iter().copied(), x, y);
+        assert!(matches!(c, SeriesLabelPosition::LowerLeft), "{c:?}");
+    }
+
+    /// Drawn: a ψ̃ series that wraps twice is three polylines in the SVG,
+    /// none of them crossing the panel; each odd leg is a shaded band.
+    #[test]
+    fn a_drawn_wrap_is_three_lines_and_legs_are_shaded() {
+        ensure_font().unwrap();
+        let color = RGBColor(1, 2, 3);
+        let points: Vec<(f64, f64)> = (0..300)
+            .map(|k| {
+                let t = f64::from(k);
+                let v = (t * 2.0 + 150.0 + 180.0).rem_euclid(360.0) - 180.0;
+                (t, v)
+            })
+            .collect();
+        let fig = Figure::Time {
+            title: "t".into(),
+            x_label: "t (s)".into(),
+            panels: vec![Panel {
+                y_label: "psi~ (deg)".into(),
+                series: vec![Series {
+                    label: "psi~".into(),
+                    color,
+                    points,
+                    dots: false,
+                    wrap: Some(360.0),
+                }],
+            }],
+            legs: vec![
+                LegSpan {
+                    leg: 0,
+                    start_s: 0.0,
+                    end_s: 100.0,
+                },
+                LegSpan {
+                    leg: 1,
+                    start_s: 100.0,
+                    end_s: 200.0,
+                },
+                LegSpan {
+                    leg: 2,
+                    start_s: 200.0,
+                    end_s: 300.0,
+                },
+            ],
+        };
+        let dir = std::env::temp_dir().join(format!("gtt-plot-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let files = render(&fig, &dir.join("wrap"), (800, 400)).unwrap();
+        let svg = std::fs::read_to_string(&files[1]).unwrap();
+        let lines = svg
+            .matches("<polyline")
+            .zip(svg.split("<polyline").skip(1))
+            .filter(|(_, rest)| {
+                rest.split('>')
+                    .next()
+                    .is_some_and(|tag| tag.contains("#010203"))
+            })
+            .count();
+        // 300 s at 2 deg/s from 150 deg: wraps at t = 15 s and 195 s; the
+        // legend's sample line is one more.
+        assert_eq!(lines, 3 + 1, "{lines} polylines of the series");
+        assert!(
+            svg.contains("\nleg 1\n") && svg.contains("\nleg 2\n"),
+            "leg labels"
+        );
+        // One shaded band, for the odd leg 1.
+        assert_eq!(svg.matches("fill=\"#E1E1EB\"").count(), 1, "shaded bands");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
