@@ -112,14 +112,10 @@ fn high_latitudes_fly_the_same_within_ten_percent_and_map_where_they_flew() {
         }
         // The map: the KML's coordinates are the FDM's own geodetic track.
         let kml = gtt_analysis::kml::to_string(&rows, &other.frame, "x");
-        let coords = kml
-            .split("<coordinates>")
-            .nth(1)
-            .and_then(|c| c.split("</coordinates>").next())
-            .unwrap();
+        let coords = gtt_analysis::kml::track_points(&kml, "UAV");
+        assert_eq!(coords.len(), rows.len());
         let frame = gtt_sim::geo::LocalFrame::new(lat, 10.0, other.frame.ground_elevation_m);
-        for (point, row) in coords.split_whitespace().zip(&rows) {
-            let v: Vec<f64> = point.split(',').map(|x| x.parse().unwrap()).collect();
+        for (v, row) in coords.iter().zip(&rows) {
             let (lon_k, lat_k) = (v[0], v[1]);
             // Back to metres about the FDM's own position.
             let [n, e, _] = frame.to_ned(lat_k.to_radians(), lon_k.to_radians(), 0.0);

@@ -117,3 +117,101 @@ fn figures_are_drawn_with_no_system_font() {
         assert!(len > 10_000, "{f}.png missing or tiny ({len} bytes)");
     }
 }
+
+/// `tracks.kml` is KML 2.2 with Google's `gx` extension, valid against
+/// both schemas (OGC's `ogckml22.xsd` and Google's `kml22gx.xsd`, as
+/// `scripts/provision-test-tools.sh` fetches them, checked with xmllint),
+/// and time-stamped: a `when` for every track point, in order, so a
+/// viewer's time slider plays the flight. A broken copy must fail the
+/// check. Without the schemas the check skips with a message, except
+/// under CI.
+#[test]
+fn the_map_is_valid_kml_with_timed_tracks() {
+    let dir = TempDir::new("kml");
+    let s = script("paper_flight_test.toml");
+    let d = dir.path().to_str().unwrap();
+    let o = run(&[
+        "fly",
+        s.to_str().unwrap(),
+        "--out",
+        d,
+        "--plant",
+        "kinematic",
+        "--duration",
+        "100",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let kml_path = dir.path().join("tracks.kml");
+    let kml = std::fs::read_to_string(&kml_path).unwrap();
+    let uav = gtt_analysis::kml::track_points(&kml, "UAV");
+    assert_eq!(
+        uav.len(),
+        1001,
+        "100 s at 10 Hz: under the map's 5000 points, all kept"
+    );
+    let whens: Vec<&str> = kml
+        .split("<Placemark><name>UAV</name>")
+        .nth(1)
+        .unwrap()
+        .split("</Placemark>")
+        .next()
+        .unwrap()
+        .split("<when>")
+        .skip(1)
+        .map(|w| w.split("</when>").next().unwrap())
+        .collect();
+    assert_eq!(whens.len(), uav.len());
+    assert_eq!(whens[0], "2000-01-01T00:00:00.000Z");
+    assert_eq!(whens[1000], "2000-01-01T00:01:40.000Z");
+    assert!(
+        whens.windows(2).all(|w| w[0] < w[1]),
+        "time stamps in order"
+    );
+    // The paper flight flies 200 m above its ground (elevation 0 here).
+    assert!(
+        uav.iter().all(|p| (p[2] - 200.0).abs() < 1.0),
+        "{:?}",
+        uav[0]
+    );
+    for name in [
+        "lost-comm loiter point",
+        "ground station (origin)",
+        "Target",
+    ] {
+        assert!(kml.contains(&format!("<name>{name}</name>")), "{name}");
+    }
+    let xsd = crate::support::repo().join("target/test-tools/schemas/kml/schemas/kml22gx.xsd");
+    let have_xmllint = std::process::Command::new("xmllint")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !xsd.is_file() || !have_xmllint {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must run scripts/provision-test-tools.sh first"
+        );
+        eprintln!("skipped the KML schema check: run scripts/provision-test-tools.sh");
+        return;
+    }
+    let check = |file: &std::path::Path| {
+        std::process::Command::new("xmllint")
+            .args(["--noout", "--schema"])
+            .arg(&xsd)
+            .arg(file)
+            .output()
+            .unwrap()
+    };
+    let o = check(&kml_path);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let broken = dir.path().join("broken.kml");
+    std::fs::write(
+        &broken,
+        kml.replacen(
+            "<altitudeMode>absolute</altitudeMode>",
+            "<altitudeMode>aloft</altitudeMode>",
+            1,
+        ),
+    )
+    .unwrap();
+    assert!(!check(&broken).status.success(), "a broken copy passed");
+}

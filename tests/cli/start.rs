@@ -66,16 +66,11 @@ fn every_plant_starts_where_and_as_the_script_says() {
                 );
             }
             let kml = gtt_analysis::kml::to_string(&log.0, &report.summary.frame, "x");
-            let first = kml
-                .split("<coordinates>")
-                .nth(1)
-                .and_then(|c| c.split_whitespace().next())
-                .unwrap();
-            let v: Vec<f64> = first.split(',').map(|x| x.parse().unwrap()).collect();
+            let v = gtt_analysis::kml::track_points(&kml, "UAV")[0];
             let r0 = &log.0[0];
             assert!(
                 (v[0] - r0.uav_lon_deg).abs() < 2e-7 && (v[1] - r0.uav_lat_deg).abs() < 2e-7,
-                "{name}: the map starts at {first}, the FDM at {}, {}",
+                "{name}: the map starts at {v:?}, the FDM at {}, {}",
                 r0.uav_lon_deg,
                 r0.uav_lat_deg
             );

@@ -315,6 +315,7 @@ mod tests {
             bank_limit_deg: 30.0,
             model: "x".into(),
             surfaces,
+            lost_comm: [0.0; 3],
         };
         let l = limits_of(&frame);
         // Copied, not computed: exact.

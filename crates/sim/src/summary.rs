@@ -116,6 +116,10 @@ pub struct Frame {
     pub model: String,
     /// Aileron, elevator and rudder limits, by name.
     pub surfaces: BTreeMap<String, SurfaceLimits>,
+    /// Where the autopilot loiters when the link is lost: north and east
+    /// of the origin (the ground station), m, and the loiter radius, m.
+    #[serde(default)]
+    pub lost_comm: [f64; 3],
 }
 
 /// The whole summary (`summary.json`).
@@ -286,6 +290,7 @@ impl Summary {
                 bank_limit_deg: 0.0,
                 model: String::new(),
                 surfaces: [(EXAMPLE_SURFACE.to_owned(), surface)].into(),
+                lost_comm: [0.0; 3],
             },
         }
     }

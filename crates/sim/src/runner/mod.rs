@@ -425,6 +425,11 @@ fn frame(s: &Scenario) -> Frame {
                 )
             })
             .collect(),
+        lost_comm: [
+            s.link.lost_comm.north_m,
+            s.link.lost_comm.east_m,
+            s.link.lost_comm.radius_m,
+        ],
     }
 }
 
