@@ -225,7 +225,10 @@ mod tests {
         assert!(k.contains("<name>a&lt;b</name>"));
         let uav = track_points(&k, "UAV");
         assert_eq!(uav.len(), 2, "{k}");
-        assert_eq!(uav[0].map(f64::to_bits), [7.0, 45.0, 300.0].map(f64::to_bits));
+        assert_eq!(
+            uav[0].map(f64::to_bits),
+            [7.0, 45.0, 300.0].map(f64::to_bits)
+        );
         // 1852 m north is one minute of latitude (to 0.2 %).
         assert!(
             (uav[1][1] - 45.0 - 1.0 / 60.0).abs() < 0.002 / 60.0,
