@@ -123,8 +123,10 @@ enum Command {
         #[arg(long, value_name = "FILE")]
         tolerance: Option<PathBuf>,
     },
-    /// Write a run's golden profile (a 1 Hz CSV of surfaces, bank and
-    /// throttle): the only command that writes golden files.
+    /// Write a run's golden profile (its full-rate surface, bank and
+    /// throttle figures, whole run and per leg, in surfaces.json, and a
+    /// 1 Hz profile.csv for the eye): the only command that writes golden
+    /// files.
     Golden {
         /// A run folder.
         run_dir: PathBuf,
