@@ -400,3 +400,101 @@ fn a_mistuned_autopilot_fails_the_surface_bounds_not_the_tracking_ones() {
     let junit = std::fs::read_to_string(out.join("junit.xml")).unwrap();
     assert!(junit.contains("type=\"physical\""), "{junit}");
 }
+
+/// Issue 16: `--history FILE.sqlite` appends each run's checks and key
+/// metrics to a SQLite database (read back here with Python's own sqlite3,
+/// not gtt's code), and the report judges each metric against its trailing
+/// median. A deterministic suite is steady; a metric that crept up by 2 %
+/// a night for the last two nights (older nights written into the database
+/// beforehand) is flagged as drift while every bound still passes.
+#[test]
+fn the_history_flags_a_creeping_metric_before_any_bound_fails() {
+    let dir = TempDir::new("history");
+    let suite = dir.path().join("suite.toml");
+    std::fs::write(
+        &suite,
+        format!(
+            "[[case]]\nname = \"still\"\nscript = \"{}\"\nplant = \"kinematic\"\nduration_s = 300\n\
+             [case.regression]\n\"after_convergence.y1_rms_m\" = [0, 20]\n",
+            script("still_target.toml").display()
+        ),
+    )
+    .unwrap();
+    let db = dir.path().join("history.sqlite");
+    let fly = |out: &str| {
+        let o = run(&[
+            "fidelity",
+            "--suite",
+            suite.to_str().unwrap(),
+            "--out",
+            dir.path().join(out).to_str().unwrap(),
+            "--history",
+            db.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        (
+            std::fs::read_to_string(dir.path().join(out).join("report.md")).unwrap(),
+            stderr(&o),
+        )
+    };
+    for _ in 0..4 {
+        fly("steady");
+    }
+    let python = |code: &str| {
+        let o = std::process::Command::new("python3")
+            .args(["-c", code])
+            .arg(&db)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        stdout(&o)
+    };
+    let counts = python(
+        "import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); \
+         print(c.execute('select count(*) from runs').fetchone()[0], \
+               c.execute(\"select count(*) from checks where kind='regression' and passed=1\").fetchone()[0], \
+               c.execute(\"select count(distinct metric) from metrics where case_name='still'\").fetchone()[0])",
+    );
+    assert_eq!(
+        counts.trim(),
+        "4 4 5",
+        "runs, passed regression checks, metrics"
+    );
+    let (md, _) = fly("steady");
+    assert!(
+        md.contains("## History") && md.contains("0 metric(s) drifting"),
+        "{md}"
+    );
+    assert!(dir.path().join("steady/history_still.png").is_file());
+    // A creeping history: six steady nights at v/1.04, then v/1.02; the
+    // next run flies v, so its last two nights are +2 % and +4 %.
+    let v: f64 = python(
+        "import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); \
+         print(c.execute(\"select value from metrics where metric='after_convergence.y1_rms_m' order by run_id desc limit 1\").fetchone()[0])",
+    )
+    .trim()
+    .parse()
+    .unwrap();
+    std::fs::remove_file(&db).unwrap();
+    fly("seed"); // creates the schema
+    python(&format!(
+        "import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); c.execute('delete from metrics'); \
+         c.execute('delete from checks'); c.execute('delete from runs'); \
+         vals=[{v}/1.04]*6+[{v}/1.02]; \
+         [c.execute(\"insert into runs values (?, '2026-12-01T00:00:00Z', 'suite', 'x')\", (i+1,)) for i in range(7)]; \
+         [c.execute(\"insert into metrics values (?, 'still', 'after_convergence.y1_rms_m', ?)\", (i+1, x)) for i, x in enumerate(vals)]; \
+         c.commit()"
+    ));
+    let (md, err) = fly("creep");
+    assert!(
+        md.contains("| after_convergence.y1_rms_m |") && md.contains("**DRIFT**"),
+        "{md}"
+    );
+    assert!(md.contains("1 metric(s) drifting"), "{md}");
+    assert!(
+        err.contains("drift still / after_convergence.y1_rms_m"),
+        "{err}"
+    );
+    // Every bound still passes: drift is news, not a failure.
+    assert!(md.contains("0 failed"), "{md}");
+}

@@ -428,6 +428,8 @@ pub struct FidelityArgs {
     pub suite: PathBuf,
     pub out: PathBuf,
     pub jobs: usize,
+    pub history: Option<PathBuf>,
+    pub nights: usize,
 }
 
 pub fn run(a: FidelityArgs) -> u8 {
@@ -485,7 +487,21 @@ fn fidelity(a: FidelityArgs) -> Result<u8> {
         .suite
         .file_stem()
         .map_or_else(|| "suite".into(), |n| n.to_string_lossy().into_owned());
-    write_reports(&a.out, &suite_name, &suite, &checks, started)?;
+    let history = match &a.history {
+        Some(db) => record_history(
+            db,
+            a.nights,
+            &a.out,
+            &suite_name,
+            &suite,
+            &jobs,
+            &results,
+            &checks,
+            started,
+        )?,
+        None => String::new(),
+    };
+    write_reports(&a.out, &suite_name, &suite, &checks, started, &history)?;
     for c in &checks {
         eprintln!(
             "{} {} / {}: {}",
@@ -509,12 +525,132 @@ fn fidelity(a: FidelityArgs) -> Result<u8> {
     Ok(if failed == 0 { exit::OK } else { exit::FAILED })
 }
 
+/// The kind a stored check has: its bound's kind, or what it checks.
+fn check_kind(c: &Check) -> &'static str {
+    let name = c.name.as_str();
+    BOUND_KINDS
+        .into_iter()
+        .find(|k| name.starts_with(&format!("{k}: ")))
+        .unwrap_or(if name.starts_with("golden") {
+            "golden"
+        } else if name == "flight" {
+            "flight"
+        } else {
+            "agreement"
+        })
+}
+
+/// Appends this run to the history `db` and returns the report's history
+/// section: each case's metrics against their trailing median and band
+/// over the last `nights` runs, drifts flagged, with a trend figure per
+/// case (`history_CASE.png` and `.svg`).
+#[allow(clippy::too_many_arguments)]
+fn record_history(
+    db: &Path,
+    nights: usize,
+    out: &Path,
+    suite_name: &str,
+    suite: &Suite,
+    jobs: &[Job],
+    results: &[Outcome],
+    checks: &[Check],
+    started: SystemTime,
+) -> Result<String> {
+    use crate::history::{CheckRow, History, METRICS, case_metrics, trend};
+    let mut h = History::open(db)?;
+    let rows: Vec<CheckRow<'_>> = checks
+        .iter()
+        .map(|c| CheckRow {
+            case: &c.case,
+            name: &c.name,
+            kind: check_kind(c),
+            passed: c.failure.is_none(),
+        })
+        .collect();
+    let metrics: Vec<(String, Vec<(&'static str, f64)>)> = suite
+        .case
+        .iter()
+        .zip(jobs.iter().zip(results))
+        .filter_map(|(c, (job, r))| {
+            let s = Summary::read(&job.out.join("summary.json")).ok()?;
+            Some((c.name.clone(), case_metrics(&s, r.wall.as_secs_f64())))
+        })
+        .collect();
+    let stamp = DateTime::<Utc>::from(started).to_rfc3339();
+    let id = h.append(&stamp, suite_name, &rows, &metrics)?;
+    let mut md = format!(
+        "\n## History\n\nRun {id} appended to `{}`. Each metric against the trailing median of \
+         its previous {nights} runs; its band is the larger of 3 scaled MADs and 1 % of the median; \
+         **DRIFT** is two runs in a row outside the band on the same side, even while every bound \
+         passes.\n",
+        db.display()
+    );
+    let mut drifts = 0;
+    for (case, _) in &metrics {
+        let _ = writeln!(
+            md,
+            "\n### {case}\n\n| metric | this run | median | band | verdict |\n|---|---|---|---|---|"
+        );
+        let mut panels = Vec::new();
+        for m in METRICS {
+            let series = h.series(case, m, nights + 2)?;
+            let t = trend(&series, nights);
+            let Some(&crate::history::Night { value: v, band, .. }) = t.nights.last() else {
+                continue;
+            };
+            let (median, range, verdict) = match band {
+                None => ("–".into(), "–".into(), "too few runs"),
+                Some((med, lo, hi)) => (
+                    format!("{med:.4}"),
+                    format!("{lo:.4} – {hi:.4}"),
+                    if t.drifting {
+                        drifts += 1;
+                        eprintln!("  drift {case} / {m}: {v:.4}, band {lo:.4} – {hi:.4}");
+                        "**DRIFT**"
+                    } else if !(lo..=hi).contains(&v) {
+                        "outside once"
+                    } else {
+                        "ok"
+                    },
+                ),
+            };
+            let _ = writeln!(md, "| {m} | {v:.4} | {median} | {range} | {verdict} |");
+            let pts = |f: fn(&crate::history::Night) -> Option<f64>| {
+                t.nights
+                    .iter()
+                    .filter_map(|n| f(n).map(|y| (n.run as f64, y)))
+                    .collect::<Vec<_>>()
+            };
+            panels.push((
+                m.to_owned(),
+                vec![
+                    ("value".to_owned(), pts(|n| Some(n.value))),
+                    ("trailing median".to_owned(), pts(|n| n.band.map(|b| b.0))),
+                    ("band, low".to_owned(), pts(|n| n.band.map(|b| b.1))),
+                    ("band, high".to_owned(), pts(|n| n.band.map(|b| b.2))),
+                ],
+            ));
+        }
+        let stem = out.join(format!("history_{case}"));
+        match gtt_analysis::plots::write_xy(&stem, &format!("{case}: the last runs"), "run", panels)
+        {
+            Ok(_) => {
+                let _ = writeln!(md, "\n![history of {case}](history_{case}.png)");
+            }
+            Err(e) => eprintln!("warning: history figure of {case} not drawn: {e}"),
+        }
+    }
+    let _ = writeln!(md, "\n{drifts} metric(s) drifting.");
+    Ok(md)
+}
+
 fn write_reports(
     out: &Path,
     suite_name: &str,
     suite: &Suite,
     checks: &[Check],
     started: SystemTime,
+    history: &str,
 ) -> Result<()> {
     let failed = checks.iter().filter(|c| c.failure.is_some()).count();
     let mut md = format!(
@@ -573,7 +709,8 @@ fn write_reports(
             }
         }
     }
-    std::fs::write(out.join("report.md"), md)?;
+    md.push_str(history);
+    gtt_sim::files::write_atomic(&out.join("report.md"), md.as_bytes())?;
     let junit = junit(suite_name, checks, started)?;
     gtt_sim::files::write_atomic(&out.join("junit.xml"), junit.as_bytes())?;
     Ok(())

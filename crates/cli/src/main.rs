@@ -22,6 +22,7 @@ mod compare_cmd;
 mod env_cmd;
 mod fidelity;
 mod fly;
+mod history;
 mod jobs;
 mod law_cmd;
 mod plants;
@@ -148,6 +149,13 @@ enum Command {
         /// GIL).
         #[arg(long, value_name = "J", default_value_t = 2)]
         jobs: usize,
+        /// Append this run's checks and metrics to a SQLite history and
+        /// report each metric's trend, flagging drift.
+        #[arg(long, value_name = "FILE.sqlite")]
+        history: Option<PathBuf>,
+        /// Runs of the history a metric's band is drawn from.
+        #[arg(long, value_name = "N", default_value_t = history::DEFAULT_NIGHTS)]
+        nights: usize,
     },
     /// Sweep scenario fields over a grid or a Latin hypercube, in parallel
     /// processes and shards; `gtt sweep merge DIR…` joins the shards.
@@ -250,9 +258,19 @@ fn main() -> ExitCode {
         Command::Aircraft(AircraftCommand::Check { model, out }) => {
             aircraft_cmd::check(&model, out.as_deref())
         }
-        Command::Fidelity { suite, out, jobs } => {
-            fidelity::run(fidelity::FidelityArgs { suite, out, jobs })
-        }
+        Command::Fidelity {
+            suite,
+            out,
+            jobs,
+            history,
+            nights,
+        } => fidelity::run(fidelity::FidelityArgs {
+            suite,
+            out,
+            jobs,
+            history,
+            nights,
+        }),
         Command::Sweep {
             merge: Some(SweepCommand::Merge { dirs }),
             ..
