@@ -20,6 +20,7 @@ mod paper_flight;
 mod plot;
 mod recorder;
 mod replay;
+mod report;
 mod runner;
 mod scripts;
 mod sixdof;

@@ -711,6 +711,24 @@ fn write_reports(
     }
     md.push_str(history);
     gtt_sim::files::write_atomic(&out.join("report.md"), md.as_bytes())?;
+    let lines: Vec<crate::html::CheckLine<'_>> = checks
+        .iter()
+        .map(|c| crate::html::CheckLine {
+            case: &c.case,
+            name: &c.name,
+            passed: c.failure.is_none(),
+            detail: c.failure.as_ref().map_or(&c.detail, |f| &f.message),
+        })
+        .collect();
+    let dirs: Vec<(String, bool)> = std::fs::read_dir(out)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter(|e| e.path().join("report.html").is_file())
+        .map(|e| (e.file_name().to_string_lossy().into_owned(), true))
+        .collect();
+    let html = crate::html::suite_report(suite_name, &lines, &dirs);
+    gtt_sim::files::write_atomic(&out.join("report.html"), html.as_bytes())?;
     let junit = junit(suite_name, checks, started)?;
     gtt_sim::files::write_atomic(&out.join("junit.xml"), junit.as_bytes())?;
     Ok(())
@@ -817,7 +835,7 @@ fn seconds(d: Duration) -> String {
 }
 
 /// This machine's name, for JUnit's `hostname`.
-fn hostname() -> String {
+pub(crate) fn hostname() -> String {
     std::fs::read_to_string("/proc/sys/kernel/hostname")
         .ok()
         .or_else(|| std::env::var("HOSTNAME").ok())

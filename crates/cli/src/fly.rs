@@ -37,7 +37,9 @@ pub struct FlyArgs {
 }
 
 /// Files `fly` writes; `--force` replaces exactly these.
-const OUTPUTS: [&str; 17] = [
+const OUTPUTS: [&str; 19] = [
+    "report.html",
+    "script-as-flown.toml",
     "log.csv",
     "summary.json",
     "commands.csv",
@@ -167,6 +169,13 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
     let stops = Stops::install();
     // Held until the figures are drawn: no other run writes here meanwhile.
     let dir = RunDir::open(&out, args.force, &OUTPUTS).map_err(bad)?;
+    // The script as flown, for the report and for whoever reads the run
+    // later (a copy: the script itself may change).
+    let script_copy = dir.join("script-as-flown.toml");
+    std::fs::read(&args.script)
+        .map_err(|e| anyhow!("reading {}: {e}", args.script.display()))
+        .and_then(|b| Ok(write_atomic(&script_copy, &b)?))
+        .map_err(failed)?;
     let mut plant = start(&args, &s, entry)?;
 
     let mut log_file = RowFile::create(&dir.join("log.csv")).map_err(failed)?;
@@ -260,6 +269,7 @@ fn conclude(
 ) -> Result<u8, Fail> {
     match stop {
         Stop::Completed if !args.figures => {
+            crate::plot_cmd::write_report(dir.path()).map_err(failed)?;
             outln!(
                 "wrote {} ({} rows) and {} (no figures: draw them with `gtt plot {}`)",
                 w.log.display(),

@@ -23,6 +23,7 @@ mod env_cmd;
 mod fidelity;
 mod fly;
 mod history;
+mod html;
 mod jobs;
 mod law_cmd;
 mod plants;

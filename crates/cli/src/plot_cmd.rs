@@ -19,7 +19,18 @@ pub fn draw(dir: &Path) -> Result<Vec<PathBuf>> {
     gtt_analysis::kml::write(&log, &summary, &kml)
         .with_context(|| format!("writing {}", kml.display()))?;
     files.push(kml);
+    files.push(write_report(dir)?);
     Ok(files)
+}
+
+/// Writes the run's self-contained `report.html` (its figures inline, if
+/// drawn); returns its path.
+pub fn write_report(dir: &Path) -> Result<PathBuf> {
+    let summary = Summary::read(&dir.join("summary.json"))?;
+    let path = dir.join("report.html");
+    let html = crate::html::run_report(dir, &summary);
+    gtt_sim::files::write_atomic(&path, html.as_bytes())?;
+    Ok(path)
 }
 
 pub fn run(dir: &Path) -> u8 {

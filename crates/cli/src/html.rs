@@ -1,0 +1,281 @@
+//! Self-contained HTML reports (`report.html`) of a run and of a fidelity
+//! suite: figures inline as SVG, tables, the script, and where the result
+//! came from (gtt version and git commit, jsbsim version, host, date). They
+//! load nothing from the network: every style and figure is in the file.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use gtt_sim::summary::{ErrorStats, Summary};
+use gtt_sim::surfaces::{Channel, ChannelSet};
+
+/// Text for HTML.
+pub fn esc(t: &str) -> String {
+    t.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Where a result came from: gtt's version and commit, jsbsim's version,
+/// the host and the date (UTC).
+pub fn provenance() -> Vec<(&'static str, String)> {
+    let commit = std::process::Command::new("git")
+        .arg("-C")
+        .arg(gtt_sim::paths::project_dir())
+        .args(["rev-parse", "--short=12", "HEAD"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
+        .filter(|c| !c.is_empty())
+        .unwrap_or_else(|| "unknown (not a git checkout)".into());
+    vec![
+        (
+            "gtt",
+            format!("{} (commit {commit})", env!("CARGO_PKG_VERSION")),
+        ),
+        ("jsbsim", gtt_jsbsim::env::JSBSIM_VERSION.to_owned()),
+        ("host", crate::fidelity::hostname()),
+        (
+            "date",
+            chrono::DateTime::<chrono::Utc>::from(std::time::SystemTime::now())
+                .format("%Y-%m-%d %H:%M:%S UTC")
+                .to_string(),
+        ),
+    ]
+}
+
+const STYLE: &str = "body{font-family:sans-serif;margin:2em;max-width:1300px;color:#222}\
+table{border-collapse:collapse;margin:0.5em 0 1.5em}\
+td,th{border:1px solid #bbb;padding:0.25em 0.6em;text-align:right}\
+th{background:#eef}td:first-child,th:first-child{text-align:left}\
+.fail{color:#b00;font-weight:bold}.pass{color:#070}\
+pre{background:#f6f6f6;padding:1em;overflow:auto}\
+figure{margin:1em 0}figure svg{max-width:100%;height:auto}";
+
+/// A page with `title` and `body`.
+fn page(title: &str, body: &str) -> String {
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+         <title>{t}</title><style>{STYLE}</style></head><body>\n<h1>{t}</h1>\n{body}</body></html>\n",
+        t = esc(title)
+    )
+}
+
+fn provenance_table() -> String {
+    let mut s = String::from("<table>");
+    for (k, v) in provenance() {
+        let _ = write!(s, "<tr><th>{k}</th><td>{}</td></tr>", esc(&v));
+    }
+    s.push_str("</table>\n");
+    s
+}
+
+fn stats_row(name: &str, s: Option<&ErrorStats>) -> String {
+    match s {
+        None => format!("<tr><td>{}</td><td colspan=\"6\">none</td></tr>", esc(name)),
+        Some(s) => format!(
+            "<tr><td>{}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.1}</td></tr>",
+            esc(name),
+            s.y1_rms_m,
+            s.y1_p95_m,
+            s.y1_max_m,
+            s.psi_tilde_rms_rad.to_degrees(),
+            s.psi_tilde_max_rad.to_degrees(),
+            100.0 * s.bank_saturation_fraction
+        ),
+    }
+}
+
+fn surfaces_table(set: &ChannelSet) -> String {
+    let mut s = String::from(
+        "<table><tr><th>channel</th><th>max |d|</th><th>p95 |d|</th><th>RMS</th>\
+         <th>rate RMS (/s)</th><th>TV per min</th><th>beyond linear (%)</th><th>at limit (s)</th></tr>",
+    );
+    for ch in Channel::ALL {
+        let Some(f) = set.get(ch) else { continue };
+        let opt = |v: Option<f64>, k: f64| v.map_or("–".into(), |x| format!("{:.2}", k * x));
+        let _ = write!(
+            s,
+            "<tr><td>{} ({})</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.1}</td><td>{}</td><td>{}</td></tr>",
+            ch.name(),
+            if ch.unit().is_empty() {
+                "0–1"
+            } else {
+                ch.unit()
+            },
+            f.max_abs,
+            f.p95_abs,
+            f.rms,
+            f.rate_rms,
+            f.tv_per_min,
+            opt(f.beyond_linear_fraction, 100.0),
+            opt(f.at_limit_s, 1.0)
+        );
+    }
+    s.push_str("</table>\n");
+    s
+}
+
+/// An SVG file's markup for inlining (its XML declaration dropped).
+fn inline_svg(path: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let start = text.find("<svg")?;
+    Some(text[start..].to_owned())
+}
+
+/// The report of the run in `dir`, with `summary`.
+pub fn run_report(dir: &Path, summary: &Summary) -> String {
+    let mut b = provenance_table();
+    let _ = writeln!(
+        b,
+        "<p>Scenario <b>{}</b> on the <b>{}</b> plant, seed {}: {:.1} s of {:.1} s simulated{}; \
+         {}.</p>",
+        esc(&summary.scenario),
+        esc(&summary.plant),
+        summary.seed,
+        summary.simulated_s,
+        summary.duration_s,
+        summary
+            .stop_reason
+            .as_deref()
+            .map_or(String::new(), |r| format!(" ({})", esc(r))),
+        match summary.convergence.time_s {
+            Some(t) => format!("converged at {t:.1} s"),
+            None => "never converged".into(),
+        }
+    );
+    b.push_str(
+        "<h2>Tracking</h2><table><tr><th>span</th><th>y1 RMS (m)</th><th>y1 p95 (m)</th>\
+         <th>y1 max (m)</th><th>psi~ RMS (deg)</th><th>psi~ max (deg)</th><th>bank saturated (%)</th></tr>",
+    );
+    b.push_str(&stats_row(
+        "after convergence",
+        summary.after_convergence.as_ref(),
+    ));
+    b.push_str(&stats_row("whole run", summary.whole_run.as_ref()));
+    for l in &summary.legs {
+        b.push_str(&stats_row(
+            &format!(
+                "leg {} ({:.0}–{:.0} s), after convergence",
+                l.leg, l.start_s, l.end_s
+            ),
+            l.after_convergence.as_ref(),
+        ));
+    }
+    b.push_str("</table>\n<h2>Surfaces (every plant step)</h2>");
+    b.push_str(&surfaces_table(&summary.surfaces.whole_run));
+    let mut figs: Vec<_> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| {
+            p.extension().is_some_and(|x| x == "svg")
+                && p.file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with("fig"))
+        })
+        .collect();
+    figs.sort();
+    b.push_str("<h2>Figures</h2>\n");
+    if figs.is_empty() {
+        b.push_str("<p>No figures were drawn (draw them with <code>gtt plot</code>).</p>\n");
+    }
+    for f in figs {
+        if let Some(svg) = inline_svg(&f) {
+            let name = f
+                .file_stem()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let _ = writeln!(
+                b,
+                "<figure>{svg}<figcaption>{}</figcaption></figure>",
+                esc(&name)
+            );
+        }
+    }
+    match std::fs::read_to_string(dir.join("script-as-flown.toml")) {
+        Ok(script) => {
+            let _ = writeln!(b, "<h2>The script</h2><pre>{}</pre>", esc(&script));
+        }
+        Err(_) => b.push_str("<h2>The script</h2><p>Not kept with this run.</p>\n"),
+    }
+    page(&format!("gtt run: {}", summary.scenario), &b)
+}
+
+/// One check of a suite, for its report.
+pub struct CheckLine<'a> {
+    /// The case (its run folder's name).
+    pub case: &'a str,
+    /// The check.
+    pub name: &'a str,
+    /// Passed.
+    pub passed: bool,
+    /// The bound and the measured value, or the failure's message.
+    pub detail: &'a str,
+}
+
+/// The report of a fidelity suite: every check with its verdict, bound and
+/// measured value, each case linked to its run's own report.
+pub fn suite_report(suite: &str, checks: &[CheckLine<'_>], dirs: &[(String, bool)]) -> String {
+    let failed = checks.iter().filter(|c| !c.passed).count();
+    let mut b = provenance_table();
+    let _ = writeln!(
+        b,
+        "<p>{} checks, <span class=\"{}\">{failed} failed</span>.</p>",
+        checks.len(),
+        if failed == 0 { "pass" } else { "fail" }
+    );
+    let mut cases: Vec<&str> = Vec::new();
+    for c in checks {
+        if !cases.contains(&c.case) {
+            cases.push(c.case);
+        }
+    }
+    for case in cases {
+        let _ = write!(b, "<h2>{}</h2>", esc(case));
+        if let Some((dir, _)) = dirs
+            .iter()
+            .find(|(d, has)| *has && (d == case || d.starts_with(&format!("{case}-"))))
+        {
+            let _ = write!(
+                b,
+                "<p><a href=\"{0}/report.html\">the run's report ({0})</a></p>",
+                esc(dir)
+            );
+        }
+        b.push_str(
+            "<table><tr><th>check</th><th>verdict</th><th>bound and measured, or why</th></tr>",
+        );
+        for c in checks.iter().filter(|c| c.case == case) {
+            let _ = write!(
+                b,
+                "<tr><td>{}</td><td class=\"{}\">{}</td><td>{}</td></tr>",
+                esc(c.name),
+                if c.passed { "pass" } else { "fail" },
+                if c.passed { "pass" } else { "FAIL" },
+                esc(c.detail).replace('\n', "<br>")
+            );
+        }
+        b.push_str("</table>\n");
+    }
+    page(&format!("gtt fidelity: {suite}"), &b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_is_escaped_and_the_page_is_whole() {
+        assert_eq!(esc("a<b & \"c\">"), "a&lt;b &amp; &quot;c&quot;&gt;");
+        let p = page("x<y", "<p>b</p>");
+        assert!(p.starts_with("<!DOCTYPE html>") && p.trim_end().ends_with("</html>"));
+        assert!(p.contains("<title>x&lt;y</title>"));
+        assert!(
+            !p.contains("http://") && !p.contains("https://"),
+            "no network"
+        );
+    }
+}
