@@ -499,7 +499,7 @@ fn fidelity(a: FidelityArgs) -> Result<u8> {
             &checks,
             started,
         )?,
-        None => String::new(),
+        None => HistoryReport::default(),
     };
     write_reports(&a.out, &suite_name, &suite, &checks, started, &history)?;
     for c in &checks {
@@ -540,6 +540,13 @@ fn check_kind(c: &Check) -> &'static str {
         })
 }
 
+/// The history section of a suite's reports, in both formats.
+#[derive(Default)]
+struct HistoryReport {
+    md: String,
+    html: String,
+}
+
 /// Appends this run to the history `db` and returns the report's history
 /// section: each case's metrics against their trailing median and band
 /// over the last `nights` runs, drifts flagged, with a trend figure per
@@ -555,7 +562,7 @@ fn record_history(
     results: &[Outcome],
     checks: &[Check],
     started: SystemTime,
-) -> Result<String> {
+) -> Result<HistoryReport> {
     use crate::history::{CheckRow, History, METRICS, case_metrics, trend};
     let mut h = History::open(db)?;
     let rows: Vec<CheckRow<'_>> = checks
@@ -585,11 +592,25 @@ fn record_history(
          passes.\n",
         db.display()
     );
+    let esc = crate::html::esc;
+    let mut html = format!(
+        "<h2>History</h2><p>Run {id} appended to <code>{}</code>. Each metric against the \
+         trailing median of its previous {nights} runs; its band is the larger of 3 scaled MADs \
+         and 1 % of the median; <b>DRIFT</b> is two runs in a row outside the band on the same \
+         side, even while every bound passes.</p>\n",
+        esc(&db.display().to_string())
+    );
     let mut drifts = 0;
     for (case, _) in &metrics {
         let _ = writeln!(
             md,
             "\n### {case}\n\n| metric | this run | median | band | verdict |\n|---|---|---|---|---|"
+        );
+        let _ = write!(
+            html,
+            "<h3>{}</h3><table><tr><th>metric</th><th>this run</th><th>median</th><th>band</th>\
+             <th>verdict</th></tr>",
+            esc(case)
         );
         let mut panels = Vec::new();
         for m in METRICS {
@@ -615,6 +636,16 @@ fn record_history(
                 ),
             };
             let _ = writeln!(md, "| {m} | {v:.4} | {median} | {range} | {verdict} |");
+            let _ = write!(
+                html,
+                "<tr><td>{m}</td><td>{v:.4}</td><td>{median}</td><td>{range}</td><td class=\"{}\">{}</td></tr>",
+                if verdict.contains("DRIFT") {
+                    "fail"
+                } else {
+                    "pass"
+                },
+                verdict.replace("**", "")
+            );
             let pts = |f: fn(&crate::history::Night) -> Option<f64>| {
                 t.nights
                     .iter()
@@ -631,17 +662,24 @@ fn record_history(
                 ],
             ));
         }
+        html.push_str("</table>\n");
         let stem = out.join(format!("history_{case}"));
         match gtt_analysis::plots::write_xy(&stem, &format!("{case}: the last runs"), "run", panels)
         {
             Ok(_) => {
                 let _ = writeln!(md, "\n![history of {case}](history_{case}.png)");
+                if let Ok(svg) = std::fs::read_to_string(stem.with_extension("svg"))
+                    && let Some(at) = svg.find("<svg")
+                {
+                    let _ = writeln!(html, "<figure>{}</figure>", &svg[at..]);
+                }
             }
             Err(e) => eprintln!("warning: history figure of {case} not drawn: {e}"),
         }
     }
     let _ = writeln!(md, "\n{drifts} metric(s) drifting.");
-    Ok(md)
+    let _ = writeln!(html, "<p>{drifts} metric(s) drifting.</p>");
+    Ok(HistoryReport { md, html })
 }
 
 fn write_reports(
@@ -650,7 +688,7 @@ fn write_reports(
     suite: &Suite,
     checks: &[Check],
     started: SystemTime,
-    history: &str,
+    history: &HistoryReport,
 ) -> Result<()> {
     let failed = checks.iter().filter(|c| c.failure.is_some()).count();
     let mut md = format!(
@@ -709,7 +747,7 @@ fn write_reports(
             }
         }
     }
-    md.push_str(history);
+    md.push_str(&history.md);
     gtt_sim::files::write_atomic(&out.join("report.md"), md.as_bytes())?;
     let lines: Vec<crate::html::CheckLine<'_>> = checks
         .iter()
@@ -727,7 +765,7 @@ fn write_reports(
         .filter(|e| e.path().join("report.html").is_file())
         .map(|e| (e.file_name().to_string_lossy().into_owned(), true))
         .collect();
-    let html = crate::html::suite_report(suite_name, &lines, &dirs);
+    let html = crate::html::suite_report(suite_name, &lines, &dirs, &history.html);
     gtt_sim::files::write_atomic(&out.join("report.html"), html.as_bytes())?;
     let junit = junit(suite_name, checks, started)?;
     gtt_sim::files::write_atomic(&out.join("junit.xml"), junit.as_bytes())?;

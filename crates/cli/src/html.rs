@@ -218,7 +218,13 @@ pub struct CheckLine<'a> {
 
 /// The report of a fidelity suite: every check with its verdict, bound and
 /// measured value, each case linked to its run's own report.
-pub fn suite_report(suite: &str, checks: &[CheckLine<'_>], dirs: &[(String, bool)]) -> String {
+/// `extra` is appended as it is (the history section, already HTML).
+pub fn suite_report(
+    suite: &str,
+    checks: &[CheckLine<'_>],
+    dirs: &[(String, bool)],
+    extra: &str,
+) -> String {
     let failed = checks.iter().filter(|c| !c.passed).count();
     let mut b = provenance_table();
     let _ = writeln!(
@@ -260,6 +266,7 @@ pub fn suite_report(suite: &str, checks: &[CheckLine<'_>], dirs: &[(String, bool
         }
         b.push_str("</table>\n");
     }
+    b.push_str(extra);
     page(&format!("gtt fidelity: {suite}"), &b)
 }
 
