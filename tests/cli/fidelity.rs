@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use crate::support::{TempDir, antex_with_gain, repo, run, script, stderr, stdout};
+use crate::support::{TempDir, antex_with_gain, one_case_suite, repo, run, script, stderr, stdout};
 
 /// Validates a junit.xml with xmllint against the public schemas that
 /// `scripts/provision-test-tools.sh` fetches (Ant/Jenkins `JUnit.xsd`,
@@ -410,16 +410,11 @@ fn a_mistuned_autopilot_fails_the_surface_bounds_not_the_tracking_ones() {
 #[test]
 fn the_history_flags_a_creeping_metric_before_any_bound_fails() {
     let dir = TempDir::new("history");
-    let suite = dir.path().join("suite.toml");
-    std::fs::write(
-        &suite,
-        format!(
-            "[[case]]\nname = \"still\"\nscript = \"{}\"\nplant = \"kinematic\"\nduration_s = 300\n\
-             [case.regression]\n\"after_convergence.y1_rms_m\" = [0, 20]\n",
-            script("still_target.toml").display()
-        ),
-    )
-    .unwrap();
+    let suite = one_case_suite(
+        dir.path(),
+        300.0,
+        "\"after_convergence.y1_rms_m\" = [0, 20]",
+    );
     let db = dir.path().join("history.sqlite");
     let fly = |out: &str| {
         let o = run(&[

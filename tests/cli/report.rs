@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::support::{TempDir, run, script, stderr};
+use crate::support::{TempDir, one_case_suite, run, stderr};
 
 fn chromium() -> Option<PathBuf> {
     for c in ["chromium", "chromium-browser", "google-chrome"] {
@@ -59,16 +59,11 @@ fn open(browser: &Path, page: &str, shot: &Path) -> (u64, Vec<String>) {
 fn run_and_suite_reports_render_in_a_browser() {
     let dir = TempDir::new("html");
     // A suite of one kinematic case: its run's report and the suite's.
-    let suite = dir.path().join("suite.toml");
-    std::fs::write(
-        &suite,
-        format!(
-            "[[case]]\nname = \"still\"\nscript = \"{}\"\nplant = \"kinematic\"\nduration_s = 240\n\
-             [case.regression]\n\"convergence.time_s\" = [0, 400]\n\"after_convergence.y1_rms_m\" = [0, 0.001]\n",
-            script("still_target.toml").display()
-        ),
-    )
-    .unwrap();
+    let suite = one_case_suite(
+        dir.path(),
+        240.0,
+        "\"convergence.time_s\" = [0, 400]\n\"after_convergence.y1_rms_m\" = [0, 0.001]",
+    );
     let out = dir.path().join("out");
     let o = run(&[
         "fidelity",

@@ -145,3 +145,20 @@ pub fn antex_with_gain(into: &Path, gain: &str, shipped: &str, value: &str) -> P
     std::fs::write(&system, xml.replace(&line(shipped), &line(value))).unwrap();
     model
 }
+
+/// A fidelity suite of one kinematic case `still` (scripts/still_target.toml
+/// flown `duration_s`) with the regression bounds `bounds` (TOML lines),
+/// written in `dir`; returns its path.
+pub fn one_case_suite(dir: &Path, duration_s: f64, bounds: &str) -> PathBuf {
+    let suite = dir.join("suite.toml");
+    std::fs::write(
+        &suite,
+        format!(
+            "[[case]]\nname = \"still\"\nscript = \"{}\"\nplant = \"kinematic\"\n\
+             duration_s = {duration_s}\n[case.regression]\n{bounds}\n",
+            script("still_target.toml").display()
+        ),
+    )
+    .unwrap();
+    suite
+}

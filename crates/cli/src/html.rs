@@ -75,16 +75,14 @@ fn provenance_table() -> String {
 fn stats_row(name: &str, s: Option<&ErrorStats>) -> String {
     match s {
         None => format!("<tr><td>{}</td><td colspan=\"6\">none</td></tr>", esc(name)),
-        Some(s) => format!(
-            "<tr><td>{}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.1}</td></tr>",
-            esc(name),
-            s.y1_rms_m,
-            s.y1_p95_m,
-            s.y1_max_m,
-            s.psi_tilde_rms_rad.to_degrees(),
-            s.psi_tilde_max_rad.to_degrees(),
-            100.0 * s.bank_saturation_fraction
-        ),
+        Some(s) => {
+            let [rms, p95, max, prms, pmax, sat] = crate::report::shown(s);
+            format!(
+                "<tr><td>{}</td><td>{rms:.2}</td><td>{p95:.2}</td><td>{max:.2}</td><td>{prms:.2}</td>\
+                 <td>{pmax:.2}</td><td>{sat:.1}</td></tr>",
+                esc(name)
+            )
+        }
     }
 }
 

@@ -4,15 +4,23 @@ use std::fmt::Write as _;
 
 use gtt_sim::summary::{ErrorStats, Summary};
 
-fn stats_line(s: &ErrorStats) -> String {
-    format!(
-        "y1 rms {:6.2} m  p95 {:6.2} m  max {:6.2} m | psi~ rms {:5.2} deg  max {:6.2} deg | bank sat {:5.1} %",
+/// The figures a report shows of error statistics, in its units: y₁ RMS,
+/// p95 and max (m), ψ̃ RMS and max (deg), bank saturation (%).
+pub fn shown(s: &ErrorStats) -> [f64; 6] {
+    [
         s.y1_rms_m,
         s.y1_p95_m,
         s.y1_max_m,
         s.psi_tilde_rms_rad.to_degrees(),
         s.psi_tilde_max_rad.to_degrees(),
-        100.0 * s.bank_saturation_fraction
+        100.0 * s.bank_saturation_fraction,
+    ]
+}
+
+fn stats_line(s: &ErrorStats) -> String {
+    let [rms, p95, max, prms, pmax, sat] = shown(s);
+    format!(
+        "y1 rms {rms:6.2} m  p95 {p95:6.2} m  max {max:6.2} m | psi~ rms {prms:5.2} deg  max {pmax:6.2} deg | bank sat {sat:5.1} %"
     )
 }
 
