@@ -587,7 +587,8 @@ fn record_history(
     let id = h.append(&stamp, suite_name, &rows, &metrics)?;
     let mut md = format!(
         "\n## History\n\nRun {id} appended to `{}`. Each metric against the trailing median of \
-         its previous {nights} runs; its band is the larger of 3 scaled MADs and 1 % of the median; \
+         its previous {nights} runs; its band is the larger of 3 scaled MADs and 1 % of the median \
+         (50 % for the wall time); \
          **DRIFT** is two runs in a row outside the band on the same side, even while every bound \
          passes.\n",
         db.display()
@@ -596,7 +597,7 @@ fn record_history(
     let mut html = format!(
         "<h2>History</h2><p>Run {id} appended to <code>{}</code>. Each metric against the \
          trailing median of its previous {nights} runs; its band is the larger of 3 scaled MADs \
-         and 1 % of the median; <b>DRIFT</b> is two runs in a row outside the band on the same \
+         and 1 % of the median (50 % for the wall time); <b>DRIFT</b> is two runs in a row outside the band on the same \
          side, even while every bound passes.</p>\n",
         esc(&db.display().to_string())
     );
@@ -615,7 +616,7 @@ fn record_history(
         let mut panels = Vec::new();
         for m in METRICS {
             let series = h.series(case, m, nights + 2)?;
-            let t = trend(&series, nights);
+            let t = trend(&series, nights, crate::history::floor(m));
             let Some(&crate::history::Night { value: v, band, .. }) = t.nights.last() else {
                 continue;
             };

@@ -8,7 +8,9 @@
 //! median of the previous `nights` runs by more than the larger of three
 //! scaled median absolute deviations (1.4826 MAD: a standard deviation for
 //! normal noise, robust to an outlier night) and 1 % of the median (the
-//! suite's flights are deterministic, so their deviation is often zero).
+//! suite's flights are deterministic, so their deviation is often zero;
+//! 50 % for the wall time, which moves with the machine's load: see
+//! [`floor`]).
 //! A metric drifts when the last two nights are both outside their bands,
 //! on the same side: one odd night is noise, two in a row are a trend.
 
@@ -31,6 +33,14 @@ pub const METRICS: [&str; 9] = [
     "surfaces.whole_run.throttle.integral",
     "wall_s",
 ];
+
+/// The smallest half-width of a metric's band, as a fraction of its
+/// median: 1 % for the flights' figures (deterministic: their deviation is
+/// often zero), 50 % for the wall time, which moves with whatever else the
+/// machine runs (only a doubling is news there).
+pub fn floor(metric: &str) -> f64 {
+    if metric == "wall_s" { 0.5 } else { 0.01 }
+}
 
 /// Previous nights a band is drawn from, by default.
 pub const DEFAULT_NIGHTS: usize = 14;
@@ -179,8 +189,9 @@ impl Night {
     }
 }
 
-/// The band of a value from the values before it: (median, low, high).
-pub fn band(previous: &[f64]) -> Option<Band> {
+/// The band of a value from the values before it: (median, low, high),
+/// at least `floor` × |median| either side.
+pub fn band(previous: &[f64], floor: f64) -> Option<Band> {
     if previous.len() < MIN_HISTORY {
         return None;
     }
@@ -195,7 +206,7 @@ pub fn band(previous: &[f64]) -> Option<Band> {
     };
     let m = median(&mut previous.to_vec());
     let mad = median(&mut previous.iter().map(|x| (x - m).abs()).collect());
-    let half = (3.0 * 1.4826 * mad).max(0.01 * m.abs()).max(1e-9);
+    let half = (3.0 * 1.4826 * mad).max(floor * m.abs()).max(1e-9);
     Some((m, m - half, m + half))
 }
 
@@ -210,8 +221,8 @@ pub struct Trend {
 }
 
 /// The trend of `values` ((run id, value), oldest first) with bands from
-/// `nights` previous values.
-pub fn trend(values: &[(i64, f64)], nights: usize) -> Trend {
+/// `nights` previous values, at least `floor` of the median wide.
+pub fn trend(values: &[(i64, f64)], nights: usize, floor: f64) -> Trend {
     let out: Vec<Night> = values
         .iter()
         .enumerate()
@@ -221,7 +232,7 @@ pub fn trend(values: &[(i64, f64)], nights: usize) -> Trend {
             Night {
                 run,
                 value,
-                band: band(&prev),
+                band: band(&prev, floor),
             }
         })
         .collect();
@@ -247,11 +258,11 @@ mod tests {
     #[test]
     fn a_two_percent_creep_is_flagged_on_its_second_night() {
         let mut v = vec![10.0; 10];
-        assert!(!trend(&ids(&v), 14).drifting);
+        assert!(!trend(&ids(&v), 14, 0.01).drifting);
         let mut flagged = None;
         for night in 1..=15 {
             v.push(10.0 * 1.02f64.powi(night));
-            if flagged.is_none() && trend(&ids(&v), 14).drifting {
+            if flagged.is_none() && trend(&ids(&v), 14, 0.01).drifting {
                 flagged = Some(night);
             }
         }
@@ -268,14 +279,17 @@ mod tests {
             .map(|k| 2.0 * (1.0 + 0.03 * (f64::from(k) * 2.39996).sin()))
             .collect();
         for n in 5..=noisy.len() {
-            assert!(!trend(&ids(&noisy[..n]), 14).drifting, "{n} nights");
+            assert!(!trend(&ids(&noisy[..n]), 14, 0.01).drifting, "{n} nights");
         }
         let mut odd = vec![5.0; 8];
         odd.push(7.0);
-        assert!(!trend(&ids(&odd), 14).drifting);
+        assert!(!trend(&ids(&odd), 14, 0.01).drifting);
         odd.push(5.0);
-        assert!(!trend(&ids(&odd), 14).drifting);
+        assert!(!trend(&ids(&odd), 14, 0.01).drifting);
         // Too little history: no band, no verdict.
-        assert_eq!(band(&[1.0, 2.0]), None);
+        assert_eq!(band(&[1.0, 2.0], 0.01), None);
+        // The wall time's wide floor: 30 % faster twice is not news.
+        let wall = [1.0, 1.0, 1.1, 0.9, 0.7, 0.7];
+        assert!(!trend(&ids(&wall), 14, floor("wall_s")).drifting);
     }
 }
