@@ -2,33 +2,20 @@
 
 use std::path::Path;
 
-use crate::support::{TempDir, antex_with_gain, one_case_suite, repo, run, script, stderr, stdout};
+use crate::support::{
+    TempDir, antex_with_gain, one_case_suite, repo, run, script, stderr, stdout, xmllint,
+};
 
 /// Validates a junit.xml with xmllint against the public schemas that
 /// `scripts/provision-test-tools.sh` fetches (Ant/Jenkins `JUnit.xsd`,
 /// Jenkins' `jenkins-junit.xsd`, pytest's `junit-10.xsd`). Without them
 /// the check is skipped with a message, except under CI, where it fails.
 fn validate_junit(file: &Path) {
-    let schemas = repo().join("target/test-tools/schemas");
-    let have_xmllint = std::process::Command::new("xmllint")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !schemas.join("junit-10.xsd").is_file() || !have_xmllint {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI must run scripts/provision-test-tools.sh first"
-        );
-        eprintln!("skipped the schema check: run scripts/provision-test-tools.sh");
-        return;
-    }
-    for xsd in ["JUnit.xsd", "jenkins-junit.xsd", "junit-10.xsd"] {
-        let o = std::process::Command::new("xmllint")
-            .args(["--noout", "--schema"])
-            .arg(schemas.join(xsd))
-            .arg(file)
-            .output()
-            .unwrap();
+    let schemas = ["JUnit.xsd", "jenkins-junit.xsd", "junit-10.xsd"];
+    for (xsd, o) in schemas
+        .iter()
+        .zip(xmllint(file, &schemas).unwrap_or_default())
+    {
         assert!(o.status.success(), "{xsd}: {}", stderr(&o));
     }
 }

@@ -1,6 +1,6 @@
 //! Figures and maps: written by `gtt fly`, redrawn by `gtt plot`.
 
-use crate::support::{TempDir, run, script, stderr};
+use crate::support::{TempDir, run, script, stderr, xmllint};
 
 #[test]
 fn fly_draws_the_figures_and_plot_redraws_them() {
@@ -180,28 +180,9 @@ fn the_map_is_valid_kml_with_timed_tracks() {
     ] {
         assert!(kml.contains(&format!("<name>{name}</name>")), "{name}");
     }
-    let xsd = crate::support::repo().join("target/test-tools/schemas/kml/schemas/kml22gx.xsd");
-    let have_xmllint = std::process::Command::new("xmllint")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !xsd.is_file() || !have_xmllint {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI must run scripts/provision-test-tools.sh first"
-        );
-        eprintln!("skipped the KML schema check: run scripts/provision-test-tools.sh");
-        return;
-    }
-    let check = |file: &std::path::Path| {
-        std::process::Command::new("xmllint")
-            .args(["--noout", "--schema"])
-            .arg(&xsd)
-            .arg(file)
-            .output()
-            .unwrap()
-    };
-    let o = check(&kml_path);
+    let xsd = "kml/schemas/kml22gx.xsd";
+    let check = |file: &std::path::Path| xmllint(file, &[xsd]).map(|mut o| o.remove(0));
+    let Some(o) = check(&kml_path) else { return };
     assert!(o.status.success(), "{}", stderr(&o));
     let broken = dir.path().join("broken.kml");
     std::fs::write(
@@ -213,5 +194,8 @@ fn the_map_is_valid_kml_with_timed_tracks() {
         ),
     )
     .unwrap();
-    assert!(!check(&broken).status.success(), "a broken copy passed");
+    assert!(
+        !check(&broken).is_some_and(|o| o.status.success()),
+        "a broken copy passed"
+    );
 }

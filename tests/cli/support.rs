@@ -162,3 +162,36 @@ pub fn one_case_suite(dir: &Path, duration_s: f64, bounds: &str) -> PathBuf {
     .unwrap();
     suite
 }
+
+/// Validates `file` with xmllint against each of `schemas` (paths under
+/// `target/test-tools/schemas/`, as `scripts/provision-test-tools.sh`
+/// fetches them), returning xmllint's output per schema; `None` (with a
+/// message) where xmllint or a schema is missing, which fails under CI.
+pub fn xmllint(file: &Path, schemas: &[&str]) -> Option<Vec<Output>> {
+    let root = repo().join("target/test-tools/schemas");
+    let have_xmllint = Command::new("xmllint")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !have_xmllint || !schemas.iter().all(|s| root.join(s).is_file()) {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must run scripts/provision-test-tools.sh first"
+        );
+        eprintln!("skipped a schema check ({schemas:?}): run scripts/provision-test-tools.sh");
+        return None;
+    }
+    Some(
+        schemas
+            .iter()
+            .map(|s| {
+                Command::new("xmllint")
+                    .args(["--noout", "--schema"])
+                    .arg(root.join(s))
+                    .arg(file)
+                    .output()
+                    .unwrap()
+            })
+            .collect(),
+    )
+}
