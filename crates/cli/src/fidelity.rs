@@ -563,7 +563,7 @@ fn record_history(
     checks: &[Check],
     started: SystemTime,
 ) -> Result<HistoryReport> {
-    use crate::history::{CheckRow, History, METRICS, case_metrics, trend};
+    use crate::history::{CheckRow, History, case_metrics};
     let mut h = History::open(db)?;
     let rows: Vec<CheckRow<'_>> = checks
         .iter()
@@ -585,102 +585,106 @@ fn record_history(
         .collect();
     let stamp = DateTime::<Utc>::from(started).to_rfc3339();
     let id = h.append(&stamp, suite_name, &rows, &metrics)?;
-    let mut md = format!(
-        "\n## History\n\nRun {id} appended to `{}`. Each metric against the trailing median of \
-         its previous {nights} runs; its band is the larger of 3 scaled MADs and 1 % of the median \
-         (50 % for the wall time); \
-         **DRIFT** is two runs in a row outside the band on the same side, even while every bound \
-         passes.\n",
+    let intro = format!(
+        "Run {id} appended to {}. Each metric against the trailing median of its previous \
+         {nights} runs; its band is the larger of 3 scaled MADs and 1 % of the median (50 % for \
+         the wall time); DRIFT is two runs in a row outside the band on the same side, even while \
+         every bound passes.",
         db.display()
     );
-    let esc = crate::html::esc;
-    let mut html = format!(
-        "<h2>History</h2><p>Run {id} appended to <code>{}</code>. Each metric against the \
-         trailing median of its previous {nights} runs; its band is the larger of 3 scaled MADs \
-         and 1 % of the median (50 % for the wall time); <b>DRIFT</b> is two runs in a row outside the band on the same \
-         side, even while every bound passes.</p>\n",
-        esc(&db.display().to_string())
-    );
+    let mut report = HistoryReport {
+        md: format!("\n## History\n\n{intro}\n"),
+        html: format!("<h2>History</h2><p>{}</p>\n", crate::html::esc(&intro)),
+    };
     let mut drifts = 0;
     for (case, _) in &metrics {
-        let _ = writeln!(
-            md,
-            "\n### {case}\n\n| metric | this run | median | band | verdict |\n|---|---|---|---|---|"
-        );
-        let _ = write!(
-            html,
-            "<h3>{}</h3><table><tr><th>metric</th><th>this run</th><th>median</th><th>band</th>\
-             <th>verdict</th></tr>",
-            esc(case)
-        );
-        let mut panels = Vec::new();
-        for m in METRICS {
-            let series = h.series(case, m, nights + 2)?;
-            let t = trend(&series, nights, crate::history::floor(m));
-            let Some(&crate::history::Night { value: v, band, .. }) = t.nights.last() else {
-                continue;
-            };
-            let (median, range, verdict) = match band {
-                None => ("–".into(), "–".into(), "too few runs"),
-                Some((med, lo, hi)) => (
-                    format!("{med:.4}"),
-                    format!("{lo:.4} – {hi:.4}"),
-                    if t.drifting {
-                        drifts += 1;
-                        eprintln!("  drift {case} / {m}: {v:.4}, band {lo:.4} – {hi:.4}");
-                        "**DRIFT**"
-                    } else if !(lo..=hi).contains(&v) {
-                        "outside once"
-                    } else {
-                        "ok"
-                    },
-                ),
-            };
-            let _ = writeln!(md, "| {m} | {v:.4} | {median} | {range} | {verdict} |");
-            let _ = write!(
-                html,
-                "<tr><td>{m}</td><td>{v:.4}</td><td>{median}</td><td>{range}</td><td class=\"{}\">{}</td></tr>",
-                if verdict.contains("DRIFT") {
-                    "fail"
-                } else {
-                    "pass"
-                },
-                verdict.replace("**", "")
-            );
-            let pts = |f: fn(&crate::history::Night) -> Option<f64>| {
-                t.nights
-                    .iter()
-                    .filter_map(|n| f(n).map(|y| (n.run as f64, y)))
-                    .collect::<Vec<_>>()
-            };
-            panels.push((
-                m.to_owned(),
-                vec![
-                    ("value".to_owned(), pts(|n| Some(n.value))),
-                    ("trailing median".to_owned(), pts(|n| n.band.map(|b| b.0))),
-                    ("band, low".to_owned(), pts(|n| n.band.map(|b| b.1))),
-                    ("band, high".to_owned(), pts(|n| n.band.map(|b| b.2))),
-                ],
-            ));
-        }
-        html.push_str("</table>\n");
-        let stem = out.join(format!("history_{case}"));
-        match gtt_analysis::plots::write_xy(&stem, &format!("{case}: the last runs"), "run", panels)
-        {
-            Ok(_) => {
-                let _ = writeln!(md, "\n![history of {case}](history_{case}.png)");
-                if let Ok(svg) = std::fs::read_to_string(stem.with_extension("svg"))
-                    && let Some(at) = svg.find("<svg")
-                {
-                    let _ = writeln!(html, "<figure>{}</figure>", &svg[at..]);
-                }
-            }
-            Err(e) => eprintln!("warning: history figure of {case} not drawn: {e}"),
-        }
+        drifts += case_history(&h, case, nights, out, &mut report)?;
     }
-    let _ = writeln!(md, "\n{drifts} metric(s) drifting.");
-    let _ = writeln!(html, "<p>{drifts} metric(s) drifting.</p>");
-    Ok(HistoryReport { md, html })
+    let _ = writeln!(report.md, "\n{drifts} metric(s) drifting.");
+    let _ = writeln!(report.html, "<p>{drifts} metric(s) drifting.</p>");
+    Ok(report)
+}
+
+/// Appends `case`'s part of the history section to `report`: a row per
+/// metric (this run, its trailing median and band, the verdict) and the
+/// case's trend figure; returns how many of its metrics drift.
+fn case_history(
+    h: &crate::history::History,
+    case: &str,
+    nights: usize,
+    out: &Path,
+    report: &mut HistoryReport,
+) -> Result<usize> {
+    use crate::history::{METRICS, Night, floor, trend};
+    let esc = crate::html::esc;
+    let _ = writeln!(
+        report.md,
+        "\n### {case}\n\n| metric | this run | median | band | verdict |\n|---|---|---|---|---|"
+    );
+    let _ = write!(
+        report.html,
+        "<h3>{}</h3><table><tr><th>metric</th><th>this run</th><th>median</th><th>band</th>\
+         <th>verdict</th></tr>",
+        esc(case)
+    );
+    let mut drifts = 0;
+    let mut panels = Vec::new();
+    for m in METRICS {
+        let t = trend(&h.series(case, m, nights + 2)?, nights, floor(m));
+        let Some(&Night { value: v, band, .. }) = t.nights.last() else {
+            continue;
+        };
+        let (median, range, verdict) = match band {
+            None => ("–".into(), "–".into(), "too few runs"),
+            Some((med, lo, hi)) => (
+                format!("{med:.4}"),
+                format!("{lo:.4} – {hi:.4}"),
+                if t.drifting {
+                    drifts += 1;
+                    eprintln!("  drift {case} / {m}: {v:.4}, band {lo:.4} – {hi:.4}");
+                    "DRIFT"
+                } else if !(lo..=hi).contains(&v) {
+                    "outside once"
+                } else {
+                    "ok"
+                },
+            ),
+        };
+        let shown = if t.drifting { "**DRIFT**" } else { verdict };
+        let _ = writeln!(report.md, "| {m} | {v:.4} | {median} | {range} | {shown} |");
+        let _ = write!(
+            report.html,
+            "<tr><td>{m}</td><td>{v:.4}</td><td>{median}</td><td>{range}</td><td class=\"{}\">{verdict}</td></tr>",
+            if t.drifting { "fail" } else { "pass" },
+        );
+        let pts = |f: fn(&Night) -> Option<f64>| {
+            t.nights
+                .iter()
+                .filter_map(|n| f(n).map(|y| (n.run as f64, y)))
+                .collect::<Vec<_>>()
+        };
+        panels.push((
+            m.to_owned(),
+            vec![
+                ("value".to_owned(), pts(|n| Some(n.value))),
+                ("trailing median".to_owned(), pts(|n| n.band.map(|b| b.0))),
+                ("band, low".to_owned(), pts(|n| n.band.map(|b| b.1))),
+                ("band, high".to_owned(), pts(|n| n.band.map(|b| b.2))),
+            ],
+        ));
+    }
+    report.html.push_str("</table>\n");
+    let stem = out.join(format!("history_{case}"));
+    match gtt_analysis::plots::write_xy(&stem, &format!("{case}: the last runs"), "run", panels) {
+        Ok(_) => {
+            let _ = writeln!(report.md, "\n![history of {case}](history_{case}.png)");
+            if let Some(svg) = crate::html::inline_svg(&stem.with_extension("svg")) {
+                let _ = writeln!(report.html, "<figure>{svg}</figure>");
+            }
+        }
+        Err(e) => eprintln!("warning: history figure of {case} not drawn: {e}"),
+    }
+    Ok(drifts)
 }
 
 fn write_reports(

@@ -117,7 +117,7 @@ fn surfaces_table(set: &ChannelSet) -> String {
 }
 
 /// An SVG file's markup for inlining (its XML declaration dropped).
-fn inline_svg(path: &Path) -> Option<String> {
+pub fn inline_svg(path: &Path) -> Option<String> {
     let text = std::fs::read_to_string(path).ok()?;
     let start = text.find("<svg")?;
     Some(text[start..].to_owned())
