@@ -443,10 +443,22 @@ fn the_history_flags_a_creeping_metric_before_any_bound_fails() {
         "runs, passed regression checks, metrics"
     );
     let (md, _) = fly("steady");
-    assert!(
-        md.contains("## History") && md.contains("0 metric(s) drifting"),
-        "{md}"
-    );
+    assert!(md.contains("## History"), "{md}");
+    // The flights are deterministic: each of their figures is steady. (Not
+    // the wall time of a 0.1 s flight, which doubles when the tests beside
+    // this one load the machine.)
+    for m in [
+        "convergence.time_s",
+        "after_convergence.y1_rms_m",
+        "after_convergence.y1_max_m",
+        "after_convergence.psi_tilde_rms_rad",
+    ] {
+        let row = md
+            .lines()
+            .find(|l| l.starts_with(&format!("| {m} |")))
+            .unwrap_or_else(|| panic!("no row for {m}: {md}"));
+        assert!(row.ends_with("| ok |"), "{row}");
+    }
     assert!(dir.path().join("steady/history_still.png").is_file());
     // A creeping history: six steady nights at v/1.04, then v/1.02; the
     // next run flies v, so its last two nights are +2 % and +4 %.
