@@ -433,6 +433,99 @@ fn bounds(points: impl Iterator<Item = (f64, f64)>) -> ((f64, f64), (f64, f64)) 
     (pad(x0, x1), pad(y0, y1))
 }
 
+/// One panel of a time-series figure: its mesh, the legs shaded (and
+/// labelled if `label_legs`), its series (wrapped angles run by run), and
+/// its legend in the corner with the least data.
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    x_label: &str,
+    legs: &[LegSpan],
+    label_legs: bool,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
+    let ((x0, x1), (y0, y1)) = bounds(panel.series.iter().flat_map(|s| s.points.iter().copied()));
+    let mut chart = ChartBuilder::on(area)
+        .margin(8)
+        .x_label_area_size(32)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(panel.y_label.as_str())
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(e)?;
+    // Every other target leg shaded, each labelled in the top
+    // panel, under the data.
+    if legs.len() > 1 {
+        let shade = RGBColor(225, 225, 235).mix(0.6).filled();
+        chart
+            .draw_series(
+                legs.iter().filter(|l| l.leg % 2 == 1).map(|l| {
+                    Rectangle::new([(l.start_s.max(x0), y0), (l.end_s.min(x1), y1)], shade)
+                }),
+            )
+            .map_err(e)?;
+        if label_legs {
+            let font = ("sans-serif", 13).into_font().color(&RGBColor(90, 90, 110));
+            chart
+                .draw_series(legs.iter().filter(|l| l.start_s < x1).map(|l| {
+                    Text::new(
+                        format!("leg {}", l.leg),
+                        (l.start_s.max(x0) + 0.005 * (x1 - x0), y1 - 0.02 * (y1 - y0)),
+                        font.clone(),
+                    )
+                }))
+                .map_err(e)?;
+        }
+    }
+    for s in &panel.series {
+        let color = s.color;
+        if s.dots {
+            chart
+                .draw_series(s.points.iter().map(|p| Circle::new(*p, 1, color.filled())))
+                .map_err(e)?
+                .label(s.label.as_str())
+                .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
+            continue;
+        }
+        // A wrapped angle is drawn run by run, never across
+        // its wrap; only the first run carries the legend.
+        for (i, run) in unwrapped_runs(&s.points, s.wrap).into_iter().enumerate() {
+            let drawn = chart
+                .draw_series(LineSeries::new(run.iter().copied(), color.stroke_width(2)))
+                .map_err(e)?;
+            if i == 0 {
+                drawn.label(s.label.as_str()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            }
+        }
+    }
+    if !panel.series.is_empty() {
+        let corner = quiet_corner(
+            panel.series.iter().flat_map(|s| s.points.iter().copied()),
+            (x0, x1),
+            (y0, y1),
+        );
+        chart
+            .configure_series_labels()
+            .position(corner)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(e)?;
+    }
+    Ok(())
+}
+
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Result<(), String>
 where
     DB::ErrorType: 'static,
@@ -449,86 +542,8 @@ where
             let root = root.titled(title, ("sans-serif", 22)).map_err(e)?;
             let areas = root.split_evenly((panels.len().max(1), 1));
             for (k, (area, panel)) in areas.iter().zip(panels).enumerate() {
-                let ((x0, x1), (y0, y1)) =
-                    bounds(panel.series.iter().flat_map(|s| s.points.iter().copied()));
-                let mut chart = ChartBuilder::on(area)
-                    .margin(8)
-                    .x_label_area_size(32)
-                    .y_label_area_size(60)
-                    .build_cartesian_2d(x0..x1, y0..y1)
-                    .map_err(e)?;
-                chart
-                    .configure_mesh()
-                    .x_desc(x_label.as_str())
-                    .y_desc(panel.y_label.as_str())
-                    .label_style(("sans-serif", 13))
-                    .draw()
-                    .map_err(e)?;
-                // Every other target leg shaded, each labelled in the top
-                // panel, under the data.
-                if legs.len() > 1 {
-                    let shade = RGBColor(225, 225, 235).mix(0.6).filled();
-                    chart
-                        .draw_series(legs.iter().filter(|l| l.leg % 2 == 1).map(|l| {
-                            Rectangle::new([(l.start_s.max(x0), y0), (l.end_s.min(x1), y1)], shade)
-                        }))
-                        .map_err(e)?;
-                    if k == 0 {
-                        let font = ("sans-serif", 13).into_font().color(&RGBColor(90, 90, 110));
-                        chart
-                            .draw_series(legs.iter().filter(|l| l.start_s < x1).map(|l| {
-                                Text::new(
-                                    format!("leg {}", l.leg),
-                                    (l.start_s.max(x0) + 0.005 * (x1 - x0), y1 - 0.02 * (y1 - y0)),
-                                    font.clone(),
-                                )
-                            }))
-                            .map_err(e)?;
-                    }
-                }
-                for s in &panel.series {
-                    let color = s.color;
-                    if s.dots {
-                        chart
-                            .draw_series(
-                                s.points.iter().map(|p| Circle::new(*p, 1, color.filled())),
-                            )
-                            .map_err(e)?
-                            .label(s.label.as_str())
-                            .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
-                        continue;
-                    }
-                    // A wrapped angle is drawn run by run, never across
-                    // its wrap; only the first run carries the legend.
-                    for (i, run) in unwrapped_runs(&s.points, s.wrap).into_iter().enumerate() {
-                        let drawn = chart
-                            .draw_series(LineSeries::new(
-                                run.iter().copied(),
-                                color.stroke_width(2),
-                            ))
-                            .map_err(e)?;
-                        if i == 0 {
-                            drawn.label(s.label.as_str()).legend(move |(x, y)| {
-                                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                            });
-                        }
-                    }
-                }
-                if !panel.series.is_empty() {
-                    let corner = quiet_corner(
-                        panel.series.iter().flat_map(|s| s.points.iter().copied()),
-                        (x0, x1),
-                        (y0, y1),
-                    );
-                    chart
-                        .configure_series_labels()
-                        .position(corner)
-                        .background_style(WHITE.mix(0.85))
-                        .border_style(BLACK)
-                        .label_font(("sans-serif", 13))
-                        .draw()
-                        .map_err(e)?;
-                }
+                // The legs are labelled in the top panel only.
+                draw_panel(area, panel, x_label, legs, k == 0)?;
             }
         }
         Figure::Tracks {
