@@ -79,7 +79,7 @@ enum Fields {
 
 #[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]
 #[serde(untagged)]
-enum PValue {
+pub(crate) enum PValue {
     Num(f64),
     Text(String),
 }
@@ -230,6 +230,48 @@ fn design(s: &SweepFile) -> Vec<Vec<PValue>> {
         .collect()
 }
 
+/// The script `base_text` (read from `base_path`) with each `(field,
+/// value)` of `sets` set and `name` as its name, ready to be written
+/// anywhere: its relative paths (track and latency CSVs, a model folder)
+/// are made absolute, since they are relative to the base script.
+pub(crate) fn derive_script(
+    base_text: &str,
+    base_path: &Path,
+    sets: &[(String, PValue)],
+    name: &str,
+) -> Result<DocumentMut> {
+    let base_dir = base_path
+        .parent()
+        .unwrap_or(Path::new(""))
+        .canonicalize()
+        .unwrap_or_default();
+    let mut doc: DocumentMut = base_text
+        .parse()
+        .with_context(|| format!("parsing {}", base_path.display()))?;
+    for key in [
+        ("target", "track_csv"),
+        ("link", "latency_csv"),
+        ("aircraft", "model"),
+    ] {
+        if let Some(p) = doc
+            .get(key.0)
+            .and_then(|t| t.get(key.1))
+            .and_then(|v| v.as_str())
+            .map(str::to_owned)
+            && Path::new(&p).is_relative()
+            // A model named (not a folder path beside the script) stays.
+            && (key.0 != "aircraft" || base_dir.join(&p).is_dir())
+        {
+            doc[key.0][key.1] = toml_edit::value(base_dir.join(p).display().to_string());
+        }
+    }
+    for (f, v) in sets {
+        set(&mut doc, f, v).with_context(|| format!("setting {f}"))?;
+    }
+    doc["name"] = toml_edit::value(name);
+    Ok(doc)
+}
+
 /// Sets `path` (`a.b[2].c`) in the document to `v`.
 fn set(doc: &mut DocumentMut, path: &str, v: &PValue) -> Result<()> {
     let value: Value = match v {
@@ -324,12 +366,6 @@ fn sweep(a: SweepArgs) -> Result<u8> {
         .transpose()?
         .unwrap_or((1, 1));
     let runs = design(&s);
-    let base_dir = s
-        .base
-        .parent()
-        .unwrap_or(Path::new(""))
-        .canonicalize()
-        .unwrap_or_default();
     let mut jobs = Vec::new();
     let mut skipped = 0;
     for (i, values) in runs.iter().enumerate() {
@@ -343,29 +379,14 @@ fn sweep(a: SweepArgs) -> Result<u8> {
             continue;
         }
         std::fs::create_dir_all(&dir)?;
-        let mut doc: DocumentMut = base_text
-            .parse()
-            .with_context(|| format!("parsing {}", s.base.display()))?;
-        // Paths in the base script stay relative to the base script.
-        for key in [("target", "track_csv"), ("link", "latency_csv")] {
-            if let Some(p) = doc
-                .get(key.0)
-                .and_then(|t| t.get(key.1))
-                .and_then(|v| v.as_str())
-                .map(str::to_owned)
-                && Path::new(&p).is_relative()
-            {
-                doc[key.0][key.1] = toml_edit::value(base_dir.join(p).display().to_string());
-            }
-        }
         let mut params = BTreeMap::new();
+        let mut sets = Vec::new();
         for (p, v) in s.parameter.iter().zip(values) {
-            for f in p.fields() {
-                set(&mut doc, &f, v).with_context(|| format!("run r{i:04}: setting {f}"))?;
-            }
+            sets.extend(p.fields().into_iter().map(|f| (f, v.clone())));
             params.insert(p.name(), v.clone());
         }
-        doc["name"] = toml_edit::value(format!("r{i:04}"));
+        let doc = derive_script(&base_text, &s.base, &sets, &format!("r{i:04}"))
+            .with_context(|| format!("run r{i:04}"))?;
         let script = dir.join("script.toml");
         std::fs::write(&script, doc.to_string())?;
         std::fs::write(
