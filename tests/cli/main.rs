@@ -28,3 +28,4 @@ mod slurm;
 mod start;
 mod support;
 mod sweep;
+mod tune;

@@ -189,6 +189,30 @@ enum Figure {
         target: Vec<(f64, f64)>,
         circles: Vec<Vec<(f64, f64)>>,
     },
+    /// Trade-off fronts, side by side.
+    Fronts {
+        title: String,
+        panels: Vec<FrontPanel>,
+    },
+}
+
+/// One trade-off panel of [`write_fronts`]: every evaluation, those that
+/// broke a constraint, the front, and marked points (the defaults, the
+/// chosen one).
+#[derive(Debug, Clone, Default)]
+pub struct FrontPanel {
+    /// The x axis's label (a tracking figure).
+    pub x_label: String,
+    /// The y axis's label (a wear or energy figure).
+    pub y_label: String,
+    /// Evaluations that met every constraint.
+    pub feasible: Vec<(f64, f64)>,
+    /// Evaluations that broke one.
+    pub infeasible: Vec<(f64, f64)>,
+    /// The front, along x.
+    pub front: Vec<(f64, f64)>,
+    /// Labelled marks.
+    pub marks: Vec<(String, (f64, f64))>,
 }
 
 const BLUE_: RGBColor = RGBColor(31, 119, 180);
@@ -629,8 +653,94 @@ where
                 .draw()
                 .map_err(e)?;
         }
+        Figure::Fronts { title, panels } => {
+            let root = root.titled(title, ("sans-serif", 22)).map_err(e)?;
+            let areas = root.split_evenly((1, panels.len().max(1)));
+            for (area, panel) in areas.iter().zip(panels) {
+                draw_front(area, panel)?;
+            }
+        }
     }
     root.present().map_err(e)
+}
+
+/// One trade-off panel: the evaluations as dots (hollow where a
+/// constraint was broken), the front as a line, the marks as large dots.
+fn draw_front<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &FrontPanel,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
+    let all = || {
+        p.feasible
+            .iter()
+            .chain(&p.infeasible)
+            .chain(p.marks.iter().map(|m| &m.1))
+            .copied()
+    };
+    let ((x0, x1), (y0, y1)) = bounds(all());
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc(p.x_label.as_str())
+        .y_desc(p.y_label.as_str())
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(e)?;
+    if !p.infeasible.is_empty() {
+        chart
+            .draw_series(
+                p.infeasible
+                    .iter()
+                    .map(|q| Circle::new(*q, 3, GREY.stroke_width(1))),
+            )
+            .map_err(e)?
+            .label("broke a constraint")
+            .legend(|(x, y)| Circle::new((x + 10, y), 3, GREY.stroke_width(1)));
+    }
+    chart
+        .draw_series(
+            p.feasible
+                .iter()
+                .map(|q| Circle::new(*q, 3, BLUE_.mix(0.6).filled())),
+        )
+        .map_err(e)?
+        .label("evaluations")
+        .legend(|(x, y)| Circle::new((x + 10, y), 3, BLUE_.filled()));
+    chart
+        .draw_series(LineSeries::new(
+            p.front.iter().copied(),
+            BLACK.stroke_width(2),
+        ))
+        .map_err(e)?
+        .label("front")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    for (k, (label, q)) in p.marks.iter().enumerate() {
+        let color = [RED_, GREEN_, ORANGE][k % 3];
+        chart
+            .draw_series([Circle::new(*q, 7, color.filled())])
+            .map_err(e)?
+            .label(label.as_str())
+            .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
+    }
+    let corner = quiet_corner(all(), (x0, x1), (y0, y1));
+    chart
+        .configure_series_labels()
+        .position(corner)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()
+        .map_err(e)?;
+    Ok(())
 }
 
 const PALETTE: [RGBColor; 6] = [
@@ -809,6 +919,22 @@ pub fn write_xy(
     render(&fig, stem, size)
 }
 
+/// Trade-off fronts side by side (`gtt tune`), as `stem`.png and
+/// `stem`.svg.
+pub fn write_fronts(
+    stem: &Path,
+    title: &str,
+    panels: Vec<FrontPanel>,
+) -> Result<Vec<PathBuf>, PlotError> {
+    ensure_font()?;
+    let n = panels.len().max(1) as u32;
+    let fig = Figure::Fronts {
+        title: title.to_owned(),
+        panels,
+    };
+    render(&fig, stem, (620 * n, 600))
+}
+
 /// Draws every figure of the run whose log is `log` and summary `summary`
 /// into `dir` as PNG and SVG; returns the files written. The log is
 /// streamed and decimated ([`crate::decimate`]): memory and file sizes do
@@ -831,6 +957,7 @@ pub fn write_all(log: &Path, summary: &Summary, dir: &Path) -> Result<Vec<PathBu
         let size = match fig {
             Figure::Tracks { .. } => (1100, 1000),
             Figure::Time { ref panels, .. } => (1200, 260 * panels.len().max(1) as u32 + 60),
+            Figure::Fronts { ref panels, .. } => (620 * panels.len().max(1) as u32, 600),
         };
         written.extend(render(&fig, &dir.join(stem), size)?);
     }

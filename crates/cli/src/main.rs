@@ -33,6 +33,7 @@ mod report;
 mod rundir;
 mod signals;
 mod sweep;
+mod tune;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -179,6 +180,26 @@ enum Command {
         #[arg(long, value_name = "K/N|slurm")]
         shard: Option<String>,
     },
+    /// Choose gains (any numeric script fields) for tracking, surface wear
+    /// and energy over several scripts, with the trade-off drawn.
+    #[command(after_help = tune::HELP)]
+    Tune {
+        /// The tune file (TOML).
+        file: PathBuf,
+        /// Output folder (a tune in it is continued).
+        #[arg(long, value_name = "DIR", default_value = "runs/tune")]
+        out: PathBuf,
+        /// Flights at a time.
+        #[arg(long, value_name = "J", default_value_t = 2)]
+        jobs: usize,
+        /// Start over: remove the evaluations DIR holds.
+        #[arg(long)]
+        force: bool,
+        /// Read and check the tune file and its scripts, say what would be
+        /// flown, and fly nothing.
+        #[arg(long)]
+        check: bool,
+    },
     /// Check an aircraft model: its validation flights (trim, stall and
     /// maximum speed, bank step, orbit, airspeed step; calm, in wind and
     /// in turbulence) judged by its adaptor's design figures.
@@ -271,6 +292,19 @@ fn main() -> ExitCode {
             jobs,
             history,
             nights,
+        }),
+        Command::Tune {
+            file,
+            out,
+            jobs,
+            force,
+            check,
+        } => tune::tune(tune::TuneArgs {
+            file,
+            out,
+            jobs,
+            force,
+            check,
         }),
         Command::Sweep {
             merge: Some(SweepCommand::Merge { dirs }),

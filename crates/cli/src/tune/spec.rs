@@ -1,0 +1,626 @@
+//! The tune file: what `gtt tune` flies, what it may change, and what it
+//! minimises. Every error is located (file, line, column, field).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use gtt_sim::field_path::FieldPath;
+use serde::Deserialize;
+
+use super::optim::Solver;
+use crate::sweep::{PValue, derive_script};
+
+/// The tune file as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TuneFile {
+    #[serde(default)]
+    plant: Option<String>,
+    #[serde(default)]
+    duration_s: Option<f64>,
+    budget: usize,
+    #[serde(default)]
+    solver: Solver,
+    #[serde(default)]
+    particles: Option<usize>,
+    #[serde(default = "one")]
+    seed: u64,
+    script: Vec<ScriptSpec>,
+    parameter: Vec<ParamSpec>,
+    objective: Vec<Term>,
+    #[serde(default)]
+    constraint: Vec<ConstraintSpec>,
+    #[serde(default)]
+    front: FrontSpec,
+}
+
+fn one() -> u64 {
+    1
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScriptSpec {
+    path: PathBuf,
+    #[serde(default)]
+    seeds: Vec<u64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum Fields {
+    One(String),
+    Many(Vec<String>),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scale {
+    /// Uniform in the range.
+    #[default]
+    Linear,
+    /// Uniform in the logarithm (a gain over decades).
+    Log,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ParamSpec {
+    field: Fields,
+    range: [f64; 2],
+    #[serde(default)]
+    scale: Scale,
+    #[serde(default)]
+    name: Option<String>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Term {
+    metric: String,
+    weight: f64,
+    #[serde(default)]
+    scale: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ConstraintSpec {
+    metric: String,
+    #[serde(default)]
+    max: Option<f64>,
+    #[serde(default)]
+    min: Option<f64>,
+    /// At most this times the defaults' value on the same script and seed.
+    #[serde(default)]
+    max_vs_defaults: Option<f64>,
+    /// At least this times the defaults' value on the same script and seed.
+    #[serde(default)]
+    min_vs_defaults: Option<f64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FrontSpec {
+    #[serde(default)]
+    tracking: Option<String>,
+    #[serde(default)]
+    wear: Option<String>,
+    #[serde(default)]
+    energy: Option<String>,
+}
+
+/// One script a candidate is flown on, with its text as read.
+#[derive(Debug, Clone)]
+pub struct ScriptRef {
+    pub path: PathBuf,
+    pub text: String,
+    /// The file stem: names its flights' folders.
+    pub stem: String,
+    pub seeds: Vec<u64>,
+}
+
+/// One tuned parameter: the script fields it sets, its range and scale.
+#[derive(Debug, Clone)]
+pub struct Param {
+    pub name: String,
+    pub fields: Vec<String>,
+    pub lo: f64,
+    pub hi: f64,
+    pub scale: Scale,
+}
+
+impl Param {
+    /// The value at `u` in [0, 1] of the range, to 6 significant digits
+    /// (scripts stay readable; the value flown is the value recorded).
+    pub fn value(&self, u: f64) -> f64 {
+        let u = u.clamp(0.0, 1.0);
+        let x = match self.scale {
+            Scale::Linear => self.lo + u * (self.hi - self.lo),
+            Scale::Log => self.lo * (self.hi / self.lo).powf(u),
+        };
+        format!("{x:.5e}").parse().unwrap_or(x)
+    }
+
+    /// Where `x` lies in the range, in [0, 1] (clamped).
+    pub fn unit(&self, x: f64) -> f64 {
+        let u = match self.scale {
+            Scale::Linear => (x - self.lo) / (self.hi - self.lo),
+            Scale::Log => (x / self.lo).ln() / (self.hi / self.lo).ln(),
+        };
+        if u.is_finite() {
+            u.clamp(0.0, 1.0)
+        } else {
+            0.5
+        }
+    }
+}
+
+/// A metric of the objective: `weight · mean / scale`.
+#[derive(Debug, Clone)]
+pub struct ObjectiveTerm {
+    pub metric: String,
+    pub weight: f64,
+    /// `None`: the defaults' mean, found once they are flown.
+    pub scale: Option<f64>,
+}
+
+/// A bound every flight of a candidate must meet.
+#[derive(Debug, Clone)]
+pub struct Constraint {
+    pub metric: String,
+    /// The bound, or with `relative` the factor of the defaults' value.
+    pub bound: Bound,
+    /// The bound is `bound` times the defaults' value of the same flight
+    /// (the same script and seed): "no worse than the defaults" per case.
+    pub relative: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bound {
+    Max(f64),
+    Min(f64),
+}
+
+impl Bound {
+    /// How far `x` is beyond the bound, relative to it (0 when met).
+    pub fn violation(self, x: f64) -> f64 {
+        let (over, b) = match self {
+            Bound::Max(b) => (x - b, b),
+            Bound::Min(b) => (b - x, b),
+        };
+        (over / b.abs().max(1e-9)).max(0.0)
+    }
+
+    /// `<= b`, or with `relative` `<= b x defaults`.
+    pub fn describe(self, relative: bool) -> String {
+        let of = if relative { " x defaults" } else { "" };
+        match self {
+            Bound::Max(b) => format!("<= {b}{of}"),
+            Bound::Min(b) => format!(">= {b}{of}"),
+        }
+    }
+
+    /// The same kind of bound at `value`.
+    pub fn at(self, value: f64) -> Self {
+        match self {
+            Bound::Max(_) => Bound::Max(value),
+            Bound::Min(_) => Bound::Min(value),
+        }
+    }
+
+    /// The bound's value.
+    pub fn value(self) -> f64 {
+        match self {
+            Bound::Max(b) | Bound::Min(b) => b,
+        }
+    }
+}
+
+/// The metrics a trade-off front is drawn in; `None` where the user named
+/// none and the plant's default is decided once the defaults are flown.
+#[derive(Debug, Clone, Default)]
+pub struct Front {
+    pub tracking: Option<String>,
+    pub wear: Option<String>,
+    pub energy: Option<String>,
+}
+
+/// A tune file read and checked.
+#[derive(Debug, Clone)]
+pub struct Tune {
+    pub file: PathBuf,
+    pub text: String,
+    pub plant: Option<String>,
+    pub duration_s: Option<f64>,
+    pub budget: usize,
+    pub solver: Solver,
+    pub particles: usize,
+    pub seed: u64,
+    pub scripts: Vec<ScriptRef>,
+    pub params: Vec<Param>,
+    pub objective: Vec<ObjectiveTerm>,
+    pub constraints: Vec<Constraint>,
+    pub front: Front,
+}
+
+impl Tune {
+    /// The script `s` with the parameters at `values` (none: the script as
+    /// it is), flown with `seed` and logging at `log_rate_hz` where given.
+    pub fn script(
+        &self,
+        s: &ScriptRef,
+        values: Option<&[f64]>,
+        seed: Option<u64>,
+        log_rate_hz: Option<f64>,
+        name: &str,
+    ) -> Result<String> {
+        let mut sets: Vec<(String, PValue)> = Vec::new();
+        if let Some(seed) = seed {
+            sets.push(("seed".into(), PValue::Num(seed as f64)));
+        }
+        if let Some(r) = log_rate_hz {
+            sets.push(("log_rate_hz".into(), PValue::Num(r)));
+        }
+        for (p, x) in self.params.iter().zip(values.unwrap_or(&[])) {
+            sets.extend(p.fields.iter().map(|f| (f.clone(), PValue::Num(*x))));
+        }
+        Ok(derive_script(&s.text, &s.path, &sets, name)?.to_string())
+    }
+
+    /// Every metric a candidate is judged by: objective, constraints and
+    /// the fronts the user named.
+    pub fn metrics(&self) -> Vec<String> {
+        let mut m: Vec<String> = self
+            .objective
+            .iter()
+            .map(|t| t.metric.clone())
+            .chain(self.constraints.iter().map(|c| c.metric.clone()))
+            .chain(
+                [&self.front.tracking, &self.front.wear, &self.front.energy]
+                    .into_iter()
+                    .flatten()
+                    .cloned(),
+            )
+            .collect();
+        let mut seen = std::collections::HashSet::new();
+        m.retain(|x| seen.insert(x.clone()));
+        m
+    }
+}
+
+/// Reads and checks a tune file: its scripts must load, every parameter
+/// must be settable in every script at both ends of its range (each end
+/// flown through the script checker), metrics must be field paths.
+pub fn load(path: &Path) -> Result<Tune> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("reading tune {}", path.display()))?;
+    let f: TuneFile = gtt_sim::scenario::parse_located(&text, path)?;
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let mut issues: Vec<(String, String)> = Vec::new();
+    macro_rules! issue {
+        ($field:expr, $message:expr $(,)?) => {
+            issues.push(($field, $message))
+        };
+    }
+
+    if let Some(p) = &f.plant
+        && let Err(m) = crate::plants::find(p)
+    {
+        issue!("plant".into(), m);
+    }
+    if let Some(d) = f.duration_s
+        && !(d > 0.0 && d <= 86_400.0)
+    {
+        issue!("duration_s".into(), format!("{d}: must be in (0, 86400] s"));
+    }
+    let particles = f
+        .particles
+        .unwrap_or_else(|| (4 + 2 * f.parameter.len()).max(8));
+    if f.solver == Solver::ParticleSwarm && f.particles.is_some_and(|n| n < 2) {
+        issue!(
+            "particles".into(),
+            "a swarm needs at least 2 particles".into(),
+        );
+    }
+    if f.solver == Solver::NelderMead && f.particles.is_some() {
+        issue!(
+            "particles".into(),
+            "only the particle swarm has particles; remove it or set solver = \"particle-swarm\""
+                .into(),
+        );
+    }
+    let least = match f.solver {
+        Solver::ParticleSwarm => 2 * particles,
+        Solver::NelderMead => f.parameter.len() + 2,
+    };
+    if f.budget < least {
+        issue!(
+            "budget".into(),
+            format!(
+                "{}: the {} needs at least {least} evaluations ({})",
+                f.budget,
+                f.solver.name(),
+                match f.solver {
+                    Solver::ParticleSwarm => "two rounds of its swarm",
+                    Solver::NelderMead => "its first simplex and one step",
+                }
+            ),
+        );
+    }
+
+    let mut scripts = Vec::new();
+    if f.script.is_empty() {
+        issue!(
+            "script".into(),
+            "a tune needs at least one [[script]]".into()
+        );
+    }
+    for (i, s) in f.script.iter().enumerate() {
+        let p = dir.join(&s.path);
+        match std::fs::read_to_string(&p) {
+            Err(e) => issue!(
+                format!("script[{i}].path"),
+                format!("cannot read {}: {e}", p.display()),
+            ),
+            Ok(text) => {
+                let seeds = if s.seeds.is_empty() {
+                    match gtt_sim::scenario::parse_str(&text, &p) {
+                        Ok(sc) => vec![sc.seed],
+                        Err(e) => {
+                            issue!(format!("script[{i}].path"), e.to_string());
+                            continue;
+                        }
+                    }
+                } else {
+                    s.seeds.clone()
+                };
+                let stem = p
+                    .file_stem()
+                    .map(|x| x.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| format!("script{i}"));
+                if scripts.iter().any(|r: &ScriptRef| r.stem == stem) {
+                    issue!(
+                        format!("script[{i}].path"),
+                        format!(
+                            "a second script named {stem:?}: its flights' folders would clash; rename one"
+                        ),
+                    );
+                }
+                scripts.push(ScriptRef {
+                    path: p,
+                    text,
+                    stem,
+                    seeds,
+                });
+            }
+        }
+    }
+
+    let mut params = Vec::new();
+    if f.parameter.is_empty() {
+        issue!(
+            "parameter".into(),
+            "a tune needs at least one [[parameter]]".into(),
+        );
+    }
+    for (i, p) in f.parameter.iter().enumerate() {
+        let fields = match &p.field {
+            Fields::One(s) => vec![s.clone()],
+            Fields::Many(v) => v.clone(),
+        };
+        if fields.is_empty() {
+            issue!(format!("parameter[{i}].field"), "names no field".into());
+        }
+        for fld in &fields {
+            if let Err(e) = FieldPath::parse(fld) {
+                issue!(format!("parameter[{i}].field"), e.to_string());
+            }
+        }
+        let [lo, hi] = p.range;
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            issue!(
+                format!("parameter[{i}].range"),
+                format!("[{lo}, {hi}]: must be finite with min < max"),
+            );
+        } else if p.scale == Scale::Log && lo <= 0.0 {
+            issue!(
+                format!("parameter[{i}].range"),
+                format!("[{lo}, {hi}]: a log scale needs min > 0"),
+            );
+        }
+        let name = p
+            .name
+            .clone()
+            .or_else(|| fields.last().cloned())
+            .unwrap_or_default();
+        if params.iter().any(|q: &Param| q.name == name) {
+            issue!(
+                format!("parameter[{i}]"),
+                format!("a second parameter named {name:?}; give one a `name`"),
+            );
+        }
+        params.push(Param {
+            name,
+            fields,
+            lo,
+            hi,
+            scale: p.scale,
+        });
+    }
+
+    if f.objective.is_empty() {
+        issue!(
+            "objective".into(),
+            "a tune needs at least one [[objective]] term".into(),
+        );
+    }
+    for (i, t) in f.objective.iter().enumerate() {
+        if let Err(e) = FieldPath::parse(&t.metric) {
+            issue!(format!("objective[{i}].metric"), e.to_string());
+        }
+        if !(t.weight.is_finite() && t.weight >= 0.0) {
+            issue!(
+                format!("objective[{i}].weight"),
+                format!("{}: must be finite and >= 0", t.weight),
+            );
+        }
+        if let Some(s) = t.scale
+            && !(s.is_finite() && s > 0.0)
+        {
+            issue!(
+                format!("objective[{i}].scale"),
+                format!("{s}: must be finite and > 0"),
+            );
+        }
+    }
+    if !f.objective.is_empty() && f.objective.iter().all(|t| t.weight == 0.0) {
+        issue!(
+            "objective".into(),
+            "every weight is 0: nothing to minimise".into(),
+        );
+    }
+    let mut constraints = Vec::new();
+    for (i, c) in f.constraint.iter().enumerate() {
+        if let Err(e) = FieldPath::parse(&c.metric) {
+            issue!(format!("constraint[{i}].metric"), e.to_string());
+        }
+        let (bound, relative) = match (c.max, c.min, c.max_vs_defaults, c.min_vs_defaults) {
+            (Some(b), None, None, None) if b.is_finite() => (Bound::Max(b), false),
+            (None, Some(b), None, None) if b.is_finite() => (Bound::Min(b), false),
+            (None, None, Some(f), None) if f.is_finite() && f > 0.0 => (Bound::Max(f), true),
+            (None, None, None, Some(f)) if f.is_finite() && f > 0.0 => (Bound::Min(f), true),
+            _ => {
+                issue!(
+                    format!("constraint[{i}]"),
+                    "needs exactly one of `max = …`, `min = …` (finite), `max_vs_defaults = …` or `min_vs_defaults = …` (a factor > 0 of the defaults' value on the same script and seed)".into(),
+                );
+                continue;
+            }
+        };
+        constraints.push(Constraint {
+            metric: c.metric.clone(),
+            bound,
+            relative,
+        });
+    }
+    for (k, m) in [
+        ("tracking", &f.front.tracking),
+        ("wear", &f.front.wear),
+        ("energy", &f.front.energy),
+    ] {
+        if let Some(m) = m
+            && let Err(e) = FieldPath::parse(m)
+        {
+            issue!(format!("front.{k}"), e.to_string());
+        }
+    }
+
+    // Each parameter at both ends of its range, in each script: the
+    // script checker's word before anything flies.
+    if issues.is_empty() {
+        for (i, p) in params.iter().enumerate() {
+            for s in &scripts {
+                for end in [p.lo, p.hi] {
+                    let checked = derive_script(
+                        &s.text,
+                        &s.path,
+                        &p.fields
+                            .iter()
+                            .map(|f| (f.clone(), PValue::Num(end)))
+                            .collect::<Vec<_>>(),
+                        "check",
+                    )
+                    .and_then(|doc| {
+                        gtt_sim::scenario::parse_str(&doc.to_string(), &s.path)
+                            .map_err(anyhow::Error::from)
+                    });
+                    if let Err(e) = checked {
+                        issue!(
+                            format!("parameter[{i}].range"),
+                            format!(
+                                "{} = {end} is refused in {}: {}",
+                                p.name,
+                                s.path.display(),
+                                format!("{e:#}").replace('\n', " ")
+                            ),
+                        );
+                    }
+                }
+            }
+        }
+    }
+    if !issues.is_empty() {
+        return Err(gtt_sim::scenario::locate_issues(&text, path, issues).into());
+    }
+    Ok(Tune {
+        file: path.to_owned(),
+        text,
+        plant: f.plant,
+        duration_s: f.duration_s,
+        budget: f.budget,
+        solver: f.solver,
+        particles,
+        seed: f.seed,
+        scripts,
+        params,
+        objective: f
+            .objective
+            .into_iter()
+            .map(|t| ObjectiveTerm {
+                metric: t.metric,
+                weight: t.weight,
+                scale: t.scale,
+            })
+            .collect(),
+        constraints,
+        front: Front {
+            tracking: f.front.tracking,
+            wear: f.front.wear,
+            energy: f.front.energy,
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn param(lo: f64, hi: f64, scale: Scale) -> Param {
+        Param {
+            name: "p".into(),
+            fields: vec!["guidance.g1".into()],
+            lo,
+            hi,
+            scale,
+        }
+    }
+
+    #[test]
+    fn a_log_range_maps_the_unit_interval_onto_decades() {
+        let p = param(1e-5, 1e-3, Scale::Log);
+        assert!((p.value(0.0) - 1e-5).abs() < 1e-12);
+        assert!((p.value(0.5) - 1e-4).abs() < 1e-10);
+        assert!((p.value(1.0) - 1e-3).abs() < 1e-9);
+        assert!((p.unit(1e-4) - 0.5).abs() < 1e-9);
+        let l = param(0.0, 10.0, Scale::Linear);
+        assert!((l.value(0.25) - 2.5).abs() < 1e-12);
+        assert!((l.unit(7.5) - 0.75).abs() < 1e-12);
+        // Outside the range: clamped, never extrapolated.
+        assert!((l.value(1.7) - 10.0).abs() < 1e-12 && l.unit(-3.0) == 0.0);
+        // Six significant digits.
+        // Exactly the literal: the value written is the value flown.
+        assert_eq!(
+            param(0.0, 1.0, Scale::Linear).value(1.0 / 3.0).to_bits(),
+            0.333333f64.to_bits()
+        );
+    }
+
+    #[test]
+    fn a_violation_is_relative_and_zero_when_met() {
+        assert_eq!(Bound::Max(40.0).violation(30.0).to_bits(), 0f64.to_bits());
+        assert!((Bound::Max(40.0).violation(50.0) - 0.25).abs() < 1e-12);
+        assert!((Bound::Min(0.95).violation(0.76) - 0.2).abs() < 1e-12);
+        assert_eq!(Bound::Min(0.95).violation(0.99).to_bits(), 0f64.to_bits());
+    }
+}

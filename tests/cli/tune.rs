@@ -1,0 +1,396 @@
+//! `gtt tune` end to end on the ideal plant, where the best gain has a
+//! closed form: the optimiser finds it, constraints bind, a restart flies
+//! only what is missing, and a bad tune file gets located errors.
+//!
+//! The flight (`tests/fixtures/tune_ideal_ise.toml`) starts on the law's
+//! linear loop y₁'' + g₁ y₁' + V² g₂ y₁ = 0 (ω = V√g₂, ζ = g₁/(2ω)) with
+//! y₁(0) = y₀ = 10 m and y₁'(0) = V sin ψ̃ = 0. Its integral of y₁² is
+//!
+//!   ∫₀^∞ y₁² dt = y₀² (1 + 4ζ²) / (4ζω),
+//!
+//! least at ζ = ½ for a given ω: g₁* = ω = V√g₂, where it is y₀²/ω. Over a
+//! run of T = 300 s (≫ the 1/(ζω) = 20 s decay) the whole-run y₁ RMS is
+//! √(y₀²/(ω T)): at V = 18 m/s and g₂ = 3·10⁻⁵ m⁻², g₁* = 0.0986 s⁻¹ and
+//! the RMS 1.838 m.
+
+use std::path::{Path, PathBuf};
+
+use crate::support::{TempDir, fixture, gtt, stderr, stdout};
+
+const V: f64 = 18.0;
+const G2: f64 = 3.0e-5;
+const Y0: f64 = 10.0;
+const T: f64 = 300.0;
+
+/// Writes a tune file flying the ideal fixture, with `body` after the
+/// script table.
+fn tune_file(dir: &Path, head: &str, body: &str) -> PathBuf {
+    let f = dir.join("tune.toml");
+    std::fs::write(
+        &f,
+        format!(
+            "{head}\n[[script]]\npath = {:?}\n\n{body}",
+            fixture("tune_ideal_ise.toml").display().to_string()
+        ),
+    )
+    .unwrap();
+    f
+}
+
+const G1_ONLY: &str = "[[parameter]]
+field = \"guidance.g1\"
+range = [0.02, 0.5]
+scale = \"log\"
+
+[[objective]]
+metric = \"whole_run.y1_rms_m\"
+weight = 1.0
+";
+
+fn tune(file: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "tune".to_owned(),
+        file.display().to_string(),
+        "--out".into(),
+        out.display().to_string(),
+        "--jobs".into(),
+        "2".into(),
+    ];
+    args.extend(extra.iter().map(|s| (*s).to_owned()));
+    gtt().args(&args).output().unwrap()
+}
+
+fn best(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("best.json")).unwrap()).unwrap()
+}
+
+/// Both solvers find the damping the closed form predicts, and the least
+/// RMS it gives.
+#[test]
+fn tune_finds_the_closed_form_best_damping_on_the_ideal_plant() {
+    let g1_star = V * G2.sqrt();
+    let rms_star = (Y0 * Y0 / (g1_star * T)).sqrt();
+    for (solver, budget) in [("particle-swarm", 40), ("nelder-mead", 30)] {
+        let dir = TempDir::new("tune-best");
+        let particles = if solver == "particle-swarm" {
+            "particles = 8\n"
+        } else {
+            ""
+        };
+        let f = tune_file(
+            dir.path(),
+            &format!("budget = {budget}\nsolver = \"{solver}\"\n{particles}"),
+            G1_ONLY,
+        );
+        let out = dir.path().join("out");
+        let o = tune(&f, &out, &[]);
+        assert!(o.status.success(), "{solver}: {}{}", stdout(&o), stderr(&o));
+        let b = best(&out);
+        let g1 = b["chosen"]["values"]["guidance.g1"].as_f64().unwrap();
+        let rms = b["chosen"]["means"]["whole_run.y1_rms_m"].as_f64().unwrap();
+        assert!(
+            (g1 - g1_star).abs() / g1_star < 0.05,
+            "{solver}: g1 = {g1}, the closed form's {g1_star:.4}"
+        );
+        assert!(
+            (rms - rms_star).abs() / rms_star < 0.01,
+            "{solver}: y1 RMS {rms}, the closed form's {rms_star:.4}"
+        );
+        // The defaults (g1 = 0.25, ζ = 1.27) are worse, as the closed form
+        // says: (1 + 4ζ²)/(4ζ) = 1.52 against 1 at ζ = ½, so √1.52 in RMS.
+        let d = b["defaults"]["means"]["whole_run.y1_rms_m"]
+            .as_f64()
+            .unwrap();
+        let zeta = 0.25 / (2.0 * g1_star);
+        let predicted = rms_star * ((1.0 + 4.0 * zeta * zeta) / (4.0 * zeta)).sqrt();
+        assert!(
+            (d - predicted).abs() / predicted < 0.02,
+            "defaults' RMS {d}, predicted {predicted:.4}"
+        );
+        // Every output the help promises.
+        for f in [
+            "evaluations.csv",
+            "front_wear.csv",
+            "front.png",
+            "front.svg",
+            "chosen/tune_ideal_ise.toml",
+            "compare/compare.md",
+        ] {
+            assert!(out.join(f).is_file(), "{solver}: {f} missing");
+        }
+        // The simplex starts at the scripts' own g1 = 0.25: that is the
+        // defaults' evaluation, not flown twice.
+        let csv_text = std::fs::read_to_string(out.join("evaluations.csv")).unwrap();
+        let at_defaults: Vec<String> = csv::Reader::from_reader(csv_text.as_bytes())
+            .records()
+            .map(|r| r.unwrap())
+            .filter(|r| &r[2] == "0.25")
+            .map(|r| r[0].to_owned())
+            .collect();
+        assert_eq!(at_defaults, ["defaults"], "{solver}");
+        let chosen = std::fs::read_to_string(out.join("chosen/tune_ideal_ise.toml")).unwrap();
+        assert!(chosen.contains(&format!("g1 = {g1}")), "{chosen}");
+    }
+}
+
+/// With the bank's peak bounded, the stiffer g₂ the unconstrained tune
+/// picks is refused: the chosen point meets the bound on its own summary,
+/// sits at it (the bound binds), and no feasible row breaks it.
+#[test]
+fn tune_respects_its_constraints() {
+    let g2_param = "[[parameter]]
+field = \"guidance.g2\"
+range = [1.0e-5, 1.0e-3]
+scale = \"log\"
+
+[[objective]]
+metric = \"whole_run.y1_rms_m\"
+weight = 1.0
+";
+    let bound = 11.0;
+    // The simplex: it walks up to the bound (the swarm, within a budget
+    // this small, stops short of it).
+    let head = "budget = 40\nsolver = \"nelder-mead\"\n";
+    let dir = TempDir::new("tune-constraint");
+    let free = tune_file(dir.path(), head, g2_param);
+    let free_out = dir.path().join("free");
+    let o = tune(&free, &free_out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let free_bank = best(&free_out)["chosen"]["means"]["surfaces.whole_run.bank.max_abs"].as_f64();
+    // The bank's peak is not among the free tune's metrics: read it from
+    // the chosen evaluation's flight.
+    let free_id = best(&free_out)["chosen"]["evaluation"]
+        .as_str()
+        .unwrap()
+        .to_owned();
+    let peak = |out: &Path, id: &str| -> f64 {
+        let s: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(
+                out.join(format!("evals/{id}/tune_ideal_ise-s1/summary.json")),
+            )
+            .unwrap(),
+        )
+        .unwrap();
+        s["surfaces"]["whole_run"]["bank"]["max_abs"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(free_bank.is_none());
+    let free_peak = peak(&free_out, &free_id);
+    assert!(
+        free_peak > bound + 1.0,
+        "unconstrained, the best g2 banks to {free_peak}"
+    );
+
+    let bounded = tune_file(
+        dir.path(),
+        head,
+        &format!(
+            "{g2_param}\n[[constraint]]\nmetric = \"surfaces.whole_run.bank.max_abs\"\nmax = {bound}\n"
+        ),
+    );
+    let out = dir.path().join("bounded");
+    let o = tune(&bounded, &out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let b = best(&out);
+    let id = b["chosen"]["evaluation"].as_str().unwrap();
+    let p = peak(&out, id);
+    assert!(p <= bound, "the chosen point banks to {p}");
+    assert!(p > bound - 0.1, "the bound binds: {p}");
+    let csv_text = std::fs::read_to_string(out.join("evaluations.csv")).unwrap();
+    let mut r = csv::Reader::from_reader(csv_text.as_bytes());
+    let h = r.headers().unwrap().clone();
+    let col = |name: &str| h.iter().position(|c| c.starts_with(name)).unwrap();
+    let (feasible, worst) = (
+        col("feasible"),
+        col("worst surfaces.whole_run.bank.max_abs"),
+    );
+    let mut broke = 0;
+    for row in r.records() {
+        let row = row.unwrap();
+        let w: f64 = row[worst].parse().unwrap();
+        if &row[feasible] == "true" {
+            assert!(w <= bound, "{row:?}");
+        } else {
+            assert!(w > bound, "{row:?}");
+            broke += 1;
+        }
+    }
+    assert!(
+        broke > 0,
+        "no evaluation broke the bound: it was not tested"
+    );
+}
+
+/// A tune extended from 16 to 32 evaluations reads the first 16 back and
+/// flies the rest, and ends where a fresh 32-evaluation tune ends.
+#[test]
+fn a_restarted_tune_flies_only_what_is_missing() {
+    let dir = TempDir::new("tune-restart");
+    let out = dir.path().join("out");
+    let f16 = tune_file(dir.path(), "budget = 16\nparticles = 4\n", G1_ONLY);
+    let o = tune(&f16, &out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let first = std::fs::read_to_string(out.join("evaluations.csv")).unwrap();
+    let n_first = first.lines().count() - 1;
+    // The same tune again: nothing flown.
+    let o = tune(&f16, &out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let again = std::fs::read_to_string(out.join("evaluations.csv")).unwrap();
+    let rows = |t: &str| -> Vec<Vec<String>> {
+        csv::Reader::from_reader(t.as_bytes())
+            .records()
+            .map(|r| r.unwrap().iter().map(str::to_owned).collect())
+            .collect()
+    };
+    for r in rows(&again) {
+        assert_eq!(r[1], "true", "flown again: {r:?}");
+    }
+    // The same rows but for the read-back column.
+    let strip = |v: Vec<Vec<String>>| -> Vec<Vec<String>> {
+        v.into_iter()
+            .map(|mut r| {
+                r.remove(1);
+                r
+            })
+            .collect()
+    };
+    assert_eq!(strip(rows(&again)), strip(rows(&first)));
+
+    // Extended: the first rows read back, the rest flown.
+    let dir32 = dir.path().join("t32");
+    std::fs::create_dir_all(&dir32).unwrap();
+    let f32 = tune_file(&dir32, "budget = 32\nparticles = 4\n", G1_ONLY);
+    let o = tune(&f32, &out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let extended = rows(&std::fs::read_to_string(out.join("evaluations.csv")).unwrap());
+    let read_back = extended.iter().filter(|r| r[1] == "true").count();
+    assert_eq!(read_back, n_first, "{extended:?}");
+    assert!(extended.len() > n_first);
+    // A fresh tune of 32 evaluates the same points to the same costs.
+    let fresh = dir.path().join("fresh");
+    let o = tune(&f32, &fresh, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let fresh_rows = rows(&std::fs::read_to_string(fresh.join("evaluations.csv")).unwrap());
+    assert_eq!(strip(extended), strip(fresh_rows));
+    assert_eq!(
+        best(&out)["chosen"]["values"],
+        best(&fresh)["chosen"]["values"]
+    );
+
+    // A different script in the same folder is refused, and --force
+    // starts over.
+    let other = dir.path().join("other.toml");
+    std::fs::write(
+        &other,
+        std::fs::read_to_string(fixture("tune_ideal_ise.toml"))
+            .unwrap()
+            .replace("radius_m = 200.0", "radius_m = 210.0"),
+    )
+    .unwrap();
+    let f_other = dir.path().join("tune-other.toml");
+    std::fs::write(
+        &f_other,
+        format!("budget = 16\nparticles = 4\n[[script]]\npath = \"other.toml\"\n{G1_ONLY}"),
+    )
+    .unwrap();
+    let o = tune(&f_other, &out, &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("holds the flights of another tune (its scripts differ)"),
+        "{}",
+        stderr(&o)
+    );
+    let o = tune(&f_other, &out, &["--force"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let forced = rows(&std::fs::read_to_string(out.join("evaluations.csv")).unwrap());
+    assert!(forced.iter().all(|r| r[1] == "false"));
+}
+
+/// The shipped tune files read and check (their flights are 6-DOF and
+/// minutes long: the README's findings run them).
+#[test]
+fn the_shipped_tune_files_check() {
+    for (f, flights) in [("paper_gains.toml", 3 * 65), ("paper_wear.toml", 6 * 65)] {
+        let o = gtt()
+            .args(["tune", &format!("scripts/tune/{f}"), "--check"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{f}: {}", stderr(&o));
+        assert!(
+            stdout(&o).contains(&format!("at most {flights} flights")),
+            "{f}: {}",
+            stdout(&o)
+        );
+    }
+}
+
+/// Each mistake is named by file, line, column and field, with what is
+/// allowed; nothing is flown.
+#[test]
+fn a_bad_tune_file_gets_located_errors() {
+    let dir = TempDir::new("tune-bad");
+    let cases: [(&str, &str, &str); 7] = [
+        (
+            "budget = 40\nparticle = 8\n",
+            G1_ONLY,
+            "unknown field `particle`",
+        ),
+        (
+            "budget = 40\n",
+            &G1_ONLY.replace("[0.02, 0.5]", "[0.5, 0.02]"),
+            "field `parameter[0].range`: [0.5, 0.02]: must be finite with min < max",
+        ),
+        (
+            "budget = 40\n",
+            &G1_ONLY.replace("[0.02, 0.5]", "[0.0, 0.5]"),
+            "a log scale needs min > 0",
+        ),
+        (
+            "budget = 40\n",
+            &G1_ONLY
+                .replace("[0.02, 0.5]", "[-0.5, 0.5]")
+                .replace("scale = \"log\"\n", ""),
+            "guidance.g1 = -0.5 is refused in",
+        ),
+        (
+            "budget = 5\n",
+            G1_ONLY,
+            "field `budget`: 5: the particle swarm needs at least 16 evaluations",
+        ),
+        (
+            "budget = 40\n",
+            &G1_ONLY.replace("whole_run.y1_rms_m", "whole_run.y1_rms"),
+            "field `objective[0].metric`: `whole_run.y1_rms` is not a number in the summary of tune_ideal_ise seed 1; the summary has under `whole_run`: altitude_error_max_m, ",
+        ),
+        (
+            "budget = 40\n",
+            &format!("{G1_ONLY}[[constraint]]\nmetric = \"whole_run.y1_p95_m\"\n"),
+            "field `constraint[0]`: needs exactly one of `max = …`, `min = …` (finite), `max_vs_defaults = …` or `min_vs_defaults = …`",
+        ),
+    ];
+    for (k, (head, body, expected)) in cases.iter().enumerate() {
+        let case = dir.path().join(format!("c{k}"));
+        std::fs::create_dir_all(&case).unwrap();
+        let f = tune_file(&case, head, body);
+        let out = case.join("out");
+        let o = tune(&f, &out, &[]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "case {k}: {err}");
+        assert!(
+            err.contains(expected),
+            "case {k}: expected {expected:?} in\n{err}"
+        );
+        assert!(
+            err.contains(&format!("{}:", f.display())),
+            "case {k}: the file is not named:\n{err}"
+        );
+        assert!(!err.contains("panicked"), "case {k}: {err}");
+        // Only the metric check needs a flight: the defaults.
+        let evals = out.join("evals");
+        let flown = std::fs::read_dir(&evals).map_or(0, |d| {
+            d.flatten().filter(|e| e.file_name() != "defaults").count()
+        });
+        assert_eq!(flown, 0, "case {k}: candidates were flown");
+    }
+}
