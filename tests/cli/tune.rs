@@ -307,6 +307,75 @@ fn a_restarted_tune_flies_only_what_is_missing() {
     assert!(forced.iter().all(|r| r[1] == "false"));
 }
 
+/// SIGTERM (a batch scheduler's time limit) ends a tune at the end of its
+/// round with 143, keeping every evaluation that finished; the same
+/// command then goes on from them.
+#[test]
+fn a_terminated_tune_keeps_what_finished_and_goes_on() {
+    let dir = TempDir::new("tune-sigterm");
+    // Long flights (8000 s on the ideal plant, a quarter second each) so
+    // the signal lands mid-tune.
+    let f = tune_file(
+        dir.path(),
+        "budget = 24\nparticles = 4\nduration_s = 8000\n",
+        G1_ONLY,
+    );
+    let out = dir.path().join("out");
+    let child = gtt()
+        .args([
+            "tune",
+            &f.display().to_string(),
+            "--out",
+            &out.display().to_string(),
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Once the defaults and a round have finished.
+    let finished = |out: &Path| -> usize {
+        std::fs::read_dir(out.join("evals")).map_or(0, |d| {
+            d.flatten()
+                .filter(|e| e.path().join("evaluation.json").is_file())
+                .count()
+        })
+    };
+    let start = std::time::Instant::now();
+    while finished(&out) < 3 && start.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let ok = std::process::Command::new("kill")
+        .args(["-TERM".to_owned(), child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    let o = child.wait_with_output().unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(143), "{err}");
+    assert!(err.contains("interrupted by SIGTERM"), "{err}");
+    assert!(err.contains("run the same command again to go on"), "{err}");
+    let kept = finished(&out);
+    let rows = std::fs::read_to_string(out.join("evaluations.csv")).unwrap();
+    assert_eq!(rows.lines().count() - 1, kept, "{rows}");
+    assert!(
+        !out.join("best.json").exists(),
+        "no result from a cut search"
+    );
+    // Going on: everything kept is read back, and the search ends.
+    let o = tune(&f, &out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let read_back = csv::Reader::from_reader(
+        std::fs::read_to_string(out.join("evaluations.csv"))
+            .unwrap()
+            .as_bytes(),
+    )
+    .records()
+    .filter(|r| r.as_ref().unwrap()[1] == *"true")
+    .count();
+    assert_eq!(read_back, kept);
+    assert!(out.join("best.json").is_file());
+}
+
 /// The shipped tune files read and check (their flights are 6-DOF and
 /// minutes long: the README's findings run them).
 #[test]

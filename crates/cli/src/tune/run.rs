@@ -298,15 +298,15 @@ impl Folder<'_> {
     }
 
     /// Flies `batch` (id, values), `jobs` at a time; returns the records
-    /// of the evaluations that finished (each written to its folder).
-    /// If a signal arrived, the evaluations it may have cut short are not
-    /// recorded and the stop is returned.
+    /// of the evaluations that finished (each written to its folder), and
+    /// the signal that arrived meanwhile, if one did: then the
+    /// evaluations it may have cut short are not recorded.
     fn fly(
         &self,
         batch: &[(String, Option<Vec<f64>>)],
         jobs: usize,
         stops: &Stops,
-    ) -> Result<Vec<Record>, Stop> {
+    ) -> Result<(Vec<Record>, Option<&'static str>), Stop> {
         let mut all_jobs = Vec::new();
         let mut records = Vec::new();
         for (id, values) in batch {
@@ -337,10 +337,7 @@ impl Folder<'_> {
                 .map_err(|e| Stop::Failed(e.to_string()))?;
             finished.push(r);
         }
-        match interrupted {
-            Some(sig) => Err(Stop::Interrupted(signals::name(sig))),
-            None => Ok(finished),
-        }
+        Ok((finished, interrupted.map(signals::name)))
     }
 
     /// The finished evaluations an earlier run left, by their values; the
@@ -487,8 +484,7 @@ impl Batch for Tuner<'_> {
                 }
             }
         }
-        let flown = self.folder.fly(&to_fly, self.jobs, self.stops);
-        let records = flown?;
+        let (records, interrupted) = self.folder.fly(&to_fly, self.jobs, self.stops)?;
         for r in records {
             let m = self.folder.metrics(&r, &self.judge).ok_or_else(|| {
                 Stop::Failed(format!(
@@ -497,6 +493,9 @@ impl Batch for Tuner<'_> {
                 ))
             })?;
             self.push(r, false, &m);
+        }
+        if let Some(sig) = interrupted {
+            return Err(Stop::Interrupted(sig));
         }
         self.asked += points.len();
         self.report();
@@ -793,12 +792,12 @@ fn run(a: &TuneArgs) -> Result<u8> {
     let defaults = match earlier.get(&key(None)) {
         Some(r) if defaults_reused => r.clone(),
         _ => match folder.fly(&[("defaults".into(), None)], a.jobs, &stops) {
-            Ok(mut r) if !r.is_empty() => r.remove(0),
-            Ok(_) => bail!("the defaults were not flown"),
-            Err(Stop::Interrupted(sig)) => {
+            Ok((_, Some(sig))) => {
                 eprintln!("gtt tune: interrupted by {sig} while flying the defaults");
                 return Ok(stops.signal().map_or(exit::INTERRUPTED, signals::exit_code));
             }
+            Ok((mut r, None)) if !r.is_empty() => r.remove(0),
+            Ok(_) => bail!("the defaults were not flown"),
             Err(e) => bail!("{e}"),
         },
     };
