@@ -20,6 +20,7 @@ use std::sync::OnceLock;
 use gtt_sim::log::{LogRow, read_rows};
 use gtt_sim::summary::{Frame, Summary};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::decimate::{Every, MinMax};
@@ -213,6 +214,26 @@ pub struct FrontPanel {
     pub front: Vec<(f64, f64)>,
     /// Labelled marks.
     pub marks: Vec<(String, (f64, f64))>,
+}
+
+/// A chart's legend, in the corner of its data with the fewest points.
+fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    points: impl Iterator<Item = (f64, f64)>,
+    (x, y): ((f64, f64), (f64, f64)),
+    font_px: u32,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .position(quiet_corner(points, x, y))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", font_px))
+        .draw()
+        .map_err(|err| err.to_string())
 }
 
 const BLUE_: RGBColor = RGBColor(31, 119, 180);
@@ -533,19 +554,12 @@ where
         }
     }
     if !panel.series.is_empty() {
-        let corner = quiet_corner(
+        legend(
+            &mut chart,
             panel.series.iter().flat_map(|s| s.points.iter().copied()),
-            (x0, x1),
-            (y0, y1),
-        );
-        chart
-            .configure_series_labels()
-            .position(corner)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(e)?;
+            ((x0, x1), (y0, y1)),
+            13,
+        )?;
     }
     Ok(())
 }
@@ -643,15 +657,12 @@ where
                     .label("start")
                     .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
             }
-            let corner = quiet_corner(uav.iter().chain(target.iter()).copied(), (x0, x1), (y0, y1));
-            chart
-                .configure_series_labels()
-                .position(corner)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 14))
-                .draw()
-                .map_err(e)?;
+            legend(
+                &mut chart,
+                uav.iter().chain(target.iter()).copied(),
+                ((x0, x1), (y0, y1)),
+                14,
+            )?;
         }
         Figure::Fronts { title, panels } => {
             let root = root.titled(title, ("sans-serif", 22)).map_err(e)?;
@@ -731,16 +742,7 @@ where
             .label(label.as_str())
             .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
     }
-    let corner = quiet_corner(all(), (x0, x1), (y0, y1));
-    chart
-        .configure_series_labels()
-        .position(corner)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .draw()
-        .map_err(e)?;
-    Ok(())
+    legend(&mut chart, all(), ((x0, x1), (y0, y1)), 13)
 }
 
 const PALETTE: [RGBColor; 6] = [

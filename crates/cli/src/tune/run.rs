@@ -925,6 +925,19 @@ fn cell(x: f64) -> String {
     }
 }
 
+/// An evaluation's parameter values as table cells (the defaults': the
+/// first script's, blank where it leaves one to the code's default).
+fn value_cells(t: &Tune, e: &Evaluation) -> Vec<String> {
+    match &e.record.values {
+        Some(v) => v.iter().map(|x| cell(*x)).collect(),
+        None => t
+            .params
+            .iter()
+            .map(|p| default_value(t, p).map(cell).unwrap_or_default())
+            .collect(),
+    }
+}
+
 /// `evaluations.csv`: every evaluation of this run, in the order asked.
 fn write_evaluations(tuner: &Tuner<'_>, out: &Path) -> Result<()> {
     let t = tuner.tune;
@@ -942,14 +955,7 @@ fn write_evaluations(tuner: &Tuner<'_>, out: &Path) -> Result<()> {
     w.write_record(&header)?;
     for e in &tuner.evals {
         let mut row = vec![e.record.id.clone(), e.reused.to_string()];
-        match &e.record.values {
-            Some(v) => row.extend(v.iter().map(|x| cell(*x))),
-            None => row.extend(
-                t.params
-                    .iter()
-                    .map(|p| default_value(t, p).map(cell).unwrap_or_default()),
-            ),
-        }
+        row.extend(value_cells(t, e));
         row.extend([
             cell(e.score.cost),
             e.score.feasible.to_string(),
@@ -989,14 +995,7 @@ fn front_of(
     for &i in &idx {
         let e = feasible[i];
         let mut row = vec![e.record.id.clone()];
-        match &e.record.values {
-            Some(v) => row.extend(v.iter().map(|x| cell(*x))),
-            None => row.extend(
-                t.params
-                    .iter()
-                    .map(|p| default_value(t, p).map(cell).unwrap_or_default()),
-            ),
-        }
+        row.extend(value_cells(t, e));
         row.extend([cell(pts[i].0), cell(pts[i].1), cell(e.score.cost)]);
         w.write_record(&row)?;
     }
