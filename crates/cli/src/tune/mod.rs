@@ -5,9 +5,12 @@
 //! folder already holds.
 
 mod front;
+mod judge;
 mod optim;
+mod report;
 mod run;
 mod spec;
+mod store;
 
 use std::path::PathBuf;
 

@@ -268,6 +268,17 @@ impl Tune {
         Ok(derive_script(&s.text, &s.path, &sets, name)?.to_string())
     }
 
+    /// A parameter's value in the first script, if it sets it.
+    pub fn first_script_value(&self, p: &Param) -> Option<f64> {
+        let s = self.scripts.first()?;
+        let v: toml::Value = toml::from_str(&s.text).ok()?;
+        let json = serde_json::to_value(v).ok()?;
+        FieldPath::parse(p.fields.first()?)
+            .ok()?
+            .get_json(&json)?
+            .as_f64()
+    }
+
     /// Every metric a candidate is judged by: objective, constraints and
     /// the fronts the user named.
     pub fn metrics(&self) -> Vec<String> {

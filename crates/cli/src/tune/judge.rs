@@ -1,0 +1,375 @@
+//! How a candidate is judged: the metrics read from its flights'
+//! summaries, its cost, and whether it met every constraint; resolved
+//! once the defaults have flown (a metric must be a number in each of
+//! their summaries).
+
+use anyhow::{Context as _, Result};
+use gtt_sim::field_path::FieldPath;
+
+use super::spec::{Bound, Tune};
+use super::store::{FlightRecord, Record};
+
+/// The cost of a candidate that broke a constraint, times (1 + its
+/// relative violations): above any feasible cost (the defaults cost the
+/// sum of the weights when the terms are scaled by them), and ranked
+/// among the infeasible by how far they missed.
+const INFEASIBLE: f64 = 1e6;
+/// The cost of a candidate with a failed flight or a missing metric.
+const FAILED: f64 = 1e12;
+
+/// How an evaluation scored.
+#[derive(Debug, Clone)]
+pub(super) struct Score {
+    pub(super) cost: f64,
+    pub(super) feasible: bool,
+    /// "ok", or what made it infeasible or failed.
+    pub(super) status: String,
+    /// Mean over the flights of each metric (NaN where one is missing).
+    pub(super) means: Vec<f64>,
+    /// Worst over the flights of each constraint's metric.
+    pub(super) worst: Vec<f64>,
+}
+
+/// A constraint with its bound on each flight (the same for all, or its
+/// factor times the defaults' value of that flight).
+pub(super) struct Judged {
+    pub(super) metric: usize,
+    pub(super) written: Bound,
+    pub(super) relative: bool,
+    /// The defaults' value on each flight (relative constraints).
+    pub(super) defaults: Vec<f64>,
+}
+
+impl Judged {
+    fn bound(&self, flight: usize) -> Bound {
+        if self.relative {
+            let d = self.defaults.get(flight).copied().unwrap_or(f64::NAN);
+            self.written.at(self.written.value() * d)
+        } else {
+            self.written
+        }
+    }
+
+    /// The figure judged on one flight: the value, or its ratio to the
+    /// defaults'.
+    fn figure(&self, flight: usize, x: f64) -> f64 {
+        if self.relative {
+            x / self.defaults.get(flight).copied().unwrap_or(f64::NAN)
+        } else {
+            x
+        }
+    }
+
+    pub(super) fn describe(&self) -> String {
+        self.written.describe(self.relative)
+    }
+}
+
+/// The figures a candidate is judged by, resolved once the defaults flew.
+pub(super) struct Judge {
+    /// Every metric read from the summaries.
+    pub(super) metrics: Vec<String>,
+    pub(super) paths: Vec<FieldPath>,
+    /// Per objective term: its metric's index, weight and scale.
+    pub(super) terms: Vec<(usize, f64, f64)>,
+    /// Per constraint: as written, and its bound on each flight.
+    pub(super) constraints: Vec<Judged>,
+    /// The fronts' metrics: tracking, wear, energy (if the plant has it).
+    pub(super) tracking: usize,
+    pub(super) wear: usize,
+    pub(super) energy: Option<usize>,
+}
+
+impl Judge {
+    fn index(&self, metric: &str) -> usize {
+        self.metrics
+            .iter()
+            .position(|m| m == metric)
+            .unwrap_or_default()
+    }
+
+    pub(super) fn read(&self, summary: &serde_json::Value) -> Vec<Option<f64>> {
+        self.paths
+            .iter()
+            .map(|p| p.get_json(summary).and_then(serde_json::Value::as_f64))
+            .collect()
+    }
+
+    pub(super) fn score(&self, record: &Record, metrics: &[Vec<Option<f64>>]) -> Score {
+        let n = self.metrics.len();
+        let mean = |k: usize| -> f64 {
+            let v: Option<Vec<f64>> = metrics.iter().map(|m| m[k]).collect();
+            v.map_or(f64::NAN, |v| v.iter().sum::<f64>() / v.len().max(1) as f64)
+        };
+        let means: Vec<f64> = (0..n).map(mean).collect();
+        let worst: Vec<f64> = self
+            .constraints
+            .iter()
+            .map(|c| {
+                let v = metrics
+                    .iter()
+                    .enumerate()
+                    .map(|(f, m)| c.figure(f, m[c.metric].unwrap_or(f64::NAN)));
+                match c.written {
+                    Bound::Max(_) => v.fold(f64::NEG_INFINITY, f64::max),
+                    Bound::Min(_) => v.fold(f64::INFINITY, f64::min),
+                }
+            })
+            .collect();
+        let failed = |status: String| Score {
+            cost: FAILED,
+            feasible: false,
+            status,
+            means: means.clone(),
+            worst: worst.clone(),
+        };
+        if let Some(f) = record.flights.iter().find(|f| f.error.is_some()) {
+            return failed(format!(
+                "failed: {} seed {}: {}",
+                f.script,
+                f.seed,
+                f.error.as_deref().unwrap_or("")
+            ));
+        }
+        let judged = self
+            .terms
+            .iter()
+            .map(|t| t.0)
+            .chain(self.constraints.iter().map(|c| c.metric));
+        for k in judged {
+            if let Some(f) = metrics.iter().position(|m| m[k].is_none()) {
+                let fl = &record.flights[f];
+                return failed(format!(
+                    "{} is missing in {} seed {}",
+                    self.metrics[k], fl.script, fl.seed
+                ));
+            }
+        }
+        let cost: f64 = self.terms.iter().map(|&(k, w, s)| w * means[k] / s).sum();
+        let mut violation = 0.0;
+        let mut broke = Vec::new();
+        for (c, &w) in self.constraints.iter().zip(&worst) {
+            let v = metrics
+                .iter()
+                .enumerate()
+                .map(|(f, m)| c.bound(f).violation(m[c.metric].unwrap_or(f64::NAN)))
+                .fold(0.0, f64::max);
+            if v > 0.0 {
+                violation += v;
+                broke.push(format!(
+                    "{} = {w:.4} not {}",
+                    self.metrics[c.metric],
+                    c.describe()
+                ));
+            }
+        }
+        if violation > 0.0 {
+            return Score {
+                cost: INFEASIBLE * (1.0 + violation),
+                feasible: false,
+                status: format!("broke {}", broke.join("; ")),
+                means,
+                worst,
+            };
+        }
+        Score {
+            cost,
+            feasible: true,
+            status: "ok".into(),
+            means,
+            worst,
+        }
+    }
+}
+
+/// A located error about a metric of the tune file.
+fn metric_error(t: &Tune, field: String, message: String) -> anyhow::Error {
+    gtt_sim::scenario::locate_issues(&t.text, &t.file, vec![(field, message)]).into()
+}
+
+/// The numbers a summary has under the deepest part of `path` it has.
+fn hint(summary: &serde_json::Value, path: &str) -> String {
+    let Ok(p) = FieldPath::parse(path) else {
+        return String::new();
+    };
+    let segs = p.to_string();
+    let parts: Vec<&str> = segs.split('.').collect();
+    for n in (0..parts.len()).rev() {
+        let prefix = parts[..n].join(".");
+        let node = if prefix.is_empty() {
+            Some(summary)
+        } else {
+            FieldPath::parse(&prefix)
+                .ok()
+                .and_then(|q| q.get_json(summary))
+        };
+        if let Some(serde_json::Value::Object(m)) = node {
+            let keys: Vec<String> = m
+                .iter()
+                .filter(|(_, v)| v.is_number() || v.is_object())
+                .map(|(k, _)| k.clone())
+                .collect();
+            let at = if prefix.is_empty() {
+                "at the top".to_owned()
+            } else {
+                format!("under `{prefix}`")
+            };
+            return format!("; the summary has {at}: {}", keys.join(", "));
+        }
+    }
+    String::new()
+}
+
+/// The judge of this tune, from the defaults' summaries: each metric must
+/// be a number in every one of them; the fronts' defaults follow the
+/// plant (the aileron's wear, else the bank's; the throttle's energy if
+/// there is a throttle).
+pub(super) fn judge(
+    t: &Tune,
+    defaults: &[serde_json::Value],
+    flights: &[FlightRecord],
+) -> Result<Judge> {
+    let has = |m: &str| -> Option<usize> {
+        let p = FieldPath::parse(m).ok()?;
+        defaults
+            .iter()
+            .position(|s| p.get_json(s).and_then(serde_json::Value::as_f64).is_none())
+    };
+    let check = |field: String, m: &str| -> Result<()> {
+        match has(m) {
+            None => Ok(()),
+            Some(i) => Err(metric_error(
+                t,
+                field,
+                format!(
+                    "`{m}` is not a number in the summary of {} seed {}{}",
+                    flights[i].script,
+                    flights[i].seed,
+                    hint(&defaults[i], m)
+                ),
+            )),
+        }
+    };
+    for (i, o) in t.objective.iter().enumerate() {
+        check(format!("objective[{i}].metric"), &o.metric)?;
+    }
+    for (i, c) in t.constraints.iter().enumerate() {
+        check(format!("constraint[{i}].metric"), &c.metric)?;
+    }
+    let chosen =
+        |field: &str, named: &Option<String>, fallbacks: &[&str]| -> Result<Option<String>> {
+            match named {
+                Some(m) => check(format!("front.{field}"), m).map(|()| Some(m.clone())),
+                None => Ok(fallbacks
+                    .iter()
+                    .find(|m| has(m).is_none())
+                    .map(|m| (*m).to_owned())),
+            }
+        };
+    let tracking = chosen("tracking", &t.front.tracking, &["after_settling.y1_rms_m"])?
+        .context("the summaries have no after_settling.y1_rms_m")?;
+    let wear = chosen(
+        "wear",
+        &t.front.wear,
+        &[
+            "surfaces.whole_run.aileron.tv_per_min",
+            "surfaces.whole_run.bank.tv_per_min",
+        ],
+    )?
+    .context("the summaries have no surface or bank figures")?;
+    let energy = chosen(
+        "energy",
+        &t.front.energy,
+        &["surfaces.whole_run.throttle.integral"],
+    )?;
+    let mut metrics = t.metrics();
+    for m in [Some(&tracking), Some(&wear), energy.as_ref()]
+        .into_iter()
+        .flatten()
+    {
+        if !metrics.contains(m) {
+            metrics.push(m.clone());
+        }
+    }
+    let paths = metrics
+        .iter()
+        .map(|m| FieldPath::parse(m))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut j = Judge {
+        metrics,
+        paths,
+        terms: Vec::new(),
+        constraints: Vec::new(),
+        tracking: 0,
+        wear: 0,
+        energy: None,
+    };
+    j.tracking = j.index(&tracking);
+    j.wear = j.index(&wear);
+    j.energy = energy.as_deref().map(|m| j.index(m));
+    j.constraints = t
+        .constraints
+        .iter()
+        .map(|c| {
+            let k = j.index(&c.metric);
+            Judged {
+                metric: k,
+                written: c.bound,
+                relative: c.relative,
+                defaults: defaults
+                    .iter()
+                    .map(|s| {
+                        j.paths[k]
+                            .get_json(s)
+                            .and_then(serde_json::Value::as_f64)
+                            .unwrap_or(f64::NAN)
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    for (i, o) in t.objective.iter().enumerate() {
+        let k = j.index(&o.metric);
+        let scale = match o.scale {
+            Some(s) => s,
+            None => {
+                let p = &j.paths[k];
+                let mean = defaults
+                    .iter()
+                    .filter_map(|s| p.get_json(s)?.as_f64())
+                    .sum::<f64>()
+                    / defaults.len().max(1) as f64;
+                if !(mean.is_finite() && mean > 0.0) {
+                    return Err(metric_error(
+                        t,
+                        format!("objective[{i}]"),
+                        format!(
+                            "the defaults' mean of `{}` is {mean}, which cannot scale the term; give `scale = …` (a typical value)",
+                            o.metric
+                        ),
+                    ));
+                }
+                mean
+            }
+        };
+        j.terms.push((k, o.weight, scale));
+    }
+    Ok(j)
+}
+
+/// An evaluation, its flights' metrics and its score.
+#[derive(Debug, Clone)]
+pub(super) struct Evaluation {
+    pub(super) record: Record,
+    /// Read back from an earlier run rather than flown.
+    pub(super) reused: bool,
+    pub(super) score: Score,
+}
+
+/// The feasible evaluation of least cost.
+pub(super) fn best(evals: &[Evaluation]) -> Option<&Evaluation> {
+    evals
+        .iter()
+        .filter(|e| e.score.feasible)
+        .min_by(|a, b| a.score.cost.total_cmp(&b.score.cost))
+}
