@@ -10,6 +10,7 @@ mod c172x;
 mod ci_examples;
 mod determinism;
 mod env;
+mod estimator;
 mod fidelity;
 mod fly;
 mod geodesy;

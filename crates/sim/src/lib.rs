@@ -10,6 +10,7 @@
 pub mod adaptor;
 pub mod atmosphere;
 pub mod csvin;
+pub mod estimators;
 pub mod field_path;
 pub mod files;
 pub mod geo;

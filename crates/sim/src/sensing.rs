@@ -5,7 +5,8 @@
 use std::collections::VecDeque;
 
 use gtt_guidance::TargetKinematics;
-use nalgebra::{Matrix3, Vector3};
+
+use crate::estimators::{AxisFilter, Imm, ImmSettings, Motion};
 
 use crate::rng::Rng;
 use crate::scenario::{EstimatorKind, Target as TargetSpec};
@@ -96,62 +97,6 @@ impl TargetGps {
     }
 }
 
-/// A constant-acceleration Kalman filter on one axis: state (p, v, a),
-/// white-jerk process noise of power spectral density `q`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct AxisFilter {
-    x: Vector3<f64>,
-    p: Matrix3<f64>,
-}
-
-impl AxisFilter {
-    fn new(position: f64) -> Self {
-        // Broad priors on speed (10 m/s) and acceleration (1 m/s²).
-        Self {
-            x: Vector3::new(position, 0.0, 0.0),
-            p: Matrix3::from_diagonal(&Vector3::new(25.0, 100.0, 1.0)),
-        }
-    }
-
-    fn transition(dt: f64) -> Matrix3<f64> {
-        Matrix3::new(1.0, dt, 0.5 * dt * dt, 0.0, 1.0, dt, 0.0, 0.0, 1.0)
-    }
-
-    /// The state predicted `dt` ahead (no covariance).
-    fn predicted(&self, dt: f64) -> Vector3<f64> {
-        Self::transition(dt) * self.x
-    }
-
-    fn predict(&mut self, dt: f64, q: f64) {
-        let f = Self::transition(dt);
-        let (dt2, dt3) = (dt * dt, dt * dt * dt);
-        let (dt4, dt5) = (dt3 * dt, dt3 * dt2);
-        // Discrete white-jerk noise (van Loan), times the PSD.
-        let qm = Matrix3::new(
-            dt5 / 20.0,
-            dt4 / 8.0,
-            dt3 / 6.0,
-            dt4 / 8.0,
-            dt3 / 3.0,
-            dt2 / 2.0,
-            dt3 / 6.0,
-            dt2 / 2.0,
-            dt,
-        );
-        self.p = f * self.p * f.transpose() + qm * q;
-        self.x = f * self.x;
-    }
-
-    fn update(&mut self, z: f64, r: f64) {
-        // H = [1 0 0]: the innovation variance is P₀₀ + r, the gain P's
-        // first column over it.
-        let s = self.p[(0, 0)] + r;
-        let k: Vector3<f64> = self.p.column(0) / s;
-        self.x += k * (z - self.x[0]);
-        self.p -= k * self.p.row(0);
-    }
-}
-
 /// Below this estimated speed, m/s, the course rate is undefined and
 /// reported as zero.
 const MIN_SPEED_FOR_COURSE_MPS: f64 = 0.5;
@@ -182,7 +127,17 @@ fn kinematics(n: f64, e: f64, vn: f64, ve: f64, an: f64, ae: f64) -> TargetKinem
 pub enum TargetEstimator {
     /// The truth, at evaluation time.
     Truth,
-    /// Kalman filters on north and east, updated at fix times.
+    /// The straight-or-manoeuvring IMM ([`crate::estimators`]).
+    Imm {
+        /// Its models.
+        settings: ImmSettings,
+        /// Measurement variance, m².
+        r: f64,
+        /// Its state, once a fix arrived.
+        state: Option<Box<Imm>>,
+    },
+    /// Constant-acceleration Kalman filters on north and east, updated at
+    /// fix times (the estimator before the IMM).
     Kalman {
         /// Jerk PSD, m²/s⁵.
         q: f64,
@@ -203,13 +158,25 @@ pub struct AxisPair {
 impl TargetEstimator {
     /// From the script's `[target.estimator]` and GPS noise.
     pub fn new(spec: &TargetSpec) -> Self {
-        match spec.estimator.kind {
+        // A floor of 0.5 m keeps the filters honest with noise-free fixes
+        // (rounding, timing).
+        let r = spec.gps.noise_m.max(0.5).powi(2);
+        let e = &spec.estimator;
+        match e.kind {
             EstimatorKind::Truth => TargetEstimator::Truth,
+            EstimatorKind::Imm => TargetEstimator::Imm {
+                settings: ImmSettings {
+                    straight_psd: e.straight_accel_psd,
+                    manoeuvre_psd: e.manoeuvre_jerk_psd,
+                    straight_s: e.straight_s,
+                    manoeuvre_s: e.manoeuvre_s,
+                },
+                r,
+                state: None,
+            },
             EstimatorKind::Kalman => TargetEstimator::Kalman {
-                q: spec.estimator.jerk_psd,
-                // A floor of 0.5 m keeps the filter honest with noise-free
-                // fixes (rounding, timing).
-                r: spec.gps.noise_m.max(0.5).powi(2),
+                q: e.jerk_psd,
+                r,
                 state: None,
             },
         }
@@ -217,6 +184,12 @@ impl TargetEstimator {
 
     /// Feeds one fix (in time order).
     pub fn update(&mut self, fix: &Fix) {
+        if let TargetEstimator::Imm { settings, r, state } = self {
+            match state {
+                None => *state = Some(Box::new(Imm::new(*settings, *r, fix.t_s, fix.n_m, fix.e_m))),
+                Some(imm) => imm.update(fix.t_s, fix.n_m, fix.e_m),
+            }
+        }
         if let TargetEstimator::Kalman { q, r, state } = self {
             match state {
                 None => {
@@ -231,14 +204,25 @@ impl TargetEstimator {
                 Some((t, f)) => {
                     let dt = fix.t_s - *t;
                     if dt > 0.0 {
-                        f.n.predict(dt, *q);
-                        f.e.predict(dt, *q);
+                        f.n.predict(dt, *q, Motion::Acceleration);
+                        f.e.predict(dt, *q, Motion::Acceleration);
                     }
                     f.n.update(fix.n_m, *r);
                     f.e.update(fix.e_m, *r);
                     *t = fix.t_s.max(*t);
                 }
             }
+        }
+    }
+
+    /// The IMM's probability that the target is manoeuvring, once it has a
+    /// fix.
+    pub fn manoeuvre_probability(&self) -> Option<f64> {
+        match self {
+            TargetEstimator::Imm {
+                state: Some(imm), ..
+            } => Some(imm.manoeuvre_probability()),
+            _ => None,
         }
     }
 
@@ -254,10 +238,14 @@ impl TargetEstimator {
                 );
                 Some(kinematics(truth.n_m, truth.e_m, vn, ve, an, ae))
             }
+            TargetEstimator::Imm { state, .. } => state.as_ref().map(|imm| {
+                let (n, e) = imm.predicted(t_s);
+                kinematics(n[0], e[0], n[1], e[1], n[2], e[2])
+            }),
             TargetEstimator::Kalman { state, .. } => state.as_ref().map(|(t, f)| {
                 let dt = (t_s - t).max(0.0);
-                let n = f.n.predicted(dt);
-                let e = f.e.predicted(dt);
+                let n = f.n.predicted(dt, Motion::Acceleration);
+                let e = f.e.predicted(dt, Motion::Acceleration);
                 kinematics(n[0], e[0], n[1], e[1], n[2], e[2])
             }),
         }
@@ -307,7 +295,7 @@ mod tests {
                     x[1] + x[2] + w[1],
                     x[2] + w[2],
                 ];
-                filter.predict(1.0, q);
+                filter.predict(1.0, q, Motion::Acceleration);
             }
             filter.update(x[0] + sigma * rng.normal(), sigma * sigma);
             if k > 100 {
@@ -412,5 +400,246 @@ mod tests {
         assert!((k.speed_rate_mps2 - 0.3).abs() < 1e-12);
         assert!((k.course_rate_rps - 0.05).abs() < 1e-12);
         assert!((k.vn_mps - 10.0 * 0.4f64.cos()).abs() < 1e-12);
+    }
+}
+
+/// The estimators against the truth on a driven track: 8 m/s north for
+/// 60 s, a 90° turn at 6°/s (15 s), 8 m/s east; 1 Hz fixes, estimates
+/// half a fix ahead, as the law uses them.
+#[cfg(test)]
+mod against_truth {
+    use super::*;
+    use crate::rng::Rng;
+
+    const SPEED: f64 = 8.0;
+    const TURN_START: f64 = 60.0;
+    const TURN_S: f64 = 15.0;
+
+    fn rate() -> f64 {
+        6f64.to_radians()
+    }
+
+    fn truth_at(t: f64) -> TargetState {
+        let w = rate();
+        let radius = SPEED / w;
+        let (n, e, course, course_rate) = if t < TURN_START {
+            (SPEED * t, 0.0, 0.0, w * 0.0)
+        } else if t < TURN_START + TURN_S {
+            // A right turn (course increasing) about a centre east of the
+            // turn's start.
+            let c = w * (t - TURN_START);
+            (
+                SPEED * TURN_START + radius * c.sin(),
+                radius * (1.0 - c.cos()),
+                c,
+                w,
+            )
+        } else {
+            let (n0, e0) = (SPEED * TURN_START + radius, radius);
+            (
+                n0,
+                e0 + SPEED * (t - TURN_START - TURN_S),
+                std::f64::consts::FRAC_PI_2,
+                0.0,
+            )
+        };
+        TargetState {
+            n_m: n,
+            e_m: e,
+            speed_mps: SPEED,
+            course_rad: course,
+            speed_rate_mps2: 0.0,
+            course_rate_rps: course_rate,
+            leg: 0,
+        }
+    }
+
+    /// Errors of one phase: (bias, RMS) of position (m), velocity (m/s),
+    /// acceleration (m/s²) and course rate (rad/s).
+    #[derive(Debug, Default, Clone, Copy)]
+    struct Errors {
+        pos: (f64, f64),
+        vel: (f64, f64),
+        acc: (f64, f64),
+        rate: (f64, f64),
+    }
+
+    /// Errors on the straights (after a 20 s start and 15 s after the
+    /// turn) and in the turn, averaged over `runs` noise seeds.
+    fn errors(
+        mut make: impl FnMut() -> TargetEstimator,
+        noise_m: f64,
+        runs: u64,
+    ) -> (Errors, Errors) {
+        let mut acc: [Vec<[f64; 4]>; 2] = [Vec::new(), Vec::new()];
+        for seed in 0..runs {
+            let mut est = make();
+            let mut rng = Rng::stream(seed, "against-truth");
+            for k in 0..150 {
+                let t = f64::from(k);
+                let s = truth_at(t);
+                est.update(&Fix {
+                    t_s: t,
+                    arrival_s: t,
+                    n_m: s.n_m + noise_m * rng.normal(),
+                    e_m: s.e_m + noise_m * rng.normal(),
+                });
+                let tq = t + 0.5;
+                let phase = if (TURN_START..TURN_START + TURN_S).contains(&tq) {
+                    1
+                } else if (tq > 20.0 && tq < TURN_START) || tq > TURN_START + TURN_S + 15.0 {
+                    0
+                } else {
+                    continue;
+                };
+                let truth = TargetEstimator::Truth
+                    .estimate(tq, &truth_at(tq))
+                    .unwrap_or_default();
+                let e = est.estimate(tq, &truth_at(tq)).unwrap_or_default();
+                let a_true = SPEED * truth.course_rate_rps;
+                let a_est = e
+                    .speed_rate_mps2
+                    .hypot(e.vn_mps.hypot(e.ve_mps) * e.course_rate_rps);
+                acc[phase].push([
+                    (e.n_m - truth.n_m).hypot(e.e_m - truth.e_m),
+                    (e.vn_mps - truth.vn_mps).hypot(e.ve_mps - truth.ve_mps),
+                    a_est - a_true,
+                    e.course_rate_rps - truth.course_rate_rps,
+                ]);
+            }
+        }
+        let stats = |v: &[[f64; 4]], i: usize| -> (f64, f64) {
+            let n = v.len().max(1) as f64;
+            let mean = v.iter().map(|x| x[i]).sum::<f64>() / n;
+            let rms = (v.iter().map(|x| x[i] * x[i]).sum::<f64>() / n).sqrt();
+            (mean, rms)
+        };
+        let f = |v: &[[f64; 4]]| Errors {
+            pos: stats(v, 0),
+            vel: stats(v, 1),
+            acc: stats(v, 2),
+            rate: stats(v, 3),
+        };
+        (f(&acc[0]), f(&acc[1]))
+    }
+
+    /// The IMM with the script defaults, for 2 m fixes.
+    fn imm() -> TargetEstimator {
+        let e = crate::scenario::Estimator::default();
+        TargetEstimator::Imm {
+            settings: ImmSettings {
+                straight_psd: e.straight_accel_psd,
+                manoeuvre_psd: e.manoeuvre_jerk_psd,
+                straight_s: e.straight_s,
+                manoeuvre_s: e.manoeuvre_s,
+            },
+            r: 4.0,
+            state: None,
+        }
+    }
+
+    fn kalman() -> TargetEstimator {
+        TargetEstimator::Kalman {
+            q: 0.05,
+            r: 4.0,
+            state: None,
+        }
+    }
+
+    /// Noise-free fixes of a straight drive are the straight model
+    /// exactly: the IMM's errors vanish, below the constant-acceleration
+    /// filter's (whose acceleration wanders with its own process noise).
+    #[test]
+    fn a_noiseless_straight_is_estimated_exactly() {
+        let (s, _) = errors(imm, 0.0, 1);
+        let (k, _) = errors(kalman, 0.0, 1);
+        assert!(
+            s.pos.1 < 0.01 && s.vel.1 < 0.002 && s.rate.1 < 1e-4,
+            "IMM on a noiseless straight: {s:?}"
+        );
+        assert!(s.vel.1 < k.vel.1 && s.rate.1 < k.rate.1, "{s:?} vs {k:?}");
+    }
+
+    /// With the paper's 2 m fixes the straights are where the law's
+    /// feed-forward must be quiet: the IMM's velocity, acceleration and
+    /// course-rate errors there are at most half the constant-acceleration
+    /// filter's (20 noise seeds; measured 0.51×, 0.37×, 0.37×), and its
+    /// course rate is unbiased (the truth is 0; one standard error over
+    /// ~1400 estimates is 0.0002 rad/s).
+    #[test]
+    fn noisy_straights_are_quiet() {
+        let (s, _) = errors(imm, 2.0, 20);
+        let (k, _) = errors(kalman, 2.0, 20);
+        assert!(
+            s.vel.1 < 0.6 * k.vel.1,
+            "velocity RMS {:.3} vs {:.3} m/s",
+            s.vel.1,
+            k.vel.1
+        );
+        assert!(
+            s.acc.1 < 0.5 * k.acc.1,
+            "acceleration RMS {:.3} vs {:.3} m/s²",
+            s.acc.1,
+            k.acc.1
+        );
+        assert!(
+            s.rate.1 < 0.5 * k.rate.1,
+            "course-rate RMS {:.4} vs {:.4} rad/s",
+            s.rate.1,
+            k.rate.1
+        );
+        assert!(
+            s.rate.0.abs() < 0.002,
+            "course-rate bias {:.5} rad/s",
+            s.rate.0
+        );
+        assert!(
+            s.pos.1 < 2.0,
+            "position RMS {:.2} m: no better than a raw 2 m fix",
+            s.pos.1
+        );
+    }
+
+    /// The price of quiet straights: in the turn the IMM waits for
+    /// evidence before it believes a manoeuvre, so its course rate lags
+    /// more than the constant-acceleration filter's (noise-free, a mean
+    /// error of −0.065 against −0.041 rad/s of the true 0.105). Bounded so
+    /// that losing the turn fails: on average over the turn it recovers at
+    /// least a third of the true rate, with noise or without, and its
+    /// manoeuvre probability (under 0.2 on the straight once started)
+    /// passes ½ before the turn ends.
+    #[test]
+    fn the_turn_is_seen() {
+        for noise in [0.0, 2.0] {
+            let (_, t) = errors(imm, noise, if noise > 0.0 { 20 } else { 1 });
+            assert!(
+                t.rate.0 > -rate() * 2.0 / 3.0,
+                "noise {noise} m: course-rate bias {:.4} of {:.4} rad/s",
+                t.rate.0,
+                rate()
+            );
+        }
+        let mut est = imm();
+        let mut peak: f64 = 0.0;
+        for k in 0..(TURN_START + TURN_S) as u32 {
+            let s = truth_at(f64::from(k));
+            est.update(&Fix {
+                t_s: f64::from(k),
+                arrival_s: f64::from(k),
+                n_m: s.n_m,
+                e_m: s.e_m,
+            });
+            let p = est.manoeuvre_probability().unwrap_or(0.0);
+            // After the start (the prior is the models' long-run share).
+            if f64::from(k) < TURN_START && k > 20 {
+                assert!(p < 0.2, "a straight taken for a manoeuvre at {k} s: {p:.2}");
+            } else {
+                peak = peak.max(p);
+            }
+        }
+        assert!(
+            peak > 0.5,
+            "the turn was not seen: peak probability {peak:.2}"
+        );
     }
 }

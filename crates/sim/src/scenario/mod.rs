@@ -343,9 +343,14 @@ impl Default for Gps {
 pub enum EstimatorKind {
     /// The true target state at the law's evaluation time.
     Truth,
-    /// A constant-acceleration Kalman filter on the GPS fixes, predicted to
-    /// the evaluation time.
+    /// The interacting multiple model of a target that drives straight or
+    /// manoeuvres ([`crate::estimators`]), predicted to the evaluation
+    /// time: the default.
     #[default]
+    Imm,
+    /// A constant-acceleration Kalman filter on the GPS fixes, predicted to
+    /// the evaluation time: the estimator before the IMM (the figures
+    /// published before it were flown with it).
     Kalman,
 }
 
@@ -356,18 +361,44 @@ pub struct Estimator {
     /// `kalman` (default) or `truth`.
     #[serde(default)]
     pub kind: EstimatorKind,
-    /// Kalman process noise: white-jerk power spectral density, m²/s⁵, in
-    /// (0, 100]; default 0.05. Larger follows manoeuvres faster and passes
-    /// more GPS noise into the speed and course rates.
+    /// `kalman`: white-jerk power spectral density, m²/s⁵, in (0, 100];
+    /// default 0.05. Larger follows manoeuvres faster and passes more GPS
+    /// noise into the speed and course rates.
     #[serde(default = "defaults::jerk_psd")]
     pub jerk_psd: f64,
+    /// `imm`, the straight model: white-acceleration PSD, m²/s³, in
+    /// (0, 10]; default 0.05: a car holding its speed and lane, its
+    /// acceleration wandering by σ ≈ 0.05 m/s² with a correlation time of
+    /// ~10 s (2σ²τ).
+    #[serde(default = "defaults::straight_accel_psd")]
+    pub straight_accel_psd: f64,
+    /// `imm`, the manoeuvre model: white-jerk PSD, m²/s⁵, in (0, 100];
+    /// default 0.5: a turn's centripetal acceleration (v·ω: 0.84 m/s² at
+    /// 8 m/s and 6°/s) or a 0.5 m/s² speed change builds up within ~1.5 s,
+    /// a jerk random walk of a²/T ≈ 0.5.
+    #[serde(default = "defaults::manoeuvre_jerk_psd")]
+    pub manoeuvre_jerk_psd: f64,
+    /// `imm`: mean time between manoeuvres, s, in (0, 3600]; default 15
+    /// (a winding road's bends; over the nightly scripts 15 s tracked best
+    /// of 10, 15 and 30 s, and 30 s wore the aileron least: README, the
+    /// target estimate).
+    #[serde(default = "defaults::straight_s")]
+    pub straight_s: f64,
+    /// `imm`: mean length of a manoeuvre, s, in (0, 600]; default 10 (a
+    /// 90° turn at 6°/s takes 15 s, a 4 m/s speed change at 0.5 m/s² 8 s).
+    #[serde(default = "defaults::manoeuvre_s")]
+    pub manoeuvre_s: f64,
 }
 
 impl Default for Estimator {
     fn default() -> Self {
         Self {
-            kind: EstimatorKind::Kalman,
+            kind: EstimatorKind::default(),
             jerk_psd: defaults::jerk_psd(),
+            straight_accel_psd: defaults::straight_accel_psd(),
+            manoeuvre_jerk_psd: defaults::manoeuvre_jerk_psd(),
+            straight_s: defaults::straight_s(),
+            manoeuvre_s: defaults::manoeuvre_s(),
         }
     }
 }
@@ -616,6 +647,18 @@ pub(crate) mod defaults {
     }
     pub fn jerk_psd() -> f64 {
         0.05
+    }
+    pub fn straight_accel_psd() -> f64 {
+        0.05
+    }
+    pub fn manoeuvre_jerk_psd() -> f64 {
+        0.5
+    }
+    pub fn straight_s() -> f64 {
+        15.0
+    }
+    pub fn manoeuvre_s() -> f64 {
+        10.0
     }
     pub fn latency_s() -> f64 {
         0.2

@@ -391,6 +391,34 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         Closed(100.0),
         "m²/s⁵",
     );
+    v.range(
+        "target.estimator.straight_accel_psd",
+        t.estimator.straight_accel_psd,
+        Open(0.0),
+        Closed(10.0),
+        "m²/s³",
+    );
+    v.range(
+        "target.estimator.manoeuvre_jerk_psd",
+        t.estimator.manoeuvre_jerk_psd,
+        Open(0.0),
+        Closed(100.0),
+        "m²/s⁵",
+    );
+    v.range(
+        "target.estimator.straight_s",
+        t.estimator.straight_s,
+        Open(0.0),
+        Closed(3600.0),
+        "s",
+    );
+    v.range(
+        "target.estimator.manoeuvre_s",
+        t.estimator.manoeuvre_s,
+        Open(0.0),
+        Closed(600.0),
+        "s",
+    );
 
     let l = &s.link;
     v.range("link.rate_hz", l.rate_hz, Open(0.0), Closed(50.0), "Hz");
