@@ -46,6 +46,9 @@ impl Job {
 pub struct Outcome {
     pub result: Result<(), String>,
     pub wall: Duration,
+    /// Whether the process started at all (a job that never started says
+    /// nothing about its flight).
+    pub started: bool,
 }
 
 /// Runs `jobs`, at most `parallel` at once; a slot freed by any job is
@@ -53,7 +56,7 @@ pub struct Outcome {
 /// which reports on a channel: no polling, no waiting in job order).
 /// Outcomes are in job order.
 pub fn run_jobs(jobs: &[Job], parallel: usize) -> Vec<Outcome> {
-    let exe = std::env::current_exe().unwrap_or_else(|_| PathBuf::from("gtt"));
+    let exe = own_binary();
     let mut outcomes: Vec<Option<Outcome>> = (0..jobs.len()).map(|_| None).collect();
     let (done_tx, done_rx) = mpsc::channel::<(usize, Outcome)>();
     let mut running = 0usize;
@@ -66,6 +69,7 @@ pub fn run_jobs(jobs: &[Job], parallel: usize) -> Vec<Outcome> {
                     outcomes[next] = Some(Outcome {
                         result: Err(e),
                         wall: Duration::ZERO,
+                        started: false,
                     });
                 }
             }
@@ -90,9 +94,21 @@ pub fn run_jobs(jobs: &[Job], parallel: usize) -> Vec<Outcome> {
             o.unwrap_or(Outcome {
                 result: Err("not run".into()),
                 wall: Duration::ZERO,
+                started: false,
             })
         })
         .collect()
+}
+
+/// This binary, to run the jobs with. If its file was replaced while it
+/// runs (a rebuild, an upgrade), Linux names the running image
+/// `PATH (deleted)`: the file now at PATH is what can be started.
+fn own_binary() -> PathBuf {
+    let exe = std::env::current_exe().unwrap_or_else(|_| PathBuf::from("gtt"));
+    match exe.to_str().and_then(|s| s.strip_suffix(" (deleted)")) {
+        Some(path) => PathBuf::from(path),
+        None => exe,
+    }
 }
 
 /// Starts job `index` and a thread that waits for it (draining its stderr,
@@ -125,6 +141,7 @@ fn spawn(
             Outcome {
                 result,
                 wall: started.elapsed(),
+                started: true,
             },
         ));
     });

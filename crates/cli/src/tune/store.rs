@@ -118,6 +118,14 @@ impl Folder<'_> {
             records.push(r);
         }
         let outcomes = run_jobs(&all_jobs, jobs);
+        // A flight that never started says nothing of its candidate: the
+        // tune stops, recording nothing of this round.
+        if let Some(o) = outcomes.iter().find(|o| !o.started) {
+            return Err(Stop::Failed(format!(
+                "a flight could not be started: {}",
+                o.result.as_ref().err().map_or("", String::as_str)
+            )));
+        }
         let mut outcome = outcomes.into_iter();
         for r in &mut records {
             for f in &mut r.flights {
