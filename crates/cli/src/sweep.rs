@@ -31,7 +31,7 @@ pub const HELP: &str = "A sweep file (TOML; paths relative to it):
   # steps = 6
   [[parameter]]
   field = \"guidance.law\"
-  values = [\"moving-path\", \"lgvf\", \"orbit\"]
+  values = [\"moving-path\", \"lgvf\", \"orbit\"]   # values: numbers, names or true/false
 
 Each run goes to DIR/runs/rNNNN/ (its script, params.json, log, summary, figures). A run whose
 summary is complete is skipped, so an interrupted sweep restarted goes on where it stopped; a
@@ -80,6 +80,7 @@ enum Fields {
 #[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]
 #[serde(untagged)]
 pub(crate) enum PValue {
+    Bool(bool),
     Num(f64),
     Text(String),
 }
@@ -275,6 +276,7 @@ pub(crate) fn derive_script(
 /// Sets `path` (`a.b[2].c`) in the document to `v`.
 fn set(doc: &mut DocumentMut, path: &str, v: &PValue) -> Result<()> {
     let value: Value = match v {
+        PValue::Bool(b) => Value::from(*b),
         PValue::Num(x) => Value::from(*x),
         PValue::Text(t) => Value::from(t.as_str()),
     };
@@ -284,6 +286,7 @@ fn set(doc: &mut DocumentMut, path: &str, v: &PValue) -> Result<()> {
 
 fn cell(v: &PValue) -> String {
     match v {
+        PValue::Bool(b) => b.to_string(),
         PValue::Num(x) => format!("{x}"),
         PValue::Text(t) => t.clone(),
     }
@@ -537,7 +540,7 @@ fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
         .iter()
         .find(|p| {
             rows.iter()
-                .any(|r| matches!(r.1.get(*p), Some(PValue::Text(_))))
+                .any(|r| matches!(r.1.get(*p), Some(PValue::Text(_) | PValue::Bool(_))))
         })
         .cloned();
     let mut files = 0;
@@ -654,7 +657,7 @@ mod tests {
                 .iter()
                 .map(|r| match r[k] {
                     PValue::Num(x) => ((x - lo) / (hi - lo) * 10.0) as usize,
-                    PValue::Text(_) => usize::MAX,
+                    PValue::Text(_) | PValue::Bool(_) => usize::MAX,
                 })
                 .collect();
             strata.sort_unstable();
@@ -671,11 +674,18 @@ mod tests {
         set(&mut doc, "target.leg[1].speed_mps", &PValue::Num(9.5)).unwrap();
         set(&mut doc, "seed", &PValue::Num(7.0)).unwrap();
         set(&mut doc, "guidance.law", &PValue::Text("lgvf".into())).unwrap();
+        set(
+            &mut doc,
+            "guidance.latency_compensation",
+            &PValue::Bool(true),
+        )
+        .unwrap();
         let t = doc.to_string();
         assert!(
             t.contains("speed_mps = 9.5")
                 && t.contains("seed = 7\n")
-                && t.contains("law = \"lgvf\""),
+                && t.contains("law = \"lgvf\"")
+                && t.contains("latency_compensation = true"),
             "{t}"
         );
         assert!(

@@ -25,6 +25,10 @@ pub struct Telemetry {
     pub state: PlantState,
     /// The onboard wind estimate at that time, north and east, m/s.
     pub wind_est_ne_mps: [f64; 2],
+    /// The uplink latency the aircraft measured on the last command it
+    /// received (its arrival less its send time stamp, on GPS-synchronised
+    /// clocks), s.
+    pub uplink_latency_s: Option<f64>,
 }
 
 /// A command packet: the ground station's answer to a telemetry packet.
@@ -34,6 +38,11 @@ pub struct CommandPacket {
     pub seq: u64,
     /// The sample time of the telemetry it answers, s.
     pub telemetry_sample_s: f64,
+    /// When the ground station sent it, s (its time stamp).
+    pub sent_s: f64,
+    /// The ground station's target estimate at `sent_s`, once it has one
+    /// (what a law onboard flies on).
+    pub target: Option<gtt_guidance::TargetKinematics>,
     /// The law's command (the last good one if this evaluation failed).
     pub cmd: TurnCommand,
 }
@@ -48,6 +57,24 @@ pub struct GroundStatus {
     /// How many evaluations each guard acted in (every guard listed, and
     /// `law-error` for evaluations that failed).
     pub guards: BTreeMap<String, u64>,
+}
+
+impl GroundStatus {
+    /// Counts one evaluation of the law (wherever it runs): a command
+    /// becomes the latest, and each guard that acted is counted; an error
+    /// keeps the last command and counts as `law-error`.
+    pub fn count(&mut self, result: Result<TurnCommand, gtt_guidance::GuidanceError>) {
+        match result {
+            Ok(c) => {
+                self.command = Some(c);
+                self.evaluations += 1;
+                for guard in c.guards.iter() {
+                    *self.guards.entry(guard.name().to_owned()).or_default() += 1;
+                }
+            }
+            Err(_) => *self.guards.entry("law-error".to_owned()).or_default() += 1,
+        }
+    }
 }
 
 impl Default for GroundStatus {
@@ -76,6 +103,8 @@ pub struct OnboardStatus {
     pub applied_saturated: bool,
     /// Age of the applied command's telemetry when it arrived, s.
     pub applied_latency_s: Option<f64>,
+    /// The last command's uplink latency (arrival less its time stamp), s.
+    pub uplink_latency_s: Option<f64>,
     /// The wind estimate, north and east, m/s.
     pub wind_est_ne_mps: [f64; 2],
     /// Time in `hold`, `lost-comm` and `recovering`, s.
@@ -150,6 +179,7 @@ impl Bus {
                 },
                 applied_saturated: false,
                 applied_latency_s: None,
+                uplink_latency_s: None,
                 wind_est_ne_mps: [0.0; 2],
                 hold_s: 0.0,
                 lost_comm_s: 0.0,

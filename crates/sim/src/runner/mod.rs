@@ -39,7 +39,7 @@ use stages::{Continuous, Observer, Stage};
 use crate::link::{Channel, read_latency_trace};
 use crate::log::LogSink;
 use crate::plant::{Plant, PlantError};
-use crate::scenario::Scenario;
+use crate::scenario::{Placement, Scenario};
 use crate::sensing::TargetGps;
 use crate::stats::TrackingStats;
 use crate::summary::{Frame, LinkSummary, Summary, SurfaceLimits};
@@ -272,7 +272,15 @@ impl<'a> Schedule<'a> {
                 clock,
             )),
             Box::new(stages::ground::GroundStation::new(
-                s.guidance.factory().build(&s.guidance)?,
+                (s.guidance.placement == Placement::Ground)
+                    .then(|| s.guidance.factory().build(&s.guidance))
+                    .transpose()?,
+                s.guidance.latency_compensation.then(|| {
+                    stages::ground::Predictor::new(
+                        STANDARD_GRAVITY_MPS2,
+                        s.aircraft.bank_time_constant_s,
+                    )
+                }),
             )),
             Box::new(stages::uplink::Uplink::new(
                 Channel::new(&s.link, trace, s.seed, "uplink"),

@@ -20,8 +20,29 @@ pub struct Guidance {
     pub direction: Direction,
     /// Bank limit, deg, in (0, 60]; default 25 (the seed's).
     pub bank_limit_deg: f64,
+    /// The ground station evaluates the law where the aircraft and the
+    /// target will be when the command takes effect (telemetry age plus
+    /// the uplink latency the aircraft reports), not where the telemetry
+    /// says they were; default false (the seed's).
+    pub latency_compensation: bool,
+    /// Where the law runs: `ground` (default, the seed's: on the ground
+    /// station, its commands sent up) or `onboard` (on the aircraft at the
+    /// onboard computer's rate, on its own state; only the target
+    /// estimate crosses the link).
+    pub placement: Placement,
     /// The law and its own parameters.
     pub law: LawSpec,
+}
+
+/// Where the law runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Placement {
+    /// On the ground station, for each telemetry packet (the seed's).
+    #[default]
+    Ground,
+    /// On the aircraft, at the onboard computer's rate.
+    Onboard,
 }
 
 /// The shared fields, as the script writes them.
@@ -33,9 +54,19 @@ struct Shared {
     direction: Direction,
     #[serde(default = "defaults::bank_limit_deg")]
     bank_limit_deg: f64,
+    #[serde(default)]
+    latency_compensation: bool,
+    #[serde(default)]
+    placement: Placement,
 }
 
-const SHARED: [&str; 3] = ["radius_m", "direction", "bank_limit_deg"];
+const SHARED: [&str; 5] = [
+    "radius_m",
+    "direction",
+    "bank_limit_deg",
+    "latency_compensation",
+    "placement",
+];
 
 /// Deserializes `T` from a TOML table. An error inside names its field as
 /// `at `path`: …`, which the script loader turns into a located error.
@@ -78,6 +109,8 @@ impl<'de> Deserialize<'de> for Guidance {
         Ok(Self {
             radius_m: s.radius_m,
             direction: s.direction,
+            latency_compensation: s.latency_compensation,
+            placement: s.placement,
             bank_limit_deg: s.bank_limit_deg,
             law,
         })

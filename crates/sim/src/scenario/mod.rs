@@ -16,8 +16,8 @@ use std::path::PathBuf;
 use gtt_guidance::Direction;
 use serde::Deserialize;
 
-pub use guidance::Guidance;
 pub(crate) use guidance::from_table;
+pub use guidance::{Guidance, Placement};
 pub use load::{
     LoadError, ScriptError, load, locate_field, locate_issues, parse_located, parse_str,
 };
@@ -358,7 +358,7 @@ pub enum EstimatorKind {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Estimator {
-    /// `kalman` (default) or `truth`.
+    /// `imm` (default), `kalman` or `truth`.
     #[serde(default)]
     pub kind: EstimatorKind,
     /// `kalman`: white-jerk power spectral density, m²/s⁵, in (0, 100];

@@ -553,6 +553,12 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         "deg",
     );
     v.within("guidance", |v| g.factory().check(v));
+    if g.latency_compensation && g.placement == super::Placement::Onboard {
+        v.push(
+            "guidance.latency_compensation",
+            "applies to placement = \"ground\" only: onboard the law already flies the aircraft's state as it is (set it false, or placement = \"ground\")",
+        );
+    }
 
     let m = &s.metrics;
     v.range(

@@ -51,6 +51,7 @@ impl Stage for Downlink {
                         sample_s: t,
                         state: bus.aircraft,
                         wind_est_ne_mps: bus.onboard.wind_est_ne_mps,
+                        uplink_latency_s: bus.onboard.uplink_latency_s,
                     },
                 );
             }

@@ -2,6 +2,11 @@
 //! whenever a command arrives): applies the ground's commands, runs the
 //! watchdog (hold the last command, then the lost-comm loiter, then
 //! recovery), estimates the wind, and sets the inner loop's references.
+//!
+//! With `[guidance] placement = "onboard"` the law runs here instead, at
+//! the onboard rate on the aircraft's own state, on the latest target
+//! estimate from the ground dead-reckoned to the instant; the watchdog
+//! then judges the age of the target data.
 
 use gtt_guidance::{GuidanceError, OrbitFollower, OrbitParams, TargetKinematics, TrackingLaw};
 
@@ -30,6 +35,10 @@ pub struct Onboard {
     wind_truth: bool,
     wind_est: Option<[f64; 2]>,
     last_run_s: f64,
+    /// The law, when it runs onboard.
+    law: Option<Box<dyn TrackingLaw>>,
+    /// The latest target estimate from the ground and its time, s.
+    target: Option<(f64, TargetKinematics)>,
 }
 
 impl Onboard {
@@ -62,6 +71,8 @@ impl Onboard {
             wind_truth: false,
             wind_est: None,
             last_run_s: 0.0,
+            law: None,
+            target: None,
         };
         // The estimator starts from its first measurement, so that the
         // first telemetry already carries it.
@@ -96,6 +107,9 @@ impl Onboard {
             o.wind_truth = true;
             bus.onboard.wind_est_ne_mps = o.estimate_wind(bus);
         }
+        if s.guidance.placement == crate::scenario::Placement::Onboard {
+            o.law = Some(s.guidance.factory().build(&s.guidance)?);
+        }
         Ok(o)
     }
 
@@ -103,11 +117,18 @@ impl Onboard {
     fn receive(&mut self, t: f64, bus: &mut Bus) {
         for pkt in bus.onboard_inbox.drain(..) {
             self.watchdog.on_packet(t);
+            bus.onboard.uplink_latency_s = Some(t - pkt.sent_s);
             if pkt.seq > self.last_applied_seq {
                 self.last_applied_seq = pkt.seq;
-                self.applied.bank_rad = pkt.cmd.bank_cmd_rad;
-                bus.onboard.applied_saturated = pkt.cmd.bank_saturated;
                 bus.onboard.applied_latency_s = Some(t - pkt.telemetry_sample_s);
+                if self.law.is_some() {
+                    if let Some(k) = pkt.target {
+                        self.target = Some((pkt.sent_s, k));
+                    }
+                } else {
+                    self.applied.bank_rad = pkt.cmd.bank_cmd_rad;
+                    bus.onboard.applied_saturated = pkt.cmd.bank_saturated;
+                }
             }
         }
     }
@@ -133,11 +154,60 @@ impl Onboard {
         est
     }
 
+    /// The law onboard, on the aircraft's state now and the target
+    /// dead-reckoned to now.
+    fn fly_law(&mut self, t: f64, bus: &mut Bus) {
+        let (Some(law), Some((t0, k))) = (&self.law, self.target) else {
+            return;
+        };
+        let target = dead_reckon(&k, t - t0);
+        let input = bus
+            .aircraft
+            .tracking_input(bus.onboard.wind_est_ne_mps, target);
+        let result = law.command(&input);
+        if let Ok(c) = &result {
+            self.applied.bank_rad = c.bank_cmd_rad;
+            bus.onboard.applied_saturated = c.bank_saturated;
+        }
+        bus.ground.count(result);
+    }
+
     fn loiter_bank(&self, bus: &Bus) -> Option<f64> {
         let input = bus
             .aircraft
             .tracking_input(bus.onboard.wind_est_ne_mps, self.loiter_centre);
         self.loiter.command(&input).ok().map(|c| c.bank_cmd_rad)
+    }
+}
+
+/// The target `k` flown `dt` ahead at its speed and course rates: along
+/// the arc its course rate draws (exact for a steady turn), at the mean of
+/// its speed over the interval (exact for a steady speed change on a
+/// straight), the speed never below zero.
+pub fn dead_reckon(k: &TargetKinematics, dt: f64) -> TargetKinematics {
+    if dt <= 0.0 {
+        return *k;
+    }
+    let v0 = k.vn_mps.hypot(k.ve_mps);
+    let c0 = k.ve_mps.atan2(k.vn_mps);
+    let v1 = (v0 + k.speed_rate_mps2 * dt).max(0.0);
+    let w = k.course_rate_rps;
+    let c1 = c0 + w * dt;
+    let vm = 0.5 * (v0 + v1);
+    let (dn, de) = if (w * dt).abs() > 1e-9 {
+        (
+            vm / w * (c1.sin() - c0.sin()),
+            vm / w * (c0.cos() - c1.cos()),
+        )
+    } else {
+        (vm * c0.cos() * dt, vm * c0.sin() * dt)
+    };
+    TargetKinematics {
+        n_m: k.n_m + dn,
+        e_m: k.e_m + de,
+        vn_mps: v1 * c1.cos(),
+        ve_mps: v1 * c1.sin(),
+        ..*k
     }
 }
 
@@ -168,6 +238,9 @@ impl Stage for Onboard {
         if self.tick.due(now, &self.clock) {
             self.tick.fire();
             bus.onboard.wind_est_ne_mps = self.estimate_wind(bus);
+            if state.follows_ground() {
+                self.fly_law(t, bus);
+            }
             if !state.follows_ground()
                 && let Some(bank) = self.loiter_bank(bus)
             {
@@ -199,5 +272,63 @@ impl Stage for Onboard {
             WatchdogState::Recovering => o.recovering_s += span,
             WatchdogState::Normal => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A target in a steady turn, dead-reckoned a quarter of the way
+    /// round, lands on its circle: 8 m/s at 6°/s is a 76.4 m radius.
+    #[test]
+    fn dead_reckoning_follows_a_steady_turn() {
+        let (v, w) = (8.0, 6f64.to_radians());
+        let r = v / w;
+        let k = TargetKinematics {
+            n_m: 0.0,
+            e_m: 0.0,
+            vn_mps: v,
+            ve_mps: 0.0,
+            speed_rate_mps2: 0.0,
+            course_rate_rps: w,
+        };
+        // At once, and in 10 Hz steps (the onboard computer's): the same
+        // point of the circle.
+        let once = dead_reckon(&k, 15.0);
+        let mut x = k;
+        for _ in 0..150 {
+            x = dead_reckon(&x, 0.1);
+        }
+        for p in [once, x] {
+            assert!(
+                (p.n_m - r).abs() < 1e-6 && (p.e_m - r).abs() < 1e-6,
+                "{p:?} R {r:.2}"
+            );
+            assert!(p.vn_mps.abs() < 1e-9 && (p.ve_mps - v).abs() < 1e-9);
+        }
+        // Speeding up straight: s = v t + a t²/2.
+        let a = dead_reckon(
+            &TargetKinematics {
+                course_rate_rps: 0.0,
+                speed_rate_mps2: 0.5,
+                ..k
+            },
+            4.0,
+        );
+        assert!(
+            (a.n_m - 36.0).abs() < 1e-9 && (a.vn_mps - 10.0).abs() < 1e-9,
+            "{a:?}"
+        );
+        // Never backwards when slowing past zero.
+        let stop = dead_reckon(
+            &TargetKinematics {
+                course_rate_rps: 0.0,
+                speed_rate_mps2: -4.0,
+                ..k
+            },
+            4.0,
+        );
+        assert!(stop.vn_mps >= 0.0);
     }
 }
