@@ -3,7 +3,7 @@
 //! constant-acceleration filter it replaced on tracking and on aileron
 //! wear, and the true target remains the reference below both.
 
-use crate::support::{TempDir, gtt, script, stderr};
+use crate::support::{TempDir, fly_6dof, script};
 
 /// Flies the paper script with `kind` as its estimator; returns y₁ RMS
 /// after convergence (m) and the aileron's total variation (°/min).
@@ -12,22 +12,7 @@ fn fly(dir: &std::path::Path, kind: &str) -> (f64, f64) {
         .unwrap()
         .replace("kind = \"imm\"", &format!("kind = \"{kind}\""));
     assert!(text.contains(&format!("kind = \"{kind}\"")));
-    let f = dir.join(format!("{kind}.toml"));
-    std::fs::write(&f, text).unwrap();
-    let out = dir.join(kind);
-    let o = gtt()
-        .args([
-            "fly",
-            &f.display().to_string(),
-            "--out",
-            &out.display().to_string(),
-        ])
-        .args(["--plant", "jsbsim", "--no-figures"])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{kind}: {}", stderr(&o));
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = fly_6dof(dir, kind, &text);
     (
         s["after_convergence"]["y1_rms_m"].as_f64().unwrap(),
         s["surfaces"]["whole_run"]["aileron"]["tv_per_min"]

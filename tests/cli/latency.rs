@@ -5,7 +5,7 @@
 //! the telemetry says it was. (With the estimated target it does not help:
 //! README, the target estimate.)
 
-use crate::support::{TempDir, gtt, script, stderr};
+use crate::support::{TempDir, fly_6dof, script};
 
 fn y1_rms(dir: &std::path::Path, compensate: bool) -> (f64, f64) {
     let text = std::fs::read_to_string(script("paper_flight_test.toml"))
@@ -20,22 +20,7 @@ fn y1_rms(dir: &std::path::Path, compensate: bool) -> (f64, f64) {
             "ground_speed = \"seed\"\nturn = \"heading-rate\"",
         );
     assert!(text.contains("kind = \"truth\"") && text.contains("turn = \"heading-rate\""));
-    let f = dir.join(format!("lc-{compensate}.toml"));
-    std::fs::write(&f, text).unwrap();
-    let out = dir.join(format!("lc-{compensate}"));
-    let o = gtt()
-        .args([
-            "fly",
-            &f.display().to_string(),
-            "--out",
-            &out.display().to_string(),
-        ])
-        .args(["--plant", "jsbsim", "--no-figures"])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = fly_6dof(dir, &format!("lc-{compensate}"), &text);
     let a = &s["after_convergence"];
     (
         a["y1_rms_m"].as_f64().unwrap(),

@@ -3,25 +3,7 @@
 //! the ground sends up (dead-reckoned to each instant); the watchdog then
 //! judges the age of the target data.
 
-use crate::support::{TempDir, gtt, script, stderr};
-
-fn fly(dir: &std::path::Path, name: &str, text: &str) -> serde_json::Value {
-    let f = dir.join(format!("{name}.toml"));
-    std::fs::write(&f, text).unwrap();
-    let out = dir.join(name);
-    let o = gtt()
-        .args([
-            "fly",
-            &f.display().to_string(),
-            "--out",
-            &out.display().to_string(),
-        ])
-        .args(["--plant", "jsbsim", "--no-figures"])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{name}: {}", stderr(&o));
-    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
-}
+use crate::support::{TempDir, fly_6dof as fly, gtt, script, stderr};
 
 /// The paper's flight with the target known exactly and the heading-rate
 /// conversion, so that the link is what is left: onboard, the law acts on

@@ -195,3 +195,23 @@ pub fn xmllint(file: &Path, schemas: &[&str]) -> Option<Vec<Output>> {
             .collect(),
     )
 }
+
+/// Flies `text` (a script, written to DIR/NAME.toml) in 6-DOF without
+/// figures into DIR/NAME; returns its summary.
+pub fn fly_6dof(dir: &Path, name: &str, text: &str) -> serde_json::Value {
+    let f = dir.join(format!("{name}.toml"));
+    std::fs::write(&f, text).unwrap();
+    let out = dir.join(name);
+    let o = gtt()
+        .args([
+            "fly",
+            &f.display().to_string(),
+            "--out",
+            &out.display().to_string(),
+        ])
+        .args(["--plant", "jsbsim", "--no-figures"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{name}: {}", stderr(&o));
+    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}

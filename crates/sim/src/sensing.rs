@@ -252,6 +252,18 @@ impl TargetEstimator {
     }
 }
 
+/// A fix of `s` taken and delivered at `t_s`, with `noise_m` of Gaussian
+/// noise per axis from `rng` (the tests' GPS).
+#[cfg(test)]
+fn fix_at(t_s: f64, s: &TargetState, noise_m: f64, rng: &mut crate::rng::Rng) -> Fix {
+    Fix {
+        t_s,
+        arrival_s: t_s,
+        n_m: s.n_m + noise_m * rng.normal(),
+        e_m: s.e_m + noise_m * rng.normal(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -350,12 +362,7 @@ mod tests {
             for k in 0..3000 {
                 let t = f64::from(k);
                 let s = truth_at(t);
-                est.update(&Fix {
-                    t_s: t,
-                    arrival_s: t,
-                    n_m: s.n_m + noise_m * rng.normal(),
-                    e_m: s.e_m + noise_m * rng.normal(),
-                });
+                est.update(&fix_at(t, &s, noise_m, &mut rng));
                 if k > 60 {
                     let e = est.estimate(t + 0.5, &truth_at(t + 0.5)).unwrap();
                     sum_speed += e.vn_mps.hypot(e.ve_mps) - speed;
@@ -478,12 +485,7 @@ mod against_truth {
             for k in 0..150 {
                 let t = f64::from(k);
                 let s = truth_at(t);
-                est.update(&Fix {
-                    t_s: t,
-                    arrival_s: t,
-                    n_m: s.n_m + noise_m * rng.normal(),
-                    e_m: s.e_m + noise_m * rng.normal(),
-                });
+                est.update(&fix_at(t, &s, noise_m, &mut rng));
                 let tq = t + 0.5;
                 let phase = if (TURN_START..TURN_START + TURN_S).contains(&tq) {
                     1
