@@ -11,6 +11,7 @@ mod ci_examples;
 mod determinism;
 mod env;
 mod estimator;
+mod fallback;
 mod fidelity;
 mod fly;
 mod geodesy;

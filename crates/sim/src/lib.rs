@@ -9,6 +9,7 @@
 
 pub mod adaptor;
 pub mod atmosphere;
+pub mod commitment;
 pub mod csvin;
 pub mod estimators;
 pub mod field_path;

@@ -134,4 +134,23 @@ mod tests {
         assert_eq!(w.state(), WatchdogState::Recovering);
         assert_eq!(w.update(9.6), WatchdogState::LostComm);
     }
+
+    /// Hysteresis on recovery: with three packets in a row required, a
+    /// lone good packet in a burst of losses leaves the autopilot in its
+    /// lost-comm behaviour (recovering, then lost-comm again when the next
+    /// packet is overdue); three on time bring the ground back.
+    #[test]
+    fn one_good_packet_in_a_burst_does_not_end_lost_comm() {
+        let mut w = Watchdog::new(1.0, 5.0, 3);
+        w.on_packet(1.0);
+        assert_eq!(w.update(10.0), WatchdogState::LostComm);
+        w.on_packet(10.2);
+        assert_eq!(w.update(10.3), WatchdogState::Recovering);
+        assert_eq!(w.update(12.0), WatchdogState::LostComm);
+        w.on_packet(13.0);
+        w.on_packet(14.0);
+        assert_eq!(w.update(14.1), WatchdogState::Recovering);
+        w.on_packet(15.0);
+        assert_eq!(w.update(15.1), WatchdogState::Normal);
+    }
 }

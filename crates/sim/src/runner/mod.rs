@@ -36,6 +36,7 @@ use bus::Bus;
 use clock::{Clock, Tick};
 use stages::{Continuous, Observer, Stage};
 
+use crate::commitment::TurnCommitment;
 use crate::link::{Channel, read_latency_trace};
 use crate::log::LogSink;
 use crate::plant::{Plant, PlantError};
@@ -281,6 +282,10 @@ impl<'a> Schedule<'a> {
                         s.aircraft.bank_time_constant_s,
                     )
                 }),
+                s.guidance
+                    .turn_commitment
+                    .then(|| MovingPathLaw::new(metric_params(s)).map(TurnCommitment::new))
+                    .transpose()?,
             )),
             Box::new(stages::uplink::Uplink::new(
                 Channel::new(&s.link, trace, s.seed, "uplink"),

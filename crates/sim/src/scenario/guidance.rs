@@ -30,6 +30,11 @@ pub struct Guidance {
     /// onboard computer's rate, on its own state; only the target
     /// estimate crosses the link).
     pub placement: Placement,
+    /// Keep the turn direction while |ψ̃| is near 180° (committed beyond
+    /// 150°, released under 120°: [`crate::commitment`]), so that a noisy
+    /// course error never reverses the turn at its wrap; default false
+    /// (the seed's).
+    pub turn_commitment: bool,
     /// The law and its own parameters.
     pub law: LawSpec,
 }
@@ -58,14 +63,17 @@ struct Shared {
     latency_compensation: bool,
     #[serde(default)]
     placement: Placement,
+    #[serde(default)]
+    turn_commitment: bool,
 }
 
-const SHARED: [&str; 5] = [
+const SHARED: [&str; 6] = [
     "radius_m",
     "direction",
     "bank_limit_deg",
     "latency_compensation",
     "placement",
+    "turn_commitment",
 ];
 
 /// Deserializes `T` from a TOML table. An error inside names its field as
@@ -111,6 +119,7 @@ impl<'de> Deserialize<'de> for Guidance {
             direction: s.direction,
             latency_compensation: s.latency_compensation,
             placement: s.placement,
+            turn_commitment: s.turn_commitment,
             bank_limit_deg: s.bank_limit_deg,
             law,
         })

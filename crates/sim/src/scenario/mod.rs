@@ -542,6 +542,18 @@ pub struct LostComm {
     /// Loiter direction; default `cw`.
     #[serde(default = "defaults::cw")]
     pub direction: Direction,
+    /// What the aircraft flies while it hears nothing: `fixed-point`
+    /// (default, the seed's Piccolo: the loiter above) or
+    /// `predicted-target` (it keeps flying the law onboard on the target
+    /// dead-reckoned from the last estimate it received, for at most
+    /// `horizon_s`, then the loiter).
+    #[serde(default)]
+    pub mode: LostCommMode,
+    /// `predicted-target`: how long after the last target estimate the
+    /// aircraft keeps dead-reckoning it, s, in (0, 3600]; default 60 (a
+    /// car at 8 m/s covers 480 m, two orbits' radii, in that time).
+    #[serde(default = "defaults::horizon_s")]
+    pub horizon_s: f64,
 }
 
 impl Default for LostComm {
@@ -551,8 +563,21 @@ impl Default for LostComm {
             east_m: 0.0,
             radius_m: defaults::lost_comm_radius_m(),
             direction: Direction::Cw,
+            mode: LostCommMode::default(),
+            horizon_s: defaults::horizon_s(),
         }
     }
+}
+
+/// What the lost-comm autopilot flies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LostCommMode {
+    /// The loiter at the fixed point.
+    #[default]
+    FixedPoint,
+    /// The law onboard on the dead-reckoned target, within the horizon.
+    PredictedTarget,
 }
 
 /// Convergence criteria of the summary: converged from the first time both
@@ -653,6 +678,9 @@ pub(crate) mod defaults {
     }
     pub fn manoeuvre_jerk_psd() -> f64 {
         0.5
+    }
+    pub fn horizon_s() -> f64 {
+        60.0
     }
     pub fn straight_s() -> f64 {
         15.0

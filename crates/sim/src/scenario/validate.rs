@@ -537,6 +537,14 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         }
     }
 
+    v.range(
+        "link.lost_comm.horizon_s",
+        s.link.lost_comm.horizon_s,
+        Open(0.0),
+        Closed(3600.0),
+        "s",
+    );
+
     let g = &s.guidance;
     v.range(
         "guidance.radius_m",

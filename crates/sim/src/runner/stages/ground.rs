@@ -15,6 +15,7 @@ use std::collections::VecDeque;
 use gtt_guidance::TrackingLaw;
 
 use super::{Bus, RunFailure, Stage, Tick};
+use crate::commitment::TurnCommitment;
 use crate::plant::PlantState;
 use crate::runner::bus::{CommandPacket, Telemetry};
 
@@ -25,16 +26,23 @@ pub struct GroundStation {
     law: Option<Box<dyn TrackingLaw>>,
     seq: u64,
     predictor: Option<Predictor>,
+    commitment: Option<TurnCommitment>,
 }
 
 impl GroundStation {
     /// Runs `law` (none: the law is onboard); with a predictor,
-    /// latency-compensated.
-    pub fn new(law: Option<Box<dyn TrackingLaw>>, predictor: Option<Predictor>) -> Self {
+    /// latency-compensated; with a commitment, never reversing the turn at
+    /// the wrap.
+    pub fn new(
+        law: Option<Box<dyn TrackingLaw>>,
+        predictor: Option<Predictor>,
+        commitment: Option<TurnCommitment>,
+    ) -> Self {
         Self {
             law,
             seq: 0,
             predictor,
+            commitment,
         }
     }
 }
@@ -167,7 +175,11 @@ impl Stage for GroundStation {
                 let input = state.tracking_input(pkt.wind_est_ne_mps, target);
                 // Inputs are finite by construction; an error keeps the last
                 // command (and is counted as a guard of its own).
-                bus.ground.count(law.command(&input));
+                let result = law.command(&input);
+                bus.ground.count(match &mut self.commitment {
+                    Some(c) => result.map(|cmd| c.apply(&input, cmd)),
+                    None => result,
+                });
             }
             self.seq += 1;
             let cmd = bus.ground.command.unwrap_or(gtt_guidance::TurnCommand {

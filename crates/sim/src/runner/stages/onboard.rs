@@ -8,9 +8,13 @@
 //! estimate from the ground dead-reckoned to the instant; the watchdog
 //! then judges the age of the target data.
 
-use gtt_guidance::{GuidanceError, OrbitFollower, OrbitParams, TargetKinematics, TrackingLaw};
+use gtt_guidance::{
+    GuidanceError, MovingPathLaw, OrbitFollower, OrbitParams, TargetKinematics, TrackingLaw,
+    TurnCommand,
+};
 
 use super::{Bus, RunFailure, Stage, Tick};
+use crate::commitment::TurnCommitment;
 use crate::plant::AutopilotCommand;
 use crate::runner::clock::{Clock, Every};
 use crate::scenario::Scenario;
@@ -35,8 +39,17 @@ pub struct Onboard {
     wind_truth: bool,
     wind_est: Option<[f64; 2]>,
     last_run_s: f64,
-    /// The law, when it runs onboard.
+    /// The law, when it runs onboard or flies the predicted-target
+    /// fallback.
     law: Option<Box<dyn TrackingLaw>>,
+    /// Whether the law runs here (`placement = "onboard"`) rather than on
+    /// the ground.
+    law_onboard: bool,
+    /// `predicted-target` lost-comm: how long the target is dead-reckoned
+    /// after its last estimate, s.
+    fallback_horizon_s: Option<f64>,
+    /// Turn-direction commitment of the law's commands here.
+    commitment: Option<TurnCommitment>,
     /// The latest target estimate from the ground and its time, s.
     target: Option<(f64, TargetKinematics)>,
 }
@@ -72,6 +85,9 @@ impl Onboard {
             wind_est: None,
             last_run_s: 0.0,
             law: None,
+            law_onboard: false,
+            fallback_horizon_s: None,
+            commitment: None,
             target: None,
         };
         // The estimator starts from its first measurement, so that the
@@ -107,8 +123,17 @@ impl Onboard {
             o.wind_truth = true;
             bus.onboard.wind_est_ne_mps = o.estimate_wind(bus);
         }
-        if s.guidance.placement == crate::scenario::Placement::Onboard {
+        o.law_onboard = s.guidance.placement == crate::scenario::Placement::Onboard;
+        if lc.mode == crate::scenario::LostCommMode::PredictedTarget {
+            o.fallback_horizon_s = Some(lc.horizon_s);
+        }
+        if o.law_onboard || o.fallback_horizon_s.is_some() {
             o.law = Some(s.guidance.factory().build(&s.guidance)?);
+            if s.guidance.turn_commitment {
+                o.commitment = Some(TurnCommitment::new(MovingPathLaw::new(
+                    crate::runner::metric_params(s),
+                )?));
+            }
         }
         Ok(o)
     }
@@ -121,11 +146,12 @@ impl Onboard {
             if pkt.seq > self.last_applied_seq {
                 self.last_applied_seq = pkt.seq;
                 bus.onboard.applied_latency_s = Some(t - pkt.telemetry_sample_s);
-                if self.law.is_some() {
-                    if let Some(k) = pkt.target {
-                        self.target = Some((pkt.sent_s, k));
-                    }
-                } else {
+                if self.law.is_some()
+                    && let Some(k) = pkt.target
+                {
+                    self.target = Some((pkt.sent_s, k));
+                }
+                if !self.law_onboard {
                     self.applied.bank_rad = pkt.cmd.bank_cmd_rad;
                     bus.onboard.applied_saturated = pkt.cmd.bank_saturated;
                 }
@@ -154,22 +180,27 @@ impl Onboard {
         est
     }
 
-    /// The law onboard, on the aircraft's state now and the target
-    /// dead-reckoned to now.
-    fn fly_law(&mut self, t: f64, bus: &mut Bus) {
+    /// The law here, on the aircraft's state now and the target
+    /// dead-reckoned to now (none if the target is older than `horizon_s`
+    /// or there is none): its command, counted with the ground's.
+    fn law_command(&mut self, t: f64, horizon_s: f64, bus: &mut Bus) -> Option<TurnCommand> {
         let (Some(law), Some((t0, k))) = (&self.law, self.target) else {
-            return;
+            return None;
         };
+        if t - t0 > horizon_s {
+            return None;
+        }
         let target = dead_reckon(&k, t - t0);
         let input = bus
             .aircraft
             .tracking_input(bus.onboard.wind_est_ne_mps, target);
         let result = law.command(&input);
-        if let Ok(c) = &result {
-            self.applied.bank_rad = c.bank_cmd_rad;
-            bus.onboard.applied_saturated = c.bank_saturated;
-        }
+        let result = match &mut self.commitment {
+            Some(c) => result.map(|cmd| c.apply(&input, cmd)),
+            None => result,
+        };
         bus.ground.count(result);
+        result.ok()
     }
 
     fn loiter_bank(&self, bus: &Bus) -> Option<f64> {
@@ -239,12 +270,22 @@ impl Stage for Onboard {
             self.tick.fire();
             bus.onboard.wind_est_ne_mps = self.estimate_wind(bus);
             if state.follows_ground() {
-                self.fly_law(t, bus);
-            }
-            if !state.follows_ground()
-                && let Some(bank) = self.loiter_bank(bus)
-            {
-                self.loiter_bank_rad = bank;
+                if self.law_onboard
+                    && let Some(c) = self.law_command(t, f64::INFINITY, bus)
+                {
+                    self.applied.bank_rad = c.bank_cmd_rad;
+                    bus.onboard.applied_saturated = c.bank_saturated;
+                }
+            } else {
+                // Lost-comm: the predicted target while it is young
+                // enough, else the fixed point's loiter.
+                let predicted = self
+                    .fallback_horizon_s
+                    .and_then(|h| self.law_command(t, h, bus))
+                    .map(|c| c.bank_cmd_rad);
+                if let Some(bank) = predicted.or_else(|| self.loiter_bank(bus)) {
+                    self.loiter_bank_rad = bank;
+                }
             }
         }
         bus.onboard.reference = if state.follows_ground() {
