@@ -10,7 +10,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::TuneArgs;
 use super::judge::{Evaluation, Judge, best, judge};
-use super::optim::{self, Batch, Settings, Stop};
+use super::optim::{self, Batch, Ended, Settings, Stop};
 use super::report::{Results, finish, write_evaluations};
 use super::spec::{self, Tune};
 use super::store::{Folder, Record, claim, key};
@@ -138,21 +138,8 @@ pub fn tune(a: TuneArgs) -> u8 {
 
 pub(super) fn run(a: &TuneArgs) -> Result<u8> {
     let t = spec::load(&a.file)?;
-    let per = t.scripts.iter().map(|s| s.seeds.len()).sum::<usize>();
     if a.check {
-        outln!(
-            "{}: {} parameters ({}), {} scripts, {per} flights per evaluation; at most {} flights with the defaults, by {}",
-            a.file.display(),
-            t.params.len(),
-            t.params
-                .iter()
-                .map(|p| format!("{} in [{}, {}]", p.name, p.lo, p.hi))
-                .collect::<Vec<_>>()
-                .join(", "),
-            t.scripts.len(),
-            per * (t.budget + 1),
-            t.solver.name()
-        );
+        print_check(a, &t);
         return Ok(exit::OK);
     }
     // Handlers first: a signal from here on ends the tune keeping what
@@ -177,20 +164,9 @@ pub(super) fn run(a: &TuneArgs) -> Result<u8> {
     );
 
     // The defaults: the scripts as they are.
-    let defaults_reused = earlier
-        .get(&key(None))
-        .is_some_and(|r| r.flights.iter().all(|f| folder.summary(f).is_some()));
-    let defaults = match earlier.get(&key(None)) {
-        Some(r) if defaults_reused => r.clone(),
-        _ => match folder.fly(&[("defaults".into(), None)], a.jobs, &stops) {
-            Ok((_, Some(sig))) => {
-                eprintln!("gtt tune: interrupted by {sig} while flying the defaults");
-                return Ok(stops.signal().map_or(exit::INTERRUPTED, signals::exit_code));
-            }
-            Ok((mut r, None)) if !r.is_empty() => r.remove(0),
-            Ok(_) => bail!("the defaults were not flown"),
-            Err(e) => bail!("{e}"),
-        },
+    let (defaults, defaults_reused) = match fly_defaults(&folder, &earlier, a.jobs, &stops)? {
+        Ok(d) => d,
+        Err(code) => return Ok(code),
     };
     if let Some(f) = defaults.flights.iter().find(|f| f.error.is_some()) {
         eprintln!(
@@ -211,14 +187,7 @@ pub(super) fn run(a: &TuneArgs) -> Result<u8> {
     let default_metrics =
         metrics_of(&folder, &defaults, &judge).context("the defaults' summaries went missing")?;
 
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let b = ProgressBar::new(t.budget as u64);
-        b.set_style(
-            ProgressStyle::with_template("{bar:40} {pos:>4}/{len} evaluations  {msg}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        b
-    });
+    let bar = progress_bar(t.budget);
     let mut tuner = Tuner {
         tune: &t,
         folder,
@@ -255,17 +224,85 @@ pub(super) fn run(a: &TuneArgs) -> Result<u8> {
         evals: &tuner.evals,
         asked: tuner.asked,
     };
-    let written = write_evaluations(&results, &out);
+    conclude(ended, &results, &out, a.jobs, &stops)
+}
+
+/// What `--check` prints: the file's parameters and how much it would fly.
+fn print_check(a: &TuneArgs, t: &Tune) {
+    let per = t.scripts.iter().map(|s| s.seeds.len()).sum::<usize>();
+    outln!(
+        "{}: {} parameters ({}), {} scripts, {per} flights per evaluation; at most {} flights with the defaults, by {}",
+        a.file.display(),
+        t.params.len(),
+        t.params
+            .iter()
+            .map(|p| format!("{} in [{}, {}]", p.name, p.lo, p.hi))
+            .collect::<Vec<_>>()
+            .join(", "),
+        t.scripts.len(),
+        per * (t.budget + 1),
+        t.solver.name()
+    );
+}
+
+/// The scripts as they are: read back if an earlier run finished them
+/// (then `true`), else flown; or the exit code if a signal stopped them.
+fn fly_defaults(
+    folder: &Folder<'_>,
+    earlier: &HashMap<Vec<u64>, Record>,
+    jobs: usize,
+    stops: &Stops,
+) -> Result<Result<(Record, bool), u8>> {
+    if let Some(r) = earlier.get(&key(None))
+        && r.flights.iter().all(|f| folder.summary(f).is_some())
+    {
+        return Ok(Ok((r.clone(), true)));
+    }
+    match folder.fly(&[("defaults".into(), None)], jobs, stops) {
+        Ok((_, Some(sig))) => {
+            eprintln!("gtt tune: interrupted by {sig} while flying the defaults");
+            Ok(Err(stops
+                .signal()
+                .map_or(exit::INTERRUPTED, signals::exit_code)))
+        }
+        Ok((mut r, None)) if !r.is_empty() => Ok(Ok((r.remove(0), false))),
+        Ok(_) => bail!("the defaults were not flown"),
+        Err(e) => bail!("{e}"),
+    }
+}
+
+/// On a terminal: evaluations done of the budget, and the best so far.
+fn progress_bar(budget: usize) -> Option<ProgressBar> {
+    std::io::stderr().is_terminal().then(|| {
+        let b = ProgressBar::new(budget as u64);
+        b.set_style(
+            ProgressStyle::with_template("{bar:40} {pos:>4}/{len} evaluations  {msg}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    })
+}
+
+/// The table written whatever happened, then the outputs of a finished
+/// search, or where an interrupted or failed one left its evaluations.
+fn conclude(
+    ended: Result<Ended, Stop>,
+    results: &Results<'_>,
+    out: &std::path::Path,
+    jobs: usize,
+    stops: &Stops,
+) -> Result<u8> {
+    let written = write_evaluations(results, out);
     match ended {
         Ok(how) => {
             written?;
-            finish(&results, &out, &how, a.jobs)
+            finish(results, out, &how, jobs)
         }
         Err(Stop::Interrupted(sig)) => {
             let _ = written;
-            let done = tuner.evals.len();
             eprintln!(
-                "gtt tune: interrupted by {sig}; {done} finished evaluations are kept in {} (evaluations.csv); run the same command again to go on",
+                "gtt tune: interrupted by {sig}; {} finished evaluations are kept in {} (evaluations.csv); run the same command again to go on",
+                results.evals.len(),
                 out.join("evals").display()
             );
             Ok(stops.signal().map_or(exit::INTERRUPTED, signals::exit_code))

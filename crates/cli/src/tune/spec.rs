@@ -300,42 +300,33 @@ impl Tune {
     }
 }
 
-/// Reads and checks a tune file: its scripts must load, every parameter
-/// must be settable in every script at both ends of its range (each end
-/// flown through the script checker), metrics must be field paths.
-pub fn load(path: &Path) -> Result<Tune> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("reading tune {}", path.display()))?;
-    let f: TuneFile = gtt_sim::scenario::parse_located(&text, path)?;
-    let dir = path.parent().unwrap_or(Path::new(""));
-    let mut issues: Vec<(String, String)> = Vec::new();
-    macro_rules! issue {
-        ($field:expr, $message:expr $(,)?) => {
-            issues.push(($field, $message))
-        };
-    }
+/// A tune file's problems: (field, message), located when reported.
+type Issues = Vec<(String, String)>;
 
+/// The plant, duration, solver, swarm and budget; returns the swarm's size.
+fn check_search(f: &TuneFile, issues: &mut Issues) -> usize {
+    let mut issue = |field: String, message: String| issues.push((field, message));
     if let Some(p) = &f.plant
         && let Err(m) = crate::plants::find(p)
     {
-        issue!("plant".into(), m);
+        issue("plant".into(), m);
     }
     if let Some(d) = f.duration_s
         && !(d > 0.0 && d <= 86_400.0)
     {
-        issue!("duration_s".into(), format!("{d}: must be in (0, 86400] s"));
+        issue("duration_s".into(), format!("{d}: must be in (0, 86400] s"));
     }
     let particles = f
         .particles
         .unwrap_or_else(|| (4 + 2 * f.parameter.len()).max(8));
     if f.solver == Solver::ParticleSwarm && f.particles.is_some_and(|n| n < 2) {
-        issue!(
+        issue(
             "particles".into(),
             "a swarm needs at least 2 particles".into(),
         );
     }
     if f.solver == Solver::NelderMead && f.particles.is_some() {
-        issue!(
+        issue(
             "particles".into(),
             "only the particle swarm has particles; remove it or set solver = \"particle-swarm\""
                 .into(),
@@ -346,7 +337,7 @@ pub fn load(path: &Path) -> Result<Tune> {
         Solver::NelderMead => f.parameter.len() + 2,
     };
     if f.budget < least {
-        issue!(
+        issue(
             "budget".into(),
             format!(
                 "{}: the {} needs at least {least} evaluations ({})",
@@ -360,17 +351,23 @@ pub fn load(path: &Path) -> Result<Tune> {
         );
     }
 
+    particles
+}
+
+/// The scripts, read, each with its seeds (its own if none are given).
+fn read_scripts(f: &TuneFile, dir: &Path, issues: &mut Issues) -> Vec<ScriptRef> {
+    let mut issue = |field: String, message: String| issues.push((field, message));
     let mut scripts = Vec::new();
     if f.script.is_empty() {
-        issue!(
+        issue(
             "script".into(),
-            "a tune needs at least one [[script]]".into()
+            "a tune needs at least one [[script]]".into(),
         );
     }
     for (i, s) in f.script.iter().enumerate() {
         let p = dir.join(&s.path);
         match std::fs::read_to_string(&p) {
-            Err(e) => issue!(
+            Err(e) => issue(
                 format!("script[{i}].path"),
                 format!("cannot read {}: {e}", p.display()),
             ),
@@ -379,7 +376,7 @@ pub fn load(path: &Path) -> Result<Tune> {
                     match gtt_sim::scenario::parse_str(&text, &p) {
                         Ok(sc) => vec![sc.seed],
                         Err(e) => {
-                            issue!(format!("script[{i}].path"), e.to_string());
+                            issue(format!("script[{i}].path"), e.to_string());
                             continue;
                         }
                     }
@@ -391,7 +388,7 @@ pub fn load(path: &Path) -> Result<Tune> {
                     .map(|x| x.to_string_lossy().into_owned())
                     .unwrap_or_else(|| format!("script{i}"));
                 if scripts.iter().any(|r: &ScriptRef| r.stem == stem) {
-                    issue!(
+                    issue(
                         format!("script[{i}].path"),
                         format!(
                             "a second script named {stem:?}: its flights' folders would clash; rename one"
@@ -408,9 +405,15 @@ pub fn load(path: &Path) -> Result<Tune> {
         }
     }
 
+    scripts
+}
+
+/// The parameters: field paths, ranges and scales, each named once.
+fn read_params(f: &TuneFile, issues: &mut Issues) -> Vec<Param> {
+    let mut issue = |field: String, message: String| issues.push((field, message));
     let mut params = Vec::new();
     if f.parameter.is_empty() {
-        issue!(
+        issue(
             "parameter".into(),
             "a tune needs at least one [[parameter]]".into(),
         );
@@ -421,21 +424,21 @@ pub fn load(path: &Path) -> Result<Tune> {
             Fields::Many(v) => v.clone(),
         };
         if fields.is_empty() {
-            issue!(format!("parameter[{i}].field"), "names no field".into());
+            issue(format!("parameter[{i}].field"), "names no field".into());
         }
         for fld in &fields {
             if let Err(e) = FieldPath::parse(fld) {
-                issue!(format!("parameter[{i}].field"), e.to_string());
+                issue(format!("parameter[{i}].field"), e.to_string());
             }
         }
         let [lo, hi] = p.range;
         if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-            issue!(
+            issue(
                 format!("parameter[{i}].range"),
                 format!("[{lo}, {hi}]: must be finite with min < max"),
             );
         } else if p.scale == Scale::Log && lo <= 0.0 {
-            issue!(
+            issue(
                 format!("parameter[{i}].range"),
                 format!("[{lo}, {hi}]: a log scale needs min > 0"),
             );
@@ -446,7 +449,7 @@ pub fn load(path: &Path) -> Result<Tune> {
             .or_else(|| fields.last().cloned())
             .unwrap_or_default();
         if params.iter().any(|q: &Param| q.name == name) {
-            issue!(
+            issue(
                 format!("parameter[{i}]"),
                 format!("a second parameter named {name:?}; give one a `name`"),
             );
@@ -460,18 +463,24 @@ pub fn load(path: &Path) -> Result<Tune> {
         });
     }
 
+    params
+}
+
+/// The objective's terms: metric paths, weights and scales.
+fn check_objective(f: &TuneFile, issues: &mut Issues) {
+    let mut issue = |field: String, message: String| issues.push((field, message));
     if f.objective.is_empty() {
-        issue!(
+        issue(
             "objective".into(),
             "a tune needs at least one [[objective]] term".into(),
         );
     }
     for (i, t) in f.objective.iter().enumerate() {
         if let Err(e) = FieldPath::parse(&t.metric) {
-            issue!(format!("objective[{i}].metric"), e.to_string());
+            issue(format!("objective[{i}].metric"), e.to_string());
         }
         if !(t.weight.is_finite() && t.weight >= 0.0) {
-            issue!(
+            issue(
                 format!("objective[{i}].weight"),
                 format!("{}: must be finite and >= 0", t.weight),
             );
@@ -479,22 +488,28 @@ pub fn load(path: &Path) -> Result<Tune> {
         if let Some(s) = t.scale
             && !(s.is_finite() && s > 0.0)
         {
-            issue!(
+            issue(
                 format!("objective[{i}].scale"),
                 format!("{s}: must be finite and > 0"),
             );
         }
     }
     if !f.objective.is_empty() && f.objective.iter().all(|t| t.weight == 0.0) {
-        issue!(
+        issue(
             "objective".into(),
             "every weight is 0: nothing to minimise".into(),
         );
     }
+}
+
+/// The constraints (absolute or against the defaults) and the fronts'
+/// metric paths.
+fn read_constraints(f: &TuneFile, issues: &mut Issues) -> Vec<Constraint> {
+    let mut issue = |field: String, message: String| issues.push((field, message));
     let mut constraints = Vec::new();
     for (i, c) in f.constraint.iter().enumerate() {
         if let Err(e) = FieldPath::parse(&c.metric) {
-            issue!(format!("constraint[{i}].metric"), e.to_string());
+            issue(format!("constraint[{i}].metric"), e.to_string());
         }
         let (bound, relative) = match (c.max, c.min, c.max_vs_defaults, c.min_vs_defaults) {
             (Some(b), None, None, None) if b.is_finite() => (Bound::Max(b), false),
@@ -502,7 +517,7 @@ pub fn load(path: &Path) -> Result<Tune> {
             (None, None, Some(f), None) if f.is_finite() && f > 0.0 => (Bound::Max(f), true),
             (None, None, None, Some(f)) if f.is_finite() && f > 0.0 => (Bound::Min(f), true),
             _ => {
-                issue!(
+                issue(
                     format!("constraint[{i}]"),
                     "needs exactly one of `max = …`, `min = …` (finite), `max_vs_defaults = …` or `min_vs_defaults = …` (a factor > 0 of the defaults' value on the same script and seed)".into(),
                 );
@@ -523,43 +538,65 @@ pub fn load(path: &Path) -> Result<Tune> {
         if let Some(m) = m
             && let Err(e) = FieldPath::parse(m)
         {
-            issue!(format!("front.{k}"), e.to_string());
+            issue(format!("front.{k}"), e.to_string());
         }
     }
 
-    // Each parameter at both ends of its range, in each script: the
-    // script checker's word before anything flies.
-    if issues.is_empty() {
-        for (i, p) in params.iter().enumerate() {
-            for s in &scripts {
-                for end in [p.lo, p.hi] {
-                    let checked = derive_script(
-                        &s.text,
-                        &s.path,
-                        &p.fields
-                            .iter()
-                            .map(|f| (f.clone(), PValue::Num(end)))
-                            .collect::<Vec<_>>(),
-                        "check",
-                    )
-                    .and_then(|doc| {
-                        gtt_sim::scenario::parse_str(&doc.to_string(), &s.path)
-                            .map_err(anyhow::Error::from)
-                    });
-                    if let Err(e) = checked {
-                        issue!(
-                            format!("parameter[{i}].range"),
-                            format!(
-                                "{} = {end} is refused in {}: {}",
-                                p.name,
-                                s.path.display(),
-                                format!("{e:#}").replace('\n', " ")
-                            ),
-                        );
-                    }
+    constraints
+}
+
+/// Each parameter at both ends of its range, in each script: the script
+/// checker's word before anything flies.
+fn check_range_ends(params: &[Param], scripts: &[ScriptRef], issues: &mut Issues) {
+    let mut issue = |field: String, message: String| issues.push((field, message));
+    for (i, p) in params.iter().enumerate() {
+        for s in scripts {
+            for end in [p.lo, p.hi] {
+                let checked = derive_script(
+                    &s.text,
+                    &s.path,
+                    &p.fields
+                        .iter()
+                        .map(|f| (f.clone(), PValue::Num(end)))
+                        .collect::<Vec<_>>(),
+                    "check",
+                )
+                .and_then(|doc| {
+                    gtt_sim::scenario::parse_str(&doc.to_string(), &s.path)
+                        .map_err(anyhow::Error::from)
+                });
+                if let Err(e) = checked {
+                    issue(
+                        format!("parameter[{i}].range"),
+                        format!(
+                            "{} = {end} is refused in {}: {}",
+                            p.name,
+                            s.path.display(),
+                            format!("{e:#}").replace('\n', " ")
+                        ),
+                    );
                 }
             }
         }
+    }
+}
+
+/// Reads and checks a tune file: its scripts must load, every parameter
+/// must be settable in every script at both ends of its range (each end
+/// flown through the script checker), metrics must be field paths.
+pub fn load(path: &Path) -> Result<Tune> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("reading tune {}", path.display()))?;
+    let f: TuneFile = gtt_sim::scenario::parse_located(&text, path)?;
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let mut issues = Issues::new();
+    let particles = check_search(&f, &mut issues);
+    let scripts = read_scripts(&f, dir, &mut issues);
+    let params = read_params(&f, &mut issues);
+    check_objective(&f, &mut issues);
+    let constraints = read_constraints(&f, &mut issues);
+    if issues.is_empty() {
+        check_range_ends(&params, &scripts, &mut issues);
     }
     if !issues.is_empty() {
         return Err(gtt_sim::scenario::locate_issues(&text, path, issues).into());
