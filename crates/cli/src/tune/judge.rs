@@ -220,49 +220,54 @@ fn hint(summary: &serde_json::Value, path: &str) -> String {
     String::new()
 }
 
-/// The judge of this tune, from the defaults' summaries: each metric must
-/// be a number in every one of them; the fronts' defaults follow the
-/// plant (the aileron's wear, else the bank's; the throttle's energy if
-/// there is a throttle).
-pub(super) fn judge(
+/// The first of the defaults' summaries where `m` is not a number.
+fn missing_in(defaults: &[serde_json::Value], m: &str) -> Option<usize> {
+    let p = FieldPath::parse(m).ok()?;
+    defaults
+        .iter()
+        .position(|s| p.get_json(s).and_then(serde_json::Value::as_f64).is_none())
+}
+
+/// `m` (the tune file's `field`) must be a number in every one of the
+/// defaults' summaries.
+fn require(
     t: &Tune,
     defaults: &[serde_json::Value],
     flights: &[FlightRecord],
-) -> Result<Judge> {
-    let has = |m: &str| -> Option<usize> {
-        let p = FieldPath::parse(m).ok()?;
-        defaults
-            .iter()
-            .position(|s| p.get_json(s).and_then(serde_json::Value::as_f64).is_none())
-    };
-    let check = |field: String, m: &str| -> Result<()> {
-        match has(m) {
-            None => Ok(()),
-            Some(i) => Err(metric_error(
-                t,
-                field,
-                format!(
-                    "`{m}` is not a number in the summary of {} seed {}{}",
-                    flights[i].script,
-                    flights[i].seed,
-                    hint(&defaults[i], m)
-                ),
-            )),
-        }
-    };
-    for (i, o) in t.objective.iter().enumerate() {
-        check(format!("objective[{i}].metric"), &o.metric)?;
+    field: String,
+    m: &str,
+) -> Result<()> {
+    match missing_in(defaults, m) {
+        None => Ok(()),
+        Some(i) => Err(metric_error(
+            t,
+            field,
+            format!(
+                "`{m}` is not a number in the summary of {} seed {}{}",
+                flights[i].script,
+                flights[i].seed,
+                hint(&defaults[i], m)
+            ),
+        )),
     }
-    for (i, c) in t.constraints.iter().enumerate() {
-        check(format!("constraint[{i}].metric"), &c.metric)?;
-    }
+}
+
+/// The fronts' metrics: tracking, wear and energy, each as the file names
+/// it (then it must be there) or the plant's default (the first of the
+/// fallbacks the summaries have; energy may have none).
+fn front_metrics(
+    t: &Tune,
+    defaults: &[serde_json::Value],
+    flights: &[FlightRecord],
+) -> Result<(String, String, Option<String>)> {
     let chosen =
         |field: &str, named: &Option<String>, fallbacks: &[&str]| -> Result<Option<String>> {
             match named {
-                Some(m) => check(format!("front.{field}"), m).map(|()| Some(m.clone())),
+                Some(m) => require(t, defaults, flights, format!("front.{field}"), m)
+                    .map(|()| Some(m.clone())),
                 None => Ok(fallbacks
                     .iter()
-                    .find(|m| has(m).is_none())
+                    .find(|m| missing_in(defaults, m).is_none())
                     .map(|m| (*m).to_owned())),
             }
         };
@@ -282,6 +287,74 @@ pub(super) fn judge(
         &t.front.energy,
         &["surfaces.whole_run.throttle.integral"],
     )?;
+    Ok((tracking, wear, energy))
+}
+
+/// Each objective term's metric, weight and scale (given, or the defaults'
+/// mean, which must be positive).
+fn scaled_terms(
+    t: &Tune,
+    j: &Judge,
+    defaults: &[serde_json::Value],
+) -> Result<Vec<(usize, f64, f64)>> {
+    let mut terms = Vec::new();
+    for (i, o) in t.objective.iter().enumerate() {
+        let k = j.index(&o.metric);
+        let scale = match o.scale {
+            Some(s) => s,
+            None => {
+                let p = &j.paths[k];
+                let mean = defaults
+                    .iter()
+                    .filter_map(|s| p.get_json(s)?.as_f64())
+                    .sum::<f64>()
+                    / defaults.len().max(1) as f64;
+                if !(mean.is_finite() && mean > 0.0) {
+                    return Err(metric_error(
+                        t,
+                        format!("objective[{i}]"),
+                        format!(
+                            "the defaults' mean of `{}` is {mean}, which cannot scale the term; give `scale = …` (a typical value)",
+                            o.metric
+                        ),
+                    ));
+                }
+                mean
+            }
+        };
+        terms.push((k, o.weight, scale));
+    }
+    Ok(terms)
+}
+
+/// The judge of this tune, from the defaults' summaries: each metric must
+/// be a number in every one of them; the fronts' defaults follow the
+/// plant (the aileron's wear, else the bank's; the throttle's energy if
+/// there is a throttle).
+pub(super) fn judge(
+    t: &Tune,
+    defaults: &[serde_json::Value],
+    flights: &[FlightRecord],
+) -> Result<Judge> {
+    for (i, o) in t.objective.iter().enumerate() {
+        require(
+            t,
+            defaults,
+            flights,
+            format!("objective[{i}].metric"),
+            &o.metric,
+        )?;
+    }
+    for (i, c) in t.constraints.iter().enumerate() {
+        require(
+            t,
+            defaults,
+            flights,
+            format!("constraint[{i}].metric"),
+            &c.metric,
+        )?;
+    }
+    let (tracking, wear, energy) = front_metrics(t, defaults, flights)?;
     let mut metrics = t.metrics();
     for m in [Some(&tracking), Some(&wear), energy.as_ref()]
         .into_iter()
@@ -328,32 +401,7 @@ pub(super) fn judge(
             }
         })
         .collect();
-    for (i, o) in t.objective.iter().enumerate() {
-        let k = j.index(&o.metric);
-        let scale = match o.scale {
-            Some(s) => s,
-            None => {
-                let p = &j.paths[k];
-                let mean = defaults
-                    .iter()
-                    .filter_map(|s| p.get_json(s)?.as_f64())
-                    .sum::<f64>()
-                    / defaults.len().max(1) as f64;
-                if !(mean.is_finite() && mean > 0.0) {
-                    return Err(metric_error(
-                        t,
-                        format!("objective[{i}]"),
-                        format!(
-                            "the defaults' mean of `{}` is {mean}, which cannot scale the term; give `scale = …` (a typical value)",
-                            o.metric
-                        ),
-                    ));
-                }
-                mean
-            }
-        };
-        j.terms.push((k, o.weight, scale));
-    }
+    j.terms = scaled_terms(t, &j, defaults)?;
     Ok(j)
 }
 
