@@ -6,7 +6,7 @@
 //! beyond `ENTER` is kept until |ψ̃| falls below `LEAVE`: the turn never
 //! reverses at the wrap. `[guidance] turn_commitment = true`.
 
-use gtt_guidance::{MovingPathLaw, TrackingInput, TurnCommand};
+use gtt_guidance::{GuidanceError, MovingPathLaw, TrackingInput, TrackingLaw, TurnCommand};
 
 /// |ψ̃| beyond which a turn direction is committed to, rad (150°).
 pub const ENTER_RAD: f64 = 150.0 * std::f64::consts::PI / 180.0;
@@ -55,6 +55,21 @@ impl TurnCommitment {
             }
         }
         cmd
+    }
+}
+
+/// `law`'s answer to `input`, its turn held to `commitment`'s direction
+/// where one is kept: how the ground station and the onboard computer
+/// both evaluate the law.
+pub fn command(
+    law: &dyn TrackingLaw,
+    commitment: Option<&mut TurnCommitment>,
+    input: &TrackingInput,
+) -> Result<TurnCommand, GuidanceError> {
+    let result = law.command(input);
+    match commitment {
+        Some(c) => result.map(|cmd| c.apply(input, cmd)),
+        None => result,
     }
 }
 

@@ -122,6 +122,16 @@ fn kinematics(n: f64, e: f64, vn: f64, ve: f64, an: f64, ae: f64) -> TargetKinem
     }
 }
 
+/// The IMM's models as the script's `[target.estimator]` sets them.
+fn imm_settings(e: &crate::scenario::Estimator) -> ImmSettings {
+    ImmSettings {
+        straight_psd: e.straight_accel_psd,
+        manoeuvre_psd: e.manoeuvre_jerk_psd,
+        straight_s: e.straight_s,
+        manoeuvre_s: e.manoeuvre_s,
+    }
+}
+
 /// The ground station's target estimator.
 #[derive(Debug, Clone)]
 pub enum TargetEstimator {
@@ -165,12 +175,7 @@ impl TargetEstimator {
         match e.kind {
             EstimatorKind::Truth => TargetEstimator::Truth,
             EstimatorKind::Imm => TargetEstimator::Imm {
-                settings: ImmSettings {
-                    straight_psd: e.straight_accel_psd,
-                    manoeuvre_psd: e.manoeuvre_jerk_psd,
-                    straight_s: e.straight_s,
-                    manoeuvre_s: e.manoeuvre_s,
-                },
+                settings: imm_settings(e),
                 r,
                 state: None,
             },
@@ -529,12 +534,7 @@ mod against_truth {
     fn imm() -> TargetEstimator {
         let e = crate::scenario::Estimator::default();
         TargetEstimator::Imm {
-            settings: ImmSettings {
-                straight_psd: e.straight_accel_psd,
-                manoeuvre_psd: e.manoeuvre_jerk_psd,
-                straight_s: e.straight_s,
-                manoeuvre_s: e.manoeuvre_s,
-            },
+            settings: imm_settings(&e),
             r: 4.0,
             state: None,
         }

@@ -6,6 +6,7 @@ use std::collections::HashMap;
 use std::io::IsTerminal;
 
 use anyhow::{Context as _, Result, bail};
+use gtt_sim::scenario::Scenario;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::TuneArgs;
@@ -32,6 +33,9 @@ pub(super) struct Tuner<'a> {
     pub(super) by_key: HashMap<Vec<u64>, usize>,
     pub(super) asked: usize,
     pub(super) bar: Option<ProgressBar>,
+    /// Each script as it is, as the script checker reads it (none if it
+    /// cannot be re-derived): what `is_defaults` compares a candidate with.
+    pub(super) as_they_are: Vec<Option<Scenario>>,
 }
 
 impl Tuner<'_> {
@@ -82,7 +86,7 @@ impl Batch for Tuner<'_> {
             if self.by_key.contains_key(&k) || to_fly.iter().any(|t| t.1.as_ref() == Some(v)) {
                 continue;
             }
-            if is_defaults(self.tune, v) {
+            if is_defaults(self.tune, &self.as_they_are, v) {
                 self.by_key.insert(k, 0);
                 continue;
             }
@@ -181,11 +185,11 @@ pub(super) fn run(a: &TuneArgs) -> Result<u8> {
     let summaries: Vec<serde_json::Value> = defaults
         .flights
         .iter()
-        .filter_map(|f| folder.summary(f))
-        .collect();
+        .map(|f| folder.summary(f))
+        .collect::<Option<_>>()
+        .context("the defaults' summaries went missing")?;
     let judge = judge(&t, &summaries, &defaults.flights)?;
-    let default_metrics =
-        metrics_of(&folder, &defaults, &judge).context("the defaults' summaries went missing")?;
+    let default_metrics: Vec<Vec<Option<f64>>> = summaries.iter().map(|v| judge.read(v)).collect();
 
     let bar = progress_bar(t.budget);
     let mut tuner = Tuner {
@@ -200,6 +204,7 @@ pub(super) fn run(a: &TuneArgs) -> Result<u8> {
         by_key: HashMap::new(),
         asked: 0,
         bar,
+        as_they_are: scripts_as_they_are(&t),
     };
     tuner.push(defaults, defaults_reused, &default_metrics);
 
@@ -327,17 +332,28 @@ fn defaults_in_cube(t: &Tune) -> Vec<f64> {
         .collect()
 }
 
-/// Whether `values` fly every script exactly as it is (the script sets
-/// them, or they are the code's defaults): then the candidate is the
-/// defaults, not flown again (the simplex starts there).
-fn is_defaults(t: &Tune, values: &[f64]) -> bool {
-    t.scripts.iter().all(|s| {
-        let scenario = |v: Option<&[f64]>| {
-            t.script(s, v, None, None, "defaults")
-                .ok()
-                .and_then(|text| gtt_sim::scenario::parse_str(&text, &s.path).ok())
-        };
-        matches!((scenario(None), scenario(Some(values))), (Some(a), Some(b)) if a == b)
+/// Each script as it is, derived as a candidate's is (so that the two
+/// compare like for like) and read by the script checker.
+fn scripts_as_they_are(t: &Tune) -> Vec<Option<Scenario>> {
+    t.scripts
+        .iter()
+        .map(|s| derived_scenario(t, s, None))
+        .collect()
+}
+
+/// Script `s` with `values` (none: as it is), as the script checker reads it.
+fn derived_scenario(t: &Tune, s: &spec::ScriptRef, values: Option<&[f64]>) -> Option<Scenario> {
+    t.script(s, values, None, None, "defaults")
+        .ok()
+        .and_then(|text| gtt_sim::scenario::parse_str(&text, &s.path).ok())
+}
+
+/// Whether `values` fly every script exactly as it is (`as_they_are`; the
+/// script sets them, or they are the code's defaults): then the candidate
+/// is the defaults, not flown again (the simplex starts there).
+fn is_defaults(t: &Tune, as_they_are: &[Option<Scenario>], values: &[f64]) -> bool {
+    t.scripts.iter().zip(as_they_are).all(|(s, own)| {
+        matches!((own, derived_scenario(t, s, Some(values))), (Some(a), Some(b)) if *a == b)
     })
 }
 

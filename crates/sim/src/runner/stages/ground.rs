@@ -15,7 +15,7 @@ use std::collections::VecDeque;
 use gtt_guidance::TrackingLaw;
 
 use super::{Bus, RunFailure, Stage, Tick};
-use crate::commitment::TurnCommitment;
+use crate::commitment::{self, TurnCommitment};
 use crate::plant::PlantState;
 use crate::runner::bus::{CommandPacket, Telemetry};
 
@@ -169,17 +169,24 @@ impl Stage for GroundStation {
                     )
                 }
             };
+            // The estimate now goes up with the command; the law's is the
+            // same unless it is evaluated later.
+            let target_now = bus.estimator.estimate(now, &bus.target);
             if let Some(law) = &self.law
-                && let Some(target) = bus.estimator.estimate(at_s, &bus.target)
+                && let Some(target) = if self.predictor.is_some() {
+                    bus.estimator.estimate(at_s, &bus.target)
+                } else {
+                    target_now
+                }
             {
                 let input = state.tracking_input(pkt.wind_est_ne_mps, target);
                 // Inputs are finite by construction; an error keeps the last
                 // command (and is counted as a guard of its own).
-                let result = law.command(&input);
-                bus.ground.count(match &mut self.commitment {
-                    Some(c) => result.map(|cmd| c.apply(&input, cmd)),
-                    None => result,
-                });
+                bus.ground.count(commitment::command(
+                    law.as_ref(),
+                    self.commitment.as_mut(),
+                    &input,
+                ));
             }
             self.seq += 1;
             let cmd = bus.ground.command.unwrap_or(gtt_guidance::TurnCommand {
@@ -196,7 +203,7 @@ impl Stage for GroundStation {
                 telemetry_sample_s: pkt.sample_s,
                 sent_s: now,
                 cmd,
-                target: bus.estimator.estimate(now, &bus.target),
+                target: target_now,
             });
         }
         Ok(())

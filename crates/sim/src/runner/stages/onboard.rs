@@ -14,7 +14,7 @@ use gtt_guidance::{
 };
 
 use super::{Bus, RunFailure, Stage, Tick};
-use crate::commitment::TurnCommitment;
+use crate::commitment::{self, TurnCommitment};
 use crate::plant::AutopilotCommand;
 use crate::runner::clock::{Clock, Every};
 use crate::scenario::Scenario;
@@ -194,11 +194,7 @@ impl Onboard {
         let input = bus
             .aircraft
             .tracking_input(bus.onboard.wind_est_ne_mps, target);
-        let result = law.command(&input);
-        let result = match &mut self.commitment {
-            Some(c) => result.map(|cmd| c.apply(&input, cmd)),
-            None => result,
-        };
+        let result = commitment::command(law.as_ref(), self.commitment.as_mut(), &input);
         bus.ground.count(result);
         result.ok()
     }
