@@ -48,7 +48,7 @@ impl AxisFilter {
         }
     }
 
-    fn transition(dt: f64, m: Motion) -> Matrix3<f64> {
+    pub(crate) fn transition(dt: f64, m: Motion) -> Matrix3<f64> {
         match m {
             Motion::Acceleration => {
                 Matrix3::new(1.0, dt, 0.5 * dt * dt, 0.0, 1.0, dt, 0.0, 0.0, 1.0)
@@ -58,7 +58,7 @@ impl AxisFilter {
     }
 
     /// The discrete process noise over `dt` (van Loan), for unit PSD.
-    fn noise(dt: f64, m: Motion) -> Matrix3<f64> {
+    pub(crate) fn noise(dt: f64, m: Motion) -> Matrix3<f64> {
         let (dt2, dt3) = (dt * dt, dt * dt * dt);
         match m {
             Motion::Acceleration => {

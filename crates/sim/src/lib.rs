@@ -9,6 +9,7 @@
 
 pub mod adaptor;
 pub mod atmosphere;
+pub mod camera;
 pub mod commitment;
 pub mod csvin;
 pub mod estimators;

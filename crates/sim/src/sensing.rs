@@ -102,7 +102,7 @@ impl TargetGps {
 const MIN_SPEED_FOR_COURSE_MPS: f64 = 0.5;
 
 /// Turns a velocity and acceleration into the law's target kinematics.
-fn kinematics(n: f64, e: f64, vn: f64, ve: f64, an: f64, ae: f64) -> TargetKinematics {
+pub(crate) fn kinematics(n: f64, e: f64, vn: f64, ve: f64, an: f64, ae: f64) -> TargetKinematics {
     let speed = vn.hypot(ve);
     let (speed_rate, course_rate) = if speed > MIN_SPEED_FOR_COURSE_MPS {
         (

@@ -1,0 +1,508 @@
+//! The target located from pixels: an extended Kalman filter on the
+//! target's ground position, velocity and acceleration (north and east,
+//! each constant-acceleration under white jerk), updated by the camera's
+//! detections through the pinhole model and, when fused, by GPS fixes.
+//!
+//! A detection carries the pixel and the camera pose the aircraft's
+//! navigation believed at that frame (its GPS position and attitude, with
+//! their errors, and the gimbal's angles). The measurement model is the
+//! projection of the target (on the ground plane) into that camera; its
+//! Jacobian is the pinhole's times the camera's rotation. The navigation
+//! errors that vary frame to frame enter as measurement noise, mapped to
+//! the image plane at first order: an attitude error σ_a moves a pixel by
+//! f·σ_a, a position error σ_p by f·σ_p / depth. A bias cannot be told
+//! from the target's position by one frame; it is not estimated, and shows
+//! in the geolocation error (first order: range·δ / sin ε for a roll bias
+//! δ on a target abeam at depression ε).
+//!
+//! Measurements reach the ground station out of time order (detections
+//! with the telemetry, fixes after their own delay). The filter keeps the
+//! last `window_s` of them: one older than its newest is inserted in time
+//! order and the window filtered again from the state before it. One older
+//! than the window is dropped and counted.
+
+use gtt_guidance::TargetKinematics;
+use nalgebra::{Matrix2, Matrix3, SMatrix, SVector, Vector2, Vector3};
+
+use super::geometry::{CameraPose, Pinhole};
+use crate::estimators::{AxisFilter, Motion};
+
+type State = SVector<f64, 6>;
+type Cov = SMatrix<f64, 6, 6>;
+
+/// One detection of the target in a frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Detection {
+    /// The frame's time, s.
+    pub t_s: f64,
+    /// The target's measured pixel.
+    pub pixel: [f64; 2],
+    /// The camera pose the aircraft's navigation gave for that frame.
+    pub pose: CameraPose,
+}
+
+/// What the filter takes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Measurement {
+    /// A camera detection.
+    Pixel(Detection),
+    /// A GPS fix of the target: time, north, east.
+    Fix {
+        /// When it was taken, s.
+        t_s: f64,
+        /// North, m.
+        n_m: f64,
+        /// East, m.
+        e_m: f64,
+    },
+}
+
+impl Measurement {
+    fn t_s(&self) -> f64 {
+        match self {
+            Measurement::Pixel(d) => d.t_s,
+            Measurement::Fix { t_s, .. } => *t_s,
+        }
+    }
+}
+
+/// The filter's settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GeoSettings {
+    /// The camera.
+    pub camera: Pinhole,
+    /// White-jerk PSD of the target's motion, m²/s⁵.
+    pub jerk_psd: f64,
+    /// Pixel noise, 1σ, px.
+    pub pixel_noise_px: f64,
+    /// Frame-to-frame attitude noise, 1σ, rad.
+    pub attitude_noise_rad: f64,
+    /// Aircraft position noise, 1σ per axis, m.
+    pub position_noise_m: f64,
+    /// Variance of a GPS fix of the target, m² (when fused).
+    pub fix_variance_m2: f64,
+    /// How far back a late measurement is still filtered in, s.
+    pub window_s: f64,
+}
+
+/// The filter's state at one time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ekf {
+    t_s: f64,
+    /// (n, vn, an, e, ve, ae).
+    x: State,
+    p: Cov,
+}
+
+impl Ekf {
+    fn start(s: &GeoSettings, m: &Measurement) -> Option<Self> {
+        let (t_s, n, e, var) = match m {
+            Measurement::Fix { t_s, n_m, e_m } => (*t_s, *n_m, *e_m, s.fix_variance_m2),
+            Measurement::Pixel(d) => {
+                let [n, e] = d.pose.ground_point(&s.camera, d.pixel)?;
+                // A first fix from the ray: its range times the angular
+                // noise, stretched along the ground by the grazing angle.
+                let range = (Vector3::new(n, e, 0.0) - d.pose.position_ned).norm();
+                let sin_e = (-d.pose.position_ned.z / range).max(0.1);
+                let angle = (s.pixel_noise_px / s.camera.focal_px).hypot(s.attitude_noise_rad);
+                let sd = range * angle / sin_e + s.position_noise_m;
+                (d.t_s, n, e, sd * sd + 25.0)
+            }
+        };
+        let axis = AxisFilter::new(0.0).p;
+        let mut p = Cov::zeros();
+        p.fixed_view_mut::<3, 3>(0, 0).copy_from(&axis);
+        p.fixed_view_mut::<3, 3>(3, 3).copy_from(&axis);
+        p[(0, 0)] = var;
+        p[(3, 3)] = var;
+        Some(Self {
+            t_s,
+            x: State::from_column_slice(&[n, 0.0, 0.0, e, 0.0, 0.0]),
+            p,
+        })
+    }
+
+    fn transition(dt: f64) -> (Cov, Cov) {
+        let (f3, q3) = (
+            AxisFilter::transition(dt, Motion::Acceleration),
+            AxisFilter::noise(dt, Motion::Acceleration),
+        );
+        let (mut f, mut q) = (Cov::zeros(), Cov::zeros());
+        for k in [0, 3] {
+            f.fixed_view_mut::<3, 3>(k, k).copy_from(&f3);
+            q.fixed_view_mut::<3, 3>(k, k).copy_from(&q3);
+        }
+        (f, q)
+    }
+
+    fn predict(&mut self, t_s: f64, q: f64) {
+        let dt = t_s - self.t_s;
+        if dt > 0.0 {
+            let (f, qd) = Self::transition(dt);
+            self.x = f * self.x;
+            self.p = f * self.p * f.transpose() + qd * q;
+            self.t_s = t_s;
+        }
+    }
+
+    fn predicted(&self, t_s: f64) -> State {
+        let dt = (t_s - self.t_s).max(0.0);
+        Self::transition(dt).0 * self.x
+    }
+
+    /// The Kalman update with residual `y`, measurement matrix `h` (2×6)
+    /// and noise `r`.
+    fn correct(&mut self, y: Vector2<f64>, h: SMatrix<f64, 2, 6>, r: Matrix2<f64>) -> bool {
+        let s = h * self.p * h.transpose() + r;
+        let Some(s_inv) = s.try_inverse() else {
+            return false;
+        };
+        let k = self.p * h.transpose() * s_inv;
+        self.x += k * y;
+        // Joseph form: stays symmetric and positive.
+        let i_kh = Cov::identity() - k * h;
+        self.p = i_kh * self.p * i_kh.transpose() + k * r * k.transpose();
+        true
+    }
+
+    fn update(&mut self, s: &GeoSettings, m: &Measurement) -> bool {
+        self.predict(m.t_s(), s.jerk_psd);
+        match m {
+            Measurement::Fix { n_m, e_m, .. } => {
+                let mut h = SMatrix::<f64, 2, 6>::zeros();
+                h[(0, 0)] = 1.0;
+                h[(1, 3)] = 1.0;
+                let y = Vector2::new(n_m - self.x[0], e_m - self.x[3]);
+                self.correct(y, h, Matrix2::identity() * s.fix_variance_m2)
+            }
+            Measurement::Pixel(d) => {
+                let target = Vector3::new(self.x[0], self.x[3], 0.0);
+                let p_cam = d.pose.to_camera(&target);
+                let Some(predicted) = s.camera.project(&p_cam) else {
+                    return false;
+                };
+                let camera_from_ned: Matrix3<f64> = d.pose.ned_from_camera.inverse().into_inner();
+                let j = s.camera.jacobian(&p_cam) * camera_from_ned;
+                let mut h = SMatrix::<f64, 2, 6>::zeros();
+                for i in 0..2 {
+                    h[(i, 0)] = j[(i, 0)];
+                    h[(i, 3)] = j[(i, 1)];
+                }
+                let f = s.camera.focal_px;
+                let var = s.pixel_noise_px.powi(2)
+                    + (f * s.attitude_noise_rad).powi(2)
+                    + (f * s.position_noise_m / p_cam.z).powi(2);
+                let y = Vector2::new(d.pixel[0] - predicted[0], d.pixel[1] - predicted[1]);
+                self.correct(y, h, Matrix2::identity() * var)
+            }
+        }
+    }
+}
+
+/// The geolocation filter with its window of late measurements.
+#[derive(Debug, Clone)]
+pub struct Geolocation {
+    settings: GeoSettings,
+    /// Every measurement before the window applied.
+    committed: Option<Ekf>,
+    /// The window, in time order, all newer than `committed`.
+    window: Vec<Measurement>,
+    /// `committed` with the window applied.
+    head: Option<Ekf>,
+    /// The newest measurement's time, s.
+    newest_s: f64,
+    counts: GeoCounts,
+}
+
+/// What the filter did with what it was given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub struct GeoCounts {
+    /// Detections given.
+    pub detections: u64,
+    /// GPS fixes given.
+    pub fixes: u64,
+    /// Measurements older than the window, dropped.
+    pub dropped_late: u64,
+    /// Measurements the filter could not use (a ray above the horizon, a
+    /// target behind the camera, a singular innovation).
+    pub rejected: u64,
+}
+
+impl Geolocation {
+    /// An empty filter.
+    pub fn new(settings: GeoSettings) -> Self {
+        Self {
+            settings,
+            committed: None,
+            window: Vec::new(),
+            head: None,
+            newest_s: f64::NEG_INFINITY,
+            counts: GeoCounts::default(),
+        }
+    }
+
+    /// What it was given so far.
+    pub fn counts(&self) -> GeoCounts {
+        self.counts
+    }
+
+    /// Takes one measurement, in any order.
+    pub fn insert(&mut self, m: Measurement) {
+        match m {
+            Measurement::Pixel(_) => self.counts.detections += 1,
+            Measurement::Fix { .. } => self.counts.fixes += 1,
+        }
+        let t = m.t_s();
+        if t < self.newest_s - self.settings.window_s {
+            self.counts.dropped_late += 1;
+            return;
+        }
+        self.newest_s = self.newest_s.max(t);
+        let at = self.window.partition_point(|w| w.t_s() <= t);
+        let newest = at == self.window.len();
+        self.window.insert(at, m);
+        if newest {
+            let mut head = self.head;
+            self.apply(&mut head, &m);
+            self.head = head;
+        } else {
+            self.refilter();
+        }
+        self.commit();
+    }
+
+    /// Moves what fell out of the window into the committed state.
+    fn commit(&mut self) {
+        let cutoff = self.newest_s - self.settings.window_s;
+        let old = self.window.partition_point(|w| w.t_s() < cutoff);
+        if old == 0 {
+            return;
+        }
+        let mut committed = self.committed;
+        for m in self.window.drain(..old).collect::<Vec<_>>() {
+            Self::apply_with(&self.settings, &mut self.counts, &mut committed, &m, false);
+        }
+        self.committed = committed;
+    }
+
+    fn refilter(&mut self) {
+        let mut head = self.committed;
+        for m in self.window.clone() {
+            Self::apply_with(&self.settings, &mut self.counts, &mut head, &m, false);
+        }
+        self.head = head;
+    }
+
+    fn apply(&mut self, ekf: &mut Option<Ekf>, m: &Measurement) {
+        Self::apply_with(&self.settings, &mut self.counts, ekf, m, true);
+    }
+
+    /// Applies `m` to `ekf` (starting it if there is none); `count`
+    /// counts a measurement it cannot use (once: on its first pass).
+    fn apply_with(
+        s: &GeoSettings,
+        counts: &mut GeoCounts,
+        ekf: &mut Option<Ekf>,
+        m: &Measurement,
+        count: bool,
+    ) {
+        let used = match ekf {
+            None => {
+                *ekf = Ekf::start(s, m);
+                ekf.is_some()
+            }
+            Some(f) => f.update(s, m),
+        };
+        if !used && count {
+            counts.rejected += 1;
+        }
+    }
+
+    /// The estimate at `t_s`, once the filter has one: position, velocity,
+    /// and the speed and course rates its acceleration gives.
+    pub fn estimate(&self, t_s: f64) -> Option<TargetKinematics> {
+        let f = self.head.as_ref()?;
+        let x = f.predicted(t_s);
+        Some(crate::sensing::kinematics(
+            x[0], x[3], x[1], x[4], x[2], x[5],
+        ))
+    }
+
+    /// The 1σ position uncertainty of the estimate (the root of the
+    /// covariance's largest horizontal eigenvalue), m.
+    pub fn position_sd_m(&self) -> Option<f64> {
+        let f = self.head.as_ref()?;
+        let c = Matrix2::new(f.p[(0, 0)], f.p[(0, 3)], f.p[(3, 0)], f.p[(3, 3)]);
+        Some(c.symmetric_eigenvalues().max().max(0.0).sqrt())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::geometry::{Attitude, GimbalAngles};
+    use crate::rng::Rng;
+
+    fn settings() -> GeoSettings {
+        GeoSettings {
+            camera: Pinhole::new(1280.0, 720.0, 60f64.to_radians()),
+            jerk_psd: 0.05,
+            pixel_noise_px: 1.0,
+            attitude_noise_rad: 0.5f64.to_radians(),
+            position_noise_m: 0.0,
+            fix_variance_m2: 4.0,
+            window_s: 5.0,
+        }
+    }
+
+    /// The aircraft at 20 m/s on a clockwise circle of radius `r` at
+    /// height `h` about the origin, banked right into the turn, the camera
+    /// pointed at `target`; `roll_bias` is added to the roll the
+    /// navigation reports. Returns (true pose, believed pose).
+    fn orbit_pose(
+        t: f64,
+        r: f64,
+        h: f64,
+        target: &Vector3<f64>,
+        roll_bias: f64,
+    ) -> (CameraPose, CameraPose) {
+        let w = 20.0 / r;
+        let a = w * t;
+        let pos = Vector3::new(r * a.cos(), r * a.sin(), -h);
+        let att = Attitude {
+            roll_rad: (20.0 * w / 9.81).atan(),
+            pitch_rad: 0.0,
+            yaw_rad: a + std::f64::consts::FRAC_PI_2,
+        };
+        let los = att.ned_from_body().inverse() * (target - pos);
+        let g = GimbalAngles::pointing_along(&los);
+        let truth = CameraPose::new(pos, &att, &g);
+        let believed = CameraPose::new(
+            pos,
+            &Attitude {
+                roll_rad: att.roll_rad + roll_bias,
+                ..att
+            },
+            &g,
+        );
+        (truth, believed)
+    }
+
+    fn fly(filter: &mut Geolocation, target: &Vector3<f64>, noise: bool, bias: f64) {
+        let s = settings();
+        let mut rng = Rng::stream(7, "geo-test");
+        for k in 0..1200 {
+            let t = f64::from(k) * 0.1;
+            let (truth, believed) = orbit_pose(t, 250.0, 200.0, target, bias);
+            let mut px = s.camera.project(&truth.to_camera(target)).unwrap();
+            let mut pose = believed;
+            if noise {
+                px[0] += s.pixel_noise_px * rng.normal();
+                px[1] += s.pixel_noise_px * rng.normal();
+                let att_noise =
+                    Vector3::new(rng.normal(), rng.normal(), rng.normal()) * s.attitude_noise_rad;
+                pose.ned_from_camera = nalgebra::Rotation3::new(att_noise) * pose.ned_from_camera;
+            }
+            filter.insert(Measurement::Pixel(Detection {
+                t_s: t,
+                pixel: px,
+                pose,
+            }));
+        }
+    }
+
+    #[test]
+    fn noiseless_pixels_locate_a_still_target_exactly() {
+        let target = Vector3::new(30.0, -20.0, 0.0);
+        let mut f = Geolocation::new(settings());
+        fly(&mut f, &target, false, 0.0);
+        let e = f.estimate(119.9).unwrap();
+        assert!((e.n_m - target.x).hypot(e.e_m - target.y) < 0.05, "{e:?}");
+        assert!(e.vn_mps.hypot(e.ve_mps) < 0.01);
+        assert_eq!(f.counts().rejected, 0);
+    }
+
+    #[test]
+    fn noisy_pixels_and_attitude_locate_within_the_filter_s_own_bound() {
+        let target = Vector3::new(0.0, 0.0, 0.0);
+        let mut f = Geolocation::new(settings());
+        fly(&mut f, &target, true, 0.0);
+        let e = f.estimate(119.9).unwrap();
+        let err = (e.n_m - target.x).hypot(e.e_m - target.y);
+        let sd = f.position_sd_m().unwrap();
+        // 0.5° at ~320 m is ~3 m a frame; 1200 frames filter it well
+        // below, and the filter's 3σ covers the error.
+        assert!(err < 3.0 * sd.max(0.3), "error {err} m, σ {sd} m");
+        assert!(sd < 2.0, "σ {sd}");
+    }
+
+    /// A roll bias δ on one frame of a target abeam at depression ε and
+    /// slant range ρ moves its ground point by ρ·δ / sin ε toward the
+    /// aircraft (first order), in the plane of the line of sight.
+    #[test]
+    fn a_roll_bias_moves_one_frame_s_ground_point_by_range_delta_over_sin_depression() {
+        let s = settings();
+        let bias = 1f64.to_radians();
+        let target = Vector3::new(0.0, 0.0, 0.0);
+        let (truth, believed) = orbit_pose(0.0, 250.0, 200.0, &target, bias);
+        let px = s.camera.project(&truth.to_camera(&target)).unwrap();
+        let g = believed.ground_point(&s.camera, px).unwrap();
+        let range = (250.0f64).hypot(200.0);
+        let sin_e = 200.0 / range;
+        let expected = range * bias / sin_e;
+        let moved = g[0].hypot(g[1]);
+        assert!(
+            (moved - expected).abs() < 0.05 * expected,
+            "{moved} m, first order {expected} m"
+        );
+        // The ground point moves along the line of sight: north, here,
+        // with the aircraft north of the target flying east.
+        assert!(g[1].abs() < 0.05 * expected, "{g:?}");
+    }
+
+    /// Flown round the orbit, the same bias is fixed in the body: the
+    /// geolocation keeps it at the first-order size.
+    #[test]
+    fn a_roll_bias_biases_the_filter_by_the_first_order_figure() {
+        let bias = 1f64.to_radians();
+        let target = Vector3::new(0.0, 0.0, 0.0);
+        let mut f = Geolocation::new(settings());
+        fly(&mut f, &target, false, bias);
+        let e = f.estimate(119.9).unwrap();
+        let range = (250.0f64).hypot(200.0);
+        let expected = range * bias / (200.0 / range);
+        let err = e.n_m.hypot(e.e_m);
+        assert!(
+            (err - expected).abs() < 0.08 * expected,
+            "{err} m, first order {expected} m"
+        );
+    }
+
+    #[test]
+    fn a_late_fix_is_filtered_in_order_and_one_older_than_the_window_dropped() {
+        let s = settings();
+        let fix = |t: f64, n: f64| Measurement::Fix {
+            t_s: t,
+            n_m: n,
+            e_m: 0.0,
+        };
+        // In order and out of order, within the window: the same estimate.
+        let mut a = Geolocation::new(s);
+        let mut b = Geolocation::new(s);
+        let ms = [fix(0.0, 0.0), fix(1.0, 1.0), fix(2.0, 2.1), fix(3.0, 2.9)];
+        for m in ms {
+            a.insert(m);
+        }
+        for m in [ms[0], ms[2], ms[3], ms[1]] {
+            b.insert(m);
+        }
+        let (ea, eb) = (a.estimate(3.0).unwrap(), b.estimate(3.0).unwrap());
+        assert!((ea.n_m - eb.n_m).abs() < 1e-9 && (ea.vn_mps - eb.vn_mps).abs() < 1e-9);
+        // Beyond the window: dropped, counted, and the estimate unchanged.
+        b.insert(fix(20.0, 20.0));
+        let before = b.estimate(20.0).unwrap();
+        b.insert(fix(10.0, 50.0));
+        assert_eq!(b.counts().dropped_late, 1);
+        assert_eq!(b.estimate(20.0).unwrap(), before);
+    }
+}
