@@ -307,7 +307,7 @@ impl JsbsimPlant {
             phi,
             vc,
             vt,
-            _theta,
+            theta,
             ail,
             elev,
             rud,
@@ -326,6 +326,7 @@ impl JsbsimPlant {
             tas_mps: vt,
             ground_speed_mps: vn.hypot(ve),
             bank_rad: phi,
+            pitch_rad: theta,
             air_velocity_ne_mps: [vt * psi.cos(), vt * psi.sin()],
             surfaces: Some(Surfaces {
                 aileron_rad: ail,

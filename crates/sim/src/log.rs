@@ -104,6 +104,33 @@ pub struct LogRow {
     pub uav_lat_deg: f64,
     /// UAV longitude, deg, in (−180, 180].
     pub uav_lon_deg: f64,
+    /// With a camera: 1 while the target is in the image, else 0 (empty
+    /// without a camera).
+    #[serde(default)]
+    pub cam_in_view: Option<u8>,
+    /// The target's pixel column (0 at the image's left edge), px, when it
+    /// is in front of the camera.
+    #[serde(default)]
+    pub cam_u_px: Option<f64>,
+    /// Its pixel row (0 at the top), px.
+    #[serde(default)]
+    pub cam_v_px: Option<f64>,
+    /// Gimbal pan, rad (0 forward, positive right).
+    #[serde(default)]
+    pub cam_pan_rad: Option<f64>,
+    /// Gimbal tilt below the airframe's horizon, rad.
+    #[serde(default)]
+    pub cam_tilt_rad: Option<f64>,
+    /// Slant range from the camera to the target, m.
+    #[serde(default)]
+    pub cam_range_m: Option<f64>,
+    /// The ground station's geolocation of the target (from the camera's
+    /// pixels): north, m.
+    #[serde(default)]
+    pub geo_n_m: Option<f64>,
+    /// … east, m.
+    #[serde(default)]
+    pub geo_e_m: Option<f64>,
 }
 
 impl LogRow {

@@ -167,6 +167,10 @@ pub struct Summary {
     /// (not from the log: they do not depend on `log_rate_hz`), overall
     /// and per leg.
     pub surfaces: SurfaceSummary,
+    /// What the onboard camera saw and how well its pixels located the
+    /// target (runs with a `[camera]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camera: Option<crate::camera::stats::CameraSummary>,
     /// The run's frame (for plots and maps).
     pub frame: Frame,
 }
@@ -282,6 +286,7 @@ impl Summary {
                     channels,
                 }],
             },
+            camera: Some(crate::camera::stats::CameraSummary::example()),
             frame: Frame {
                 origin_lat_deg: 0.0,
                 origin_lon_deg: 0.0,

@@ -26,7 +26,10 @@ impl GimbalLimits {
         let tilt = wanted
             .tilt_rad
             .clamp(self.tilt_range_rad[0], self.tilt_range_rad[1]);
-        let clamped = pan != wanted.pan_rad || tilt != wanted.tilt_rad;
+        // Clamping returns the value itself when it is inside: any change
+        // is the stop.
+        let clamped = pan.to_bits() != wanted.pan_rad.to_bits()
+            || tilt.to_bits() != wanted.tilt_rad.to_bits();
         (
             GimbalAngles {
                 pan_rad: pan,

@@ -7,3 +7,4 @@
 pub mod geolocation;
 pub mod geometry;
 pub mod gimbal;
+pub mod stats;

@@ -99,6 +99,7 @@ impl Plant for IdealPlant {
             tas_mps: self.tas(),
             ground_speed_mps: v,
             bank_rad: self.cmd.bank_rad,
+            pitch_rad: 0.0,
             // The seed's kinematics have no heading: the air data are
             // whatever makes the onboard estimate the true wind.
             air_velocity_ne_mps: [

@@ -141,6 +141,7 @@ impl Plant for KinematicPlant {
             tas_mps: self.tas(),
             ground_speed_mps: vn.hypot(ve),
             bank_rad: self.bank,
+            pitch_rad: 0.0,
             air_velocity_ne_mps: [
                 self.tas() * self.heading.cos(),
                 self.tas() * self.heading.sin(),

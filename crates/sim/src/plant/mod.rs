@@ -65,8 +65,10 @@ pub struct PlantState {
     pub tas_mps: f64,
     /// Ground speed (horizontal), m/s.
     pub ground_speed_mps: f64,
-    /// Bank, rad.
+    /// Bank (roll), rad.
     pub bank_rad: f64,
+    /// Pitch, rad (the 6-DOF model's; the kinematic plants fly level, 0).
+    pub pitch_rad: f64,
     /// The air-relative velocity the onboard air data give (heading and
     /// true airspeed), north and east, m/s: the onboard wind estimator
     /// subtracts it from the ground velocity.

@@ -6,16 +6,17 @@ use std::collections::BTreeMap;
 
 use gtt_guidance::{Guard, TurnCommand};
 
+use crate::camera::geolocation::{Detection, Geolocation};
 use crate::link::ChannelStats;
 use crate::plant::{AutopilotCommand, PlantState};
-use crate::scenario::Scenario;
+use crate::scenario::{EstimateSource, Scenario};
 use crate::sensing::TargetEstimator;
 use crate::target::TargetState;
 use crate::watchdog::WatchdogState;
 use crate::wind::WindNed;
 
 /// A telemetry packet: the aircraft's state as sent down.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Telemetry {
     /// Sequence number.
     pub seq: u64,
@@ -29,6 +30,8 @@ pub struct Telemetry {
     /// received (its arrival less its send time stamp, on GPS-synchronised
     /// clocks), s.
     pub uplink_latency_s: Option<f64>,
+    /// The camera's detections since the previous packet.
+    pub detections: Vec<Detection>,
 }
 
 /// A command packet: the ground station's answer to a telemetry packet.
@@ -115,6 +118,9 @@ pub struct OnboardStatus {
     pub recovering_s: f64,
     /// Entries into `lost-comm`.
     pub lost_comm_entries: u64,
+    /// The latest target estimate from the ground and its time stamp, s
+    /// (what the camera is pointed with).
+    pub target_cue: Option<(f64, gtt_guidance::TargetKinematics)>,
 }
 
 impl OnboardStatus {
@@ -135,9 +141,16 @@ pub struct Bus {
     pub target: TargetState,
     /// The aircraft's state (the plant).
     pub aircraft: PlantState,
-    /// The ground station's target estimator (target sensing); others
-    /// only predict from it.
+    /// The ground station's target estimator on the GPS fixes (target
+    /// sensing); others only predict from it.
     pub estimator: TargetEstimator,
+    /// The ground station's geolocation filter, with a camera (the ground
+    /// station takes the detections, target sensing the fixes if fused).
+    pub geolocation: Option<Geolocation>,
+    /// Which estimate the law flies on.
+    pub source: EstimateSource,
+    /// The camera (the camera stage).
+    pub camera: super::stages::camera::CameraStatus,
     /// Telemetry arrived at the ground station this tick (downlink →
     /// ground station).
     pub ground_inbox: Vec<Telemetry>,
@@ -156,6 +169,17 @@ pub struct Bus {
 }
 
 impl Bus {
+    /// The target estimate the law flies on at `t_s`: the GPS estimator's,
+    /// or the geolocation filter's (`source = "camera"` or `"fused"`).
+    pub fn law_target(&self, t_s: f64) -> Option<gtt_guidance::TargetKinematics> {
+        match self.source {
+            EstimateSource::Gps => self.estimator.estimate(t_s, &self.target),
+            EstimateSource::Camera | EstimateSource::Fused => {
+                self.geolocation.as_ref()?.estimate(t_s)
+            }
+        }
+    }
+
     /// The bus before the first tick: the wind at t = 0, the script's
     /// nominal references, nothing sensed or sent yet (the stages publish their initial state
     /// when they are built).
@@ -166,6 +190,9 @@ impl Bus {
             target: TargetState::default(),
             aircraft: PlantState::default(),
             estimator: TargetEstimator::new(&s.target),
+            geolocation: super::stages::camera::geolocation_for(s),
+            source: s.target.estimator.source,
+            camera: Default::default(),
             ground_inbox: Vec::new(),
             uplink_outbox: Vec::new(),
             onboard_inbox: Vec::new(),
@@ -185,6 +212,7 @@ impl Bus {
                 lost_comm_s: 0.0,
                 recovering_s: 0.0,
                 lost_comm_entries: 0,
+                target_cue: None,
             },
             downlink: ChannelStats::default(),
             uplink: ChannelStats::default(),

@@ -199,6 +199,9 @@ pub fn run<'a>(
     let clock = Clock::new(plant.step_s());
     check_rate(&clock, "log_rate_hz", s.log_rate_hz)?;
     check_rate(&clock, "metrics.rate_hz", s.metrics.rate_hz)?;
+    if let Some(c) = &s.camera {
+        check_rate(&clock, "camera.frame_rate_hz", c.frame_rate_hz)?;
+    }
     check_rate(
         &clock,
         "onboard.rate_hz",
@@ -235,6 +238,7 @@ struct Schedule<'a> {
     stages: Vec<Box<dyn Stage>>,
     metrics: stages::metrics::MetricsObserver,
     recorder: stages::recorder::Recorder<'a>,
+    camera: Option<stages::camera::CameraObserver>,
     clock: Clock,
 }
 
@@ -261,7 +265,15 @@ impl<'a> Schedule<'a> {
         let plant = stages::plant::PlantStage::new(plant, commands, limits, bus)
             .map_err(|e| SetupError::Commands(e.to_string()))?;
         let onboard = stages::onboard::Onboard::for_scenario(s, clock, bus)?;
-        let stages: Vec<Box<dyn Stage>> = vec![
+        let camera = s.camera.as_ref().map(|c| {
+            let launch = [bus.target.n_m, bus.target.e_m];
+            (
+                stages::camera::CameraStage::new(c, s.seed, launch, clock),
+                stages::camera::CameraObserver::new(c, clock),
+            )
+        });
+        let (camera_stage, camera_observer) = camera.unzip();
+        let mut stages: Vec<Box<dyn Stage>> = vec![
             Box::new(stages::wind::WindStage::new(WindField::new(&s.wind), clock)),
             Box::new(stages::sensing::TargetSensing::new(
                 TargetGps::new(&s.target, s.seed),
@@ -293,10 +305,15 @@ impl<'a> Schedule<'a> {
             )),
             Box::new(onboard),
         ];
+        if let Some(c) = camera_stage {
+            // After sensing, before the downlink takes its detections.
+            stages.insert(2, Box::new(c));
+        }
         Ok(Self {
             target,
             plant,
             stages,
+            camera: camera_observer,
             metrics: stages::metrics::MetricsObserver::new(
                 metric.clone(),
                 s.metrics.rate_hz,
@@ -315,8 +332,14 @@ impl<'a> Schedule<'a> {
         let mut k: Tick = 0;
         let stop = loop {
             bus.t_s = self.clock.time(k);
-            let stepped = step_stages(k, &mut self.stages, bus)
-                .and_then(|()| observe(k, &mut [&mut self.metrics, &mut self.recorder], bus));
+            let stepped = step_stages(k, &mut self.stages, bus).and_then(|()| {
+                let mut observers: Vec<&mut dyn Observer> = vec![&mut self.metrics];
+                if let Some(c) = &mut self.camera {
+                    observers.push(c);
+                }
+                observers.push(&mut self.recorder);
+                observe(k, &mut observers, bus)
+            });
             if let Err(error) = stepped {
                 break Stop::Failed {
                     t_s: bus.t_s,
@@ -361,9 +384,13 @@ impl<'a> Schedule<'a> {
             .iter()
             .filter_map(|st| st.next(k))
             .chain(
-                [self.metrics.next(k), self.recorder.next(k)]
-                    .into_iter()
-                    .flatten(),
+                [
+                    self.metrics.next(k),
+                    self.recorder.next(k),
+                    self.camera.as_ref().and_then(|c| c.next(k)),
+                ]
+                .into_iter()
+                .flatten(),
             )
             .fold(end, Tick::min)
             .max(k + 1)
@@ -407,6 +434,21 @@ impl<'a> Schedule<'a> {
             },
             legs: stats.legs(),
             surfaces: self.plant.surfaces(),
+            camera: self
+                .camera
+                .as_ref()
+                .zip(s.camera.as_ref())
+                .map(|(c, spec)| {
+                    c.log.summary(
+                        spec.frame_rate_hz,
+                        stats.convergence().time_s,
+                        bus.camera.detections,
+                        bus.geolocation
+                            .as_ref()
+                            .map(|g| g.counts())
+                            .unwrap_or_default(),
+                    )
+                }),
             frame: frame(s),
         }
     }

@@ -6,6 +6,7 @@
 //! rejected, and every error names the file, line, column, field and the
 //! accepted range ([`load`]).
 
+mod camera;
 mod guidance;
 mod load;
 mod locate;
@@ -16,6 +17,7 @@ use std::path::PathBuf;
 use gtt_guidance::Direction;
 use serde::Deserialize;
 
+pub use camera::{Camera, Gimbal as CameraGimbal, Navigation as CameraNavigation};
 pub(crate) use guidance::from_table;
 pub use guidance::{Guidance, Placement};
 pub use load::{
@@ -70,6 +72,9 @@ pub struct Scenario {
     /// How the summary judges convergence.
     #[serde(default)]
     pub metrics: Metrics,
+    /// An onboard camera on a gimbal (none unless the section is there).
+    #[serde(default)]
+    pub camera: Option<Camera>,
     /// The aircraft model resolved from `aircraft.model`: its folder and
     /// its adaptor file (`aircraft/<model>/gtt.toml`). Filled by [`load`]
     /// and [`parse_str`], not read from the script.
@@ -354,6 +359,21 @@ pub enum EstimatorKind {
     Kalman,
 }
 
+/// What the ground station locates the target with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EstimateSource {
+    /// The target's own GPS fixes over the 3G network (the seed's): the
+    /// default.
+    #[default]
+    Gps,
+    /// The onboard camera's detections, downlinked with the telemetry,
+    /// into the geolocation filter (needs `[camera]`).
+    Camera,
+    /// Both, into the geolocation filter (needs `[camera]`).
+    Fused,
+}
+
 /// The target estimator.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -361,6 +381,13 @@ pub struct Estimator {
     /// `imm` (default), `kalman` or `truth`.
     #[serde(default)]
     pub kind: EstimatorKind,
+    /// `gps` (default), `camera` or `fused`: what the law's estimate is
+    /// made of. `camera` and `fused` fly on the geolocation filter
+    /// (constant acceleration under `jerk_psd`, so they take
+    /// `kind = "kalman"`); with `gps` and a `[camera]`, the geolocation
+    /// filter still runs on the camera alone, for its figures.
+    #[serde(default)]
+    pub source: EstimateSource,
     /// `kalman`: white-jerk power spectral density, m²/s⁵, in (0, 100];
     /// default 0.05. Larger follows manoeuvres faster and passes more GPS
     /// noise into the speed and course rates.
@@ -394,6 +421,7 @@ impl Default for Estimator {
     fn default() -> Self {
         Self {
             kind: EstimatorKind::default(),
+            source: EstimateSource::default(),
             jerk_psd: defaults::jerk_psd(),
             straight_accel_psd: defaults::straight_accel_psd(),
             manoeuvre_jerk_psd: defaults::manoeuvre_jerk_psd(),

@@ -120,6 +120,29 @@ impl Issues {
 use End::{Closed, None as Unbounded, Open};
 
 /// Every problem found in `s`, as (field path, message).
+/// `[camera]` and what needs it.
+fn camera(s: &Scenario, v: &mut Issues) {
+    if let Some(c) = &s.camera {
+        v.within("camera", |v| c.check(v));
+    }
+    let e = &s.target.estimator;
+    if e.source == super::EstimateSource::Gps {
+        return;
+    }
+    if s.camera.is_none() {
+        v.push(
+            "target.estimator.source",
+            "locates the target from the camera's pixels: add a [camera] section, or set source = \"gps\"",
+        );
+    }
+    if e.kind != super::EstimatorKind::Kalman {
+        v.push(
+            "target.estimator.kind",
+            "the geolocation filter behind source = \"camera\" or \"fused\" is constant-acceleration under jerk_psd: set kind = \"kalman\" (imm and truth apply to source = \"gps\")",
+        );
+    }
+}
+
 pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
     let mut v = Issues::default();
     v.range("duration_s", s.duration_s, Open(0.0), Closed(86_400.0), "s");
@@ -567,6 +590,8 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
             "applies to placement = \"ground\" only: onboard the law already flies the aircraft's state as it is (set it false, or placement = \"ground\")",
         );
     }
+
+    camera(s, &mut v);
 
     let m = &s.metrics;
     v.range(

@@ -42,6 +42,8 @@ impl Stage for Downlink {
         if self.send.due(now, &self.clock) {
             self.send.fire();
             self.seq += 1;
+            // The detections ride in this packet, lost with it if it is.
+            let detections = std::mem::take(&mut bus.camera.outbox);
             if let Some(arrival) = self.channel.send(t) {
                 self.in_flight.push(
                     self.clock.tick_at(arrival),
@@ -52,6 +54,7 @@ impl Stage for Downlink {
                         state: bus.aircraft,
                         wind_est_ne_mps: bus.onboard.wind_est_ne_mps,
                         uplink_latency_s: bus.onboard.uplink_latency_s,
+                        detections,
                     },
                 );
             }

@@ -15,6 +15,7 @@ use std::collections::VecDeque;
 use gtt_guidance::TrackingLaw;
 
 use super::{Bus, RunFailure, Stage, Tick};
+use crate::camera::geolocation::Measurement;
 use crate::commitment::{self, TurnCommitment};
 use crate::plant::PlantState;
 use crate::runner::bus::{CommandPacket, Telemetry};
@@ -169,12 +170,17 @@ impl Stage for GroundStation {
                     )
                 }
             };
+            if let Some(geo) = &mut bus.geolocation {
+                for d in &pkt.detections {
+                    geo.insert(Measurement::Pixel(*d));
+                }
+            }
             // The estimate now goes up with the command; the law's is the
             // same unless it is evaluated later.
-            let target_now = bus.estimator.estimate(now, &bus.target);
+            let target_now = bus.law_target(now);
             if let Some(law) = &self.law
                 && let Some(target) = if self.predictor.is_some() {
-                    bus.estimator.estimate(at_s, &bus.target)
+                    bus.law_target(at_s)
                 } else {
                     target_now
                 }
@@ -233,6 +239,7 @@ mod tests {
             tas_mps: 18.0,
             ground_speed_mps: 18.0,
             bank_rad: bank_deg.to_radians(),
+            pitch_rad: 0.0,
             air_velocity_ne_mps: [18.0, 0.0],
             surfaces: None,
         }
@@ -297,6 +304,7 @@ mod tests {
             state: state(0.0),
             wind_est_ne_mps: [0.0, 0.0],
             uplink_latency_s: report,
+            detections: Vec::new(),
         };
         assert!((p.uplink_latency(&pkt(None), 10.7) - 0.7).abs() < 1e-12);
         assert!((p.uplink_latency(&pkt(Some(1.5)), 10.7) - 1.5).abs() < 1e-12);

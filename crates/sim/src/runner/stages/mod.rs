@@ -9,6 +9,7 @@
 //!   summary's statistics, the log). That an observer cannot change the
 //!   flight is in its signature.
 
+pub mod camera;
 pub mod downlink;
 pub mod ground;
 pub mod metrics;

@@ -146,6 +146,9 @@ impl Onboard {
             if pkt.seq > self.last_applied_seq {
                 self.last_applied_seq = pkt.seq;
                 bus.onboard.applied_latency_s = Some(t - pkt.telemetry_sample_s);
+                if let Some(k) = pkt.target {
+                    bus.onboard.target_cue = Some((pkt.sent_s, k));
+                }
                 if self.law.is_some()
                     && let Some(k) = pkt.target
                 {

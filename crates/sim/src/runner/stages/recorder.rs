@@ -46,7 +46,7 @@ impl<'a> Recorder<'a> {
         let p = &bus.aircraft;
         let o = &bus.onboard;
         let errors = self.metric.at(now, bus);
-        let est = bus.estimator.estimate(bus.t_s, &bus.target);
+        let est = bus.law_target(bus.t_s);
         let r = &mut self.row;
         r.t_s = bus.t_s;
         r.uav_n_m = p.n_m;
@@ -85,6 +85,16 @@ impl<'a> Recorder<'a> {
         r.target_est_course_rad = est.map(|t| t.ve_mps.atan2(t.vn_mps));
         r.psidot_cmd_rps = bus.ground.command.map(|c| c.psidot_cmd_rps);
         r.bank_saturated = o.saturated();
+        let frame = bus.camera.frame;
+        r.cam_in_view = frame.map(|f| u8::from(f.view.in_view));
+        r.cam_u_px = frame.and_then(|f| f.view.pixel).map(|p| p[0]);
+        r.cam_v_px = frame.and_then(|f| f.view.pixel).map(|p| p[1]);
+        r.cam_pan_rad = frame.map(|f| f.gimbal.pan_rad);
+        r.cam_tilt_rad = frame.map(|f| f.gimbal.tilt_rad);
+        r.cam_range_m = frame.map(|f| f.view.slant_range_m);
+        let geo = bus.geolocation.as_ref().and_then(|g| g.estimate(bus.t_s));
+        r.geo_n_m = geo.map(|k| k.n_m);
+        r.geo_e_m = geo.map(|k| k.e_m);
     }
 }
 

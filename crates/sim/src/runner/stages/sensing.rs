@@ -2,7 +2,9 @@
 //! delivered after their delay into the estimator on the bus.
 
 use super::{Bus, RunFailure, Stage, Tick};
+use crate::camera::geolocation::Measurement;
 use crate::runner::clock::Clock;
+use crate::scenario::EstimateSource;
 use crate::sensing::TargetGps;
 
 /// The target's GPS and the estimator's updates.
@@ -40,6 +42,15 @@ impl Stage for TargetSensing {
         }
         while let Some(fix) = self.gps.pop_arrived(t) {
             bus.estimator.update(&fix);
+            if bus.source == EstimateSource::Fused
+                && let Some(geo) = &mut bus.geolocation
+            {
+                geo.insert(Measurement::Fix {
+                    t_s: fix.t_s,
+                    n_m: fix.n_m,
+                    e_m: fix.e_m,
+                });
+            }
         }
         Ok(())
     }
