@@ -8,6 +8,8 @@
 //! | `fig10_errors` | Fig. 10 | y₁ and ψ̃ |
 //! | `fig11_link` | Fig. 11 | link latency and losses |
 //! | `fig12_airspeed_bank` | Fig. 12 | airspeed and bank, reference and actual |
+//! | `fig13_camera` | — | with a camera: the target's pixel track in the image, coloured by leg, and the fraction of frames with it in view per leg |
+//! | `fig14_geolocation` | — | with a camera: the geolocation error at the ground station, slant range, and the target in view |
 //!
 //! Text is set in DejaVu Sans 2.37, built into the binary (the `dejavu`
 //! crate; the fonts' licence is Bitstream Vera's, which allows
@@ -195,6 +197,20 @@ enum Figure {
         title: String,
         panels: Vec<FrontPanel>,
     },
+    /// The camera's image with the target's pixel track, and the in-view
+    /// fraction per leg.
+    Camera(CameraFigure),
+}
+
+/// What [`Figure::Camera`] draws.
+struct CameraFigure {
+    title: String,
+    image_px: (f64, f64),
+    /// Pixel track points per leg.
+    track: Vec<(usize, Vec<(f64, f64)>)>,
+    /// Per leg: its index, the fraction in view over the leg and after
+    /// convergence.
+    in_view: Vec<(usize, f64, Option<f64>)>,
 }
 
 /// One trade-off panel of [`write_fronts`]: every evaluation, those that
@@ -253,7 +269,7 @@ const DEG: f64 = 180.0 / std::f64::consts::PI;
 type Extract = fn(&LogRow) -> Option<f64>;
 
 /// Every time series the figures draw, read in one pass over the log.
-const SERIES: [(&str, Extract); 16] = [
+const SERIES: [(&str, Extract); 19] = [
     ("aileron", |r| r.aileron_rad.map(|v| v * DEG)),
     ("elevator", |r| r.elevator_rad.map(|v| v * DEG)),
     ("rudder", |r| r.rudder_rad.map(|v| v * DEG)),
@@ -272,6 +288,11 @@ const SERIES: [(&str, Extract); 16] = [
     ("airspeed_tas", |r| Some(r.airspeed_tas_mps)),
     ("bank_cmd", |r| Some(r.bank_cmd_rad * DEG)),
     ("bank", |r| Some(r.bank_rad * DEG)),
+    ("geo_error", |r| {
+        Some((r.geo_n_m? - r.target_n_m).hypot(r.geo_e_m? - r.target_e_m))
+    }),
+    ("cam_range", |r| r.cam_range_m),
+    ("cam_in_view", |r| r.cam_in_view.map(f64::from)),
 ];
 
 /// What the figures need of a run, gathered in one streaming pass over its
@@ -280,6 +301,9 @@ struct RunData {
     series: Vec<MinMax>,
     uav: Vec<(f64, f64)>,
     target: Vec<(f64, f64)>,
+    /// The target's pixel and leg, in the frames it was in front of the
+    /// camera.
+    pixels: Vec<(usize, f64, f64)>,
 }
 
 impl RunData {
@@ -289,6 +313,7 @@ impl RunData {
         let expected = (summary.simulated_s * summary.log_rate_hz).ceil() as usize + 1;
         let mut uav = Every::new(expected, MAX_TRACK_POINTS);
         let mut target = Every::new(expected, MAX_TRACK_POINTS);
+        let mut pixels = Every::new(expected, MAX_TRACK_POINTS);
         for row in read_rows(log)? {
             let r = row?;
             for ((_, f), d) in SERIES.iter().zip(&mut series) {
@@ -298,11 +323,15 @@ impl RunData {
             }
             uav.push((r.uav_e_m, r.uav_n_m));
             target.push((r.target_e_m, r.target_n_m));
+            if let (Some(u), Some(v)) = (r.cam_u_px, r.cam_v_px) {
+                pixels.push((r.target_leg, u, v));
+            }
         }
         Ok(Self {
             series,
             uav: uav.into_points(),
             target: target.into_points(),
+            pixels: pixels.into_points(),
         })
     }
 
@@ -453,6 +482,200 @@ fn figures(
         },
     ));
     out
+}
+
+/// The camera's figures, for a run with one.
+fn camera_figures(
+    data: &RunData,
+    summary: &Summary,
+    legs: &[LegSpan],
+) -> Vec<(&'static str, Figure)> {
+    let Some(c) = &summary.camera else {
+        return Vec::new();
+    };
+    let name = &summary.scenario;
+    let mut track: Vec<(usize, Vec<(f64, f64)>)> = Vec::new();
+    for &(leg, u, v) in &data.pixels {
+        match track.iter_mut().find(|(l, _)| *l == leg) {
+            Some((_, pts)) => pts.push((u, v)),
+            None => track.push((leg, vec![(u, v)])),
+        }
+    }
+    let in_view = c
+        .legs
+        .iter()
+        .filter_map(|l| {
+            let whole = l.whole_leg?.in_view_fraction;
+            Some((
+                l.leg,
+                whole,
+                l.after_convergence.map(|a| a.in_view_fraction),
+            ))
+        })
+        .collect();
+    let mut in_view_line = data.line("cam_in_view", "in view (1) / not (0)", RED_);
+    if let Some(s) = in_view_line.as_mut() {
+        s.dots = true;
+    }
+    vec![
+        (
+            "fig13_camera",
+            Figure::Camera(CameraFigure {
+                title: format!(
+                    "{name}: the target in the camera ({}x{} px, {} deg field of view)",
+                    c.image_px[0], c.image_px[1], c.hfov_deg
+                ),
+                image_px: (f64::from(c.image_px[0]), f64::from(c.image_px[1])),
+                track,
+                in_view,
+            }),
+        ),
+        (
+            "fig14_geolocation",
+            Figure::Time {
+                x_label: "t (s)".into(),
+                legs: legs.to_vec(),
+                title: format!("{name}: the target located from the camera's pixels"),
+                panels: vec![
+                    Panel::of(
+                        "geolocation error (m)",
+                        [data.line("geo_error", "at the ground station", BLUE_)],
+                    ),
+                    Panel::of(
+                        "slant range (m)",
+                        [data.line("cam_range", "camera to target", ORANGE)],
+                    ),
+                    Panel::of("target in view", [in_view_line]),
+                ],
+            },
+        ),
+    ]
+}
+
+/// The image with the target's pixel track (image rows down, as on a
+/// screen), and a bar per leg of the fraction of frames with the target
+/// in view.
+fn draw_camera<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    c: &CameraFigure,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
+    let root = root.titled(&c.title, ("sans-serif", 22)).map_err(e)?;
+    let (left, right) = root.split_horizontally(1000);
+    let (w, h) = c.image_px;
+    let (mx, my) = (0.15 * w, 0.15 * h);
+    let mut chart = ChartBuilder::on(&left)
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(60)
+        .build_cartesian_2d(-mx..w + mx, h + my..-my)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("column (px)")
+        .y_desc("row (px, down)")
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(e)?;
+    chart
+        .draw_series([Rectangle::new([(0.0, 0.0), (w, h)], BLACK.stroke_width(2))])
+        .map_err(e)?
+        .label("image")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    let clip = |(u, v): (f64, f64)| (u.clamp(-mx, w + mx), v.clamp(-my, h + my));
+    for (k, (leg, pts)) in c.track.iter().enumerate() {
+        let color = PALETTE[k % PALETTE.len()];
+        chart
+            .draw_series(pts.iter().map(|p| Circle::new(clip(*p), 1, color.filled())))
+            .map_err(e)?
+            .label(format!("leg {leg}"))
+            .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+    }
+    chart
+        .draw_series([Cross::new((0.5 * w, 0.5 * h), 8, BLACK.stroke_width(2))])
+        .map_err(e)?
+        .label("image centre")
+        .legend(|(x, y)| Cross::new((x + 10, y), 5, BLACK.stroke_width(2)));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()
+        .map_err(e)?;
+    draw_in_view_bars(&right, &c.in_view)
+}
+
+/// Bars of the in-view fraction per leg: over the leg, and after the
+/// tracking converged.
+fn draw_in_view_bars<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    in_view: &[(usize, f64, Option<f64>)],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
+    let n = in_view.len().max(1) as f64;
+    let low = in_view
+        .iter()
+        .flat_map(|(_, w, a)| [Some(*w), *a])
+        .flatten()
+        .fold(1.0_f64, f64::min);
+    let y0 = (low - 0.05).clamp(0.0, 0.9);
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(60)
+        .build_cartesian_2d(-0.5..n - 0.5, y0..1.0 + 0.12 * (1.0 - y0))
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("target leg")
+        .y_desc("fraction of frames in view")
+        .x_labels(in_view.len().max(1))
+        .x_label_formatter(&|x| format!("{}", x.round()))
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(e)?;
+    let bar = |k: usize, v: f64, side: f64| {
+        let x = k as f64 + side;
+        Rectangle::new([(x - 0.18, y0), (x + 0.18, v)], BLUE_.filled())
+    };
+    chart
+        .draw_series(
+            in_view
+                .iter()
+                .enumerate()
+                .map(|(k, (_, w, _))| bar(k, *w, -0.2)),
+        )
+        .map_err(e)?
+        .label("whole leg")
+        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], BLUE_.filled()));
+    chart
+        .draw_series(in_view.iter().enumerate().filter_map(|(k, (_, _, a))| {
+            let v = (*a)?;
+            let x = k as f64 + 0.2;
+            Some(Rectangle::new(
+                [(x - 0.18, y0), (x + 0.18, v)],
+                ORANGE.filled(),
+            ))
+        }))
+        .map_err(e)?
+        .label("after convergence")
+        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], ORANGE.filled()));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()
+        .map_err(e)
 }
 
 fn bounds(points: impl Iterator<Item = (f64, f64)>) -> ((f64, f64), (f64, f64)) {
@@ -671,6 +894,7 @@ where
                 draw_front(area, panel)?;
             }
         }
+        Figure::Camera(c) => draw_camera(root, c)?,
     }
     root.present().map_err(e)
 }
@@ -955,9 +1179,12 @@ pub fn write_all(log: &Path, summary: &Summary, dir: &Path) -> Result<Vec<PathBu
             end_s: l.end_s,
         })
         .collect();
-    for (stem, fig) in figures(&data, &summary.frame, &summary.scenario, &legs) {
+    let mut all = figures(&data, &summary.frame, &summary.scenario, &legs);
+    all.extend(camera_figures(&data, summary, &legs));
+    for (stem, fig) in all {
         let size = match fig {
             Figure::Tracks { .. } => (1100, 1000),
+            Figure::Camera(_) => (1500, 620),
             Figure::Time { ref panels, .. } => (1200, 260 * panels.len().max(1) as u32 + 60),
             Figure::Fronts { ref panels, .. } => (620 * panels.len().max(1) as u32, 600),
         };

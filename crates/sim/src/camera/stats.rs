@@ -71,6 +71,10 @@ pub struct LegCamera {
 pub struct CameraSummary {
     /// Frames per second.
     pub frame_rate_hz: f64,
+    /// The image, px: width and height.
+    pub image_px: [u32; 2],
+    /// Horizontal field of view, deg.
+    pub hfov_deg: f64,
     /// Over the whole run.
     pub whole_run: Option<CameraFigures>,
     /// After the tracking converged.
@@ -101,6 +105,8 @@ impl CameraSummary {
         };
         Self {
             frame_rate_hz: 0.0,
+            image_px: [0, 0],
+            hfov_deg: 0.0,
             whole_run: Some(f),
             after_convergence: Some(f),
             legs: vec![LegCamera {
@@ -181,7 +187,7 @@ impl CameraLog {
     /// The summary, with the tracking's convergence time if it converged.
     pub fn summary(
         &self,
-        frame_rate_hz: f64,
+        spec: &crate::scenario::Camera,
         converged_s: Option<f64>,
         detections_sent: u64,
         geolocation: GeoCounts,
@@ -192,7 +198,9 @@ impl CameraLog {
         legs.sort_unstable();
         legs.dedup();
         CameraSummary {
-            frame_rate_hz,
+            frame_rate_hz: spec.frame_rate_hz,
+            image_px: [spec.width_px, spec.height_px],
+            hfov_deg: spec.hfov_deg,
             whole_run: figures(self.frames.iter()),
             after_convergence: figures(self.frames.iter().filter(after)),
             legs: legs
@@ -241,7 +249,9 @@ mod tests {
                 if k < 5 { f32::NAN } else { 4.0 },
             ));
         }
-        let s = log.summary(1.0, Some(50.0), 90, GeoCounts::default());
+        let spec: crate::scenario::Camera = toml::from_str("").unwrap();
+        let s = log.summary(&spec, Some(50.0), 90, GeoCounts::default());
+        assert_eq!(s.image_px, [1280, 720]);
         let w = s.whole_run.unwrap();
         assert_eq!(w.frames, 100);
         assert!((w.in_view_fraction - 0.9).abs() < 1e-12);

@@ -440,7 +440,7 @@ impl<'a> Schedule<'a> {
                 .zip(s.camera.as_ref())
                 .map(|(c, spec)| {
                     c.log.summary(
-                        spec.frame_rate_hz,
+                        spec,
                         stats.convergence().time_s,
                         bus.camera.detections,
                         bus.geolocation
