@@ -7,6 +7,7 @@ mod aircraft;
 mod airspeed;
 mod batch;
 mod c172x;
+mod camera;
 mod ci_examples;
 mod determinism;
 mod env;

@@ -1,0 +1,271 @@
+//! The onboard camera (issue 18): its goals on the paper's flight in
+//! 6-DOF, the gimbal's angles in a steady orbit against their closed form,
+//! a target outside the gimbal's travel, a camera that only watches
+//! (the flight is the same with it), and located errors for bad sections.
+
+use gtt_sim::log::{LogRow, read_rows};
+use gtt_sim::scenario::{LoadError, parse_str};
+
+use crate::support::{TempDir, fly_6dof, gtt, script, stderr};
+
+fn text(name: &str) -> String {
+    std::fs::read_to_string(script(name)).unwrap()
+}
+
+fn num(v: &serde_json::Value, path: &str) -> f64 {
+    path.split('.')
+        .fold(v, |v, k| &v[k])
+        .as_f64()
+        .unwrap_or_else(|| panic!("{path} missing in the summary"))
+}
+
+/// The paper's flight with the camera watching (the law on the GPS
+/// fixes): the target in view ≥ 95 % of the frames after convergence and
+/// located within 10 m RMS, with 0.5° of attitude noise.
+#[test]
+fn on_the_paper_flight_the_camera_keeps_the_target_in_view_and_locates_it() {
+    let dir = TempDir::new("camera-paper");
+    let t = text("paper_camera.toml");
+    assert!(t.contains("attitude_noise_deg = 0.5"));
+    let s = fly_6dof(dir.path(), "paper_camera", &t);
+    let in_view = num(&s, "camera.after_convergence.in_view_fraction");
+    let geo = num(&s, "camera.after_convergence.geolocation_rms_m");
+    assert!(in_view >= 0.95, "in view {in_view:.4} after convergence");
+    assert!(geo <= 10.0, "geolocation RMS {geo:.2} m");
+    assert_eq!(num(&s, "camera.geolocation.dropped_late"), 0.0);
+    assert!(num(&s, "camera.detections_sent") > 0.9 * num(&s, "camera.whole_run.frames"));
+    // Every leg is reported.
+    assert_eq!(s["camera"]["legs"].as_array().unwrap().len(), 4);
+
+    // Watching changes nothing: the same flight without the camera has
+    // the same tracking and surface figures, bit for bit.
+    let bare = fly_6dof(
+        dir.path(),
+        "paper_flight_test",
+        &text("paper_flight_test.toml"),
+    );
+    assert!(bare.get("camera").is_none());
+    for key in ["after_convergence", "whole_run", "surfaces", "link"] {
+        assert_eq!(s[key], bare[key], "{key} differs with the camera on");
+    }
+}
+
+/// Flown on the camera's estimate instead of the fixes: y₁ p95 after
+/// convergence ≤ 50 m. Fused with the fixes, the late fixes are filtered
+/// in (none dropped) and the goal holds too.
+#[test]
+fn flying_on_the_camera_s_estimate_keeps_y1_p95_within_50_m() {
+    let dir = TempDir::new("camera-flown");
+    let t = text("paper_camera_flown.toml");
+    assert!(t.contains("source = \"camera\""));
+    let s = fly_6dof(dir.path(), "camera", &t);
+    let p95 = num(&s, "after_convergence.y1_p95_m");
+    assert!(p95 <= 50.0, "y1 p95 {p95:.1} m on the camera");
+    assert_eq!(num(&s, "camera.geolocation.fixes"), 0.0);
+
+    let fused = fly_6dof(
+        dir.path(),
+        "fused",
+        &t.replace("source = \"camera\"", "source = \"fused\""),
+    );
+    let p95 = num(&fused, "after_convergence.y1_p95_m");
+    assert!(p95 <= 50.0, "y1 p95 {p95:.1} m fused");
+    assert!(num(&fused, "camera.geolocation.fixes") > 700.0);
+    assert_eq!(num(&fused, "camera.geolocation.dropped_late"), 0.0);
+}
+
+/// A still target, no wind, exact navigation and the true target: in the
+/// steady orbit the gimbal looks square to the left wing (pan −90° for a
+/// counter-clockwise orbit) and its tilt below the banked airframe is the
+/// line of sight's depression less the bank, atan(h/d) − |φ|; the target
+/// sits at the image centre.
+fn orbit_script(extra_camera: &str) -> String {
+    format!(
+        "duration_s = 300\nseed = 3\nlog_rate_hz = 10\n\
+         [aircraft]\nairspeed_mps = 18\naltitude_m = 200\nnorth_m = -400\n\
+         [target]\nspeed_mps = 0\n[[target.leg]]\ncourse_deg = 0\nspeed_mps = 0\nduration_s = 300\n\
+         [target.estimator]\nkind = \"truth\"\n\
+         [link]\nlatency_s = 0\njitter_s = 0\n\
+         [guidance]\nradius_m = 200\ndirection = \"ccw\"\n\
+         [camera]\npixel_noise_px = 0\n{extra_camera}\n\
+         [camera.navigation]\nattitude_noise_deg = 0\nposition_noise_m = 0\n"
+    )
+}
+
+fn fly_kinematic(
+    dir: &std::path::Path,
+    name: &str,
+    text: &str,
+) -> (serde_json::Value, Vec<LogRow>) {
+    let f = dir.join(format!("{name}.toml"));
+    std::fs::write(&f, text).unwrap();
+    let out = dir.join(name);
+    let o = gtt()
+        .args(["fly", f.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args(["--plant", "kinematic", "--no-figures"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{name}: {}", stderr(&o));
+    let s =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let rows = read_rows(&out.join("log.csv"))
+        .unwrap()
+        .map(Result::unwrap)
+        .collect();
+    (s, rows)
+}
+
+#[test]
+fn in_a_steady_orbit_the_gimbal_angles_are_the_closed_form() {
+    let dir = TempDir::new("camera-orbit");
+    let (s, rows) = fly_kinematic(dir.path(), "orbit", &orbit_script(""));
+    let mut checked = 0;
+    for r in rows.iter().filter(|r| r.t_s >= 200.0) {
+        let d = (r.uav_n_m - r.target_n_m).hypot(r.uav_e_m - r.target_e_m);
+        let tilt = (r.alt_m / d).atan() - r.bank_rad.abs();
+        let (pan_got, tilt_got) = (r.cam_pan_rad.unwrap(), r.cam_tilt_rad.unwrap());
+        assert!(r.bank_rad < 0.0, "a ccw orbit banks left");
+        assert!(
+            (pan_got.to_degrees() + 90.0).abs() < 1.0,
+            "t {}: pan {:.2} deg",
+            r.t_s,
+            pan_got.to_degrees()
+        );
+        assert!(
+            (tilt_got - tilt).abs().to_degrees() < 0.2,
+            "t {}: tilt {:.3} deg, closed form {:.3} deg",
+            r.t_s,
+            tilt_got.to_degrees(),
+            tilt.to_degrees()
+        );
+        let (u, v) = (r.cam_u_px.unwrap(), r.cam_v_px.unwrap());
+        assert!(
+            (u - 640.0).hypot(v - 360.0) < 10.0,
+            "pixel ({u:.1}, {v:.1})"
+        );
+        checked += 1;
+    }
+    assert!(checked > 900, "{checked} rows");
+    assert_eq!(num(&s, "camera.after_convergence.in_view_fraction"), 1.0);
+    assert_eq!(
+        num(&s, "camera.after_convergence.gimbal_limit_fraction"),
+        0.0
+    );
+}
+
+/// A gimbal that pans only ±30° cannot look abeam: in the steady orbit
+/// the target (90° to the left) is outside its travel, reported at the
+/// limit and out of view in every frame.
+#[test]
+fn a_target_outside_the_gimbal_s_travel_is_reported_out_of_view() {
+    let dir = TempDir::new("camera-travel");
+    let (s, rows) = fly_kinematic(
+        dir.path(),
+        "narrow",
+        &orbit_script("[camera.gimbal]\npan_travel_deg = 30"),
+    );
+    assert_eq!(num(&s, "camera.after_convergence.in_view_fraction"), 0.0);
+    assert_eq!(
+        num(&s, "camera.after_convergence.gimbal_limit_fraction"),
+        1.0
+    );
+    let late: Vec<&LogRow> = rows.iter().filter(|r| r.t_s >= 200.0).collect();
+    assert!(late.iter().all(|r| r.cam_in_view == Some(0)));
+    assert!(
+        late.iter()
+            .all(|r| (r.cam_pan_rad.unwrap().to_degrees() + 30.0).abs() < 1e-6),
+        "held at the −30° stop"
+    );
+}
+
+#[test]
+fn bad_camera_sections_get_located_errors() {
+    let base = orbit_script("");
+    let file = std::path::Path::new("/scripts/cam.toml");
+    let cases: [(&str, &str, &str, &str); 5] = [
+        (
+            "[camera]\n",
+            "[camera]\nhfov_deg = 0\n",
+            "camera.hfov_deg",
+            "[1, 150]",
+        ),
+        (
+            "[camera.navigation]\n",
+            "[camera.gimbal]\ntilt_min_deg = 40\ntilt_max_deg = 20\n[camera.navigation]\n",
+            "camera.gimbal.tilt_max_deg",
+            "at least tilt_min_deg",
+        ),
+        (
+            "[camera]\n",
+            "[camera]\nwidth_px = 4\n",
+            "camera.width_px",
+            "[16, 16384]",
+        ),
+        (
+            "kind = \"truth\"\n",
+            "kind = \"imm\"\nsource = \"camera\"\n",
+            "target.estimator.kind",
+            "kind = \"kalman\"",
+        ),
+        (
+            "kind = \"truth\"\n",
+            "kind = \"kalman\"\nsource = \"fused\"\n",
+            "",
+            "",
+        ),
+    ];
+    for (from, to, field, allowed) in cases {
+        let t = base.replacen(from, to, 1);
+        assert_ne!(t, base);
+        if field.is_empty() {
+            parse_str(&t, file).unwrap_or_else(|e| panic!("{e}"));
+            continue;
+        }
+        let err = parse_str(&t, file).unwrap_err();
+        let LoadError::Invalid { errors, .. } = &err else {
+            panic!("{err}")
+        };
+        let e = errors
+            .iter()
+            .find(|e| e.field == field)
+            .unwrap_or_else(|| panic!("no error at {field}: {err}"));
+        assert!(e.line > 1 && e.message.contains(allowed), "{err}");
+        assert!(err.to_string().contains("cam.toml:"), "{err}");
+    }
+    // A camera source without a camera.
+    let no_camera = base
+        .split("[camera]")
+        .next()
+        .unwrap()
+        .replace("kind = \"truth\"", "kind = \"kalman\"\nsource = \"camera\"");
+    let err = parse_str(&no_camera, file).unwrap_err().to_string();
+    assert!(
+        err.contains("target.estimator.source") && err.contains("add a [camera] section"),
+        "{err}"
+    );
+}
+
+/// A frame rate the plant's step cannot keep is refused before the
+/// flight, naming the field and the rates it can.
+#[test]
+fn a_frame_rate_off_the_plant_s_grid_is_refused() {
+    let dir = TempDir::new("camera-rate");
+    let f = dir.path().join("rate.toml");
+    std::fs::write(
+        &f,
+        orbit_script("").replace("[camera]\n", "[camera]\nframe_rate_hz = 7\n"),
+    )
+    .unwrap();
+    let o = gtt()
+        .args(["fly", f.to_str().unwrap(), "--out"])
+        .arg(dir.path().join("out"))
+        .args(["--plant", "kinematic", "--no-figures"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("rate.toml:") && e.contains("camera.frame_rate_hz`: = 7 Hz: must divide"),
+        "{e}"
+    );
+}
