@@ -12,6 +12,18 @@ fn text(name: &str) -> String {
     std::fs::read_to_string(script(name)).unwrap()
 }
 
+fn count(v: &serde_json::Value, path: &str) -> u64 {
+    path.split('.')
+        .fold(v, |v, k| &v[k])
+        .as_u64()
+        .unwrap_or_else(|| panic!("{path} missing in the summary"))
+}
+
+/// Whether `x` is `want` (a fraction of all or none of the frames).
+fn exactly(x: f64, want: f64) -> bool {
+    (x - want).abs() < 1e-12
+}
+
 fn num(v: &serde_json::Value, path: &str) -> f64 {
     path.split('.')
         .fold(v, |v, k| &v[k])
@@ -32,8 +44,8 @@ fn on_the_paper_flight_the_camera_keeps_the_target_in_view_and_locates_it() {
     let geo = num(&s, "camera.after_convergence.geolocation_rms_m");
     assert!(in_view >= 0.95, "in view {in_view:.4} after convergence");
     assert!(geo <= 10.0, "geolocation RMS {geo:.2} m");
-    assert_eq!(num(&s, "camera.geolocation.dropped_late"), 0.0);
-    assert!(num(&s, "camera.detections_sent") > 0.9 * num(&s, "camera.whole_run.frames"));
+    assert_eq!(count(&s, "camera.geolocation.dropped_late"), 0);
+    assert!(10 * count(&s, "camera.detections_sent") > 9 * count(&s, "camera.whole_run.frames"));
     // Every leg is reported.
     assert_eq!(s["camera"]["legs"].as_array().unwrap().len(), 4);
 
@@ -61,7 +73,7 @@ fn flying_on_the_camera_s_estimate_keeps_y1_p95_within_50_m() {
     let s = fly_6dof(dir.path(), "camera", &t);
     let p95 = num(&s, "after_convergence.y1_p95_m");
     assert!(p95 <= 50.0, "y1 p95 {p95:.1} m on the camera");
-    assert_eq!(num(&s, "camera.geolocation.fixes"), 0.0);
+    assert_eq!(count(&s, "camera.geolocation.fixes"), 0);
 
     let fused = fly_6dof(
         dir.path(),
@@ -70,8 +82,8 @@ fn flying_on_the_camera_s_estimate_keeps_y1_p95_within_50_m() {
     );
     let p95 = num(&fused, "after_convergence.y1_p95_m");
     assert!(p95 <= 50.0, "y1 p95 {p95:.1} m fused");
-    assert!(num(&fused, "camera.geolocation.fixes") > 700.0);
-    assert_eq!(num(&fused, "camera.geolocation.dropped_late"), 0.0);
+    assert!(count(&fused, "camera.geolocation.fixes") > 700);
+    assert_eq!(count(&fused, "camera.geolocation.dropped_late"), 0);
 }
 
 /// A still target, no wind, exact navigation and the true target: in the
@@ -146,11 +158,14 @@ fn in_a_steady_orbit_the_gimbal_angles_are_the_closed_form() {
         checked += 1;
     }
     assert!(checked > 900, "{checked} rows");
-    assert_eq!(num(&s, "camera.after_convergence.in_view_fraction"), 1.0);
-    assert_eq!(
+    assert!(exactly(
+        num(&s, "camera.after_convergence.in_view_fraction"),
+        1.0
+    ));
+    assert!(exactly(
         num(&s, "camera.after_convergence.gimbal_limit_fraction"),
         0.0
-    );
+    ));
 }
 
 /// A gimbal that pans only ±30° cannot look abeam: in the steady orbit
@@ -164,11 +179,14 @@ fn a_target_outside_the_gimbal_s_travel_is_reported_out_of_view() {
         "narrow",
         &orbit_script("[camera.gimbal]\npan_travel_deg = 30"),
     );
-    assert_eq!(num(&s, "camera.after_convergence.in_view_fraction"), 0.0);
-    assert_eq!(
+    assert!(exactly(
+        num(&s, "camera.after_convergence.in_view_fraction"),
+        0.0
+    ));
+    assert!(exactly(
         num(&s, "camera.after_convergence.gimbal_limit_fraction"),
         1.0
-    );
+    ));
     let late: Vec<&LogRow> = rows.iter().filter(|r| r.t_s >= 200.0).collect();
     assert!(late.iter().all(|r| r.cam_in_view == Some(0)));
     assert!(
