@@ -196,6 +196,24 @@ fn a_target_outside_the_gimbal_s_travel_is_reported_out_of_view() {
     );
 }
 
+/// Same script and seed, the same camera, bit for bit; another seed,
+/// other navigation and pixel noise.
+#[test]
+fn the_camera_is_deterministic_for_a_seed() {
+    let dir = TempDir::new("camera-seed");
+    let noisy = orbit_script("")
+        .replace("attitude_noise_deg = 0", "attitude_noise_deg = 0.5")
+        .replace("pixel_noise_px = 0", "pixel_noise_px = 1");
+    let log = |name: &str, text: &str| {
+        fly_kinematic(dir.path(), name, text);
+        std::fs::read(dir.path().join(name).join("log.csv")).unwrap()
+    };
+    let (a, b) = (log("a", &noisy), log("b", &noisy));
+    let c = log("c", &noisy.replace("seed = 3", "seed = 4"));
+    assert!(a == b, "same seed, different camera logs");
+    assert!(a != c, "another seed must change the noise");
+}
+
 #[test]
 fn bad_camera_sections_get_located_errors() {
     let base = orbit_script("");

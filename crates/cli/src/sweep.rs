@@ -441,6 +441,25 @@ const METRICS: [(&str, &str); 6] = [
     ("convergence.time_s", "convergence (s)"),
 ];
 
+/// What the camera got, merged for runs with one (the settled window, as
+/// the tracking's).
+const CAMERA_METRICS: [(&str, &str); 5] = [
+    ("camera.after_settling.in_view_fraction", "in view"),
+    (
+        "camera.after_settling.pixel_offset_rms_px",
+        "pixel offset RMS (px)",
+    ),
+    ("camera.after_settling.gsd_mean_m", "GSD (m/px)"),
+    (
+        "camera.after_settling.gimbal_limit_fraction",
+        "gimbal at a stop",
+    ),
+    (
+        "camera.after_settling.geolocation_rms_m",
+        "geolocation RMS (m)",
+    ),
+];
+
 /// `gtt sweep merge DIR…`: every run of the shards into DIR₁/merged.csv and
 /// one plot per metric against each numeric parameter, a line per law.
 pub fn merge(dirs: &[PathBuf]) -> u8 {
@@ -499,7 +518,15 @@ fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
         );
     }
     let pnames: Vec<String> = rows[0].1.keys().cloned().collect();
-    let metric_paths: Vec<FieldPath> = METRICS
+    let with_camera = rows
+        .iter()
+        .any(|r| r.2.as_ref().is_some_and(|(s, _)| !s["camera"].is_null()));
+    let metrics: Vec<(&str, &str)> = METRICS
+        .iter()
+        .chain(CAMERA_METRICS.iter().filter(|_| with_camera))
+        .copied()
+        .collect();
+    let metric_paths: Vec<FieldPath> = metrics
         .iter()
         .map(|(m, _)| FieldPath::parse(m))
         .collect::<Result<_, _>>()?;
@@ -512,7 +539,7 @@ fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
         .with_context(|| format!("creating {}", merged.display()))?;
     let header: Vec<&str> = std::iter::once("run")
         .chain(pnames.iter().map(String::as_str))
-        .chain(METRICS.iter().map(|m| m.0))
+        .chain(metrics.iter().map(|m| m.0))
         .chain(std::iter::once("status"))
         .collect();
     w.write_record(&header)?;
@@ -521,7 +548,7 @@ fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
         for p in &pnames {
             rec.push(params.get(p).map(cell).unwrap_or_default());
         }
-        for k in 0..METRICS.len() {
+        for k in 0..metrics.len() {
             rec.push(get(summary, k).map(|v| v.to_string()).unwrap_or_default());
         }
         rec.push(match (summary, error) {
@@ -549,7 +576,7 @@ fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
             .all(|r| matches!(r.1.get(*p), Some(PValue::Num(_))))
     }) {
         let mut panels = Vec::new();
-        for (k, (_, label)) in METRICS.iter().enumerate() {
+        for (k, (_, label)) in metrics.iter().enumerate() {
             let mut groups: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
             for (_, params, summary, _) in &rows {
                 let (Some(PValue::Num(xv)), Some(yv)) = (params.get(x), get(summary, k)) else {

@@ -20,12 +20,27 @@
 //! last `window_s` of them: one older than its newest is inserted in time
 //! order and the window filtered again from the state before it. One older
 //! than the window is dropped and counted.
+//!
+//! A target out of view leaves the filter coasting. Its acceleration is
+//! extrapolated for [`COAST_S`] past the last measurement and the velocity
+//! held after that, so a stale estimate drifts linearly, not
+//! quadratically; a measurement after more than [`RESTART_AFTER_S`]
+//! without one starts the track again from itself (counted), since the
+//! coasted state is no longer a linearisation point to trust.
 
 use gtt_guidance::TargetKinematics;
 use nalgebra::{Matrix2, Matrix3, SMatrix, SVector, Vector2, Vector3};
 
 use super::geometry::{CameraPose, Pinhole};
 use crate::estimators::{AxisFilter, Motion};
+
+/// How long past its last measurement the estimate extrapolates the
+/// target's acceleration, s (the ground's detections come in 1 s batches;
+/// this spans a few lost packets).
+pub const COAST_S: f64 = 5.0;
+
+/// A gap between measurements after which the track starts again, s.
+pub const RESTART_AFTER_S: f64 = 10.0;
 
 type State = SVector<f64, 6>;
 type Cov = SMatrix<f64, 6, 6>;
@@ -145,9 +160,20 @@ impl Ekf {
         }
     }
 
+    /// The state at `t_s`: the acceleration extrapolated for at most
+    /// [`COAST_S`], the velocity held after that.
     fn predicted(&self, t_s: f64) -> State {
         let dt = (t_s - self.t_s).max(0.0);
-        Self::transition(dt).0 * self.x
+        let accelerating = dt.min(COAST_S);
+        let mut x = Self::transition(accelerating).0 * self.x;
+        let coast = dt - accelerating;
+        if coast > 0.0 {
+            x[0] += x[1] * coast;
+            x[3] += x[4] * coast;
+            x[2] = 0.0;
+            x[5] = 0.0;
+        }
+        x
     }
 
     /// The Kalman update with residual `y`, measurement matrix `h` (2×6)
@@ -226,6 +252,10 @@ pub struct GeoCounts {
     /// Measurements the filter could not use (a ray above the horizon, a
     /// target behind the camera, a singular innovation).
     pub rejected: u64,
+    /// Tracks started again after a gap of more than
+    /// [`RESTART_AFTER_S`] without a measurement.
+    #[serde(default)]
+    pub restarts: u64,
 }
 
 impl Geolocation {
@@ -307,6 +337,13 @@ impl Geolocation {
         count: bool,
     ) {
         let used = match ekf {
+            Some(f) if m.t_s() - f.t_s > RESTART_AFTER_S => {
+                if count {
+                    counts.restarts += 1;
+                }
+                *ekf = Ekf::start(s, m);
+                ekf.is_some()
+            }
             None => {
                 *ekf = Ekf::start(s, m);
                 ekf.is_some()
@@ -476,6 +513,43 @@ mod tests {
             (err - expected).abs() < 0.08 * expected,
             "{err} m, first order {expected} m"
         );
+    }
+
+    /// Out of view, the estimate coasts: its acceleration for `COAST_S`,
+    /// its velocity after; a detection after a long gap restarts the track
+    /// where the ray lands.
+    #[test]
+    fn a_coasting_track_drifts_linearly_and_restarts_after_a_gap() {
+        let s = settings();
+        let mut f = Geolocation::new(s);
+        // A target accelerating north at 1 m/s² from rest, fixed each 0.1 s.
+        for k in 0..=100 {
+            let t = f64::from(k) * 0.1;
+            f.insert(Measurement::Fix {
+                t_s: t,
+                n_m: 0.5 * t * t,
+                e_m: 0.0,
+            });
+        }
+        let at = |t: f64| f.estimate(t).unwrap();
+        let (e10, e15, e60) = (at(10.0), at(15.0), at(60.0));
+        // Held velocity after the coast: linear from 15 s on.
+        let v15 = e15.vn_mps;
+        assert!((e60.n_m - (e15.n_m + v15 * 45.0)).abs() < 1e-6);
+        assert!(e60.speed_rate_mps2.abs() < 1e-12);
+        assert!(v15 > e10.vn_mps + 3.0, "accelerated while coasting: {v15}");
+        // A detection 30 s later: the track restarts there.
+        let target = Vector3::new(400.0, 80.0, 0.0);
+        let (truth, _) = orbit_pose(0.0, 250.0, 200.0, &target, 0.0);
+        let px = s.camera.project(&truth.to_camera(&target)).unwrap();
+        f.insert(Measurement::Pixel(Detection {
+            t_s: 40.0,
+            pixel: px,
+            pose: truth,
+        }));
+        assert_eq!(f.counts().restarts, 1);
+        let e = f.estimate(40.0).unwrap();
+        assert!((e.n_m - 400.0).hypot(e.e_m - 80.0) < 1e-6, "{e:?}");
     }
 
     #[test]

@@ -79,6 +79,9 @@ pub struct CameraSummary {
     pub whole_run: Option<CameraFigures>,
     /// After the tracking converged.
     pub after_convergence: Option<CameraFigures>,
+    /// From `metrics.settle_s` on (the same window for every run).
+    #[serde(default)]
+    pub after_settling: Option<CameraFigures>,
     /// Per target leg.
     pub legs: Vec<LegCamera>,
     /// Detections sent down (frames with the target in view).
@@ -109,6 +112,7 @@ impl CameraSummary {
             hfov_deg: 0.0,
             whole_run: Some(f),
             after_convergence: Some(f),
+            after_settling: Some(f),
             legs: vec![LegCamera {
                 leg: 0,
                 whole_leg: Some(f),
@@ -184,11 +188,12 @@ impl CameraLog {
         self.frames.push(f);
     }
 
-    /// The summary, with the tracking's convergence time if it converged.
+    /// The summary, with the tracking's convergence time if it converged
+    /// and the start of the settled window.
     pub fn summary(
         &self,
         spec: &crate::scenario::Camera,
-        converged_s: Option<f64>,
+        (converged_s, settle_s): (Option<f64>, f64),
         detections_sent: u64,
         geolocation: GeoCounts,
     ) -> CameraSummary {
@@ -203,6 +208,7 @@ impl CameraLog {
             hfov_deg: spec.hfov_deg,
             whole_run: figures(self.frames.iter()),
             after_convergence: figures(self.frames.iter().filter(after)),
+            after_settling: figures(self.frames.iter().filter(|f| f.t_s >= settle_s)),
             legs: legs
                 .into_iter()
                 .map(|leg| {
@@ -250,7 +256,8 @@ mod tests {
             ));
         }
         let spec: crate::scenario::Camera = toml::from_str("").unwrap();
-        let s = log.summary(&spec, Some(50.0), 90, GeoCounts::default());
+        let s = log.summary(&spec, (Some(50.0), 80.0), 90, GeoCounts::default());
+        assert_eq!(s.after_settling.unwrap().frames, 20);
         assert_eq!(s.image_px, [1280, 720]);
         let w = s.whole_run.unwrap();
         assert_eq!(w.frames, 100);

@@ -441,7 +441,7 @@ impl<'a> Schedule<'a> {
                 .map(|(c, spec)| {
                     c.log.summary(
                         spec,
-                        stats.convergence().time_s,
+                        (stats.convergence().time_s, s.metrics.settle_s),
                         bus.camera.detections,
                         bus.geolocation
                             .as_ref()
