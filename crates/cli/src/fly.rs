@@ -37,7 +37,7 @@ pub struct FlyArgs {
 }
 
 /// Files `fly` writes; `--force` replaces exactly these.
-const OUTPUTS: [&str; 19] = [
+const OUTPUTS: [&str; 23] = [
     "report.html",
     "script-as-flown.toml",
     "log.csv",
@@ -57,6 +57,10 @@ const OUTPUTS: [&str; 19] = [
     "fig11_link.svg",
     "fig12_airspeed_bank.png",
     "fig12_airspeed_bank.svg",
+    "fig13_camera.png",
+    "fig13_camera.svg",
+    "fig14_geolocation.png",
+    "fig14_geolocation.svg",
 ];
 
 /// A setup error, located in the file that holds the field at fault.

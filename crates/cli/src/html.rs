@@ -6,6 +6,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use gtt_sim::camera::stats::{CameraFigures, CameraSummary};
 use gtt_sim::summary::{ErrorStats, Summary};
 use gtt_sim::surfaces::{Channel, ChannelSet};
 
@@ -116,6 +117,59 @@ fn surfaces_table(set: &ChannelSet) -> String {
     s
 }
 
+/// One span's camera figures as a table row.
+fn camera_row(name: &str, f: Option<&CameraFigures>) -> String {
+    let Some(f) = f else {
+        return format!("<tr><td>{}</td><td colspan=\"7\">none</td></tr>", esc(name));
+    };
+    let opt = |v: Option<f64>| v.map_or("–".into(), |x| format!("{x:.1}"));
+    format!(
+        "<tr><td>{}</td><td>{:.1}</td><td>{:.1}</td><td>{}</td><td>{:.0}</td><td>{:.2}</td>\
+         <td>{}</td><td>{}</td></tr>",
+        esc(name),
+        100.0 * f.in_view_fraction,
+        100.0 * f.gimbal_limit_fraction,
+        opt(f.pixel_offset_rms_px),
+        f.slant_range_mean_m,
+        f.gsd_mean_m,
+        opt(f.geolocation_rms_m),
+        opt(f.geolocation_p95_m),
+    )
+}
+
+/// What the camera saw, for a run with one.
+fn camera_table(c: &CameraSummary) -> String {
+    let mut s = format!(
+        "<h2>Camera</h2><p>{}x{} px, {} deg field of view, {} frames/s; {} detections sent, \
+         {} reached the geolocation filter ({} GPS fixes fused, {} dropped late, {} rejected, \
+         {} track restarts).</p>\
+         <table><tr><th>span</th><th>target in view (%)</th><th>gimbal at a stop (%)</th>\
+         <th>pixel offset RMS (px)</th><th>slant range (m)</th><th>GSD (m/px)</th>\
+         <th>geolocation RMS (m)</th><th>geolocation p95 (m)</th></tr>",
+        c.image_px[0],
+        c.image_px[1],
+        c.hfov_deg,
+        c.frame_rate_hz,
+        c.detections_sent,
+        c.geolocation.detections,
+        c.geolocation.fixes,
+        c.geolocation.dropped_late,
+        c.geolocation.rejected,
+        c.geolocation.restarts,
+    );
+    s.push_str(&camera_row(
+        "after convergence",
+        c.after_convergence.as_ref(),
+    ));
+    s.push_str(&camera_row("after settling", c.after_settling.as_ref()));
+    s.push_str(&camera_row("whole run", c.whole_run.as_ref()));
+    for l in &c.legs {
+        s.push_str(&camera_row(&format!("leg {}", l.leg), l.whole_leg.as_ref()));
+    }
+    s.push_str("</table>\n");
+    s
+}
+
 /// An SVG file's markup for inlining (its XML declaration dropped).
 pub fn inline_svg(path: &Path) -> Option<String> {
     let text = std::fs::read_to_string(path).ok()?;
@@ -164,6 +218,9 @@ pub fn run_report(dir: &Path, summary: &Summary) -> String {
     }
     b.push_str("</table>\n<h2>Surfaces (every plant step)</h2>");
     b.push_str(&surfaces_table(&summary.surfaces.whole_run));
+    if let Some(c) = &summary.camera {
+        b.push_str(&camera_table(c));
+    }
     let mut figs: Vec<_> = std::fs::read_dir(dir)
         .into_iter()
         .flatten()

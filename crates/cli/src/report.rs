@@ -24,6 +24,26 @@ fn stats_line(s: &ErrorStats) -> String {
     )
 }
 
+/// The camera's line: after convergence if the tracking converged, else
+/// over the whole run.
+fn camera_line(c: &gtt_sim::camera::stats::CameraSummary) -> String {
+    let (span, f) = match (&c.after_convergence, &c.whole_run) {
+        (Some(a), _) => ("after convergence", a),
+        (None, Some(w)) => ("whole run", w),
+        (None, None) => return "no frames".to_owned(),
+    };
+    let geo = f
+        .geolocation_rms_m
+        .map_or("none".to_owned(), |g| format!("{g:.2} m"));
+    format!(
+        "in view {:.1} %, gimbal at a stop {:.1} %, slant range {:.0} m, GSD {:.2} m/px, geolocation RMS {geo} ({span})",
+        100.0 * f.in_view_fraction,
+        100.0 * f.gimbal_limit_fraction,
+        f.slant_range_mean_m,
+        f.gsd_mean_m,
+    )
+}
+
 /// The table, as text.
 pub fn table(s: &Summary) -> String {
     let mut o = String::new();
@@ -90,6 +110,9 @@ pub fn table(s: &Summary) -> String {
         l.lost_comm_s,
         l.lost_comm_entries
     );
+    if let Some(c) = &s.camera {
+        let _ = writeln!(o, "camera     {}", camera_line(c));
+    }
     if s.legs.len() > 1 {
         let _ = writeln!(
             o,
