@@ -1,5 +1,7 @@
 //! The paper's flight on the kinematic plant (DESIGN §8 goal: < 20 ms),
-//! with the log discarded and with the CSV written to memory.
+//! with the log discarded and with the CSV written to memory; and the same
+//! flight with the gimbal camera watching (`scripts/paper_camera.toml`),
+//! for the camera stage's cost.
 
 #![allow(missing_docs, clippy::unwrap_used)]
 
@@ -28,6 +30,17 @@ fn paper_flight(c: &mut Criterion) {
             let mut plant = KinematicPlant::new(&s);
             let mut log = CsvLog::new(Vec::with_capacity(4 << 20)).unwrap();
             run(&s, &mut plant, &mut log, RunOptions::default()).unwrap()
+        })
+    });
+    group.finish();
+    let camera = load(&script.with_file_name("paper_camera.toml")).unwrap();
+    let mut group = c.benchmark_group("paper_camera_kinematic");
+    group.sample_size(30);
+    group.bench_function("no_log", |b| {
+        b.iter(|| {
+            let mut plant = KinematicPlant::new(&camera);
+            let mut log = NullLog::default();
+            run(&camera, &mut plant, &mut log, RunOptions::default()).unwrap()
         })
     });
     group.finish();

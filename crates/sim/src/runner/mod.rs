@@ -332,14 +332,11 @@ impl<'a> Schedule<'a> {
         let mut k: Tick = 0;
         let stop = loop {
             bus.t_s = self.clock.time(k);
-            let stepped = step_stages(k, &mut self.stages, bus).and_then(|()| {
-                let mut observers: Vec<&mut dyn Observer> = vec![&mut self.metrics];
-                if let Some(c) = &mut self.camera {
-                    observers.push(c);
-                }
-                observers.push(&mut self.recorder);
-                observe(k, &mut observers, bus)
-            });
+            let stepped =
+                step_stages(k, &mut self.stages, bus).and_then(|()| match &mut self.camera {
+                    Some(c) => observe(k, &mut [&mut self.metrics, c, &mut self.recorder], bus),
+                    None => observe(k, &mut [&mut self.metrics, &mut self.recorder], bus),
+                });
             if let Err(error) = stepped {
                 break Stop::Failed {
                     t_s: bus.t_s,
