@@ -62,6 +62,33 @@ fn on_the_paper_flight_the_camera_keeps_the_target_in_view_and_locates_it() {
     }
 }
 
+/// A 1° roll bias in the navigation, on the same flight: the target is
+/// located off by the first-order ρ·δ / sin ε at the orbit's mean slant
+/// range ρ and depression ε (sin ε = h / ρ), on top of the unbiased
+/// flight's own error: RMS ≈ √(bias² + unbiased²), within 10 %.
+#[test]
+fn a_roll_bias_adds_its_first_order_geolocation_error_in_flight() {
+    let dir = TempDir::new("camera-bias");
+    let t = text("paper_camera.toml");
+    let plain = fly_6dof(dir.path(), "plain", &t);
+    let biased = t.replace(
+        "attitude_bias_deg = [0.0, 0.0, 0.0]",
+        "attitude_bias_deg = [1.0, 0.0, 0.0]",
+    );
+    assert_ne!(biased, t);
+    let s = fly_6dof(dir.path(), "biased", &biased);
+    let range = num(&s, "camera.after_convergence.slant_range_mean_m");
+    let sin_e = 200.0 / range;
+    let first_order = range * 1f64.to_radians() / sin_e;
+    let unbiased = num(&plain, "camera.after_convergence.geolocation_rms_m");
+    let expected = first_order.hypot(unbiased);
+    let got = num(&s, "camera.after_convergence.geolocation_rms_m");
+    assert!(
+        (got - expected).abs() < 0.1 * expected,
+        "geolocation RMS {got:.2} m; first order {first_order:.2} m with {unbiased:.2} m unbiased: {expected:.2} m"
+    );
+}
+
 /// Flown on the camera's estimate instead of the fixes: y₁ p95 after
 /// convergence ≤ 50 m. Fused with the fixes, the late fixes are filtered
 /// in (none dropped) and the goal holds too.
