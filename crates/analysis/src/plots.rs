@@ -242,9 +242,21 @@ fn legend<'a, DB: DrawingBackend + 'a>(
 where
     DB::ErrorType: 'static,
 {
+    legend_at(chart, quiet_corner(points, x, y), font_px)
+}
+
+/// A chart's legend at `position`.
+fn legend_at<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    position: SeriesLabelPosition,
+    font_px: u32,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
     chart
         .configure_series_labels()
-        .position(quiet_corner(points, x, y))
+        .position(position)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", font_px))
@@ -589,7 +601,10 @@ where
     for (k, (leg, pts)) in c.track.iter().enumerate() {
         let color = PALETTE[k % PALETTE.len()];
         chart
-            .draw_series(pts.iter().map(|p| Circle::new(clip(*p), 1, color.filled())))
+            .draw_series(
+                pts.iter()
+                    .map(|p| Circle::new(clip(*p), 1, color.mix(0.5).filled())),
+            )
             .map_err(e)?
             .label(format!("leg {leg}"))
             .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
@@ -599,14 +614,7 @@ where
         .map_err(e)?
         .label("image centre")
         .legend(|(x, y)| Cross::new((x + 10, y), 5, BLACK.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .draw()
-        .map_err(e)?;
+    legend_at(&mut chart, SeriesLabelPosition::UpperRight, 13)?;
     draw_in_view_bars(&right, &c.in_view)
 }
 
@@ -642,40 +650,31 @@ where
         .label_style(("sans-serif", 13))
         .draw()
         .map_err(e)?;
-    let bar = |k: usize, v: f64, side: f64| {
+    let bar = |k: usize, v: f64, side: f64, color: RGBColor| {
         let x = k as f64 + side;
-        Rectangle::new([(x - 0.18, y0), (x + 0.18, v)], BLUE_.filled())
+        Rectangle::new([(x - 0.18, y0), (x + 0.18, v)], color.filled())
     };
     chart
         .draw_series(
             in_view
                 .iter()
                 .enumerate()
-                .map(|(k, (_, w, _))| bar(k, *w, -0.2)),
+                .map(|(k, (_, w, _))| bar(k, *w, -0.2, BLUE_)),
         )
         .map_err(e)?
         .label("whole leg")
         .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], BLUE_.filled()));
     chart
-        .draw_series(in_view.iter().enumerate().filter_map(|(k, (_, _, a))| {
-            let v = (*a)?;
-            let x = k as f64 + 0.2;
-            Some(Rectangle::new(
-                [(x - 0.18, y0), (x + 0.18, v)],
-                ORANGE.filled(),
-            ))
-        }))
+        .draw_series(
+            in_view
+                .iter()
+                .enumerate()
+                .filter_map(|(k, (_, _, a))| Some(bar(k, (*a)?, 0.2, ORANGE))),
+        )
         .map_err(e)?
         .label("after convergence")
         .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], ORANGE.filled()));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .draw()
-        .map_err(e)
+    legend_at(&mut chart, SeriesLabelPosition::UpperRight, 13)
 }
 
 fn bounds(points: impl Iterator<Item = (f64, f64)>) -> ((f64, f64), (f64, f64)) {
