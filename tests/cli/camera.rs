@@ -241,6 +241,60 @@ fn the_camera_is_deterministic_for_a_seed() {
     assert!(a != c, "another seed must change the noise");
 }
 
+/// A sweep of camera scripts merges the camera's figures with the
+/// tracking's: a gimbal panning ±30° sees nothing of the orbit's target,
+/// one panning ±180° sees all of it.
+#[test]
+fn a_sweep_merges_the_camera_s_figures() {
+    let dir = TempDir::new("camera-sweep");
+    std::fs::write(dir.path().join("base.toml"), orbit_script("")).unwrap();
+    let sweep = dir.path().join("travel.toml");
+    std::fs::write(
+        &sweep,
+        "base = \"base.toml\"\nplant = \"kinematic\"\ndesign = \"grid\"\n\
+         [[parameter]]\nfield = \"camera.gimbal.pan_travel_deg\"\nvalues = [30.0, 180.0]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    for args in [
+        vec![
+            "sweep",
+            sweep.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        vec!["sweep", "merge", out.to_str().unwrap()],
+    ] {
+        let o = gtt().args(&args).output().unwrap();
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    }
+    let mut r = csv::Reader::from_path(out.join("merged.csv")).unwrap();
+    let header = r.headers().unwrap().clone();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no {name} in {header:?}"))
+    };
+    let (travel, in_view) = (
+        col("camera.gimbal.pan_travel_deg"),
+        col("camera.after_settling.in_view_fraction"),
+    );
+    let mut seen: Vec<(f64, f64)> = r
+        .records()
+        .map(|rec| {
+            let rec = rec.unwrap();
+            (rec[travel].parse().unwrap(), rec[in_view].parse().unwrap())
+        })
+        .collect();
+    seen.sort_by(|a, b| a.0.total_cmp(&b.0));
+    assert_eq!(seen.len(), 2);
+    assert!(
+        exactly(seen[0].1, 0.0) && exactly(seen[1].1, 1.0),
+        "{seen:?}"
+    );
+}
+
 #[test]
 fn bad_camera_sections_get_located_errors() {
     let base = orbit_script("");

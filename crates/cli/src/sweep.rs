@@ -481,6 +481,19 @@ type MergedRun = (
     Option<String>,
 );
 
+/// The metrics a merge tabulates: the tracking's, and the camera's when
+/// any run had one.
+fn merged_metrics(rows: &[MergedRun]) -> Vec<(&'static str, &'static str)> {
+    let with_camera = rows
+        .iter()
+        .any(|r| r.2.as_ref().is_some_and(|(s, _)| !s["camera"].is_null()));
+    METRICS
+        .iter()
+        .chain(CAMERA_METRICS.iter().filter(|_| with_camera))
+        .copied()
+        .collect()
+}
+
 fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
     let mut rows: Vec<MergedRun> = Vec::new();
     for d in dirs {
@@ -518,14 +531,7 @@ fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
         );
     }
     let pnames: Vec<String> = rows[0].1.keys().cloned().collect();
-    let with_camera = rows
-        .iter()
-        .any(|r| r.2.as_ref().is_some_and(|(s, _)| !s["camera"].is_null()));
-    let metrics: Vec<(&str, &str)> = METRICS
-        .iter()
-        .chain(CAMERA_METRICS.iter().filter(|_| with_camera))
-        .copied()
-        .collect();
+    let metrics = merged_metrics(&rows);
     let metric_paths: Vec<FieldPath> = metrics
         .iter()
         .map(|(m, _)| FieldPath::parse(m))
