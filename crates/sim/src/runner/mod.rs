@@ -7,14 +7,16 @@
 //! | stage | does | at |
 //! |---|---|---|
 //! | wind | the true air mass | its gust steps |
-//! | target sensing | GPS fixes of the target; the estimator | the fix rate, fix arrivals |
-//! | downlink | telemetry sampled, sent, delivered | the link rate, arrivals |
-//! | ground station | the law, for each telemetry packet | arrivals |
+//! | target sensing | GPS fixes of the target; the estimator (and the geolocation filter, fused) | the fix rate, fix arrivals |
+//! | camera (with a `[camera]`) | the gimbal pointed, the frame seen, a detection kept for the downlink | the frame rate |
+//! | downlink | telemetry (and the detections) sampled, sent, delivered | the link rate, arrivals |
+//! | ground station | the detections into the geolocation filter; the law, for each telemetry packet | arrivals |
 //! | uplink | commands sent, delivered | with the station, arrivals |
 //! | onboard | commands applied; watchdog, hold, lost-comm; wind estimate; references | its own rate, arrivals |
 //!
 //! then the observers sample (the summary's statistics at
-//! `metrics.rate_hz`, the log at `log_rate_hz`: they read, never write),
+//! `metrics.rate_hz`, the camera's frames at its frame rate, the log at
+//! `log_rate_hz`: they read, never write),
 //! and the continuous parts — the target's motion and the plant — advance
 //! to the next tick at which anything is due. A costly plant does no work
 //! it need not; a plant advanced in two calls flies as if in one, so the
