@@ -380,7 +380,11 @@ fn a_terminated_tune_keeps_what_finished_and_goes_on() {
 /// minutes long: the README's findings run them).
 #[test]
 fn the_shipped_tune_files_check() {
-    for (f, flights) in [("paper_gains.toml", 3 * 65), ("paper_wear.toml", 6 * 65)] {
+    for (f, flights) in [
+        ("paper_gains.toml", 3 * 65),
+        ("paper_wear.toml", 6 * 65),
+        ("camera_zoom.toml", 49),
+    ] {
         let o = gtt()
             .args(["tune", &format!("scripts/tune/{f}"), "--check"])
             .output()
