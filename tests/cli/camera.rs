@@ -223,6 +223,30 @@ fn a_target_outside_the_gimbal_s_travel_is_reported_out_of_view() {
     );
 }
 
+/// A detector that finds the target in half the frames that show it
+/// sends half the detections (within 4σ of the binomial), and the frames
+/// still count as in view.
+#[test]
+fn a_detector_misses_frames_at_its_stated_rate() {
+    let dir = TempDir::new("camera-pd");
+    let (s, _) = fly_kinematic(
+        dir.path(),
+        "half",
+        &orbit_script("").replace("[camera]\n", "[camera]\ndetection_probability = 0.5\n"),
+    );
+    let frames = count(&s, "camera.whole_run.frames") as f64;
+    let sent = count(&s, "camera.detections_sent") as f64;
+    let sigma = (frames * 0.25).sqrt();
+    assert!(
+        (sent - 0.5 * frames).abs() < 4.0 * sigma,
+        "{sent} detections of {frames} frames"
+    );
+    assert!(exactly(
+        num(&s, "camera.after_convergence.in_view_fraction"),
+        1.0
+    ));
+}
+
 /// Same script and seed, the same camera, bit for bit; another seed,
 /// other navigation and pixel noise.
 #[test]

@@ -27,6 +27,12 @@ pub struct Camera {
     /// The detector's pixel noise, 1σ per axis, px, in [0, 100]; default 1.
     #[serde(default = "defaults::pixel_noise_px")]
     pub pixel_noise_px: f64,
+    /// The chance that the detector finds the target in a frame that shows
+    /// it, each frame independently, in (0, 1]; default 1. A missed frame
+    /// sends no detection (it still counts as in view: the target was in
+    /// the image).
+    #[serde(default = "defaults::one")]
+    pub detection_probability: f64,
     /// The gimbal.
     #[serde(default)]
     pub gimbal: Gimbal,
@@ -127,6 +133,13 @@ impl Camera {
             Closed(0.0),
             Closed(100.0),
             "px",
+        );
+        v.range(
+            "detection_probability",
+            self.detection_probability,
+            Open(0.0),
+            Closed(1.0),
+            "",
         );
         let g = &self.gimbal;
         v.within("gimbal", |v| {

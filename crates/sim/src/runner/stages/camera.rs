@@ -97,7 +97,9 @@ pub struct CameraStage {
     gimbal: Gimbal,
     nav: Navigation,
     pixel_noise_px: f64,
+    detection_probability: f64,
     pixel_rng: Rng,
+    detector_rng: Rng,
     designated_ne_m: [f64; 2],
     tick: Every,
     period_s: f64,
@@ -126,7 +128,9 @@ impl CameraStage {
             ),
             nav: Navigation::new(spec, seed),
             pixel_noise_px: spec.pixel_noise_px,
+            detection_probability: spec.detection_probability,
             pixel_rng: Rng::stream(seed, "camera-pixels"),
+            detector_rng: Rng::stream(seed, "camera-detector"),
             designated_ne_m,
             tick: Every::new(1.0 / spec.frame_rate_hz),
             period_s: 1.0 / spec.frame_rate_hz,
@@ -175,8 +179,12 @@ impl Stage for CameraStage {
         let truth = CameraPose::new(aircraft_ned(&a), &attitude(&a), &g);
         let target = Vector3::new(bus.target.n_m, bus.target.e_m, 0.0);
         let view = geometry::view(&self.camera, &truth, &target);
+        // Drawn every frame, so that the noise of one frame does not
+        // depend on what earlier frames showed.
         let noise = [self.pixel_rng.normal(), self.pixel_rng.normal()];
+        let detected = self.detector_rng.uniform() < self.detection_probability;
         if view.in_view
+            && detected
             && let Some([u, v]) = view.pixel
         {
             let believed = CameraPose {
