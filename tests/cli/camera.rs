@@ -323,7 +323,7 @@ fn a_sweep_merges_the_camera_s_figures() {
 fn bad_camera_sections_get_located_errors() {
     let base = orbit_script("");
     let file = std::path::Path::new("/scripts/cam.toml");
-    let cases: [(&str, &str, &str, &str); 5] = [
+    let cases: [(&str, &str, &str, &str); 6] = [
         (
             "[camera]\n",
             "[camera]\nhfov_deg = 0\n",
@@ -344,13 +344,19 @@ fn bad_camera_sections_get_located_errors() {
         ),
         (
             "kind = \"truth\"\n",
-            "kind = \"imm\"\nsource = \"camera\"\n",
+            "kind = \"truth\"\nsource = \"camera\"\n",
             "target.estimator.kind",
-            "kind = \"kalman\"",
+            "kind = \"imm\" or \"kalman\"",
         ),
         (
             "kind = \"truth\"\n",
             "kind = \"kalman\"\nsource = \"fused\"\n",
+            "",
+            "",
+        ),
+        (
+            "kind = \"truth\"\n",
+            "kind = \"imm\"\nsource = \"camera\"\n",
             "",
             "",
         ),

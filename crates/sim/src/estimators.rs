@@ -178,6 +178,18 @@ impl Imm {
 
     /// One fix at `t_s` (in time order): mix, predict, update, reweigh.
     pub fn update(&mut self, t_s: f64, n_m: f64, e_m: f64) {
+        self.update_with(t_s, [n_m, e_m], [self.r, self.r]);
+    }
+
+    /// The time of the last fix, s.
+    pub fn last_fix_s(&self) -> f64 {
+        self.t_s
+    }
+
+    /// One position measurement `z` (north, east) at `t_s` with its own
+    /// variances on each axis, m² (in time order).
+    pub fn update_with(&mut self, t_s: f64, z: [f64; 2], r: [f64; 2]) {
+        let [n_m, e_m] = z;
         let dt = t_s - self.t_s;
         let pi = self.switching(dt.max(0.0));
         // Mixing: each model starts from the blend of both, weighted by
@@ -212,8 +224,8 @@ impl Imm {
                 f.n.predict(dt, self.q(j), MODES[j]);
                 f.e.predict(dt, self.q(j), MODES[j]);
             }
-            let (nu_n, s_n) = f.n.update(n_m, self.r);
-            let (nu_e, s_e) = f.e.update(e_m, self.r);
+            let (nu_n, s_n) = f.n.update(n_m, r[0]);
+            let (nu_e, s_e) = f.e.update(e_m, r[1]);
             // The axes are independent given the model.
             *slot = (-0.5 * (nu_n * nu_n / s_n + nu_e * nu_e / s_e)).exp()
                 / (2.0 * std::f64::consts::PI * (s_n * s_e).sqrt());

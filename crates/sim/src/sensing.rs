@@ -123,7 +123,7 @@ pub(crate) fn kinematics(n: f64, e: f64, vn: f64, ve: f64, an: f64, ae: f64) -> 
 }
 
 /// The IMM's models as the script's `[target.estimator]` sets them.
-fn imm_settings(e: &crate::scenario::Estimator) -> ImmSettings {
+pub(crate) fn imm_settings(e: &crate::scenario::Estimator) -> ImmSettings {
     ImmSettings {
         straight_psd: e.straight_accel_psd,
         manoeuvre_psd: e.manoeuvre_jerk_psd,

@@ -32,7 +32,7 @@ use gtt_guidance::TargetKinematics;
 use nalgebra::{Matrix2, Matrix3, SMatrix, SVector, Vector2, Vector3};
 
 use super::geometry::{CameraPose, Pinhole};
-use crate::estimators::{AxisFilter, Motion};
+use crate::estimators::{AxisFilter, Imm, ImmSettings, Motion};
 
 /// How long past its last measurement the estimate extrapolates the
 /// target's acceleration, s (the ground's detections come in 1 s batches;
@@ -98,6 +98,22 @@ pub struct GeoSettings {
     pub fix_variance_m2: f64,
     /// How far back a late measurement is still filtered in, s.
     pub window_s: f64,
+    /// The target's motion model.
+    pub model: GeoModel,
+}
+
+/// The geolocation filter's motion model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GeoModel {
+    /// One constant-acceleration model under white jerk (`jerk_psd`), the
+    /// pixels taken through the pinhole (an extended Kalman filter).
+    ConstantAcceleration,
+    /// The straight-or-manoeuvring IMM of [`crate::estimators`], each
+    /// pixel converted to the ground point its ray meets, with that
+    /// point's variance on each axis mapped from the pixel's at first
+    /// order (a converted-measurement filter: the correlation between the
+    /// axes is dropped, as the IMM's axes are independent).
+    Imm(ImmSettings),
 }
 
 /// The filter's state at one time.
@@ -160,20 +176,10 @@ impl Ekf {
         }
     }
 
-    /// The state at `t_s`: the acceleration extrapolated for at most
-    /// [`COAST_S`], the velocity held after that.
+    /// The state at `t_s` under the model.
     fn predicted(&self, t_s: f64) -> State {
         let dt = (t_s - self.t_s).max(0.0);
-        let accelerating = dt.min(COAST_S);
-        let mut x = Self::transition(accelerating).0 * self.x;
-        let coast = dt - accelerating;
-        if coast > 0.0 {
-            x[0] += x[1] * coast;
-            x[3] += x[4] * coast;
-            x[2] = 0.0;
-            x[5] = 0.0;
-        }
-        x
+        Self::transition(dt).0 * self.x
     }
 
     /// The Kalman update with residual `y`, measurement matrix `h` (2×6)
@@ -214,14 +220,116 @@ impl Ekf {
                     h[(i, 0)] = j[(i, 0)];
                     h[(i, 3)] = j[(i, 1)];
                 }
-                let f = s.camera.focal_px;
-                let var = s.pixel_noise_px.powi(2)
-                    + (f * s.attitude_noise_rad).powi(2)
-                    + (f * s.position_noise_m / p_cam.z).powi(2);
+                let var = pixel_variance(s, p_cam.z);
                 let y = Vector2::new(d.pixel[0] - predicted[0], d.pixel[1] - predicted[1]);
                 self.correct(y, h, Matrix2::identity() * var)
             }
         }
+    }
+}
+
+/// A pixel's ground point and its variance on each axis (north, east),
+/// m²: where the ray through it meets the ground, and the pixel noise
+/// `var` (px²) mapped there through the inverse of ∂pixel/∂ground.
+fn converted(s: &GeoSettings, d: &Detection, var: f64) -> Option<([f64; 2], [f64; 2])> {
+    let [n, e] = d.pose.ground_point(&s.camera, d.pixel)?;
+    let p_cam = d.pose.to_camera(&Vector3::new(n, e, 0.0));
+    let camera_from_ned: Matrix3<f64> = d.pose.ned_from_camera.inverse().into_inner();
+    let j = s.camera.jacobian(&p_cam) * camera_from_ned;
+    let h = Matrix2::new(j[(0, 0)], j[(0, 1)], j[(1, 0)], j[(1, 1)]);
+    let cov = (h.transpose() * h).try_inverse()? * var;
+    Some(([n, e], [cov[(0, 0)], cov[(1, 1)]]))
+}
+
+/// The pixel noise of a detection at depth `depth_m`, px²: the detector's,
+/// the attitude noise's and the position noise's at first order.
+fn pixel_variance(s: &GeoSettings, depth_m: f64) -> f64 {
+    let f = s.camera.focal_px;
+    s.pixel_noise_px.powi(2)
+        + (f * s.attitude_noise_rad).powi(2)
+        + (f * s.position_noise_m / depth_m).powi(2)
+}
+
+/// The track the window filters: one model or the IMM.
+#[derive(Debug, Clone, PartialEq)]
+enum Track {
+    Ekf(Box<Ekf>),
+    Imm(Box<Imm>),
+}
+
+impl Track {
+    fn start(s: &GeoSettings, m: &Measurement) -> Option<Self> {
+        match s.model {
+            GeoModel::ConstantAcceleration => Ekf::start(s, m).map(|f| Track::Ekf(Box::new(f))),
+            GeoModel::Imm(settings) => {
+                let (t, [n, e], [rn, re]) = Self::position(s, m)?;
+                Some(Track::Imm(Box::new(Imm::new(
+                    settings,
+                    rn.max(re),
+                    t,
+                    n,
+                    e,
+                ))))
+            }
+        }
+    }
+
+    /// A measurement as a ground position: time, north and east, and
+    /// their variances.
+    fn position(s: &GeoSettings, m: &Measurement) -> Option<(f64, [f64; 2], [f64; 2])> {
+        match m {
+            Measurement::Fix { t_s, n_m, e_m } => {
+                Some((*t_s, [*n_m, *e_m], [s.fix_variance_m2; 2]))
+            }
+            Measurement::Pixel(d) => {
+                let [n, e] = d.pose.ground_point(&s.camera, d.pixel)?;
+                let depth = d.pose.to_camera(&Vector3::new(n, e, 0.0)).z;
+                let (z, r) = converted(s, d, pixel_variance(s, depth))?;
+                Some((d.t_s, z, r))
+            }
+        }
+    }
+
+    fn t_s(&self) -> f64 {
+        match self {
+            Track::Ekf(f) => f.t_s,
+            Track::Imm(imm) => imm.last_fix_s(),
+        }
+    }
+
+    fn update(&mut self, s: &GeoSettings, m: &Measurement) -> bool {
+        match self {
+            Track::Ekf(f) => f.update(s, m),
+            Track::Imm(imm) => match Self::position(s, m) {
+                Some((t, z, r)) => {
+                    imm.update_with(t, z, r);
+                    true
+                }
+                None => false,
+            },
+        }
+    }
+
+    /// (n, vn, an, e, ve, ae) at `t_s`: the acceleration extrapolated for
+    /// at most [`COAST_S`], the velocity held after that.
+    fn predicted(&self, t_s: f64) -> State {
+        let last = self.t_s();
+        let upto = t_s.min(last + COAST_S).max(last);
+        let mut x = match self {
+            Track::Ekf(f) => f.predicted(upto),
+            Track::Imm(imm) => {
+                let (n, e) = imm.predicted(upto);
+                State::from_column_slice(&[n[0], n[1], n[2], e[0], e[1], e[2]])
+            }
+        };
+        let coast = t_s - upto;
+        if coast > 0.0 {
+            x[0] += x[1] * coast;
+            x[3] += x[4] * coast;
+            x[2] = 0.0;
+            x[5] = 0.0;
+        }
+        x
     }
 }
 
@@ -230,11 +338,11 @@ impl Ekf {
 pub struct Geolocation {
     settings: GeoSettings,
     /// Every measurement before the window applied.
-    committed: Option<Ekf>,
+    committed: Option<Track>,
     /// The window, in time order, all newer than `committed`.
     window: Vec<Measurement>,
     /// `committed` with the window applied.
-    head: Option<Ekf>,
+    head: Option<Track>,
     /// The newest measurement's time, s.
     newest_s: f64,
     counts: GeoCounts,
@@ -292,7 +400,7 @@ impl Geolocation {
         let newest = at == self.window.len();
         self.window.insert(at, m);
         if newest {
-            let mut head = self.head;
+            let mut head = self.head.take();
             self.apply(&mut head, &m);
             self.head = head;
         } else {
@@ -308,7 +416,7 @@ impl Geolocation {
         if old == 0 {
             return;
         }
-        let mut committed = self.committed;
+        let mut committed = self.committed.take();
         for m in self.window.drain(..old).collect::<Vec<_>>() {
             Self::apply_with(&self.settings, &mut self.counts, &mut committed, &m, false);
         }
@@ -316,14 +424,14 @@ impl Geolocation {
     }
 
     fn refilter(&mut self) {
-        let mut head = self.committed;
+        let mut head = self.committed.clone();
         for m in self.window.clone() {
             Self::apply_with(&self.settings, &mut self.counts, &mut head, &m, false);
         }
         self.head = head;
     }
 
-    fn apply(&mut self, ekf: &mut Option<Ekf>, m: &Measurement) {
+    fn apply(&mut self, ekf: &mut Option<Track>, m: &Measurement) {
         Self::apply_with(&self.settings, &mut self.counts, ekf, m, true);
     }
 
@@ -332,20 +440,20 @@ impl Geolocation {
     fn apply_with(
         s: &GeoSettings,
         counts: &mut GeoCounts,
-        ekf: &mut Option<Ekf>,
+        ekf: &mut Option<Track>,
         m: &Measurement,
         count: bool,
     ) {
         let used = match ekf {
-            Some(f) if m.t_s() - f.t_s > RESTART_AFTER_S => {
+            Some(f) if m.t_s() - f.t_s() > RESTART_AFTER_S => {
                 if count {
                     counts.restarts += 1;
                 }
-                *ekf = Ekf::start(s, m);
+                *ekf = Track::start(s, m);
                 ekf.is_some()
             }
             None => {
-                *ekf = Ekf::start(s, m);
+                *ekf = Track::start(s, m);
                 ekf.is_some()
             }
             Some(f) => f.update(s, m),
@@ -368,7 +476,9 @@ impl Geolocation {
     /// The 1σ position uncertainty of the estimate (the root of the
     /// covariance's largest horizontal eigenvalue), m.
     pub fn position_sd_m(&self) -> Option<f64> {
-        let f = self.head.as_ref()?;
+        let Some(Track::Ekf(f)) = self.head.as_ref() else {
+            return None;
+        };
         let c = Matrix2::new(f.p[(0, 0)], f.p[(0, 3)], f.p[(3, 0)], f.p[(3, 3)]);
         Some(c.symmetric_eigenvalues().max().max(0.0).sqrt())
     }
@@ -389,6 +499,7 @@ mod tests {
             position_noise_m: 0.0,
             fix_variance_m2: 4.0,
             window_s: 5.0,
+            model: GeoModel::ConstantAcceleration,
         }
     }
 
@@ -452,6 +563,49 @@ mod tests {
     fn noiseless_pixels_locate_a_still_target_exactly() {
         let target = Vector3::new(30.0, -20.0, 0.0);
         let mut f = Geolocation::new(settings());
+        fly(&mut f, &target, false, 0.0);
+        let e = f.estimate(119.9).unwrap();
+        assert!((e.n_m - target.x).hypot(e.e_m - target.y) < 0.05, "{e:?}");
+        assert!(e.vn_mps.hypot(e.ve_mps) < 0.01);
+        assert_eq!(f.counts().rejected, 0);
+    }
+
+    /// Straight down from height h, a pixel's ground point moves h/f
+    /// metres per pixel on each axis: its variance is var·(h/f)².
+    #[test]
+    fn a_nadir_pixel_converts_to_the_ground_with_variance_var_h_over_f_squared() {
+        let s = settings();
+        let h = 250.0;
+        let pose = CameraPose::new(
+            Vector3::new(10.0, -5.0, -h),
+            &Attitude::default(),
+            &GimbalAngles {
+                pan_rad: 0.0,
+                tilt_rad: std::f64::consts::FRAC_PI_2,
+            },
+        );
+        let d = Detection {
+            t_s: 0.0,
+            pixel: s.camera.centre(),
+            pose,
+        };
+        let (z, r) = converted(&s, &d, 4.0).unwrap();
+        assert!((z[0] - 10.0).abs() < 1e-9 && (z[1] + 5.0).abs() < 1e-9);
+        let want = 4.0 * (h / s.camera.focal_px).powi(2);
+        assert!((r[0] - want).abs() < 1e-9 * want && (r[1] - want).abs() < 1e-9 * want);
+    }
+
+    #[test]
+    fn the_imm_on_ground_points_locates_a_still_target_exactly_from_noiseless_pixels() {
+        let target = Vector3::new(30.0, -20.0, 0.0);
+        let mut s = settings();
+        s.model = GeoModel::Imm(ImmSettings {
+            straight_psd: 0.05,
+            manoeuvre_psd: 0.5,
+            straight_s: 15.0,
+            manoeuvre_s: 10.0,
+        });
+        let mut f = Geolocation::new(s);
         fly(&mut f, &target, false, 0.0);
         let e = f.estimate(119.9).unwrap();
         assert!((e.n_m - target.x).hypot(e.e_m - target.y) < 0.05, "{e:?}");

@@ -382,10 +382,11 @@ pub struct Estimator {
     #[serde(default)]
     pub kind: EstimatorKind,
     /// `gps` (default), `camera` or `fused`: what the law's estimate is
-    /// made of. `camera` and `fused` fly on the geolocation filter
-    /// (constant acceleration under `jerk_psd`, so they take
-    /// `kind = "kalman"`); with `gps` and a `[camera]`, the geolocation
-    /// filter still runs on the camera alone, for its figures.
+    /// made of. `camera` and `fused` fly on the geolocation filter, whose
+    /// model `kind` names (`imm`: the IMM on each pixel's ground point;
+    /// `kalman`: one constant-acceleration EKF on the pixels; `truth` is
+    /// refused); with `gps` and a `[camera]`, the geolocation filter
+    /// still runs, on the camera alone, for its figures.
     #[serde(default)]
     pub source: EstimateSource,
     /// `kalman`: white-jerk power spectral density, m²/s⁵, in (0, 100];

@@ -135,10 +135,10 @@ fn camera(s: &Scenario, v: &mut Issues) {
             "locates the target from the camera's pixels: add a [camera] section, or set source = \"gps\"",
         );
     }
-    if e.kind != super::EstimatorKind::Kalman {
+    if e.kind == super::EstimatorKind::Truth {
         v.push(
             "target.estimator.kind",
-            "the geolocation filter behind source = \"camera\" or \"fused\" is constant-acceleration under jerk_psd: set kind = \"kalman\" (imm and truth apply to source = \"gps\")",
+            "= \"truth\" knows the target without measuring it: with source = \"camera\" or \"fused\" the geolocation filter needs a model, kind = \"imm\" or \"kalman\"",
         );
     }
 }

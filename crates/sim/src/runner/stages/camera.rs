@@ -286,7 +286,8 @@ impl Observer for CameraObserver {
 pub fn geolocation_for(
     s: &crate::scenario::Scenario,
 ) -> Option<crate::camera::geolocation::Geolocation> {
-    use crate::camera::geolocation::{GeoSettings, Geolocation};
+    use crate::camera::geolocation::{GeoModel, GeoSettings, Geolocation};
+    use crate::scenario::EstimatorKind;
     let c = s.camera.as_ref()?;
     let l = &s.link;
     let frame_wait = 1.0 / l.rate_hz + l.latency_s + 4.0 * l.jitter_s;
@@ -298,5 +299,9 @@ pub fn geolocation_for(
         position_noise_m: c.navigation.position_noise_m,
         fix_variance_m2: s.target.gps.noise_m.max(0.5).powi(2),
         window_s: s.target.gps.delay_s.max(frame_wait) + 1.0,
+        model: match s.target.estimator.kind {
+            EstimatorKind::Imm => GeoModel::Imm(crate::sensing::imm_settings(&s.target.estimator)),
+            EstimatorKind::Kalman | EstimatorKind::Truth => GeoModel::ConstantAcceleration,
+        },
     }))
 }
