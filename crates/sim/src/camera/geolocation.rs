@@ -559,15 +559,31 @@ mod tests {
         }
     }
 
+    /// Either model: the EKF on the pixels, the IMM on their ground
+    /// points.
     #[test]
     fn noiseless_pixels_locate_a_still_target_exactly() {
         let target = Vector3::new(30.0, -20.0, 0.0);
-        let mut f = Geolocation::new(settings());
-        fly(&mut f, &target, false, 0.0);
-        let e = f.estimate(119.9).unwrap();
-        assert!((e.n_m - target.x).hypot(e.e_m - target.y) < 0.05, "{e:?}");
-        assert!(e.vn_mps.hypot(e.ve_mps) < 0.01);
-        assert_eq!(f.counts().rejected, 0);
+        let imm = GeoModel::Imm(ImmSettings {
+            straight_psd: 0.05,
+            manoeuvre_psd: 0.5,
+            straight_s: 15.0,
+            manoeuvre_s: 10.0,
+        });
+        for model in [GeoModel::ConstantAcceleration, imm] {
+            let mut f = Geolocation::new(GeoSettings {
+                model,
+                ..settings()
+            });
+            fly(&mut f, &target, false, 0.0);
+            let e = f.estimate(119.9).unwrap();
+            assert!(
+                (e.n_m - target.x).hypot(e.e_m - target.y) < 0.05,
+                "{model:?}: {e:?}"
+            );
+            assert!(e.vn_mps.hypot(e.ve_mps) < 0.01, "{model:?}");
+            assert_eq!(f.counts().rejected, 0);
+        }
     }
 
     /// Straight down from height h, a pixel's ground point moves h/f
@@ -593,24 +609,6 @@ mod tests {
         assert!((z[0] - 10.0).abs() < 1e-9 && (z[1] + 5.0).abs() < 1e-9);
         let want = 4.0 * (h / s.camera.focal_px).powi(2);
         assert!((r[0] - want).abs() < 1e-9 * want && (r[1] - want).abs() < 1e-9 * want);
-    }
-
-    #[test]
-    fn the_imm_on_ground_points_locates_a_still_target_exactly_from_noiseless_pixels() {
-        let target = Vector3::new(30.0, -20.0, 0.0);
-        let mut s = settings();
-        s.model = GeoModel::Imm(ImmSettings {
-            straight_psd: 0.05,
-            manoeuvre_psd: 0.5,
-            straight_s: 15.0,
-            manoeuvre_s: 10.0,
-        });
-        let mut f = Geolocation::new(s);
-        fly(&mut f, &target, false, 0.0);
-        let e = f.estimate(119.9).unwrap();
-        assert!((e.n_m - target.x).hypot(e.e_m - target.y) < 0.05, "{e:?}");
-        assert!(e.vn_mps.hypot(e.ve_mps) < 0.01);
-        assert_eq!(f.counts().rejected, 0);
     }
 
     #[test]
