@@ -141,79 +141,89 @@ impl Camera {
             Closed(1.0),
             "",
         );
-        let g = &self.gimbal;
-        v.within("gimbal", |v| {
+        v.within("gimbal", |v| self.gimbal.check(v));
+        v.within("navigation", |v| self.navigation.check(v));
+    }
+}
+
+impl Gimbal {
+    /// Range checks, with paths relative to `camera.gimbal`.
+    fn check(&self, v: &mut Issues) {
+        use End::{Closed, Open};
+        v.range(
+            "pan_travel_deg",
+            self.pan_travel_deg,
+            Open(0.0),
+            Closed(180.0),
+            "deg",
+        );
+        v.range(
+            "tilt_min_deg",
+            self.tilt_min_deg,
+            Closed(-90.0),
+            Closed(90.0),
+            "deg",
+        );
+        v.range(
+            "tilt_max_deg",
+            self.tilt_max_deg,
+            Closed(self.tilt_min_deg.clamp(-90.0, 90.0)),
+            Closed(90.0),
+            "deg (at least tilt_min_deg)",
+        );
+        v.range(
+            "rate_deg_s",
+            self.rate_deg_s,
+            Open(0.0),
+            Closed(1000.0),
+            "deg/s",
+        );
+        v.range(
+            "time_constant_s",
+            self.time_constant_s,
+            Closed(0.0),
+            Closed(5.0),
+            "s",
+        );
+    }
+}
+
+impl Navigation {
+    /// Range checks, with paths relative to `camera.navigation`.
+    fn check(&self, v: &mut Issues) {
+        use End::Closed;
+        v.range(
+            "attitude_noise_deg",
+            self.attitude_noise_deg,
+            Closed(0.0),
+            Closed(10.0),
+            "deg",
+        );
+        for (k, b) in self.attitude_bias_deg.iter().enumerate() {
             v.range(
-                "pan_travel_deg",
-                g.pan_travel_deg,
-                Open(0.0),
-                Closed(180.0),
-                "deg",
-            );
-            v.range(
-                "tilt_min_deg",
-                g.tilt_min_deg,
-                Closed(-90.0),
-                Closed(90.0),
-                "deg",
-            );
-            v.range(
-                "tilt_max_deg",
-                g.tilt_max_deg,
-                Closed(g.tilt_min_deg.clamp(-90.0, 90.0)),
-                Closed(90.0),
-                "deg (at least tilt_min_deg)",
-            );
-            v.range(
-                "rate_deg_s",
-                g.rate_deg_s,
-                Open(0.0),
-                Closed(1000.0),
-                "deg/s",
-            );
-            v.range(
-                "time_constant_s",
-                g.time_constant_s,
-                Closed(0.0),
-                Closed(5.0),
-                "s",
-            );
-        });
-        let n = &self.navigation;
-        v.within("navigation", |v| {
-            v.range(
-                "attitude_noise_deg",
-                n.attitude_noise_deg,
-                Closed(0.0),
+                format!("attitude_bias_deg[{k}]"),
+                *b,
+                Closed(-10.0),
                 Closed(10.0),
                 "deg",
             );
-            for (k, b) in n.attitude_bias_deg.iter().enumerate() {
-                v.range(
-                    format!("attitude_bias_deg[{k}]"),
-                    *b,
-                    Closed(-10.0),
-                    Closed(10.0),
-                    "deg",
-                );
-            }
+        }
+        v.range(
+            "position_noise_m",
+            self.position_noise_m,
+            Closed(0.0),
+            Closed(50.0),
+            "m",
+        );
+        for (k, b) in self.position_bias_m.iter().enumerate() {
             v.range(
-                "position_noise_m",
-                n.position_noise_m,
-                Closed(0.0),
-                Closed(50.0),
+                format!("position_bias_m[{k}]"),
+                *b,
+                Closed(-100.0),
+                Closed(100.0),
                 "m",
             );
-            for (k, b) in n.position_bias_m.iter().enumerate() {
-                v.range(
-                    format!("position_bias_m[{k}]"),
-                    *b,
-                    Closed(-100.0),
-                    Closed(100.0),
-                    "m",
-                );
-            }
-        });
+        }
     }
 }
 

@@ -119,7 +119,6 @@ impl Issues {
 
 use End::{Closed, None as Unbounded, Open};
 
-/// Every problem found in `s`, as (field path, message).
 /// `[camera]` and what needs it.
 fn camera(s: &Scenario, v: &mut Issues) {
     if let Some(c) = &s.camera {
@@ -143,6 +142,7 @@ fn camera(s: &Scenario, v: &mut Issues) {
     }
 }
 
+/// Every problem found in `s`, as (field path, message).
 pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
     let mut v = Issues::default();
     v.range("duration_s", s.duration_s, Open(0.0), Closed(86_400.0), "s");
@@ -176,6 +176,20 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         "m",
     );
 
+    aircraft(s, &mut v);
+    wind(s, &mut v);
+    target(s, &mut v);
+    target_sensing(s, &mut v);
+    link(s, &mut v);
+    link_loss(s, &mut v);
+    guidance(s, &mut v);
+    camera(s, &mut v);
+    metrics(s, &mut v);
+    v.into_inner()
+}
+
+/// The aircraft: its model, airspeed, altitude, start and response constants.
+fn aircraft(s: &Scenario, v: &mut Issues) {
     let a = &s.aircraft;
     if !crate::adaptor::is_model_path(&a.model)
         && (a.model.is_empty()
@@ -237,7 +251,10 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         Closed(60.0),
         "s",
     );
+}
 
+/// The air mass: steady wind, turbulence and gusts.
+fn wind(s: &Scenario, v: &mut Issues) {
     v.range(
         "wind.speed_mps",
         s.wind.speed_mps,
@@ -292,7 +309,10 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
             "m/s",
         );
     }
+}
 
+/// The target: its start, motion, GPS and estimator.
+fn target(s: &Scenario, v: &mut Issues) {
     let t = &s.target;
     v.range("target.north_m", t.north_m, Closed(-1e6), Closed(1e6), "m");
     v.range("target.east_m", t.east_m, Closed(-1e6), Closed(1e6), "m");
@@ -386,6 +406,11 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
             format!("file not found: {}", p.display()),
         );
     }
+}
+
+/// The target's GPS and the estimator.
+fn target_sensing(s: &Scenario, v: &mut Issues) {
+    let t = &s.target;
     v.range(
         "target.gps.rate_hz",
         t.gps.rate_hz,
@@ -442,7 +467,10 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         Closed(600.0),
         "s",
     );
+}
 
+/// The link, its loss and outages, and the lost-comm loiter.
+fn link(s: &Scenario, v: &mut Issues) {
     let l = &s.link;
     v.range("link.rate_hz", l.rate_hz, Open(0.0), Closed(50.0), "Hz");
     v.range(
@@ -506,6 +534,11 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
             "s",
         );
     }
+}
+
+/// The link's loss model.
+fn link_loss(s: &Scenario, v: &mut Issues) {
+    let l = &s.link;
     let loss = &l.loss;
     let ge_fields = [
         ("p_good_to_bad", loss.p_good_to_bad),
@@ -567,7 +600,10 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         Closed(3600.0),
         "s",
     );
+}
 
+/// The law and its options.
+fn guidance(s: &Scenario, v: &mut Issues) {
     let g = &s.guidance;
     v.range(
         "guidance.radius_m",
@@ -590,9 +626,10 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
             "applies to placement = \"ground\" only: onboard the law already flies the aircraft's state as it is (set it false, or placement = \"ground\")",
         );
     }
+}
 
-    camera(s, &mut v);
-
+/// How the summary judges convergence.
+fn metrics(s: &Scenario, v: &mut Issues) {
     let m = &s.metrics;
     v.range(
         "metrics.converge_y1_m",
@@ -623,5 +660,4 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
         Closed(1000.0),
         "Hz (and dividing the plant's step rate)",
     );
-    v.into_inner()
 }
