@@ -811,81 +811,7 @@ where
             uav,
             target,
             circles,
-        } => {
-            let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(
-                uav.iter()
-                    .chain(target.iter())
-                    .chain(circles.iter().flatten())
-                    .copied(),
-            );
-            // Equal scales: widen the narrower range to the plot's aspect.
-            let (w, h) = root.dim_in_pixel();
-            let aspect = f64::from(w.saturating_sub(80)) / f64::from(h.saturating_sub(90)).max(1.0);
-            let (dx, dy) = (x1 - x0, y1 - y0);
-            if dx / dy < aspect {
-                let grow = (dy * aspect - dx) / 2.0;
-                x0 -= grow;
-                x1 += grow;
-            } else {
-                let grow = (dx / aspect - dy) / 2.0;
-                y0 -= grow;
-                y1 += grow;
-            }
-            let mut chart = ChartBuilder::on(root)
-                .caption(title, ("sans-serif", 22))
-                .margin(10)
-                .x_label_area_size(36)
-                .y_label_area_size(70)
-                .build_cartesian_2d(x0..x1, y0..y1)
-                .map_err(e)?;
-            chart
-                .configure_mesh()
-                .x_desc("east (m)")
-                .y_desc("north (m)")
-                .label_style(("sans-serif", 13))
-                .draw()
-                .map_err(e)?;
-            for (k, c) in circles.iter().enumerate() {
-                let s = chart
-                    .draw_series(LineSeries::new(c.iter().copied(), GREY.stroke_width(1)))
-                    .map_err(e)?;
-                if k == 0 {
-                    s.label("circle about the target")
-                        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREY));
-                }
-            }
-            chart
-                .draw_series(LineSeries::new(
-                    target.iter().copied(),
-                    RED_.stroke_width(3),
-                ))
-                .map_err(e)?
-                .label("target")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED_.stroke_width(3)));
-            chart
-                .draw_series(LineSeries::new(uav.iter().copied(), BLUE_.stroke_width(1)))
-                .map_err(e)?
-                .label("UAV")
-                .legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], BLUE_.stroke_width(2))
-                });
-            if let (Some(u), Some(t)) = (uav.first(), target.first()) {
-                chart
-                    .draw_series([
-                        Circle::new(*u, 5, BLUE_.filled()),
-                        Circle::new(*t, 5, RED_.filled()),
-                    ])
-                    .map_err(e)?
-                    .label("start")
-                    .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
-            }
-            legend(
-                &mut chart,
-                uav.iter().chain(target.iter()).copied(),
-                ((x0, x1), (y0, y1)),
-                14,
-            )?;
-        }
+        } => draw_tracks(root, title, (uav, target), circles)?,
         Figure::Fronts { title, panels } => {
             let root = root.titled(title, ("sans-serif", 22)).map_err(e)?;
             let areas = root.split_evenly((1, panels.len().max(1)));
@@ -896,6 +822,94 @@ where
         Figure::Camera(c) => draw_camera(root, c)?,
     }
     root.present().map_err(e)
+}
+
+/// A point of a chart, (x, y).
+type Point = (f64, f64);
+
+/// Fig. 7: the tracks, east to the right and north up, at equal scales.
+fn draw_tracks<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    (uav, target): (&[Point], &[Point]),
+    circles: &[Vec<Point>],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
+    let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(
+        uav.iter()
+            .chain(target.iter())
+            .chain(circles.iter().flatten())
+            .copied(),
+    );
+    // Equal scales: widen the narrower range to the plot's aspect.
+    let (w, h) = root.dim_in_pixel();
+    let aspect = f64::from(w.saturating_sub(80)) / f64::from(h.saturating_sub(90)).max(1.0);
+    let (dx, dy) = (x1 - x0, y1 - y0);
+    if dx / dy < aspect {
+        let grow = (dy * aspect - dx) / 2.0;
+        x0 -= grow;
+        x1 += grow;
+    } else {
+        let grow = (dx / aspect - dy) / 2.0;
+        y0 -= grow;
+        y1 += grow;
+    }
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 22))
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("east (m)")
+        .y_desc("north (m)")
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(e)?;
+    for (k, c) in circles.iter().enumerate() {
+        let s = chart
+            .draw_series(LineSeries::new(c.iter().copied(), GREY.stroke_width(1)))
+            .map_err(e)?;
+        if k == 0 {
+            s.label("circle about the target")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREY));
+        }
+    }
+    chart
+        .draw_series(LineSeries::new(
+            target.iter().copied(),
+            RED_.stroke_width(3),
+        ))
+        .map_err(e)?
+        .label("target")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED_.stroke_width(3)));
+    chart
+        .draw_series(LineSeries::new(uav.iter().copied(), BLUE_.stroke_width(1)))
+        .map_err(e)?
+        .label("UAV")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE_.stroke_width(2)));
+    if let (Some(u), Some(t)) = (uav.first(), target.first()) {
+        chart
+            .draw_series([
+                Circle::new(*u, 5, BLUE_.filled()),
+                Circle::new(*t, 5, RED_.filled()),
+            ])
+            .map_err(e)?
+            .label("start")
+            .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
+    }
+    legend(
+        &mut chart,
+        uav.iter().chain(target.iter()).copied(),
+        ((x0, x1), (y0, y1)),
+        14,
+    )?;
+    Ok(())
 }
 
 /// One trade-off panel: the evaluations as dots (hollow where a
