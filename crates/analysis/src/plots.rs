@@ -353,13 +353,9 @@ impl RunData {
     }
 }
 
-fn figures(
-    data: &RunData,
-    frame: &Frame,
-    name: &str,
-    legs: &[LegSpan],
-) -> Vec<(&'static str, Figure)> {
-    let mut out = Vec::new();
+/// Fig. 7: the tracks of the UAV and the target, and the circle about the
+/// target at six instants.
+fn tracks_figure(data: &RunData, frame: &Frame, name: &str) -> Figure {
     // Fig. 7: tracks, east to the right, north up.
     let target = &data.target;
     let circles = (0..6)
@@ -373,40 +369,46 @@ fn figures(
                 .collect()
         })
         .collect();
-    out.push((
-        "fig07_tracks",
-        Figure::Tracks {
-            title: format!(
-                "{name}: tracks (cf. seed Fig. 7), circle R = {} m at six instants",
-                frame.radius_m
-            ),
-            uav: data.uav.clone(),
-            target: target.clone(),
-            circles,
-        },
-    ));
-    let aileron = data.line("aileron", "aileron (deg)", BLUE_);
-    if aileron.is_some() {
-        out.push((
-            "fig08_surfaces",
-            Figure::Time {
-                x_label: "t (s)".into(),
-                legs: legs.to_vec(),
-                title: format!("{name}: control surfaces (cf. seed Fig. 8)"),
-                panels: vec![
-                    Panel::of("aileron (deg)", [aileron]),
-                    Panel::of(
-                        "elevator (deg)",
-                        [data.line("elevator", "elevator (deg)", ORANGE)],
-                    ),
-                    Panel::of(
-                        "rudder (deg)",
-                        [data.line("rudder", "rudder (deg)", GREEN_)],
-                    ),
-                ],
-            },
-        ));
+    Figure::Tracks {
+        title: format!(
+            "{name}: tracks (cf. seed Fig. 7), circle R = {} m at six instants",
+            frame.radius_m
+        ),
+        uav: data.uav.clone(),
+        target: target.clone(),
+        circles,
     }
+}
+
+/// Fig. 8: the control surfaces, if the plant has them.
+fn surfaces_figure(data: &RunData, name: &str, legs: &[LegSpan]) -> Option<Figure> {
+    let aileron = data.line("aileron", "aileron (deg)", BLUE_)?;
+    Some(Figure::Time {
+        x_label: "t (s)".into(),
+        legs: legs.to_vec(),
+        title: format!("{name}: control surfaces (cf. seed Fig. 8)"),
+        panels: vec![
+            Panel::of("aileron (deg)", [Some(aileron)]),
+            Panel::of(
+                "elevator (deg)",
+                [data.line("elevator", "elevator (deg)", ORANGE)],
+            ),
+            Panel::of(
+                "rudder (deg)",
+                [data.line("rudder", "rudder (deg)", GREEN_)],
+            ),
+        ],
+    })
+}
+
+fn figures(
+    data: &RunData,
+    frame: &Frame,
+    name: &str,
+    legs: &[LegSpan],
+) -> Vec<(&'static str, Figure)> {
+    let mut out = vec![("fig07_tracks", tracks_figure(data, frame, name))];
+    out.extend(surfaces_figure(data, name, legs).map(|f| ("fig08_surfaces", f)));
     out.push((
         "fig09_target_wind",
         Figure::Time {

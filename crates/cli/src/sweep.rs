@@ -494,7 +494,9 @@ fn merged_metrics(rows: &[MergedRun]) -> Vec<(&'static str, &'static str)> {
         .collect()
 }
 
-fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
+/// Every run under the shards' `runs/` folders, in name order within
+/// each; an error if there is none.
+fn read_runs(dirs: &[PathBuf]) -> Result<Vec<MergedRun>> {
     let mut rows: Vec<MergedRun> = Vec::new();
     for d in dirs {
         let runs = d.join("runs");
@@ -530,6 +532,11 @@ fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
                 .join(", ")
         );
     }
+    Ok(rows)
+}
+
+fn merge_dirs(dirs: &[PathBuf]) -> Result<()> {
+    let rows = read_runs(dirs)?;
     let pnames: Vec<String> = rows[0].1.keys().cloned().collect();
     let metrics = merged_metrics(&rows);
     let metric_paths: Vec<FieldPath> = metrics
