@@ -88,11 +88,20 @@ impl CameraPose {
     /// A camera at `position_ned` on an airframe of `attitude` with its
     /// gimbal at `gimbal`.
     pub fn new(position_ned: Vector3<f64>, attitude: &Attitude, gimbal: &GimbalAngles) -> Self {
+        Self::on_airframe(position_ned, attitude.ned_from_body(), gimbal)
+    }
+
+    /// A camera at `position_ned` on an airframe turned by `ned_from_body`
+    /// (an attitude as a rotation: the navigation's, errors included) with
+    /// its gimbal at `gimbal`.
+    pub fn on_airframe(
+        position_ned: Vector3<f64>,
+        ned_from_body: Rotation3<f64>,
+        gimbal: &GimbalAngles,
+    ) -> Self {
         Self {
             position_ned,
-            ned_from_camera: attitude.ned_from_body()
-                * gimbal.body_from_gimbal()
-                * gimbal_from_camera(),
+            ned_from_camera: ned_from_body * gimbal.body_from_gimbal() * gimbal_from_camera(),
         }
     }
 

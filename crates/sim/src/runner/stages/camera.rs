@@ -21,8 +21,6 @@ use crate::scenario::Camera as CameraSpec;
 /// What the last frame showed (the camera stage's).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrameView {
-    /// The frame's time, s.
-    pub t_s: f64,
     /// What the camera showed of the target.
     pub view: View,
     /// The gimbal's angles.
@@ -187,12 +185,7 @@ impl Stage for CameraStage {
             && detected
             && let Some([u, v]) = view.pixel
         {
-            let believed = CameraPose {
-                position_ned: believed_pos,
-                ned_from_camera: believed_rot
-                    * g.body_from_gimbal()
-                    * geometry::gimbal_from_camera(),
-            };
+            let believed = CameraPose::on_airframe(believed_pos, believed_rot, &g);
             bus.camera.outbox.push(Detection {
                 t_s: bus.t_s,
                 pixel: [
@@ -204,7 +197,6 @@ impl Stage for CameraStage {
             bus.camera.detections += 1;
         }
         bus.camera.frame = Some(FrameView {
-            t_s: bus.t_s,
             view,
             gimbal: g,
             at_limit,
