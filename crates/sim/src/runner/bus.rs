@@ -119,7 +119,7 @@ pub struct OnboardStatus {
     /// Entries into `lost-comm`.
     pub lost_comm_entries: u64,
     /// The latest target estimate from the ground and its time stamp, s
-    /// (what the camera is pointed with).
+    /// (what a law onboard flies on and the camera is pointed with).
     pub target_cue: Option<(f64, gtt_guidance::TargetKinematics)>,
 }
 

@@ -50,8 +50,6 @@ pub struct Onboard {
     fallback_horizon_s: Option<f64>,
     /// Turn-direction commitment of the law's commands here.
     commitment: Option<TurnCommitment>,
-    /// The latest target estimate from the ground and its time, s.
-    target: Option<(f64, TargetKinematics)>,
 }
 
 impl Onboard {
@@ -88,7 +86,6 @@ impl Onboard {
             law_onboard: false,
             fallback_horizon_s: None,
             commitment: None,
-            target: None,
         };
         // The estimator starts from its first measurement, so that the
         // first telemetry already carries it.
@@ -149,11 +146,6 @@ impl Onboard {
                 if let Some(k) = pkt.target {
                     bus.onboard.target_cue = Some((pkt.sent_s, k));
                 }
-                if self.law.is_some()
-                    && let Some(k) = pkt.target
-                {
-                    self.target = Some((pkt.sent_s, k));
-                }
                 if !self.law_onboard {
                     self.applied.bank_rad = pkt.cmd.bank_cmd_rad;
                     bus.onboard.applied_saturated = pkt.cmd.bank_saturated;
@@ -187,7 +179,7 @@ impl Onboard {
     /// dead-reckoned to now (none if the target is older than `horizon_s`
     /// or there is none): its command, counted with the ground's.
     fn law_command(&mut self, t: f64, horizon_s: f64, bus: &mut Bus) -> Option<TurnCommand> {
-        let (Some(law), Some((t0, k))) = (&self.law, self.target) else {
+        let (Some(law), Some((t0, k))) = (&self.law, bus.onboard.target_cue) else {
             return None;
         };
         if t - t0 > horizon_s {
