@@ -165,12 +165,17 @@ pub struct AxisPair {
     e: AxisFilter,
 }
 
+/// The variance a filter gives a GPS fix of the target, m²: the script's
+/// noise, with a floor of 0.5 m that keeps the filters honest with
+/// noise-free fixes (rounding, timing).
+pub(crate) fn fix_variance_m2(spec: &TargetSpec) -> f64 {
+    spec.gps.noise_m.max(0.5).powi(2)
+}
+
 impl TargetEstimator {
     /// From the script's `[target.estimator]` and GPS noise.
     pub fn new(spec: &TargetSpec) -> Self {
-        // A floor of 0.5 m keeps the filters honest with noise-free fixes
-        // (rounding, timing).
-        let r = spec.gps.noise_m.max(0.5).powi(2);
+        let r = fix_variance_m2(spec);
         let e = &spec.estimator;
         match e.kind {
             EstimatorKind::Truth => TargetEstimator::Truth,

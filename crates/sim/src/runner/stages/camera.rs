@@ -289,7 +289,7 @@ pub fn geolocation_for(
         pixel_noise_px: c.pixel_noise_px.max(0.1),
         attitude_noise_rad: c.navigation.attitude_noise_deg.to_radians(),
         position_noise_m: c.navigation.position_noise_m,
-        fix_variance_m2: s.target.gps.noise_m.max(0.5).powi(2),
+        fix_variance_m2: crate::sensing::fix_variance_m2(&s.target),
         window_s: s.target.gps.delay_s.max(frame_wait) + 1.0,
         model: match s.target.estimator.kind {
             EstimatorKind::Imm => GeoModel::Imm(crate::sensing::imm_settings(&s.target.estimator)),
