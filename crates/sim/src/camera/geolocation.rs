@@ -1,7 +1,9 @@
-//! The target located from pixels: an extended Kalman filter on the
-//! target's ground position, velocity and acceleration (north and east,
-//! each constant-acceleration under white jerk), updated by the camera's
-//! detections through the pinhole model and, when fused, by GPS fixes.
+//! The target located from pixels: a filter on the target's ground
+//! position, velocity and acceleration (north and east), updated by the
+//! camera's detections and, when fused, by GPS fixes. Its model is one of
+//! [`GeoModel`]: an extended Kalman filter under white jerk that takes each
+//! pixel through the pinhole model, or the straight-or-manoeuvring IMM
+//! that takes each pixel's ground point.
 //!
 //! A detection carries the pixel and the camera pose the aircraft's
 //! navigation believed at that frame (its GPS position and attitude, with
@@ -213,8 +215,7 @@ impl Ekf {
                 let Some(predicted) = s.camera.project(&p_cam) else {
                     return false;
                 };
-                let camera_from_ned: Matrix3<f64> = d.pose.ned_from_camera.inverse().into_inner();
-                let j = s.camera.jacobian(&p_cam) * camera_from_ned;
+                let j = pixel_by_ground(s, d, &p_cam);
                 let mut h = SMatrix::<f64, 2, 6>::zeros();
                 for i in 0..2 {
                     h[(i, 0)] = j[(i, 0)];
@@ -228,16 +229,23 @@ impl Ekf {
     }
 }
 
+/// ∂pixel/∂(north, east) of a ground point at `p_cam` in the camera of
+/// detection `d` (the pinhole's Jacobian through the camera's rotation).
+fn pixel_by_ground(s: &GeoSettings, d: &Detection, p_cam: &Vector3<f64>) -> Matrix2<f64> {
+    let camera_from_ned: Matrix3<f64> = d.pose.ned_from_camera.inverse().into_inner();
+    let j = s.camera.jacobian(p_cam) * camera_from_ned;
+    Matrix2::new(j[(0, 0)], j[(0, 1)], j[(1, 0)], j[(1, 1)])
+}
+
 /// A pixel's ground point and its variance on each axis (north, east),
-/// m²: where the ray through it meets the ground, and the pixel noise
-/// `var` (px²) mapped there through the inverse of ∂pixel/∂ground.
-fn converted(s: &GeoSettings, d: &Detection, var: f64) -> Option<([f64; 2], [f64; 2])> {
+/// m²: where the ray through it meets the ground, and the pixel's noise
+/// there ([`pixel_variance`] at its depth) mapped through the inverse of
+/// ∂pixel/∂ground.
+fn converted(s: &GeoSettings, d: &Detection) -> Option<([f64; 2], [f64; 2])> {
     let [n, e] = d.pose.ground_point(&s.camera, d.pixel)?;
     let p_cam = d.pose.to_camera(&Vector3::new(n, e, 0.0));
-    let camera_from_ned: Matrix3<f64> = d.pose.ned_from_camera.inverse().into_inner();
-    let j = s.camera.jacobian(&p_cam) * camera_from_ned;
-    let h = Matrix2::new(j[(0, 0)], j[(0, 1)], j[(1, 0)], j[(1, 1)]);
-    let cov = (h.transpose() * h).try_inverse()? * var;
+    let h = pixel_by_ground(s, d, &p_cam);
+    let cov = (h.transpose() * h).try_inverse()? * pixel_variance(s, p_cam.z);
     Some(([n, e], [cov[(0, 0)], cov[(1, 1)]]))
 }
 
@@ -282,9 +290,7 @@ impl Track {
                 Some((*t_s, [*n_m, *e_m], [s.fix_variance_m2; 2]))
             }
             Measurement::Pixel(d) => {
-                let [n, e] = d.pose.ground_point(&s.camera, d.pixel)?;
-                let depth = d.pose.to_camera(&Vector3::new(n, e, 0.0)).z;
-                let (z, r) = converted(s, d, pixel_variance(s, depth))?;
+                let (z, r) = converted(s, d)?;
                 Some((d.t_s, z, r))
             }
         }
@@ -416,17 +422,21 @@ impl Geolocation {
         if old == 0 {
             return;
         }
-        let mut committed = self.committed.take();
-        for m in self.window.drain(..old).collect::<Vec<_>>() {
-            Self::apply_with(&self.settings, &mut self.counts, &mut committed, &m, false);
+        for m in self.window.drain(..old) {
+            Self::apply_with(
+                &self.settings,
+                &mut self.counts,
+                &mut self.committed,
+                &m,
+                false,
+            );
         }
-        self.committed = committed;
     }
 
     fn refilter(&mut self) {
         let mut head = self.committed.clone();
-        for m in self.window.clone() {
-            Self::apply_with(&self.settings, &mut self.counts, &mut head, &m, false);
+        for m in &self.window {
+            Self::apply_with(&self.settings, &mut self.counts, &mut head, m, false);
         }
         self.head = head;
     }
@@ -605,9 +615,11 @@ mod tests {
             pixel: s.camera.centre(),
             pose,
         };
-        let (z, r) = converted(&s, &d, 4.0).unwrap();
+        let (z, r) = converted(&s, &d).unwrap();
         assert!((z[0] - 10.0).abs() < 1e-9 && (z[1] + 5.0).abs() < 1e-9);
-        let want = 4.0 * (h / s.camera.focal_px).powi(2);
+        // The image centre straight down is at depth h.
+        let var = pixel_variance(&s, h);
+        let want = var * (h / s.camera.focal_px).powi(2);
         assert!((r[0] - want).abs() < 1e-9 * want && (r[1] - want).abs() < 1e-9 * want);
     }
 
