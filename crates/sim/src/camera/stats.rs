@@ -198,10 +198,7 @@ impl CameraLog {
         geolocation: GeoCounts,
     ) -> CameraSummary {
         let after = |f: &&FrameSample| converged_s.is_some_and(|c| f.t_s >= c);
-        let mut legs: Vec<u16> = self.frames.iter().map(|f| f.leg).collect();
-        legs.dedup();
-        legs.sort_unstable();
-        legs.dedup();
+        let legs: std::collections::BTreeSet<u16> = self.frames.iter().map(|f| f.leg).collect();
         CameraSummary {
             frame_rate_hz: spec.frame_rate_hz,
             image_px: [spec.width_px, spec.height_px],
