@@ -11,6 +11,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::frame::{Frame, SurfaceLimits};
 use crate::link::ChannelStats;
 use crate::surfaces::{ChannelFigures, ChannelSet, LegSurfaces, SurfaceSummary};
 
@@ -84,42 +85,6 @@ pub struct LinkSummary {
     pub recovering_s: f64,
     /// Times the watchdog entered `lost-comm`.
     pub lost_comm_entries: u64,
-}
-
-/// A surface's limits, from the model's adaptor file.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct SurfaceLimits {
-    /// Travel limit, deg.
-    pub travel_deg: f64,
-    /// End of the linear range, deg.
-    pub linear_deg: f64,
-    /// The servo's slew-rate limit, deg/s, if the model states one.
-    #[serde(default)]
-    pub rate_deg_s: Option<f64>,
-}
-
-/// What the plots, the KML and `gtt compare` need to know of the run's
-/// frame and aircraft.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Frame {
-    /// Origin latitude, deg.
-    pub origin_lat_deg: f64,
-    /// Origin longitude, deg.
-    pub origin_lon_deg: f64,
-    /// Ground elevation at the origin, m.
-    pub ground_elevation_m: f64,
-    /// Circle radius, m.
-    pub radius_m: f64,
-    /// Bank limit, deg.
-    pub bank_limit_deg: f64,
-    /// The aircraft model.
-    pub model: String,
-    /// Aileron, elevator and rudder limits, by name.
-    pub surfaces: BTreeMap<String, SurfaceLimits>,
-    /// Where the autopilot loiters when the link is lost: north and east
-    /// of the origin (the ground station), m, and the loiter radius, m.
-    #[serde(default)]
-    pub lost_comm: [f64; 3],
 }
 
 /// The whole summary (`summary.json`).
@@ -199,7 +164,60 @@ pub enum SummaryError {
     },
 }
 
+impl Convergence {
+    /// No convergence (yet), judged by `criteria`.
+    pub fn pending(criteria: &crate::scenario::Metrics) -> Self {
+        Self {
+            converged: false,
+            time_s: None,
+            y1_bound_m: criteria.converge_y1_m,
+            psi_tilde_bound_rad: criteria.converge_psi_deg.to_radians(),
+            hold_s: criteria.converge_hold_s,
+        }
+    }
+}
+
 impl Summary {
+    /// The summary of a flight of `s` on `plant` (step `plant_step_s`)
+    /// that simulated `simulated_s`, complete or stopped for `stop_reason`,
+    /// with its surface figures: everything a run knows of itself, and
+    /// nothing measured yet (not converged, no statistics, no law
+    /// evaluations, no link traffic). The runner's stages and observers
+    /// then fill in what they measured.
+    pub fn begin(
+        s: &crate::scenario::Scenario,
+        plant: &str,
+        plant_step_s: f64,
+        simulated_s: f64,
+        (complete, stop_reason): (bool, Option<String>),
+        surfaces: SurfaceSummary,
+    ) -> Self {
+        Self {
+            scenario: s.display_name().to_owned(),
+            plant: plant.to_owned(),
+            seed: s.seed,
+            generator: crate::rng::GENERATOR.to_owned(),
+            duration_s: s.duration_s,
+            simulated_s,
+            complete,
+            stop_reason,
+            plant_step_s,
+            log_rate_hz: s.log_rate_hz,
+            metrics_rate_hz: s.metrics.rate_hz,
+            convergence: Convergence::pending(&s.metrics),
+            after_convergence: None,
+            whole_run: None,
+            after_settling: None,
+            law_evaluations: 0,
+            guards: BTreeMap::new(),
+            link: LinkSummary::default(),
+            legs: Vec::new(),
+            surfaces,
+            camera: None,
+            frame: Frame::of(s),
+        }
+    }
+
     /// A summary with every optional part present (each statistic, a leg,
     /// every guard, a surface): the schema of the keys a summary can have,
     /// for checking a key named elsewhere (a fidelity bound) before a run.

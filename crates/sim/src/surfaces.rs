@@ -21,7 +21,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::plant::Surfaces;
-use crate::stats::Quantiles;
+use crate::quantiles::Quantiles;
 
 /// How close to the travel limit counts as at it, in report units (deg):
 /// the actuators clip at the limit exactly, so this only absorbs rounding.
@@ -124,7 +124,7 @@ pub type Limits = [ChannelLimits; 5];
 
 /// The thresholds of the run whose summary has `frame`: its model's
 /// surface limits (the adaptor file) and its script's bank limit.
-pub fn limits_of(frame: &crate::summary::Frame) -> Limits {
+pub fn limits_of(frame: &crate::frame::Frame) -> Limits {
     Channel::ALL.map(|ch| match ch {
         Channel::Bank => ChannelLimits {
             linear: None,

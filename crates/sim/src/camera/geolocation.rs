@@ -494,6 +494,30 @@ impl Geolocation {
     }
 }
 
+/// The ground station's geolocation filter for `s`, if it has a camera:
+/// its window covers the latest a measurement can reach the station (a
+/// fix's delay, or a frame's wait for its telemetry packet and the link's
+/// latency with 4σ of jitter), and a second more.
+pub fn for_scenario(s: &crate::scenario::Scenario) -> Option<Geolocation> {
+    use crate::scenario::EstimatorKind;
+    let c = s.camera.as_ref()?;
+    let l = &s.link;
+    let frame_wait = 1.0 / l.rate_hz + l.latency_s + 4.0 * l.jitter_s;
+    Some(Geolocation::new(GeoSettings {
+        camera: super::pinhole(c),
+        jerk_psd: s.target.estimator.jerk_psd,
+        pixel_noise_px: c.pixel_noise_px.max(0.1),
+        attitude_noise_rad: c.navigation.attitude_noise_deg.to_radians(),
+        position_noise_m: c.navigation.position_noise_m,
+        fix_variance_m2: crate::sensing::fix_variance_m2(&s.target),
+        window_s: s.target.gps.delay_s.max(frame_wait) + 1.0,
+        model: match s.target.estimator.kind {
+            EstimatorKind::Imm => GeoModel::Imm(crate::sensing::imm_settings(&s.target.estimator)),
+            EstimatorKind::Kalman | EstimatorKind::Truth => GeoModel::ConstantAcceleration,
+        },
+    }))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

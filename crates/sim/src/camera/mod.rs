@@ -8,3 +8,15 @@ pub mod geolocation;
 pub mod geometry;
 pub mod gimbal;
 pub mod stats;
+
+use crate::scenario::Camera as CameraSpec;
+use geometry::Pinhole;
+
+/// The script's camera as a pinhole.
+pub fn pinhole(spec: &CameraSpec) -> Pinhole {
+    Pinhole::new(
+        f64::from(spec.width_px),
+        f64::from(spec.height_px),
+        spec.hfov_deg.to_radians(),
+    )
+}

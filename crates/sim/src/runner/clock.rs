@@ -40,38 +40,53 @@ impl Clock {
     }
 }
 
-/// A periodic timer: its n-th firing is at the first tick at or after
-/// n·period.
+/// A periodic timer on a grid: its n-th firing is at the first tick at or
+/// after n·period.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Every {
+pub struct Timer {
+    clock: Clock,
     period_s: f64,
     n: u64,
 }
 
-impl Every {
+impl Timer {
     /// A timer firing at t = 0 and every `period_s` (> 0) after.
-    pub fn new(period_s: f64) -> Self {
-        Self { period_s, n: 0 }
+    pub fn new(clock: Clock, period_s: f64) -> Self {
+        Self {
+            clock,
+            period_s,
+            n: 0,
+        }
+    }
+
+    /// A timer firing at `rate_hz` (> 0).
+    pub fn at_rate(clock: Clock, rate_hz: f64) -> Self {
+        Self::new(clock, 1.0 / rate_hz)
+    }
+
+    /// The period, s.
+    pub fn period_s(&self) -> f64 {
+        self.period_s
     }
 
     /// The tick of the next firing.
-    pub fn next_tick(&self, clock: &Clock) -> Tick {
-        clock.tick_at(self.n as f64 * self.period_s)
+    pub fn next_tick(&self) -> Tick {
+        self.clock.tick_at(self.n as f64 * self.period_s)
+    }
+
+    /// The tick of the next firing, if it falls after `now`.
+    pub fn next_after(&self, now: Tick) -> Option<Tick> {
+        Some(self.next_tick()).filter(|k| *k > now)
     }
 
     /// Whether a firing is due at `now`.
-    pub fn due(&self, now: Tick, clock: &Clock) -> bool {
-        now >= self.next_tick(clock)
+    pub fn due(&self, now: Tick) -> bool {
+        now >= self.next_tick()
     }
 
     /// Marks the due firing done.
     pub fn fire(&mut self) {
         self.n += 1;
-    }
-
-    /// Firings so far.
-    pub fn count(&self) -> u64 {
-        self.n
     }
 }
 
@@ -92,10 +107,13 @@ mod tests {
         let k = Clock::new(0.02);
         assert_eq!(k.steps_per(20.0), None);
         assert_eq!(k.steps_per(25.0), Some(2));
-        let mut e = Every::new(1.0 / 3.0);
-        assert!(e.due(0, &k));
+        let mut e = Timer::new(k, 1.0 / 3.0);
+        assert!(e.due(0));
+        assert_eq!(e.next_after(0), None);
         e.fire();
         // 1/3 s on a 0.02 s grid: 16.67 steps, so the next firing is at 17.
-        assert_eq!(e.next_tick(&k), 17);
+        assert_eq!(e.next_tick(), 17);
+        assert_eq!(e.next_after(16), Some(17));
+        assert_eq!(e.next_after(17), None);
     }
 }

@@ -666,6 +666,31 @@ impl Scenario {
             .as_ref()
             .expect("scenarios are built by scenario::load or parse_str, which resolve the model")
     }
+
+    /// The moving-path parameters of the yardstick every law's y₁ and ψ̃
+    /// are measured with: the script's circle and bank limit, the
+    /// default gains, the paper's turn conversion, and the ground speed
+    /// the law's own factory says it flies with.
+    pub fn yardstick_params(&self) -> gtt_guidance::MovingPathParams {
+        use gtt_guidance::{MovingPathParams, TurnConversion, law::STANDARD_GRAVITY_MPS2};
+        let g = &self.guidance;
+        MovingPathParams {
+            radius_m: g.radius_m,
+            direction: g.direction,
+            g1: MovingPathParams::DEFAULT_G1,
+            g2: MovingPathParams::DEFAULT_G2,
+            bank_limit_rad: g.bank_limit_deg.to_radians(),
+            ground_speed: g.factory().yardstick_ground_speed(),
+            turn: TurnConversion::Seed,
+            gravity_mps2: STANDARD_GRAVITY_MPS2,
+        }
+    }
+
+    /// The yardstick's law (its error space is what is measured; its
+    /// command is never flown).
+    pub fn yardstick(&self) -> Result<gtt_guidance::MovingPathLaw, gtt_guidance::GuidanceError> {
+        gtt_guidance::MovingPathLaw::new(self.yardstick_params())
+    }
 }
 
 /// Default values, one function each so serde can call them.

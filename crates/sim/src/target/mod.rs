@@ -1,12 +1,14 @@
 //! Ground target motion: legs joined by finite-rate turns and speed
 //! changes, waypoints, or a replayed CSV track.
 
+mod dead_reckoning;
 mod legs;
 mod replay;
 mod waypoints;
 
 use std::path::PathBuf;
 
+pub use dead_reckoning::dead_reckon;
 pub use legs::LegsMotion;
 pub use replay::ReplayMotion;
 pub use waypoints::WaypointMotion;

@@ -8,38 +8,22 @@
 
 use nalgebra::{Rotation3, Vector3};
 
-use super::{Bus, Observer, RunFailure, Stage, Tick};
+use gtt_guidance::TargetKinematics;
+
 use crate::camera::geolocation::Detection;
-use crate::camera::geometry::{self, Attitude, CameraPose, GimbalAngles, Pinhole, View};
+use crate::camera::geometry::{self, Attitude, CameraPose, GimbalAngles, Pinhole};
 use crate::camera::gimbal::{Gimbal, GimbalLimits};
+use crate::camera::pinhole;
 use crate::camera::stats::{CameraLog, FrameSample};
 use crate::plant::PlantState;
 use crate::rng::Rng;
-use crate::runner::clock::{Clock, Every};
+use crate::runner::board::{Board, CameraOut, FrameView};
+use crate::runner::clock::{Clock, Tick, Timer};
+use crate::runner::failure::RunFailure;
+use crate::runner::stage::{Observer, Stage};
 use crate::scenario::Camera as CameraSpec;
-
-/// What the last frame showed (the camera stage's).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FrameView {
-    /// What the camera showed of the target.
-    pub view: View,
-    /// The gimbal's angles.
-    pub gimbal: GimbalAngles,
-    /// Whether the gimbal was held at a stop short of where it was sent.
-    pub at_limit: bool,
-}
-
-/// The camera's state on the bus.
-#[derive(Debug, Clone, Default)]
-pub struct CameraStatus {
-    /// The last frame.
-    pub frame: Option<FrameView>,
-    /// Detections waiting for the next telemetry packet (camera →
-    /// downlink).
-    pub outbox: Vec<Detection>,
-    /// Detections made so far.
-    pub detections: u64,
-}
+use crate::summary::Summary;
+use crate::target::{TargetState, dead_reckon};
 
 /// The aircraft's own idea of its pose: the truth with the script's
 /// navigation errors.
@@ -99,9 +83,7 @@ pub struct CameraStage {
     pixel_rng: Rng,
     detector_rng: Rng,
     designated_ne_m: [f64; 2],
-    tick: Every,
-    period_s: f64,
-    clock: Clock,
+    tick: Timer,
 }
 
 impl CameraStage {
@@ -130,17 +112,16 @@ impl CameraStage {
             pixel_rng: Rng::stream(seed, "camera-pixels"),
             detector_rng: Rng::stream(seed, "camera-detector"),
             designated_ne_m,
-            tick: Every::new(1.0 / spec.frame_rate_hz),
-            period_s: 1.0 / spec.frame_rate_hz,
-            clock,
+            tick: Timer::at_rate(clock, spec.frame_rate_hz),
         }
     }
 
-    /// Where the aircraft believes the target is now, on the ground.
-    fn cue(&self, bus: &Bus) -> Vector3<f64> {
-        let [n, e] = match bus.onboard.target_cue {
+    /// Where the aircraft believes the target is at `t_s`, on the
+    /// ground.
+    fn cue(&self, t_s: f64, cue: Option<(f64, TargetKinematics)>) -> Vector3<f64> {
+        let [n, e] = match cue {
             Some((t0, k)) => {
-                let k = super::onboard::dead_reckon(&k, bus.t_s - t0);
+                let k = dead_reckon(&k, t_s - t0);
                 [k.n_m, k.e_m]
             }
             None => self.designated_ne_m,
@@ -149,33 +130,45 @@ impl CameraStage {
     }
 }
 
-/// The script's camera as a pinhole.
-pub fn pinhole(spec: &CameraSpec) -> Pinhole {
-    Pinhole::new(
-        f64::from(spec.width_px),
-        f64::from(spec.height_px),
-        spec.hfov_deg.to_radians(),
-    )
+/// What the camera reads.
+pub struct CameraInput<'a> {
+    /// Now, s.
+    pub t_s: f64,
+    /// The aircraft as it is.
+    pub aircraft: &'a PlantState,
+    /// The target as it is.
+    pub target: &'a TargetState,
+    /// The onboard computer's latest target estimate from the ground and
+    /// its time stamp, s.
+    pub cue: Option<(f64, TargetKinematics)>,
 }
 
 impl Stage for CameraStage {
-    fn due(&self, now: Tick, _bus: &Bus) -> bool {
-        self.tick.due(now, &self.clock)
+    type Input<'a> = CameraInput<'a>;
+    type Output = CameraOut;
+
+    fn due(&self, now: Tick, _: &CameraInput<'_>) -> bool {
+        self.tick.due(now)
     }
 
-    fn run(&mut self, _now: Tick, bus: &mut Bus) -> Result<(), RunFailure> {
+    fn step(
+        &mut self,
+        now: Tick,
+        input: &CameraInput<'_>,
+        out: &mut CameraOut,
+    ) -> Result<(), RunFailure> {
         self.tick.fire();
-        let a = bus.aircraft;
-        let (believed_pos, believed_rot) = self.nav.believed(&a);
+        let a = input.aircraft;
+        let (believed_pos, believed_rot) = self.nav.believed(a);
         // Pointed with what the aircraft believes.
-        let los = believed_rot.inverse() * (self.cue(bus) - believed_pos);
+        let los = believed_rot.inverse() * (self.cue(input.t_s, input.cue) - believed_pos);
         let at_limit = self
             .gimbal
-            .step(self.period_s, &GimbalAngles::pointing_along(&los));
+            .step(self.tick.period_s(), &GimbalAngles::pointing_along(&los));
         let g = self.gimbal.angles();
         // Seen through the truth.
-        let truth = CameraPose::new(aircraft_ned(&a), &attitude(&a), &g);
-        let target = Vector3::new(bus.target.n_m, bus.target.e_m, 0.0);
+        let truth = CameraPose::new(aircraft_ned(a), &attitude(a), &g);
+        let target = Vector3::new(input.target.n_m, input.target.e_m, 0.0);
         let view = geometry::view(&self.camera, &truth, &target);
         // Drawn every frame, so that the noise of one frame does not
         // depend on what earlier frames showed.
@@ -186,17 +179,20 @@ impl Stage for CameraStage {
             && let Some([u, v]) = view.pixel
         {
             let believed = CameraPose::on_airframe(believed_pos, believed_rot, &g);
-            bus.camera.outbox.push(Detection {
-                t_s: bus.t_s,
-                pixel: [
-                    u + self.pixel_noise_px * noise[0],
-                    v + self.pixel_noise_px * noise[1],
-                ],
-                pose: believed,
-            });
-            bus.camera.detections += 1;
+            out.detection.post(
+                now,
+                Detection {
+                    t_s: input.t_s,
+                    pixel: [
+                        u + self.pixel_noise_px * noise[0],
+                        v + self.pixel_noise_px * noise[1],
+                    ],
+                    pose: believed,
+                },
+            );
+            out.detections += 1;
         }
-        bus.camera.frame = Some(FrameView {
+        out.frame = Some(FrameView {
             view,
             gimbal: g,
             at_limit,
@@ -205,26 +201,28 @@ impl Stage for CameraStage {
     }
 
     fn next(&self, now: Tick) -> Option<Tick> {
-        Some(self.tick.next_tick(&self.clock)).filter(|k| *k > now)
+        self.tick.next_after(now)
     }
 }
 
 /// Records each frame for the summary.
 pub struct CameraObserver {
     camera: Pinhole,
-    tick: Every,
-    clock: Clock,
-    /// The frames so far.
-    pub log: CameraLog,
+    tick: Timer,
+    settle_s: f64,
+    spec: CameraSpec,
+    log: CameraLog,
 }
 
 impl CameraObserver {
-    /// Samples at the camera's frame rate.
-    pub fn new(spec: &CameraSpec, clock: Clock) -> Self {
+    /// Samples at the camera's frame rate; its figures after convergence
+    /// start `settle_s` after it.
+    pub fn new(spec: &CameraSpec, settle_s: f64, clock: Clock) -> Self {
         Self {
             camera: pinhole(spec),
-            tick: Every::new(1.0 / spec.frame_rate_hz),
-            clock,
+            tick: Timer::at_rate(clock, spec.frame_rate_hz),
+            settle_s,
+            spec: *spec,
             log: CameraLog::default(),
         }
     }
@@ -232,12 +230,12 @@ impl CameraObserver {
 
 impl Observer for CameraObserver {
     fn due(&self, now: Tick) -> bool {
-        self.tick.due(now, &self.clock)
+        self.tick.due(now)
     }
 
-    fn observe(&mut self, _now: Tick, bus: &Bus) -> Result<(), RunFailure> {
+    fn observe(&mut self, _now: Tick, board: &Board) -> Result<(), RunFailure> {
         self.tick.fire();
-        let Some(f) = bus.camera.frame else {
+        let Some(f) = board.camera.frame else {
             return Ok(());
         };
         let [cx, cy] = self.camera.centre();
@@ -246,16 +244,15 @@ impl Observer for CameraObserver {
             .pixel
             .filter(|_| f.view.in_view)
             .map_or(f64::NAN, |[u, v]| (u - cx).hypot(v - cy));
-        let error = bus
-            .geolocation
-            .as_ref()
-            .and_then(|g| g.estimate(bus.t_s))
-            .map_or(f64::NAN, |k| {
-                (k.n_m - bus.target.n_m).hypot(k.e_m - bus.target.e_m)
-            });
+        let truth = &board.target.state;
+        let error = board
+            .ground
+            .track
+            .located(board.t_s)
+            .map_or(f64::NAN, |k| (k.n_m - truth.n_m).hypot(k.e_m - truth.e_m));
         self.log.push(FrameSample {
-            t_s: bus.t_s,
-            leg: u16::try_from(bus.target.leg).unwrap_or(u16::MAX),
+            t_s: board.t_s,
+            leg: u16::try_from(truth.leg).unwrap_or(u16::MAX),
             in_view: f.view.in_view,
             at_limit: f.at_limit,
             offset_px: offset as f32,
@@ -267,33 +264,17 @@ impl Observer for CameraObserver {
     }
 
     fn next(&self, now: Tick) -> Option<Tick> {
-        Some(self.tick.next_tick(&self.clock)).filter(|k| *k > now)
+        self.tick.next_after(now)
     }
-}
 
-/// The ground station's geolocation filter for `s`, if it has a camera:
-/// its window covers the latest a measurement can reach the station (a
-/// fix's delay, or a frame's wait for its telemetry packet and the link's
-/// latency with 4σ of jitter), and a second more.
-pub fn geolocation_for(
-    s: &crate::scenario::Scenario,
-) -> Option<crate::camera::geolocation::Geolocation> {
-    use crate::camera::geolocation::{GeoModel, GeoSettings, Geolocation};
-    use crate::scenario::EstimatorKind;
-    let c = s.camera.as_ref()?;
-    let l = &s.link;
-    let frame_wait = 1.0 / l.rate_hz + l.latency_s + 4.0 * l.jitter_s;
-    Some(Geolocation::new(GeoSettings {
-        camera: pinhole(c),
-        jerk_psd: s.target.estimator.jerk_psd,
-        pixel_noise_px: c.pixel_noise_px.max(0.1),
-        attitude_noise_rad: c.navigation.attitude_noise_deg.to_radians(),
-        position_noise_m: c.navigation.position_noise_m,
-        fix_variance_m2: crate::sensing::fix_variance_m2(&s.target),
-        window_s: s.target.gps.delay_s.max(frame_wait) + 1.0,
-        model: match s.target.estimator.kind {
-            EstimatorKind::Imm => GeoModel::Imm(crate::sensing::imm_settings(&s.target.estimator)),
-            EstimatorKind::Kalman | EstimatorKind::Truth => GeoModel::ConstantAcceleration,
-        },
-    }))
+    /// The camera's figures, after the convergence the tracking statistics
+    /// found (they summarize first).
+    fn summarize(&self, board: &Board, summary: &mut Summary) {
+        summary.camera = Some(self.log.summary(
+            &self.spec,
+            (summary.convergence.time_s, self.settle_s),
+            board.camera.detections,
+            board.ground.track.located_counts(),
+        ));
+    }
 }

@@ -1,21 +1,27 @@
 //! Telemetry down: the aircraft's state sampled at the link rate, through
 //! the channel's latency and loss, delivered to the ground station in order
-//! (a packet older than one already delivered is dropped).
+//! (a packet older than one already delivered is dropped). The camera's
+//! detections wait here for the next packet and are lost with it.
 
-use super::{Bus, RunFailure, Stage, Tick};
+use crate::camera::geolocation::Detection;
 use crate::link::Channel;
-use crate::runner::bus::Telemetry;
-use crate::runner::clock::{Clock, Every};
+use crate::plant::PlantState;
+use crate::runner::board::{LinkOut, OnboardOut, Telemetry};
+use crate::runner::clock::{Clock, Tick, Timer};
+use crate::runner::failure::RunFailure;
 use crate::runner::queue::PacketQueue;
+use crate::runner::stage::Stage;
 
 /// The telemetry link.
 pub struct Downlink {
     channel: Channel,
-    send: Every,
+    send: Timer,
     clock: Clock,
     in_flight: PacketQueue<Telemetry>,
     seq: u64,
     last_delivered: u64,
+    /// Detections since the last packet.
+    waiting: Vec<Detection>,
 }
 
 impl Downlink {
@@ -23,27 +29,50 @@ impl Downlink {
     pub fn new(channel: Channel, period_s: f64, clock: Clock) -> Self {
         Self {
             channel,
-            send: Every::new(period_s),
+            send: Timer::new(clock, period_s),
             clock,
             in_flight: PacketQueue::default(),
             seq: 0,
             last_delivered: 0,
+            waiting: Vec::new(),
         }
     }
 }
 
+/// What the downlink reads.
+pub struct DownlinkInput<'a> {
+    /// The aircraft's state, as its sensors give it.
+    pub aircraft: &'a PlantState,
+    /// The onboard computer (its wind estimate and the uplink latency it
+    /// measured ride in each packet).
+    pub onboard: &'a OnboardOut,
+    /// The camera's detection of this tick.
+    pub detections: &'a [Detection],
+}
+
 impl Stage for Downlink {
-    fn due(&self, now: Tick, _bus: &Bus) -> bool {
-        self.send.due(now, &self.clock) || self.in_flight.next_arrival().is_some_and(|a| a <= now)
+    type Input<'a> = DownlinkInput<'a>;
+    type Output = LinkOut<Telemetry>;
+
+    fn due(&self, now: Tick, input: &DownlinkInput<'_>) -> bool {
+        self.send.due(now)
+            || self.in_flight.next_arrival().is_some_and(|a| a <= now)
+            || !input.detections.is_empty()
     }
 
-    fn run(&mut self, now: Tick, bus: &mut Bus) -> Result<(), RunFailure> {
+    fn step(
+        &mut self,
+        now: Tick,
+        input: &DownlinkInput<'_>,
+        out: &mut LinkOut<Telemetry>,
+    ) -> Result<(), RunFailure> {
         let t = self.clock.time(now);
-        if self.send.due(now, &self.clock) {
+        self.waiting.extend_from_slice(input.detections);
+        if self.send.due(now) {
             self.send.fire();
             self.seq += 1;
             // The detections ride in this packet, lost with it if it is.
-            let detections = std::mem::take(&mut bus.camera.outbox);
+            let detections = std::mem::take(&mut self.waiting);
             if let Some(arrival) = self.channel.send(t) {
                 self.in_flight.push(
                     self.clock.tick_at(arrival),
@@ -51,28 +80,27 @@ impl Stage for Downlink {
                     Telemetry {
                         seq: self.seq,
                         sample_s: t,
-                        state: bus.aircraft,
-                        wind_est_ne_mps: bus.onboard.wind_est_ne_mps,
-                        uplink_latency_s: bus.onboard.uplink_latency_s,
+                        state: *input.aircraft,
+                        wind_est_ne_mps: input.onboard.wind_est_ne_mps,
+                        uplink_latency_s: input.onboard.uplink_latency_s,
                         detections,
                     },
                 );
             }
-            bus.downlink = self.channel.stats();
+            out.stats = self.channel.stats();
         }
         while let Some((seq, pkt)) = self.in_flight.pop_arrived(now) {
             // Out of order: older than what the station already has.
             if seq > self.last_delivered {
                 self.last_delivered = seq;
-                bus.ground_inbox.push(pkt);
+                out.delivered.post(now, pkt);
             }
         }
         Ok(())
     }
 
     fn next(&self, now: Tick) -> Option<Tick> {
-        let send = self.send.next_tick(&self.clock);
-        [Some(send), self.in_flight.next_arrival()]
+        [self.send.next_after(now), self.in_flight.next_arrival()]
             .into_iter()
             .flatten()
             .filter(|k| *k > now)

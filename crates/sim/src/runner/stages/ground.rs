@@ -12,13 +12,18 @@
 
 use std::collections::VecDeque;
 
-use gtt_guidance::TrackingLaw;
+use gtt_guidance::{TrackingLaw, TurnCommand};
 
-use super::{Bus, RunFailure, Stage, Tick};
 use crate::camera::geolocation::Measurement;
 use crate::commitment::{self, TurnCommitment};
 use crate::plant::PlantState;
-use crate::runner::bus::{CommandPacket, Telemetry};
+use crate::runner::board::{CommandPacket, GroundOut, LawBook, Mailbox, TargetTrack, Telemetry};
+use crate::runner::clock::Tick;
+use crate::runner::failure::RunFailure;
+use crate::runner::stage::Stage;
+use crate::scenario::EstimateSource;
+use crate::sensing::Fix;
+use crate::target::TargetState;
 
 /// The ground station.
 pub struct GroundStation {
@@ -33,19 +38,125 @@ pub struct GroundStation {
 impl GroundStation {
     /// Runs `law` (none: the law is onboard); with a predictor,
     /// latency-compensated; with a commitment, never reversing the turn at
-    /// the wrap.
+    /// the wrap. Its first output: `track` with nothing measured yet.
     pub fn new(
         law: Option<Box<dyn TrackingLaw>>,
         predictor: Option<Predictor>,
         commitment: Option<TurnCommitment>,
-    ) -> Self {
-        Self {
+        track: TargetTrack,
+    ) -> (Self, GroundOut) {
+        let station = Self {
             law,
             seq: 0,
             predictor,
             commitment,
+        };
+        let out = GroundOut {
+            track,
+            law: LawBook::default(),
+            sent: Mailbox::default(),
+        };
+        (station, out)
+    }
+
+    /// The fixes that arrived, into the estimator (and into the
+    /// geolocation filter, fused).
+    fn take_fixes(fixes: &[Fix], track: &mut TargetTrack) {
+        for fix in fixes {
+            track.estimator.update(fix);
+            if track.source == EstimateSource::Fused
+                && let Some(geo) = &mut track.geolocation
+            {
+                geo.insert(Measurement::Fix {
+                    t_s: fix.t_s,
+                    n_m: fix.n_m,
+                    e_m: fix.e_m,
+                });
+            }
         }
     }
+
+    /// One telemetry packet answered at `now`.
+    fn answer(
+        &mut self,
+        now_tick: Tick,
+        now: f64,
+        pkt: &Telemetry,
+        truth: &TargetState,
+        out: &mut GroundOut,
+    ) {
+        // Where the law is evaluated: now, on the telemetry as it is, or
+        // when the command will take effect, on the aircraft predicted
+        // there.
+        let (at_s, state) = match &mut self.predictor {
+            None => (now, pkt.state),
+            Some(p) => {
+                let effect_s = now + p.uplink_latency(pkt, now);
+                (
+                    effect_s,
+                    p.predict(&pkt.state, pkt.wind_est_ne_mps, pkt.sample_s, effect_s),
+                )
+            }
+        };
+        if let Some(geo) = &mut out.track.geolocation {
+            for d in &pkt.detections {
+                geo.insert(Measurement::Pixel(*d));
+            }
+        }
+        // The estimate now goes up with the command; the law's is the
+        // same unless it is evaluated later.
+        let target_now = out.track.law_target(now, truth);
+        if let Some(law) = &self.law
+            && let Some(target) = if self.predictor.is_some() {
+                out.track.law_target(at_s, truth)
+            } else {
+                target_now
+            }
+        {
+            let input = state.tracking_input(pkt.wind_est_ne_mps, target);
+            // Inputs are finite by construction; an error keeps the last
+            // command (and is counted as a guard of its own).
+            out.law.count(
+                now,
+                commitment::command(law.as_ref(), self.commitment.as_mut(), &input),
+            );
+        }
+        self.seq += 1;
+        let cmd = out.law.latest.map_or(
+            TurnCommand {
+                psidot_cmd_rps: 0.0,
+                bank_cmd_rad: 0.0,
+                bank_saturated: false,
+                guards: Default::default(),
+            },
+            |(_, c)| c,
+        );
+        if let Some(p) = &mut self.predictor {
+            p.record(at_s, cmd.bank_cmd_rad);
+        }
+        out.sent.post(
+            now_tick,
+            CommandPacket {
+                seq: self.seq,
+                telemetry_sample_s: pkt.sample_s,
+                sent_s: now,
+                cmd,
+                target: target_now,
+            },
+        );
+    }
+}
+
+/// What the ground station reads.
+pub struct GroundInput<'a> {
+    /// Now, s.
+    pub t_s: f64,
+    /// Telemetry delivered this tick.
+    pub telemetry: &'a [Telemetry],
+    /// Target fixes arrived this tick.
+    pub fixes: &'a [Fix],
+    /// The target as it is (for the `truth` estimator).
+    pub truth: &'a TargetState,
 }
 
 /// Weight of a new uplink-latency report in the running estimate.
@@ -150,67 +261,22 @@ impl Predictor {
 }
 
 impl Stage for GroundStation {
-    fn due(&self, _now: Tick, bus: &Bus) -> bool {
-        !bus.ground_inbox.is_empty()
+    type Input<'a> = GroundInput<'a>;
+    type Output = GroundOut;
+
+    fn due(&self, _now: Tick, input: &GroundInput<'_>) -> bool {
+        !input.telemetry.is_empty() || !input.fixes.is_empty()
     }
 
-    fn run(&mut self, _now: Tick, bus: &mut Bus) -> Result<(), RunFailure> {
-        let now = bus.t_s;
-        for pkt in std::mem::take(&mut bus.ground_inbox) {
-            // Where the law is evaluated: now, on the telemetry as it is,
-            // or when the command will take effect, on the aircraft
-            // predicted there.
-            let (at_s, state) = match &mut self.predictor {
-                None => (now, pkt.state),
-                Some(p) => {
-                    let effect_s = now + p.uplink_latency(&pkt, now);
-                    (
-                        effect_s,
-                        p.predict(&pkt.state, pkt.wind_est_ne_mps, pkt.sample_s, effect_s),
-                    )
-                }
-            };
-            if let Some(geo) = &mut bus.geolocation {
-                for d in &pkt.detections {
-                    geo.insert(Measurement::Pixel(*d));
-                }
-            }
-            // The estimate now goes up with the command; the law's is the
-            // same unless it is evaluated later.
-            let target_now = bus.law_target(now);
-            if let Some(law) = &self.law
-                && let Some(target) = if self.predictor.is_some() {
-                    bus.law_target(at_s)
-                } else {
-                    target_now
-                }
-            {
-                let input = state.tracking_input(pkt.wind_est_ne_mps, target);
-                // Inputs are finite by construction; an error keeps the last
-                // command (and is counted as a guard of its own).
-                bus.ground.count(commitment::command(
-                    law.as_ref(),
-                    self.commitment.as_mut(),
-                    &input,
-                ));
-            }
-            self.seq += 1;
-            let cmd = bus.ground.command.unwrap_or(gtt_guidance::TurnCommand {
-                psidot_cmd_rps: 0.0,
-                bank_cmd_rad: 0.0,
-                bank_saturated: false,
-                guards: Default::default(),
-            });
-            if let Some(p) = &mut self.predictor {
-                p.record(at_s, cmd.bank_cmd_rad);
-            }
-            bus.uplink_outbox.push(CommandPacket {
-                seq: self.seq,
-                telemetry_sample_s: pkt.sample_s,
-                sent_s: now,
-                cmd,
-                target: target_now,
-            });
+    fn step(
+        &mut self,
+        now: Tick,
+        input: &GroundInput<'_>,
+        out: &mut GroundOut,
+    ) -> Result<(), RunFailure> {
+        Self::take_fixes(input.fixes, &mut out.track);
+        for pkt in input.telemetry {
+            self.answer(now, input.t_s, pkt, input.truth, out);
         }
         Ok(())
     }

@@ -2,10 +2,13 @@
 //! airframe and its inner loop advanced in the wind, and its new state
 //! checked against what an aircraft can do.
 
-use super::{Bus, Continuous, RunFailure, Tick};
 use crate::log::{CommandRow, CommandSink};
 use crate::plant::{AutopilotCommand, Environment, Plant, PlantState, StepSample};
+use crate::runner::clock::Tick;
+use crate::runner::failure::RunFailure;
+use crate::runner::stage::Continuous;
 use crate::surfaces::{SurfaceMeter, SurfaceSummary};
+use crate::wind::WindNed;
 
 /// How far past its ground speed an aircraft may be found after an
 /// advance, m/s: gusts, turbulence and a turn's change of speed stay well
@@ -45,13 +48,15 @@ pub struct PlantStage<'a> {
 impl<'a> PlantStage<'a> {
     /// Wraps `plant`, recording into `commands` every change of the
     /// references it is given and measuring its surfaces against
-    /// `limits`; publishes its initial state on `bus`.
+    /// `limits`, the target starting in leg `start_leg`; gives the plant
+    /// its first references, and returns the plant's initial state.
     pub fn new(
         plant: &'a mut dyn Plant,
         commands: Option<&'a mut dyn CommandSink>,
         limits: crate::surfaces::Limits,
-        bus: &mut Bus,
-    ) -> Result<Self, RunFailure> {
+        start_leg: usize,
+        reference: &AutopilotCommand,
+    ) -> Result<(Self, PlantState), RunFailure> {
         let dt_s = plant.step_s();
         let mut stage = Self {
             plant,
@@ -61,17 +66,17 @@ impl<'a> PlantStage<'a> {
             trace: Vec::new(),
             meter: SurfaceMeter::new(limits, dt_s),
             measured_start: false,
-            start_leg: bus.target.leg,
+            start_leg,
         };
-        stage.apply(0, bus)?;
-        bus.aircraft = stage.plant.state();
-        Ok(stage)
+        stage.apply(0, reference)?;
+        let state = stage.plant.state();
+        Ok((stage, state))
     }
 
     /// Gives the plant the onboard references, recording them if they
     /// changed.
-    fn apply(&mut self, now: Tick, bus: &Bus) -> Result<(), RunFailure> {
-        let r = bus.onboard.reference;
+    fn apply(&mut self, now: Tick, reference: &AutopilotCommand) -> Result<(), RunFailure> {
+        let r = *reference;
         self.plant.command(&r);
         if self.written != Some(r) {
             self.written = Some(r);
@@ -99,7 +104,7 @@ impl<'a> PlantStage<'a> {
 
     /// Measures the samples of the last advance, which started at tick
     /// `from`, in the target legs `legs` (one per step).
-    pub fn measure(&mut self, from: Tick, legs: &[usize]) {
+    fn measure(&mut self, from: Tick, legs: &[usize]) {
         for (i, (sample, leg)) in self.trace.iter().zip(legs).enumerate() {
             let t_s = (from + 1 + i as u64) as f64 * self.dt_s;
             self.meter.push(t_s, *leg, sample);
@@ -112,18 +117,37 @@ impl<'a> PlantStage<'a> {
     }
 }
 
+/// What the plant reads.
+pub struct PlantInput<'a> {
+    /// The onboard computer's references.
+    pub reference: &'a AutopilotCommand,
+    /// The true wind.
+    pub wind: &'a WindNed,
+    /// The target's leg after each step of this advance (the target
+    /// advances first), to split the surface figures by.
+    pub step_legs: &'a [usize],
+}
+
 impl Continuous for PlantStage<'_> {
-    fn advance(&mut self, now: Tick, steps: u32, bus: &mut Bus) -> Result<(), RunFailure> {
-        self.apply(now, bus)?;
+    type Input<'a> = PlantInput<'a>;
+    type Output = PlantState;
+
+    fn advance(
+        &mut self,
+        now: Tick,
+        steps: u32,
+        input: &PlantInput<'_>,
+        aircraft: &mut PlantState,
+    ) -> Result<(), RunFailure> {
+        self.apply(now, input.reference)?;
         let env = Environment {
-            wind_ned_mps: bus.wind,
+            wind_ned_mps: *input.wind,
         };
         if !self.measured_start {
             self.measured_start = true;
-            let s = &bus.aircraft;
             let first = StepSample {
-                bank_rad: s.bank_rad,
-                surfaces: s.surfaces,
+                bank_rad: aircraft.bank_rad,
+                surfaces: aircraft.surfaces,
             };
             self.meter
                 .push(now as f64 * self.dt_s, self.start_leg, &first);
@@ -138,9 +162,11 @@ impl Continuous for PlantStage<'_> {
                 self.trace.len()
             )));
         }
-        let before = bus.aircraft;
-        bus.aircraft = self.plant.state();
+        let before = *aircraft;
+        *aircraft = self.plant.state();
         let span_s = f64::from(steps) * self.plant.step_s();
-        plausible_move(&before, &bus.aircraft, span_s).map_err(RunFailure::Envelope)
+        plausible_move(&before, aircraft, span_s).map_err(RunFailure::Envelope)?;
+        self.measure(now, input.step_legs);
+        Ok(())
     }
 }

@@ -1,13 +1,14 @@
-//! The target as the ground station senses it: GPS fixes at their rate,
-//! delivered after their delay into the estimator on the bus.
+//! The target's GPS: fixes sampled at their rate and delivered after
+//! their delay, posted for the ground station's estimators.
 
-use super::{Bus, RunFailure, Stage, Tick};
-use crate::camera::geolocation::Measurement;
-use crate::runner::clock::Clock;
-use crate::scenario::EstimateSource;
-use crate::sensing::TargetGps;
+use crate::runner::board::Mailbox;
+use crate::runner::clock::{Clock, Tick};
+use crate::runner::failure::RunFailure;
+use crate::runner::stage::Stage;
+use crate::sensing::{Fix, TargetGps};
+use crate::target::TargetState;
 
-/// The target's GPS and the estimator's updates.
+/// The target's GPS and the link that carries its fixes.
 pub struct TargetSensing {
     gps: TargetGps,
     clock: Clock,
@@ -30,27 +31,32 @@ impl TargetSensing {
     }
 }
 
+/// What target sensing reads.
+pub struct SensingInput<'a> {
+    /// The target as it is.
+    pub target: &'a TargetState,
+}
+
 impl Stage for TargetSensing {
-    fn due(&self, now: Tick, _bus: &Bus) -> bool {
+    type Input<'a> = SensingInput<'a>;
+    type Output = Mailbox<Fix>;
+
+    fn due(&self, now: Tick, _: &SensingInput<'_>) -> bool {
         self.sample_due(now) || self.arrival_due(now)
     }
 
-    fn run(&mut self, now: Tick, bus: &mut Bus) -> Result<(), RunFailure> {
+    fn step(
+        &mut self,
+        now: Tick,
+        input: &SensingInput<'_>,
+        fixes: &mut Mailbox<Fix>,
+    ) -> Result<(), RunFailure> {
         let t = self.clock.time(now);
         if self.sample_due(now) {
-            self.gps.sample(t, &bus.target);
+            self.gps.sample(t, input.target);
         }
         while let Some(fix) = self.gps.pop_arrived(t) {
-            bus.estimator.update(&fix);
-            if bus.source == EstimateSource::Fused
-                && let Some(geo) = &mut bus.geolocation
-            {
-                geo.insert(Measurement::Fix {
-                    t_s: fix.t_s,
-                    n_m: fix.n_m,
-                    e_m: fix.e_m,
-                });
-            }
+            fixes.post(now, fix);
         }
         Ok(())
     }

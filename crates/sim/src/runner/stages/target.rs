@@ -1,42 +1,50 @@
 //! The target's true motion, advanced one grid step at a time so that its
 //! track does not depend on where the loop's events fall.
 
-use super::{Bus, Continuous, RunFailure, Tick};
+use crate::runner::board::TargetOut;
+use crate::runner::clock::Tick;
+use crate::runner::failure::RunFailure;
+use crate::runner::stage::Continuous;
 use crate::target::TargetMotion;
 
 /// The target's motion.
 pub struct TargetTruth {
     motion: Box<dyn TargetMotion>,
     dt_s: f64,
-    legs: Vec<usize>,
 }
 
 impl TargetTruth {
-    /// Wraps a motion; publishes its start on `bus`.
-    pub fn new(motion: Box<dyn TargetMotion>, dt_s: f64, bus: &mut Bus) -> Self {
-        bus.target = motion.state();
-        Self {
-            motion,
-            dt_s,
-            legs: Vec::new(),
-        }
+    /// Wraps a motion stepped every `dt_s`.
+    pub fn new(motion: Box<dyn TargetMotion>, dt_s: f64) -> Self {
+        Self { motion, dt_s }
     }
 
-    /// The leg after each step of the last advance: what the per-step
-    /// surface figures are split by, whatever the advance's length.
-    pub fn step_legs(&self) -> &[usize] {
-        &self.legs
+    /// Where it starts.
+    pub fn start(&self) -> TargetOut {
+        TargetOut {
+            state: self.motion.state(),
+            step_legs: Vec::new(),
+        }
     }
 }
 
 impl Continuous for TargetTruth {
-    fn advance(&mut self, _now: Tick, steps: u32, bus: &mut Bus) -> Result<(), RunFailure> {
-        self.legs.clear();
+    type Input<'a> = ();
+    type Output = TargetOut;
+
+    fn advance(
+        &mut self,
+        _now: Tick,
+        steps: u32,
+        _: &(),
+        out: &mut TargetOut,
+    ) -> Result<(), RunFailure> {
+        out.step_legs.clear();
         for _ in 0..steps {
             self.motion.advance(self.dt_s);
-            self.legs.push(self.motion.state().leg);
+            out.step_legs.push(self.motion.state().leg);
         }
-        bus.target = self.motion.state();
+        out.state = self.motion.state();
         Ok(())
     }
 }

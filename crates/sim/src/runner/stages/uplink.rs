@@ -1,11 +1,12 @@
 //! Commands up: through the channel's latency and loss, delivered onboard
 //! in arrival order.
 
-use super::{Bus, RunFailure, Stage, Tick};
 use crate::link::Channel;
-use crate::runner::bus::CommandPacket;
-use crate::runner::clock::Clock;
+use crate::runner::board::{CommandPacket, LinkOut};
+use crate::runner::clock::{Clock, Tick};
+use crate::runner::failure::RunFailure;
 use crate::runner::queue::PacketQueue;
+use crate::runner::stage::Stage;
 
 /// The command link.
 pub struct Uplink {
@@ -25,22 +26,36 @@ impl Uplink {
     }
 }
 
+/// What the uplink reads.
+pub struct UplinkInput<'a> {
+    /// The commands the ground station sent this tick.
+    pub sent: &'a [CommandPacket],
+}
+
 impl Stage for Uplink {
-    fn due(&self, now: Tick, bus: &Bus) -> bool {
-        !bus.uplink_outbox.is_empty() || self.in_flight.next_arrival().is_some_and(|a| a <= now)
+    type Input<'a> = UplinkInput<'a>;
+    type Output = LinkOut<CommandPacket>;
+
+    fn due(&self, now: Tick, input: &UplinkInput<'_>) -> bool {
+        !input.sent.is_empty() || self.in_flight.next_arrival().is_some_and(|a| a <= now)
     }
 
-    fn run(&mut self, now: Tick, bus: &mut Bus) -> Result<(), RunFailure> {
+    fn step(
+        &mut self,
+        now: Tick,
+        input: &UplinkInput<'_>,
+        out: &mut LinkOut<CommandPacket>,
+    ) -> Result<(), RunFailure> {
         let t = self.clock.time(now);
-        for pkt in bus.uplink_outbox.drain(..) {
+        for pkt in input.sent {
             if let Some(arrival) = self.channel.send(t) {
                 self.in_flight
-                    .push(self.clock.tick_at(arrival), pkt.seq, pkt);
+                    .push(self.clock.tick_at(arrival), pkt.seq, *pkt);
             }
         }
-        bus.uplink = self.channel.stats();
+        out.stats = self.channel.stats();
         while let Some((_, pkt)) = self.in_flight.pop_arrived(now) {
-            bus.onboard_inbox.push(pkt);
+            out.delivered.post(now, pkt);
         }
         Ok(())
     }

@@ -1,9 +1,10 @@
 //! The air mass: the steady wind and its gust steps, changed at their
 //! times.
 
-use super::{Bus, RunFailure, Stage, Tick};
-use crate::runner::clock::Clock;
-use crate::wind::WindField;
+use crate::runner::clock::{Clock, Tick};
+use crate::runner::failure::RunFailure;
+use crate::runner::stage::Stage;
+use crate::wind::{WindField, WindNed};
 
 /// Publishes the true wind when it changes.
 pub struct WindStage {
@@ -34,16 +35,19 @@ impl WindStage {
 }
 
 impl Stage for WindStage {
-    fn due(&self, now: Tick, _bus: &Bus) -> bool {
+    type Input<'a> = ();
+    type Output = WindNed;
+
+    fn due(&self, now: Tick, _: &()) -> bool {
         !self.started || self.changes.get(self.next).is_some_and(|k| *k <= now)
     }
 
-    fn run(&mut self, now: Tick, bus: &mut Bus) -> Result<(), RunFailure> {
+    fn step(&mut self, now: Tick, _: &(), wind: &mut WindNed) -> Result<(), RunFailure> {
         self.started = true;
         while self.changes.get(self.next).is_some_and(|k| *k <= now) {
             self.next += 1;
         }
-        bus.wind = self.field.at(self.clock.time(now));
+        *wind = self.field.at(self.clock.time(now));
         Ok(())
     }
 
