@@ -1,4 +1,5 @@
-//! One evaluation of the seed's law (DESIGN §8 goal: < 1 µs, no allocation).
+//! One evaluation of the seed's law (goal < 1 µs, no allocation:
+//! docs/design.md, 'Performance goals').
 
 #![allow(missing_docs)]
 

@@ -9,8 +9,8 @@ pub const STANDARD_GRAVITY_MPS2: f64 = 9.80665;
 /// Orbit direction seen from above, in the NED frame.
 ///
 /// `Cw` (clockwise, the circle's centre on the UAV's right) is +1; `Ccw` is
-/// −1. The sign is the `d` of DESIGN §4 and enters the signed curvature
-/// κ = d/R.
+/// −1. The sign is the `d` of the law's equations (docs/design.md, 'The
+/// law') and enters the signed curvature κ = d/R.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]

@@ -12,8 +12,9 @@
 //! and is tangent to the circle r = r_d. Its signs, checked here rather than
 //! assumed: at (r_d, 0), north of the target, f = (0, d v₀) — east for
 //! d = +1, clockwise seen from above in NED, so the paper's form is the
-//! `cw` field and d = −1 gives `ccw` (DESIGN §10 warned the signs were
-//! unchecked; `tests/math` flies both).
+//! `cw` field and d = −1 gives `ccw` (the published field's sense of
+//! rotation is easy to get wrong, so it is derived here rather than taken
+//! on trust; `tests/math` flies both).
 //!
 //! The desired ground velocity is g = V_g f̂ + v_r (the target's velocity
 //! as feed-forward), its direction χ_d; the commanded course rate turns the

@@ -1,6 +1,7 @@
 //! The seed's moving-path-following law for ground target tracking
-//! (Oliveira & Encarnação, Eq. 24–46), as DESIGN §4 states it with the OCR
-//! damage repaired.
+//! (Oliveira & Encarnação, Eq. 24–46), with the damage the paper's OCR did
+//! to its equations repaired; docs/design.md, 'The law', lists every
+//! equation, guard and option as this file computes them.
 //!
 //! The UAV follows a circle of radius R centred on the target and moving
 //! with it. In the circle's Serret–Frenet frame (planar case: φ_sf = θ_sf =
@@ -219,8 +220,9 @@ pub(crate) fn guarded_ground_speed(input: &TrackingInput, guards: &mut Guards) -
     v_g.max(guard_limits::MIN_GROUND_SPEED_MPS)
 }
 
-/// Every intermediate term of one evaluation (DESIGN §4 names), so that a
-/// port to a flight computer can be checked term by term.
+/// Every intermediate term of one evaluation (named as in docs/design.md,
+/// 'The law'), so that a port to a flight computer can be checked term by
+/// term.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MovingPathTerms {
     /// Distance from the target ρ, m.

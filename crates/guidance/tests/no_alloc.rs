@@ -1,5 +1,6 @@
-//! The law evaluates without touching the heap (DESIGN §8): counted with a
-//! global allocator that records every allocation in this test binary.
+//! The law evaluates without touching the heap (docs/design.md,
+//! 'Performance goals'): counted with a global allocator that records
+//! every allocation in this test binary.
 
 #![allow(clippy::unwrap_used, missing_docs)]
 

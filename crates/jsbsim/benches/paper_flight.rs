@@ -1,6 +1,7 @@
 //! The paper's flight in 6-DOF against bare JSBSim stepping of the same
-//! model for the same simulated time (DESIGN §8 goals: ≥ 0.95× the bare
-//! loop's steps/s; under 3 s of wall time on 2 cores).
+//! model for the same simulated time (goals in docs/design.md, 'Performance
+//! goals': ≥ 0.95× the bare loop's steps/s; under 3 s of wall time on 2
+//! cores).
 //!
 //! Both start the same way (spin-up, trim, engage: timed separately); the
 //! bare loop then runs `fdm.run()` from Python for 820 s of flight; the

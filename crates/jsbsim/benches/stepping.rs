@@ -1,6 +1,6 @@
 //! The bridge's stepping speed against a bare Python `fdm.run()` loop on the
-//! same model and run length (DESIGN §8 goal: ≥ 0.95× the bare loop's
-//! steps/s with ~20 properties logged at 10 Hz).
+//! same model and run length (goal in docs/design.md, 'Performance goals':
+//! ≥ 0.95× the bare loop's steps/s with ~20 properties logged at 10 Hz).
 //!
 //! Both run in the same embedded interpreter on a freshly trimmed stock
 //! c172p, 120 s of flight (14 400 steps at 120 Hz), interleaved, seven

@@ -159,7 +159,8 @@ fn compose(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
     Ok(paths)
 }
 
-/// The autopilot's reference properties (DESIGN §5), SI.
+/// The autopilot's reference properties (docs/design.md, 'The autopilot
+/// contract'), SI.
 pub struct Autopilot {
     /// Engage.
     pub engage: Property,

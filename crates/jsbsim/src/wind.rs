@@ -1,4 +1,5 @@
-//! Wind and turbulence through JSBSim's atmosphere properties (DESIGN §9):
+//! Wind and turbulence through JSBSim's atmosphere properties
+//! (docs/design.md, 'The JSBSim bridge'):
 //! the steady wind written directly in NED, Milspec turbulence by severity,
 //! wind at 20 ft and seed.
 

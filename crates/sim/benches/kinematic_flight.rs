@@ -1,4 +1,5 @@
-//! The paper's flight on the kinematic plant (DESIGN §8 goal: < 20 ms),
+//! The paper's flight on the kinematic plant (goal < 20 ms: docs/design.md,
+//! 'Performance goals'),
 //! with the log discarded and with the CSV written to memory; and the same
 //! flight with the gimbal camera watching (`scripts/paper_camera.toml`),
 //! for the camera stage's cost.

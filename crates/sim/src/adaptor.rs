@@ -6,7 +6,7 @@
 //! beside the model, where a user edits them.
 //!
 //! ```toml
-//! [autopilot]                # the reference properties (DESIGN §5)
+//! [autopilot]                # the reference properties (docs/design.md, "The autopilot contract")
 //! bank_cmd = "ap/bank-cmd-rad"
 //! airspeed_cmd = "ap/airspeed-cmd-mps"
 //! altitude_cmd = "ap/altitude-cmd-m"

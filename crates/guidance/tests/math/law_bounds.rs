@@ -1,5 +1,5 @@
 //! The law's output is finite and within the bank limit for every input,
-//! including the degenerate ones DESIGN §4 lists.
+//! including the degenerate ones docs/design.md lists ('The guards').
 
 use std::f64::consts::PI;
 
