@@ -1,7 +1,9 @@
-//! The onboard camera (issue 18): its goals on the paper's flight in
-//! 6-DOF, the gimbal's angles in a steady orbit against their closed form,
-//! a target outside the gimbal's travel, a camera that only watches
-//! (the flight is the same with it), and located errors for bad sections.
+//! The onboard camera (the paper's future work: the target located by a
+//! sensor onboard): its goals (docs/design.md, 'Tracking goals') on the
+//! paper's flight in 6-DOF, the gimbal's angles in a steady orbit against
+//! their closed form, a target outside the gimbal's travel, a camera that
+//! only watches (the flight is the same with it), and located errors for
+//! bad sections.
 
 use gtt_sim::log::{LogRow, read_rows};
 use gtt_sim::scenario::{LoadError, parse_str};

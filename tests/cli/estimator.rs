@@ -1,5 +1,6 @@
 //! The target estimate on the paper's flight in 6-DOF: the default IMM
-//! meets issue 14's goal (y₁ RMS after convergence ≤ 12 m), beats the
+//! meets the goal set when it became the default (y₁ RMS after convergence
+//! ≤ 12 m: docs/design.md, 'Tracking goals'), beats the
 //! constant-acceleration filter it replaced on tracking and on aileron
 //! wear, and the true target remains the reference below both.
 

@@ -51,11 +51,12 @@ fn the_predicted_target_holds_the_circle_within_its_horizon_only() {
     );
 }
 
-/// Issue 14's goal on `scripts/poor_link.toml` (1.5 s latency, ~15 %
-/// bursty loss, 9–12 s outages), as written: y₁ p95 after 200 s ≤ 80 m,
-/// and the turn never reverses at a wrap. The seed's autopilot on the same
-/// link (fixed point, one packet to recover, no compensation or
-/// commitment) is shown to fail it, so the bound can fail.
+/// The goal set for the fallback (docs/design.md, 'Tracking goals') on
+/// `scripts/poor_link.toml` (1.5 s latency, ~15 % bursty loss, 9–12 s
+/// outages), as written: y₁ p95 after 200 s ≤ 80 m, and the turn never
+/// reverses at a wrap. The seed's autopilot on the same link (fixed point,
+/// one packet to recover, no compensation or commitment) is shown to fail
+/// it, so the bound can fail.
 #[test]
 fn the_poor_link_flight_keeps_its_target() {
     let dir = TempDir::new("poor-link");

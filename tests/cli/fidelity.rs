@@ -318,13 +318,14 @@ fn compare_runs_of_different_lengths_and_plants() {
     assert!(stderr(&o).contains("no target leg 9"), "{}", stderr(&o));
 }
 
-/// Issue 17: each new physical bound can fail. The smoke suite's paper
-/// flight case, its bounds as committed, flown on a copy of antex_x02 whose
-/// roll-rate gain is 13× too high (0.45 → 6 in a copy of its system file,
-/// named by path in a copy of the script): the aileron chatters at its
-/// servo's rate limit (measured 96 % of the time, against 0.02 % for the
-/// shipped gain), which the surface bound catches, while the bank still
-/// follows its reference and every y₁ bound passes.
+/// A bound that cannot fail proves nothing: each physical bound on the
+/// surfaces can fail. The smoke suite's paper flight case, its bounds as
+/// committed, flown on a copy of antex_x02 whose roll-rate gain is 13× too
+/// high (0.45 → 6 in a copy of its system file, named by path in a copy of
+/// the script): the aileron chatters at its servo's rate limit (measured
+/// 96 % of the time, against 0.02 % for the shipped gain), which the
+/// surface bound catches, while the bank still follows its reference and
+/// every y₁ bound passes.
 #[test]
 fn a_mistuned_autopilot_fails_the_surface_bounds_not_the_tracking_ones() {
     let dir = TempDir::new("mistuned");
@@ -388,11 +389,12 @@ fn a_mistuned_autopilot_fails_the_surface_bounds_not_the_tracking_ones() {
     assert!(junit.contains("type=\"physical\""), "{junit}");
 }
 
-/// Issue 16: `--history FILE.sqlite` appends each run's checks and key
+/// The suite's history across nights, so that a slow drift shows before any
+/// bound fails: `--history FILE.sqlite` appends each run's checks and key
 /// metrics to a SQLite database (read back here with Python's own sqlite3,
 /// not gtt's code), and the report judges each metric against its trailing
-/// median. A deterministic suite is steady; a metric that crept up by 2 %
-/// a night for the last two nights (older nights written into the database
+/// median. A deterministic suite is steady; a metric that crept up by 2 % a
+/// night for the last two nights (older nights written into the database
 /// beforehand) is flagged as drift while every bound still passes.
 #[test]
 fn the_history_flags_a_creeping_metric_before_any_bound_fails() {

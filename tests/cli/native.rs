@@ -1,11 +1,12 @@
-//! antex_x02 flies in plain JSBSim, without gtt (issue 13): the pinned
-//! package's own `jsbsim` command runs `aircraft/antex_x02/jsbsim_orbit.xml`
-//! (JSBSim's script format), which trims, sets the four contract
-//! properties only (`ap/bank-cmd-rad`, `ap/airspeed-cmd-mps`,
-//! `ap/altitude-cmd-m`, `ap/engage = 1`), orbits at 25° of bank and steps
-//! the airspeed from 18 to 22 m/s. The autopilot samples its own trims on
-//! the engage edge, so the engagement is bumpless without the `ap/trim/*`
-//! values only gtt's start used to write.
+//! antex_x02 flies in plain JSBSim, without gtt (a model only gtt could
+//! engage would be no use to a JSBSim user): the pinned package's own
+//! `jsbsim` command runs `aircraft/antex_x02/jsbsim_orbit.xml` (JSBSim's
+//! script format), which trims, sets the four contract properties only
+//! (`ap/bank-cmd-rad`, `ap/airspeed-cmd-mps`, `ap/altitude-cmd-m`,
+//! `ap/engage = 1`), orbits at 25° of bank and steps the airspeed from 18
+//! to 22 m/s. The autopilot samples its own trims on the engage edge, so
+//! the engagement is bumpless without the `ap/trim/*` values only gtt's
+//! start used to write.
 
 use std::process::Command;
 

@@ -65,11 +65,11 @@ fn plot_of_a_folder_without_a_run_is_a_clear_error() {
     assert!(e.contains("log.csv") && e.contains("cannot read"), "{e}");
 }
 
-/// Figures need no system font (issue 16): `gtt plot` in a mount
-/// namespace where every system font folder is an empty tmpfs still draws
-/// every figure, its text set in the DejaVu Sans built into the binary.
-/// Skipped (with a message) where namespaces are not allowed, except
-/// under CI.
+/// Figures need no system font (a CI container or a cluster node may have
+/// none): `gtt plot` in a mount namespace where every system font folder is
+/// an empty tmpfs still draws every figure, its text set in the DejaVu Sans
+/// built into the binary. Skipped (with a message) where namespaces are not
+/// allowed, except under CI.
 #[test]
 fn figures_are_drawn_with_no_system_font() {
     let dir = TempDir::new("nofont");

@@ -85,7 +85,7 @@ fn six_dof_log_rate_changes_nothing() {
     });
 }
 
-/// Issue 17: the surface figures are the plant's, not the log's. The
+/// The surface figures are the plant's, not the log's. The
 /// 6-DOF paper flight's first 160 s (two legs) logged at 5, 10 and 120 Hz has the same
 /// figures to the bit; measured from the 120 Hz log (every plant step) by
 /// `gtt compare`'s meter they are the summary's exactly, and from the
