@@ -124,7 +124,7 @@ fn paper_flight_as_scripted_stays_bounded() {
 /// 5 m. Leg 1 also holds the target's two 90° turns, whose transients the
 /// conversion does not touch: there it must only do better.
 #[test]
-fn seed_turn_conversion_error_and_its_fix() {
+fn paper_turn_conversion_error_and_its_fix() {
     let mut s = load(&script("paper_flight_test.toml")).unwrap();
     s.target.estimator.kind = EstimatorKind::Truth;
     s.link.rate_hz = 20.0;

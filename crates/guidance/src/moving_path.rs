@@ -75,10 +75,12 @@ use crate::law::{
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum GroundSpeedModel {
-    /// The seed's Eq. 31–32: V_t = U₀ + W_t, with W_t the wind along the
-    /// course. Ignores the crosswind's cost in ground speed.
+    /// The seed paper's Eq. 31–32: V_t = U₀ + W_t, with W_t the wind along
+    /// the course. Ignores the crosswind's cost in ground speed. Written
+    /// `seed` in scripts and files.
     #[default]
-    Seed,
+    #[cfg_attr(feature = "serde", serde(rename = "seed"))]
+    Paper,
     /// The exact wind triangle: V_t = W_t + √(U₀² − W_n²), with W_n the
     /// wind across the course. Infeasible when |W_n| ≥ U₀.
     WindTriangle,
@@ -102,7 +104,7 @@ impl GroundSpeedModel {
         let w_t = wind_n_mps * c + wind_e_mps * s; // Eq. 32
         let w_n = -wind_n_mps * s + wind_e_mps * c; // d W_t / dψ
         match self {
-            GroundSpeedModel::Seed => (airspeed_mps + w_t, w_n, true),
+            GroundSpeedModel::Paper => (airspeed_mps + w_t, w_n, true),
             GroundSpeedModel::WindTriangle => {
                 let a2 = airspeed_mps * airspeed_mps - w_n * w_n;
                 if a2 <= 0.0 {
@@ -183,7 +185,7 @@ impl MovingPathParams {
             g1: Self::DEFAULT_G1,
             g2: Self::DEFAULT_G2,
             bank_limit_rad: 25.0_f64.to_radians(),
-            ground_speed: GroundSpeedModel::Seed,
+            ground_speed: GroundSpeedModel::Paper,
             turn: TurnConversion::Seed,
             gravity_mps2: STANDARD_GRAVITY_MPS2,
         }

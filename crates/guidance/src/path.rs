@@ -26,7 +26,7 @@
 //! differences θ̄ = θ − θ_sf, ψ̄ = ψ − ψ_sf (Eq. 9–10); that equals the exact
 //! form when the path and the flight are level (θ = θ_sf = 0) or ψ̄ = 0, and
 //! only approximates it otherwise. [`MovingPath::error_rates`] is exact;
-//! [`MovingPath::error_rates_seed`] is Eq. 13 as printed, for comparison.
+//! [`MovingPath::error_rates_paper`] is Eq. 13 as printed, for comparison.
 //!
 //! # References
 //!
@@ -373,7 +373,7 @@ impl MovingPath {
     /// Eq. 13 exactly as the seed prints it (relative attitude as Euler-angle
     /// differences). Equal to [`error_rates`](Self::error_rates) for level
     /// paths and level flight; an approximation otherwise.
-    pub fn error_rates_seed(&self, e: &PathErrors, velocity: FlightVelocity) -> ErrorRates {
+    pub fn error_rates_paper(&self, e: &PathErrors, velocity: FlightVelocity) -> ErrorRates {
         let f = &e.frame;
         let v_t = velocity.speed_mps;
         let (vx, vy) = (self.velocity_mps.x, self.velocity_mps.y);

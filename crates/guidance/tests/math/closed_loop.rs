@@ -35,7 +35,7 @@ fn lyapunov_identity_holds_on_closed_loop_trajectories() {
             Direction::Ccw
         };
         let model = if case % 4 < 2 {
-            GroundSpeedModel::Seed
+            GroundSpeedModel::Paper
         } else {
             GroundSpeedModel::WindTriangle
         };
@@ -102,7 +102,7 @@ fn lyapunov_identity_holds_on_closed_loop_trajectories() {
 /// a turning target, or the identity test could not catch such a bug.
 #[test]
 fn lyapunov_identity_detects_a_missing_feedforward_term() {
-    let l = law(Direction::Cw, GroundSpeedModel::Seed, 89.9);
+    let l = law(Direction::Cw, GroundSpeedModel::Paper, 89.9);
     let env = LoopEnv {
         airspeed: 18.0,
         wind_n: 2.0,
@@ -156,7 +156,7 @@ fn settle(
     wind: (f64, f64),
     seconds: f64,
 ) -> (LoopState, gtt_guidance::MovingPathTerms) {
-    let l = law(direction, GroundSpeedModel::Seed, 25.0);
+    let l = law(direction, GroundSpeedModel::Paper, 25.0);
     let env = LoopEnv {
         airspeed: 18.0,
         wind_n: wind.0,

@@ -130,7 +130,7 @@ proptest! {
     /// For level paths and level flight the seed's Eq. 13, as printed,
     /// equals the exact form (the seed's own application).
     #[test]
-    fn seed_eq13_equals_exact_form_when_level(
+    fn paper_eq13_equals_exact_form_when_level(
         radius in 50.0..800.0f64,
         cw in any::<bool>(),
         line in any::<bool>(),
@@ -152,7 +152,7 @@ proptest! {
         let fv = FlightVelocity { speed_mps: speed, gamma_rad: 0.0, course_rad: course };
         let e = path.errors(q, 0.0).unwrap();
         let exact = path.error_rates(&e, fv);
-        let seed = path.error_rates_seed(&e, fv);
+        let seed = path.error_rates_paper(&e, fv);
         prop_assert!((exact.s_dot_mps - seed.s_dot_mps).abs() < 1e-9);
         prop_assert!((exact.y1_dot_mps - seed.y1_dot_mps).abs() < 1e-9);
         prop_assert!((exact.z1_dot_mps - seed.z1_dot_mps).abs() < 1e-9);
@@ -163,7 +163,7 @@ proptest! {
 /// Eq. 13 (Euler-angle differences) departs from the exact projection: the
 /// reason the crate computes the exact form.
 #[test]
-fn seed_eq13_is_approximate_for_climbing_paths() {
+fn paper_eq13_is_approximate_for_climbing_paths() {
     let path = MovingPath::new(
         PathShape::Line {
             course_rad: 0.0,
@@ -180,7 +180,7 @@ fn seed_eq13_is_approximate_for_climbing_paths() {
         course_rad: 1.0,
     };
     let exact = path.error_rates(&e, fv);
-    let seed = path.error_rates_seed(&e, fv);
+    let seed = path.error_rates_paper(&e, fv);
     assert!(
         (exact.s_dot_mps - seed.s_dot_mps).abs() > 0.5,
         "{exact:?} {seed:?}"

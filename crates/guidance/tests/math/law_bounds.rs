@@ -29,7 +29,7 @@ fn params() -> impl Strategy<Value = MovingPathParams> {
                 ground_speed: if exact {
                     GroundSpeedModel::WindTriangle
                 } else {
-                    GroundSpeedModel::Seed
+                    GroundSpeedModel::Paper
                 },
                 turn: if heading {
                     TurnConversion::HeadingRate

@@ -42,7 +42,7 @@ pub trait LawFactory {
     /// every law (y₁ and ψ̃ in the log and the summary). The seed's, unless
     /// the law itself says otherwise.
     fn yardstick_ground_speed(&self) -> GroundSpeedModel {
-        GroundSpeedModel::Seed
+        GroundSpeedModel::Paper
     }
 }
 
