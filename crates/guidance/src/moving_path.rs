@@ -235,7 +235,8 @@ pub struct MovingPathTerms {
     pub psi_sf_rad: f64,
     /// Signed curvature κ = d/R, 1/m.
     pub kappa_1pm: f64,
-    /// Cross-track error y₁ = d(R − ρ), m (positive toward the centre).
+    /// Cross-track error y₁ = d(R − ρ), m (positive to the right of travel:
+    /// toward the centre of a `cw` circle, away from that of a `ccw` one).
     pub y1_m: f64,
     /// Ground speed V_t (Eq. 31 or the wind triangle), m/s.
     pub ground_speed_mps: f64,
