@@ -1,6 +1,7 @@
 //! The seed's moving-path-following law for ground target tracking
-//! (Oliveira & Encarnação, Eq. 24–46), as DESIGN §4 states it with the OCR
-//! damage repaired.
+//! (Oliveira & Encarnação, Eq. 24–46), with the damage the paper's OCR did
+//! to its equations repaired; docs/design.md, 'The law', lists every
+//! equation, guard and option as this file computes them.
 //!
 //! The UAV follows a circle of radius R centred on the target and moving
 //! with it. In the circle's Serret–Frenet frame (planar case: φ_sf = θ_sf =
@@ -74,10 +75,12 @@ use crate::law::{
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum GroundSpeedModel {
-    /// The seed's Eq. 31–32: V_t = U₀ + W_t, with W_t the wind along the
-    /// course. Ignores the crosswind's cost in ground speed.
+    /// The seed paper's Eq. 31–32: V_t = U₀ + W_t, with W_t the wind along
+    /// the course. Ignores the crosswind's cost in ground speed. Written
+    /// `seed` in scripts and files.
     #[default]
-    Seed,
+    #[cfg_attr(feature = "serde", serde(rename = "seed"))]
+    Paper,
     /// The exact wind triangle: V_t = W_t + √(U₀² − W_n²), with W_n the
     /// wind across the course. Infeasible when |W_n| ≥ U₀.
     WindTriangle,
@@ -101,7 +104,7 @@ impl GroundSpeedModel {
         let w_t = wind_n_mps * c + wind_e_mps * s; // Eq. 32
         let w_n = -wind_n_mps * s + wind_e_mps * c; // d W_t / dψ
         match self {
-            GroundSpeedModel::Seed => (airspeed_mps + w_t, w_n, true),
+            GroundSpeedModel::Paper => (airspeed_mps + w_t, w_n, true),
             GroundSpeedModel::WindTriangle => {
                 let a2 = airspeed_mps * airspeed_mps - w_n * w_n;
                 if a2 <= 0.0 {
@@ -182,7 +185,7 @@ impl MovingPathParams {
             g1: Self::DEFAULT_G1,
             g2: Self::DEFAULT_G2,
             bank_limit_rad: 25.0_f64.to_radians(),
-            ground_speed: GroundSpeedModel::Seed,
+            ground_speed: GroundSpeedModel::Paper,
             turn: TurnConversion::Seed,
             gravity_mps2: STANDARD_GRAVITY_MPS2,
         }
@@ -219,8 +222,9 @@ pub(crate) fn guarded_ground_speed(input: &TrackingInput, guards: &mut Guards) -
     v_g.max(guard_limits::MIN_GROUND_SPEED_MPS)
 }
 
-/// Every intermediate term of one evaluation (DESIGN §4 names), so that a
-/// port to a flight computer can be checked term by term.
+/// Every intermediate term of one evaluation (named as in docs/design.md,
+/// 'The law'), so that a port to a flight computer can be checked term by
+/// term.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MovingPathTerms {
     /// Distance from the target ρ, m.
@@ -231,7 +235,8 @@ pub struct MovingPathTerms {
     pub psi_sf_rad: f64,
     /// Signed curvature κ = d/R, 1/m.
     pub kappa_1pm: f64,
-    /// Cross-track error y₁ = d(R − ρ), m (positive toward the centre).
+    /// Cross-track error y₁ = d(R − ρ), m (positive to the right of travel:
+    /// toward the centre of a `cw` circle, away from that of a `ccw` one).
     pub y1_m: f64,
     /// Ground speed V_t (Eq. 31 or the wind triangle), m/s.
     pub ground_speed_mps: f64,

@@ -1,5 +1,5 @@
 //! The law's output is finite and within the bank limit for every input,
-//! including the degenerate ones DESIGN §4 lists.
+//! including the degenerate ones docs/design.md lists ('The guards').
 
 use std::f64::consts::PI;
 
@@ -29,7 +29,7 @@ fn params() -> impl Strategy<Value = MovingPathParams> {
                 ground_speed: if exact {
                     GroundSpeedModel::WindTriangle
                 } else {
-                    GroundSpeedModel::Seed
+                    GroundSpeedModel::Paper
                 },
                 turn: if heading {
                     TurnConversion::HeadingRate
