@@ -125,11 +125,13 @@ impl GroundSpeedModel {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum TurnConversion {
-    /// The seed's Eq. 46 applied to the course rate: φ = atan(χ̇ U₀/g). In
-    /// wind the bank turns the heading, not the course, so the achieved
-    /// course rate is off by the factor U₀(U₀ + w_h)/V_g².
+    /// The paper's Eq. 46 applied to the course rate: φ = atan(χ̇ U₀/g).
+    /// In wind the bank turns the heading, not the course, so the achieved
+    /// course rate is off by the factor U₀(U₀ + w_h)/V_g². Named `seed`
+    /// in scripts and files.
     #[default]
-    Seed,
+    #[cfg_attr(feature = "serde", serde(rename = "seed"))]
+    Paper,
     /// Converts the course rate to the heading rate that produces it,
     /// ḣ = χ̇ V_g²/(U₀(U₀ + w_h)) (w_h: wind along the heading, V_g: the
     /// wind-triangle ground speed), then φ = atan(ḣ U₀/g).
@@ -186,7 +188,7 @@ impl MovingPathParams {
             g2: Self::DEFAULT_G2,
             bank_limit_rad: 25.0_f64.to_radians(),
             ground_speed: GroundSpeedModel::Paper,
-            turn: TurnConversion::Seed,
+            turn: TurnConversion::Paper,
             gravity_mps2: STANDARD_GRAVITY_MPS2,
         }
     }
@@ -403,7 +405,7 @@ impl MovingPathLaw {
 
         // Eq. 46, on the course rate or the heading rate that achieves it.
         let bank_turn_rate = match p.turn {
-            TurnConversion::Seed => psidot_cmd,
+            TurnConversion::Paper => psidot_cmd,
             TurnConversion::HeadingRate => heading_rate_for_course_rate(
                 psidot_cmd,
                 psi,

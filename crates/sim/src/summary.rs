@@ -94,7 +94,7 @@ pub struct Summary {
     pub scenario: String,
     /// Plant name.
     pub plant: String,
-    /// Seed.
+    /// The random generator's seed.
     pub seed: u64,
     /// The random generator's recipe ([`crate::rng::GENERATOR`]).
     pub generator: String,

@@ -215,7 +215,7 @@ fn converges_from_far_away_and_from_inside_the_circle() {
     }
 }
 
-/// Seed Eq. 28: with the target at the UAV's ground speed, the UAV settles
+/// The paper's Eq. 28: with the target at the UAV's ground speed, the UAV settles
 /// on the circle flying parallel to the target (ψ = ψ_r), on the half where
 /// ψ_r − ψ_sf ∈ [−π/2, π/2]. For `cw` (ψ_sf = λ + π/2) that is the half
 /// with the target on the UAV's right; `ccw` mirrors it. (The seed's text

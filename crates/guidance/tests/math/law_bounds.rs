@@ -34,7 +34,7 @@ fn params() -> impl Strategy<Value = MovingPathParams> {
                 turn: if heading {
                     TurnConversion::HeadingRate
                 } else {
-                    TurnConversion::Seed
+                    TurnConversion::Paper
                 },
                 gravity_mps2: 9.80665,
             },

@@ -681,7 +681,7 @@ impl Scenario {
             g2: MovingPathParams::DEFAULT_G2,
             bank_limit_rad: g.bank_limit_deg.to_radians(),
             ground_speed: g.factory().yardstick_ground_speed(),
-            turn: TurnConversion::Seed,
+            turn: TurnConversion::Paper,
             gravity_mps2: STANDARD_GRAVITY_MPS2,
         }
     }
