@@ -18,15 +18,15 @@ use std::collections::BTreeMap;
 use gtt_guidance::{Guard, GuidanceError, TargetKinematics, TurnCommand};
 
 use super::clock::Tick;
-use crate::camera::geolocation::{Detection, GeoCounts, Geolocation};
-use crate::camera::geometry::{GimbalAngles, View};
+use crate::aircraft::camera::geometry::{GimbalAngles, View};
+use crate::aircraft::plant::{AutopilotCommand, PlantState};
+use crate::aircraft::watchdog::WatchdogState;
+use crate::ground::geolocation::{Detection, GeoCounts, Geolocation};
+use crate::ground::sensing::{Fix, TargetEstimator};
 use crate::link::ChannelStats;
-use crate::plant::{AutopilotCommand, PlantState};
 use crate::scenario::EstimateSource;
-use crate::sensing::{Fix, TargetEstimator};
-use crate::target::TargetState;
-use crate::watchdog::WatchdogState;
-use crate::wind::WindNed;
+use crate::world::target::TargetState;
+use crate::world::wind::WindNed;
 
 /// Items posted by one stage at one tick for the stages after it on the
 /// same tick.

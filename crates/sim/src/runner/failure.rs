@@ -1,7 +1,7 @@
 //! How a run can fail to start, and how it ends.
 
-use crate::plant::PlantError;
-use crate::target::TargetError;
+use crate::aircraft::plant::PlantError;
+use crate::world::target::TargetError;
 use gtt_guidance::GuidanceError;
 
 /// Why a run could not start.

@@ -30,12 +30,12 @@ use gtt_guidance::MovingPathLaw;
 
 pub use failure::{RunFailure, SetupError, Stop};
 
+use crate::aircraft::plant::Plant;
 use crate::link::read_latency_trace;
-use crate::log::{LogRow, LogSink};
-use crate::plant::Plant;
+use crate::records::log::{LogRow, LogSink};
+use crate::records::summary::Summary;
 use crate::scenario::Scenario;
-use crate::summary::Summary;
-use crate::target;
+use crate::world::target;
 use clock::Clock;
 use wiring::Schedule;
 
@@ -60,7 +60,7 @@ pub struct RunOptions<'a> {
     pub progress: Option<&'a mut dyn FnMut(f64)>,
     /// Where every change of the references given to the plant goes
     /// (`commands.csv`).
-    pub commands: Option<&'a mut dyn crate::log::CommandSink>,
+    pub commands: Option<&'a mut dyn crate::records::log::CommandSink>,
 }
 
 /// Checks that `rate_hz` divides the plant's step rate.
@@ -128,7 +128,7 @@ pub fn run<'a>(
     let commands = opts
         .commands
         .take()
-        .map(|c| -> &mut dyn crate::log::CommandSink { c });
+        .map(|c| -> &mut dyn crate::records::log::CommandSink { c });
     let plant: &mut dyn Plant = plant;
     let mut log = Counted { sink: log, rows: 0 };
     let (stop, summary) = {

@@ -14,7 +14,7 @@
 use super::board::Board;
 use super::clock::Tick;
 use super::failure::RunFailure;
-use crate::summary::Summary;
+use crate::records::summary::Summary;
 
 /// A discrete stage.
 pub trait Stage {

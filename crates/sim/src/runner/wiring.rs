@@ -38,19 +38,19 @@ use super::stages::target::TargetTruth;
 use super::stages::uplink::{Uplink, UplinkInput};
 use super::stages::wind::WindStage;
 use super::yardstick::Yardstick;
-use crate::camera::geolocation;
-use crate::commitment::TurnCommitment;
-use crate::frame::Frame;
+use crate::aircraft::plant::Plant;
+use crate::ground::commitment::TurnCommitment;
+use crate::ground::geolocation;
+use crate::ground::sensing::{TargetEstimator, TargetGps};
 use crate::link::{Channel, read_latency_trace};
-use crate::log::{CommandSink, LogSink};
-use crate::plant::Plant;
+use crate::records::frame::Frame;
+use crate::records::log::{CommandSink, LogSink};
+use crate::records::stats::TrackingStats;
+use crate::records::summary::{LinkSummary, Summary};
 use crate::runner::board::{CameraOut, Mailbox, TargetTrack};
 use crate::scenario::{Placement, Scenario};
-use crate::sensing::{TargetEstimator, TargetGps};
-use crate::stats::TrackingStats;
-use crate::summary::{LinkSummary, Summary};
-use crate::target;
-use crate::wind::WindField;
+use crate::world::target;
+use crate::world::wind::WindField;
 use gtt_guidance::law::STANDARD_GRAVITY_MPS2;
 
 /// The loop's parts and what they publish.
@@ -90,7 +90,7 @@ impl<'a> Schedule<'a> {
         let target_out = target.start();
         let wind = WindField::new(&s.wind);
         let wind_now = wind.at(0.0);
-        let limits = crate::surfaces::limits_of(&Frame::of(s));
+        let limits = crate::records::surfaces::limits_of(&Frame::of(s));
         let (plant, aircraft) = PlantStage::new(
             plant,
             commands,

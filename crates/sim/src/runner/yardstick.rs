@@ -9,7 +9,7 @@ use gtt_guidance::MovingPathLaw;
 
 use super::board::Board;
 use super::clock::Tick;
-use crate::sensing::TargetEstimator;
+use crate::ground::sensing::TargetEstimator;
 
 /// (y₁, ψ̃), m and rad, or `None` where the error space is undefined.
 pub type Errors = Option<(f64, f64)>;

@@ -1,11 +1,11 @@
 //! `[guidance]`: the fields every law shares, and the chosen law with its
-//! own (the registry of [`crate::laws`]).
+//! own (the registry of [`crate::ground::laws`]).
 
 use gtt_guidance::Direction;
 use serde::{Deserialize, Deserializer};
 
 use super::defaults;
-use crate::laws::LawSpec;
+use crate::ground::laws::LawSpec;
 
 /// The tracking law and its gains.
 ///
@@ -31,7 +31,7 @@ pub struct Guidance {
     /// estimate crosses the link).
     pub placement: Placement,
     /// Keep the turn direction while |ψ̃| is near 180° (committed beyond
-    /// 150°, released under 120°: [`crate::commitment`]), so that a noisy
+    /// 150°, released under 120°: [`crate::ground::commitment`]), so that a noisy
     /// course error never reverses the turn at its wrap; default false
     /// (the seed's).
     pub turn_commitment: bool,
@@ -164,7 +164,7 @@ fn explain_unknown_field<E: serde::de::Error>(message: &str, law: &str) -> E {
 
 impl Guidance {
     /// The law's factory.
-    pub fn factory(&self) -> &dyn crate::laws::LawFactory {
+    pub fn factory(&self) -> &dyn crate::ground::laws::LawFactory {
         self.law.factory()
     }
 }

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use super::Scenario;
 use super::locate::Locator;
 use super::validate::validate;
-use crate::adaptor::Vehicle;
+use crate::aircraft::adaptor::Vehicle;
 
 /// One problem in a script, at a place in it.
 #[derive(Debug, Clone, PartialEq, Eq)]

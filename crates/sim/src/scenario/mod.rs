@@ -25,7 +25,7 @@ pub use load::{
 };
 pub use validate::Issues;
 
-use crate::adaptor::Vehicle;
+use crate::aircraft::adaptor::Vehicle;
 
 /// A whole flight script.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -97,8 +97,8 @@ pub struct Origin {
 
 impl Origin {
     /// The local NED frame at the origin, on its ground.
-    pub fn frame(&self) -> crate::geo::LocalFrame {
-        crate::geo::LocalFrame::new(self.lat_deg, self.lon_deg, self.ground_elevation_m)
+    pub fn frame(&self) -> crate::world::geo::LocalFrame {
+        crate::world::geo::LocalFrame::new(self.lat_deg, self.lon_deg, self.ground_elevation_m)
     }
 }
 
@@ -349,7 +349,7 @@ pub enum EstimatorKind {
     /// The true target state at the law's evaluation time.
     Truth,
     /// The interacting multiple model of a target that drives straight or
-    /// manoeuvres ([`crate::estimators`]), predicted to the evaluation
+    /// manoeuvres ([`crate::ground::estimators`]), predicted to the evaluation
     /// time: the default.
     #[default]
     Imm,

@@ -191,7 +191,7 @@ pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
 /// The aircraft: its model, airspeed, altitude, start and response constants.
 fn aircraft(s: &Scenario, v: &mut Issues) {
     let a = &s.aircraft;
-    if !crate::adaptor::is_model_path(&a.model)
+    if !crate::aircraft::adaptor::is_model_path(&a.model)
         && (a.model.is_empty()
             || !a
                 .model

@@ -10,20 +10,20 @@ use nalgebra::{Rotation3, Vector3};
 
 use gtt_guidance::TargetKinematics;
 
-use crate::camera::geolocation::Detection;
-use crate::camera::geometry::{self, Attitude, CameraPose, GimbalAngles, Pinhole};
-use crate::camera::gimbal::{Gimbal, GimbalLimits};
-use crate::camera::pinhole;
-use crate::camera::stats::{CameraLog, FrameSample};
-use crate::plant::PlantState;
+use crate::aircraft::camera::geometry::{self, Attitude, CameraPose, GimbalAngles, Pinhole};
+use crate::aircraft::camera::gimbal::{Gimbal, GimbalLimits};
+use crate::aircraft::camera::pinhole;
+use crate::aircraft::plant::PlantState;
+use crate::ground::geolocation::Detection;
+use crate::records::camera::{CameraLog, FrameSample};
+use crate::records::summary::Summary;
 use crate::rng::Rng;
 use crate::runner::board::{Board, CameraOut, FrameView};
 use crate::runner::clock::{Clock, Tick, Timer};
 use crate::runner::failure::RunFailure;
 use crate::runner::stage::{Observer, Stage};
 use crate::scenario::Camera as CameraSpec;
-use crate::summary::Summary;
-use crate::target::{TargetState, dead_reckon};
+use crate::world::target::{TargetState, dead_reckon};
 
 /// The aircraft's own idea of its pose: the truth with the script's
 /// navigation errors.

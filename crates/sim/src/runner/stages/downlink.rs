@@ -3,9 +3,9 @@
 //! (a packet older than one already delivered is dropped). The camera's
 //! detections wait here for the next packet and are lost with it.
 
-use crate::camera::geolocation::Detection;
+use crate::aircraft::plant::PlantState;
+use crate::ground::geolocation::Detection;
 use crate::link::Channel;
-use crate::plant::PlantState;
 use crate::runner::board::{LinkOut, OnboardOut, Telemetry};
 use crate::runner::clock::{Clock, Tick, Timer};
 use crate::runner::failure::RunFailure;

@@ -14,16 +14,16 @@ use std::collections::VecDeque;
 
 use gtt_guidance::{TrackingLaw, TurnCommand};
 
-use crate::camera::geolocation::Measurement;
-use crate::commitment::{self, TurnCommitment};
-use crate::plant::PlantState;
+use crate::aircraft::plant::PlantState;
+use crate::ground::commitment::{self, TurnCommitment};
+use crate::ground::geolocation::Measurement;
+use crate::ground::sensing::Fix;
 use crate::runner::board::{CommandPacket, GroundOut, LawBook, Mailbox, TargetTrack, Telemetry};
 use crate::runner::clock::Tick;
 use crate::runner::failure::RunFailure;
 use crate::runner::stage::Stage;
 use crate::scenario::EstimateSource;
-use crate::sensing::Fix;
-use crate::target::TargetState;
+use crate::world::target::TargetState;
 
 /// The ground station.
 pub struct GroundStation {

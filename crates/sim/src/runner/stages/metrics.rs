@@ -4,13 +4,13 @@
 
 use std::rc::Rc;
 
+use crate::records::stats::{Sample, TrackingStats};
+use crate::records::summary::Summary;
 use crate::runner::board::Board;
 use crate::runner::clock::{Clock, Tick, Timer};
 use crate::runner::failure::RunFailure;
 use crate::runner::stage::Observer;
 use crate::runner::yardstick::Yardstick;
-use crate::stats::{Sample, TrackingStats};
-use crate::summary::Summary;
 
 /// Feeds the summary's statistics.
 pub struct MetricsObserver {

@@ -10,16 +10,16 @@
 
 use gtt_guidance::{OrbitFollower, OrbitParams, TargetKinematics, TrackingLaw, TurnCommand};
 
-use crate::commitment::{self, TurnCommitment};
-use crate::plant::{AutopilotCommand, PlantState};
+use crate::aircraft::plant::{AutopilotCommand, PlantState};
+use crate::aircraft::watchdog::{Watchdog, WatchdogState};
+use crate::ground::commitment::{self, TurnCommitment};
 use crate::runner::board::{CommandPacket, OnboardOut};
 use crate::runner::clock::{Clock, Tick, Timer};
 use crate::runner::failure::RunFailure;
 use crate::runner::stage::Stage;
 use crate::scenario::{LostCommMode, Placement, Scenario, WindEstimatorKind};
-use crate::target::dead_reckon;
-use crate::watchdog::{Watchdog, WatchdogState};
-use crate::wind::WindNed;
+use crate::world::target::dead_reckon;
+use crate::world::wind::WindNed;
 
 /// The onboard computer.
 pub struct Onboard {

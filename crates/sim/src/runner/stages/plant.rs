@@ -2,13 +2,13 @@
 //! airframe and its inner loop advanced in the wind, and its new state
 //! checked against what an aircraft can do.
 
-use crate::log::{CommandRow, CommandSink};
-use crate::plant::{AutopilotCommand, Environment, Plant, PlantState, StepSample};
+use crate::aircraft::plant::{AutopilotCommand, Environment, Plant, PlantState, StepSample};
+use crate::records::log::{CommandRow, CommandSink};
+use crate::records::surfaces::{SurfaceMeter, SurfaceSummary};
 use crate::runner::clock::Tick;
 use crate::runner::failure::RunFailure;
 use crate::runner::stage::Continuous;
-use crate::surfaces::{SurfaceMeter, SurfaceSummary};
-use crate::wind::WindNed;
+use crate::world::wind::WindNed;
 
 /// How far past its ground speed an aircraft may be found after an
 /// advance, m/s: gusts, turbulence and a turn's change of speed stay well
@@ -53,7 +53,7 @@ impl<'a> PlantStage<'a> {
     pub fn new(
         plant: &'a mut dyn Plant,
         commands: Option<&'a mut dyn CommandSink>,
-        limits: crate::surfaces::Limits,
+        limits: crate::records::surfaces::Limits,
         start_leg: usize,
         reference: &AutopilotCommand,
     ) -> Result<(Self, PlantState), RunFailure> {

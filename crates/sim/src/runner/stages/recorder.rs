@@ -2,13 +2,13 @@
 
 use std::rc::Rc;
 
-use crate::log::{LogRow, LogSink};
+use crate::aircraft::watchdog::WatchdogState;
+use crate::records::log::{LogRow, LogSink};
 use crate::runner::board::Board;
 use crate::runner::clock::{Clock, Tick, Timer};
 use crate::runner::failure::RunFailure;
 use crate::runner::stage::Observer;
 use crate::runner::yardstick::Yardstick;
-use crate::watchdog::WatchdogState;
 
 /// Writes log rows.
 pub struct Recorder<'a> {

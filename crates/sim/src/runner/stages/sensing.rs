@@ -1,12 +1,12 @@
 //! The target's GPS: fixes sampled at their rate and delivered after
 //! their delay, posted for the ground station's estimators.
 
+use crate::ground::sensing::{Fix, TargetGps};
 use crate::runner::board::Mailbox;
 use crate::runner::clock::{Clock, Tick};
 use crate::runner::failure::RunFailure;
 use crate::runner::stage::Stage;
-use crate::sensing::{Fix, TargetGps};
-use crate::target::TargetState;
+use crate::world::target::TargetState;
 
 /// The target's GPS and the link that carries its fixes.
 pub struct TargetSensing {

@@ -5,7 +5,7 @@ use crate::runner::board::TargetOut;
 use crate::runner::clock::Tick;
 use crate::runner::failure::RunFailure;
 use crate::runner::stage::Continuous;
-use crate::target::TargetMotion;
+use crate::world::target::TargetMotion;
 
 /// The target's motion.
 pub struct TargetTruth {

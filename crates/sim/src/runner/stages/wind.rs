@@ -4,7 +4,7 @@
 use crate::runner::clock::{Clock, Tick};
 use crate::runner::failure::RunFailure;
 use crate::runner::stage::Stage;
-use crate::wind::{WindField, WindNed};
+use crate::world::wind::{WindField, WindNed};
 
 /// Publishes the true wind when it changes.
 pub struct WindStage {

@@ -12,9 +12,9 @@ mod kinematic;
 pub use ideal::IdealPlant;
 pub use kinematic::KinematicPlant;
 
+pub use crate::records::surfaces::StepSample;
 use crate::scenario::Scenario;
-pub use crate::surfaces::StepSample;
-use crate::wind::WindNed;
+use crate::world::wind::WindNed;
 
 /// References for the inner loop.
 #[derive(Debug, Clone, Copy, PartialEq)]

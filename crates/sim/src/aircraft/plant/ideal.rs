@@ -9,7 +9,7 @@ use super::{
     AutopilotCommand, Environment, Plant, PlantError, PlantState, StepSample, check_finite,
 };
 use crate::scenario::Scenario;
-use crate::wind::WindField;
+use crate::world::wind::WindField;
 
 /// Integration step, s.
 const STEP_S: f64 = 0.02;
@@ -28,7 +28,7 @@ pub struct IdealPlant {
     ground_elevation_m: f64,
     /// True over calibrated airspeed at the held altitude (ISA).
     tas_per_cas: f64,
-    frame: crate::geo::LocalFrame,
+    frame: crate::world::geo::LocalFrame,
     cmd: AutopilotCommand,
     wind: [f64; 3],
 }
@@ -47,7 +47,7 @@ impl IdealPlant {
             course: wrap_pi(a.heading_deg.to_radians()),
             alt: a.altitude_m,
             ground_elevation_m: s.origin.ground_elevation_m,
-            tas_per_cas: crate::atmosphere::tas_from_cas(
+            tas_per_cas: crate::world::atmosphere::tas_from_cas(
                 1.0,
                 s.origin.ground_elevation_m + a.altitude_m,
             ),
@@ -115,7 +115,7 @@ impl Plant for IdealPlant {
         if self.alt.to_bits() != cmd.altitude_m.to_bits() {
             self.alt = cmd.altitude_m;
             self.tas_per_cas =
-                crate::atmosphere::tas_from_cas(1.0, self.ground_elevation_m + self.alt);
+                crate::world::atmosphere::tas_from_cas(1.0, self.ground_elevation_m + self.alt);
         }
     }
 

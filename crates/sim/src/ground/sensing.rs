@@ -6,11 +6,11 @@ use std::collections::VecDeque;
 
 use gtt_guidance::TargetKinematics;
 
-use crate::estimators::{AxisFilter, Imm, ImmSettings, Motion};
+use crate::ground::estimators::{AxisFilter, Imm, ImmSettings, Motion};
 
 use crate::rng::Rng;
 use crate::scenario::{EstimatorKind, Target as TargetSpec};
-use crate::target::TargetState;
+use crate::world::target::TargetState;
 
 /// One GPS fix of the target.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -137,7 +137,7 @@ pub(crate) fn imm_settings(e: &crate::scenario::Estimator) -> ImmSettings {
 pub enum TargetEstimator {
     /// The truth, at evaluation time.
     Truth,
-    /// The straight-or-manoeuvring IMM ([`crate::estimators`]).
+    /// The straight-or-manoeuvring IMM ([`crate::ground::estimators`]).
     Imm {
         /// Its models.
         settings: ImmSettings,

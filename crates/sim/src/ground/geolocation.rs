@@ -33,8 +33,8 @@
 use gtt_guidance::TargetKinematics;
 use nalgebra::{Matrix2, Matrix3, SMatrix, SVector, Vector2, Vector3};
 
-use super::geometry::{CameraPose, Pinhole};
-use crate::estimators::{AxisFilter, Imm, ImmSettings, Motion};
+use crate::aircraft::camera::geometry::{CameraPose, Pinhole};
+use crate::ground::estimators::{AxisFilter, Imm, ImmSettings, Motion};
 
 /// How long past its last measurement the estimate extrapolates the
 /// target's acceleration, s (the ground's detections come in 1 s batches;
@@ -110,7 +110,7 @@ pub enum GeoModel {
     /// One constant-acceleration model under white jerk (`jerk_psd`), the
     /// pixels taken through the pinhole (an extended Kalman filter).
     ConstantAcceleration,
-    /// The straight-or-manoeuvring IMM of [`crate::estimators`], each
+    /// The straight-or-manoeuvring IMM of [`crate::ground::estimators`], each
     /// pixel converted to the ground point its ray meets, with that
     /// point's variance on each axis mapped from the pixel's at first
     /// order (a converted-measurement filter: the correlation between the
@@ -478,7 +478,7 @@ impl Geolocation {
     pub fn estimate(&self, t_s: f64) -> Option<TargetKinematics> {
         let f = self.head.as_ref()?;
         let x = f.predicted(t_s);
-        Some(crate::sensing::kinematics(
+        Some(crate::ground::sensing::kinematics(
             x[0], x[3], x[1], x[4], x[2], x[5],
         ))
     }
@@ -504,15 +504,17 @@ pub fn for_scenario(s: &crate::scenario::Scenario) -> Option<Geolocation> {
     let l = &s.link;
     let frame_wait = 1.0 / l.rate_hz + l.latency_s + 4.0 * l.jitter_s;
     Some(Geolocation::new(GeoSettings {
-        camera: super::pinhole(c),
+        camera: crate::aircraft::camera::pinhole(c),
         jerk_psd: s.target.estimator.jerk_psd,
         pixel_noise_px: c.pixel_noise_px.max(0.1),
         attitude_noise_rad: c.navigation.attitude_noise_deg.to_radians(),
         position_noise_m: c.navigation.position_noise_m,
-        fix_variance_m2: crate::sensing::fix_variance_m2(&s.target),
+        fix_variance_m2: crate::ground::sensing::fix_variance_m2(&s.target),
         window_s: s.target.gps.delay_s.max(frame_wait) + 1.0,
         model: match s.target.estimator.kind {
-            EstimatorKind::Imm => GeoModel::Imm(crate::sensing::imm_settings(&s.target.estimator)),
+            EstimatorKind::Imm => {
+                GeoModel::Imm(crate::ground::sensing::imm_settings(&s.target.estimator))
+            }
             EstimatorKind::Kalman | EstimatorKind::Truth => GeoModel::ConstantAcceleration,
         },
     }))
@@ -521,7 +523,7 @@ pub fn for_scenario(s: &crate::scenario::Scenario) -> Option<Geolocation> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::camera::geometry::{Attitude, GimbalAngles};
+    use crate::aircraft::camera::geometry::{Attitude, GimbalAngles};
     use crate::rng::Rng;
 
     fn settings() -> GeoSettings {

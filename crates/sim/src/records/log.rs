@@ -15,9 +15,9 @@ use std::path::Path;
 use gtt_guidance::Guards;
 use serde::{Deserialize, Serialize};
 
+use crate::aircraft::plant::Surfaces;
+use crate::aircraft::watchdog::WatchdogState;
 use crate::csvin::CsvError;
-use crate::plant::Surfaces;
-use crate::watchdog::WatchdogState;
 
 /// One log row.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]

@@ -1,13 +1,12 @@
 //! An onboard camera on a two-axis gimbal: its frames and pinhole
-//! ([`geometry`]), the gimbal's servo ([`gimbal`]), and the target located
-//! from its pixels ([`geolocation`]). The camera stage of the loop
-//! (`runner::stages::camera`) puts them together; the summary's figures of
-//! what it saw are in [`stats`].
+//! ([`geometry`]) and the gimbal's servo ([`gimbal`]). The camera stage of
+//! the loop (`runner::stages::camera`) puts them together; the ground
+//! station locates the target from its pixels
+//! ([`crate::ground::geolocation`]); the summary's figures of what it saw
+//! are in [`crate::records::camera`].
 
-pub mod geolocation;
 pub mod geometry;
 pub mod gimbal;
-pub mod stats;
 
 use crate::scenario::Camera as CameraSpec;
 use geometry::Pinhole;

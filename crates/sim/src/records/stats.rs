@@ -1,12 +1,12 @@
 //! Online statistics for the summary, in memory that does not grow with
 //! the flight: sums for the RMS values, running maxima, and the quantiles
-//! of [`crate::quantiles`] for the 95th percentile.
+//! of [`crate::records::quantiles`] for the 95th percentile.
 
 use std::collections::BTreeMap;
 
-pub use crate::quantiles::{EXACT_SAMPLES, Quantiles, SKETCH_RELATIVE_ERROR};
+pub use crate::records::quantiles::{EXACT_SAMPLES, Quantiles, SKETCH_RELATIVE_ERROR};
+use crate::records::summary::{Convergence, ErrorStats, LegSummary};
 use crate::scenario::Metrics;
-use crate::summary::{Convergence, ErrorStats, LegSummary};
 
 /// One summary sample.
 #[derive(Debug, Clone, Copy, PartialEq)]

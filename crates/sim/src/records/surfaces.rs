@@ -20,8 +20,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::plant::Surfaces;
-use crate::quantiles::Quantiles;
+use crate::aircraft::plant::Surfaces;
+use crate::records::quantiles::Quantiles;
 
 /// How close to the travel limit counts as at it, in report units (deg):
 /// the actuators clip at the limit exactly, so this only absorbs rounding.
@@ -124,7 +124,7 @@ pub type Limits = [ChannelLimits; 5];
 
 /// The thresholds of the run whose summary has `frame`: its model's
 /// surface limits (the adaptor file) and its script's bank limit.
-pub fn limits_of(frame: &crate::frame::Frame) -> Limits {
+pub fn limits_of(frame: &crate::records::frame::Frame) -> Limits {
     Channel::ALL.map(|ch| match ch {
         Channel::Bank => ChannelLimits {
             linear: None,
@@ -154,7 +154,7 @@ pub struct ChannelFigures {
     /// Maximum |δ|.
     pub max_abs: f64,
     /// 95th percentile of |δ| (nearest rank, within
-    /// [`crate::stats::SKETCH_RELATIVE_ERROR`] = 0.1 % of exact: a
+    /// [`crate::records::stats::SKETCH_RELATIVE_ERROR`] = 0.1 % of exact: a
     /// logarithmic sketch, so that a day's flight at 120 Hz in a hundred
     /// legs needs kilobytes, not a sample store).
     pub p95_abs: f64,

@@ -3,7 +3,7 @@
 //! first-order lag with a roll-rate limit, calibrated airspeed as a
 //! first-order lag toward its reference, altitude held. U is the true
 //! airspeed of that calibrated airspeed at the altitude (ISA,
-//! [`crate::atmosphere`]). Fast, for sweeps.
+//! [`crate::world::atmosphere`]). Fast, for sweeps.
 
 use gtt_guidance::angle::wrap_pi;
 
@@ -11,7 +11,7 @@ use super::{
     AutopilotCommand, Environment, Plant, PlantError, PlantState, StepSample, check_finite,
 };
 use crate::scenario::Scenario;
-use crate::wind::WindField;
+use crate::world::wind::WindField;
 
 /// Integration step, s.
 const STEP_S: f64 = 0.02;
@@ -35,7 +35,7 @@ pub struct KinematicPlant {
     ground_elevation_m: f64,
     /// True over calibrated airspeed at the held altitude.
     tas_per_cas: f64,
-    frame: crate::geo::LocalFrame,
+    frame: crate::world::geo::LocalFrame,
     cmd: AutopilotCommand,
     wind: [f64; 3],
 }
@@ -68,7 +68,7 @@ impl KinematicPlant {
             airspeed: a.airspeed_mps,
             alt: a.altitude_m,
             ground_elevation_m: s.origin.ground_elevation_m,
-            tas_per_cas: crate::atmosphere::tas_from_cas(
+            tas_per_cas: crate::world::atmosphere::tas_from_cas(
                 1.0,
                 s.origin.ground_elevation_m + a.altitude_m,
             ),
@@ -155,7 +155,7 @@ impl Plant for KinematicPlant {
         if self.alt.to_bits() != cmd.altitude_m.to_bits() {
             self.alt = cmd.altitude_m;
             self.tas_per_cas =
-                crate::atmosphere::tas_from_cas(1.0, self.ground_elevation_m + self.alt);
+                crate::world::atmosphere::tas_from_cas(1.0, self.ground_elevation_m + self.alt);
         }
     }
 
@@ -238,7 +238,7 @@ mod tests {
         assert!((p.state().bank_rad - bank).abs() < 1e-9);
         // 18 m/s calibrated is 18.18 m/s true at 200 m (ISA).
         let v = p.state().tas_mps;
-        assert!((v - crate::atmosphere::tas_from_cas(18.0, 200.0)).abs() < 1e-12);
+        assert!((v - crate::world::atmosphere::tas_from_cas(18.0, 200.0)).abs() < 1e-12);
         let r = v * v / (9.80665 * bank.tan());
         let period = std::f64::consts::TAU * r / v;
         let steps = (period / STEP_S).round() as u32;

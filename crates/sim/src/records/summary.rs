@@ -2,7 +2,7 @@
 //! convergence, bank saturation, guards and link figures, overall and per
 //! target leg. Written and read back through the same types.
 //!
-//! The statistics are computed online as the run goes ([`crate::stats`]),
+//! The statistics are computed online as the run goes ([`crate::records::stats`]),
 //! on samples taken at `metrics.rate_hz` whatever the log rate, in memory
 //! that does not grow with the flight's length.
 
@@ -11,9 +11,9 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-pub use crate::frame::{Frame, SurfaceLimits};
 use crate::link::ChannelStats;
-use crate::surfaces::{ChannelFigures, ChannelSet, LegSurfaces, SurfaceSummary};
+pub use crate::records::frame::{Frame, SurfaceLimits};
+use crate::records::surfaces::{ChannelFigures, ChannelSet, LegSurfaces, SurfaceSummary};
 
 /// Error statistics over a set of samples.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -23,7 +23,7 @@ pub struct ErrorStats {
     /// RMS of y₁, m.
     pub y1_rms_m: f64,
     /// 95th percentile of |y₁|, m (nearest rank; exact up to
-    /// [`crate::stats::EXACT_SAMPLES`] samples, within 0.1 % beyond).
+    /// [`crate::records::stats::EXACT_SAMPLES`] samples, within 0.1 % beyond).
     pub y1_p95_m: f64,
     /// Maximum |y₁|, m.
     pub y1_max_m: f64,
@@ -135,7 +135,7 @@ pub struct Summary {
     /// What the onboard camera saw and how well its pixels located the
     /// target (runs with a `[camera]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub camera: Option<crate::camera::stats::CameraSummary>,
+    pub camera: Option<crate::records::camera::CameraSummary>,
     /// The run's frame (for plots and maps).
     pub frame: Frame,
 }
@@ -304,7 +304,7 @@ impl Summary {
                     channels,
                 }],
             },
-            camera: Some(crate::camera::stats::CameraSummary::example()),
+            camera: Some(crate::records::camera::CameraSummary::example()),
             frame: Frame {
                 origin_lat_deg: 0.0,
                 origin_lon_deg: 0.0,

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::geolocation::GeoCounts;
+use crate::ground::geolocation::GeoCounts;
 
 /// One frame, as the summary keeps it (24 bytes: a day at 10 Hz is 21 MB).
 #[derive(Debug, Clone, Copy, PartialEq)]

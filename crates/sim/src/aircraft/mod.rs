@@ -1,0 +1,9 @@
+//! The aircraft: the [`plant`] (the inner loop and airframe the loop
+//! drives, with the `ideal` and `kinematic` ones), its model's adaptor file
+//! ([`adaptor`]), the onboard computer's link [`watchdog`], and the onboard
+//! [`camera`] on its gimbal.
+
+pub mod adaptor;
+pub mod camera;
+pub mod plant;
+pub mod watchdog;

@@ -1,0 +1,10 @@
+//! The ground station: the target sensed ([`sensing`]: its GPS fixes and
+//! the estimator on them, with the filters of [`estimators`]), located
+//! from the camera's pixels ([`geolocation`]), and the registry of laws
+//! that track it ([`laws`]) with their turn-direction [`commitment`].
+
+pub mod commitment;
+pub mod estimators;
+pub mod geolocation;
+pub mod laws;
+pub mod sensing;
