@@ -13,8 +13,9 @@
 //! | [`records`] | the log, the summary and its statistics, the surface figures, the run's frame |
 //! | [`runner`] | the closed loop: stages that own their state, wired in one place |
 //!
-//! and the plumbing every part uses: [`files`] (whole-or-absent output
-//! files), [`csvin`] (the CSV inputs), [`field_path`] (dotted field
+//! and the plumbing every part uses: [`located`] (TOML inputs read with
+//! every problem located), [`files`] (whole-or-absent output files),
+//! [`csvin`] (the CSV inputs), [`field_path`] (dotted field
 //! names), [`paths`] (where the data lives) and [`rng`] (deterministic
 //! random streams).
 
@@ -24,6 +25,7 @@ pub mod field_path;
 pub mod files;
 pub mod ground;
 pub mod link;
+pub mod located;
 pub mod paths;
 pub mod records;
 pub mod rng;

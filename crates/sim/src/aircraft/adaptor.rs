@@ -34,8 +34,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::scenario::validate::{End, Issues};
-use crate::scenario::{LoadError, locate_issues, parse_located};
+use crate::located::{End, Issues, LoadError, locate_issues, parse_located};
 
 /// The file name of an adaptor, in the model's folder.
 pub const FILE_NAME: &str = "gtt.toml";

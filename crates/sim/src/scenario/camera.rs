@@ -4,7 +4,7 @@
 
 use serde::Deserialize;
 
-use super::validate::{End, Issues};
+use crate::located::{End, Issues};
 
 /// The camera.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]

@@ -9,7 +9,6 @@
 mod camera;
 mod guidance;
 mod load;
-mod locate;
 pub(crate) mod validate;
 
 use std::path::PathBuf;
@@ -17,13 +16,13 @@ use std::path::PathBuf;
 use gtt_guidance::Direction;
 use serde::Deserialize;
 
+pub use crate::located::{
+    Issues, LoadError, ScriptError, locate_field, locate_issues, parse_located,
+};
 pub use camera::{Camera, Gimbal as CameraGimbal, Navigation as CameraNavigation};
 pub(crate) use guidance::from_table;
 pub use guidance::{Guidance, Placement};
-pub use load::{
-    LoadError, ScriptError, load, locate_field, locate_issues, parse_located, parse_str,
-};
-pub use validate::Issues;
+pub use load::{load, parse_str};
 
 use crate::aircraft::adaptor::Vehicle;
 

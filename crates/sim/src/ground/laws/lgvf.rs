@@ -5,7 +5,7 @@ use gtt_guidance::{GuidanceError, LgvfLaw, LgvfParams, TrackingLaw};
 use serde::Deserialize;
 
 use super::LawFactory;
-use crate::scenario::validate::End::{Closed, Open};
+use crate::located::End::{Closed, Open};
 use crate::scenario::{Guidance, Issues};
 
 /// The vector field's script parameters.

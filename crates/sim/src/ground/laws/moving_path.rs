@@ -7,7 +7,7 @@ use gtt_guidance::{
 use serde::Deserialize;
 
 use super::LawFactory;
-use crate::scenario::validate::End::{Closed, Open};
+use crate::located::End::{Closed, Open};
 use crate::scenario::{Guidance, Issues};
 
 /// The moving-path law's script parameters.

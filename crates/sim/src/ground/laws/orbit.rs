@@ -5,7 +5,7 @@ use gtt_guidance::{GuidanceError, OrbitFollower, OrbitParams, TrackingLaw};
 use serde::Deserialize;
 
 use super::LawFactory;
-use crate::scenario::validate::End::{Closed, Open};
+use crate::located::End::{Closed, Open};
 use crate::scenario::{Guidance, Issues};
 
 /// The orbit follower's script parameters.

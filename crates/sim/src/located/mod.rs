@@ -1,0 +1,185 @@
+//! TOML files read with every problem located: the file, line, column,
+//! the dotted field path and what is allowed. Scripts, model adaptors,
+//! fidelity suites and tolerance files are all read through
+//! [`parse_located`]; checks after parsing collect [`Issues`] and
+//! [`locate_issues`] places them.
+
+mod issues;
+mod locator;
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+pub use issues::{End, Issues};
+use locator::Locator;
+
+/// One problem in a script, at a place in it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ScriptError {
+    /// The script.
+    pub file: PathBuf,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column (characters).
+    pub column: usize,
+    /// Dotted field path (`target.leg[1].speed_mps`), or `""` for the file
+    /// as a whole.
+    pub field: String,
+    /// What is wrong and what is allowed.
+    pub message: String,
+}
+
+impl fmt::Display for ScriptError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}:{}: ", self.file.display(), self.line, self.column)?;
+        if !self.field.is_empty() {
+            write!(f, "field `{}`: ", self.field)?;
+        }
+        f.write_str(&self.message)
+    }
+}
+
+/// Why a script could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// The file could not be read.
+    #[error("cannot read script {}: {source}", file.display())]
+    Io {
+        /// The script.
+        file: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// The file was read but is not a valid script.
+    #[error("{} has {} error{}:\n{}", file.display(), errors.len(),
+        if errors.len() == 1 { "" } else { "s" },
+        errors.iter().map(|e| format!("  {e}")).collect::<Vec<_>>().join("\n"))]
+    Invalid {
+        /// The script.
+        file: PathBuf,
+        /// Every problem found, in file order.
+        errors: Vec<ScriptError>,
+    },
+}
+
+impl LoadError {
+    /// The individual problems (empty for an I/O error).
+    pub fn errors(&self) -> &[ScriptError] {
+        match self {
+            LoadError::Io { .. } => &[],
+            LoadError::Invalid { errors, .. } => errors,
+        }
+    }
+}
+
+/// Deserializes TOML text into any serde type, every error located: file,
+/// line, column and the dotted field path. For scripts and for the other
+/// TOML files gtt reads (fidelity suites, tolerance files, adaptors).
+pub fn parse_located<T: serde::de::DeserializeOwned>(
+    text: &str,
+    file: &Path,
+) -> Result<T, LoadError> {
+    let locator = Locator::new(text);
+    toml::from_str(text).map_err(|e| {
+        let mut offset = e.span().map_or(0, |s| s.start);
+        let mut message = e.message().trim().to_owned();
+        let mut field = locator.path_at(offset).unwrap_or_default();
+        let join = |field: &str, name: &str| {
+            if field.is_empty() {
+                name.to_owned()
+            } else {
+                format!("{field}.{name}")
+            }
+        };
+        // TOML's own "duplicate key" names no key, and the document does
+        // not parse, so the locator knows no path: read the key at the
+        // error's span and the table header above it.
+        if message == "duplicate key"
+            && let Some(span) = e.span()
+        {
+            let key = text.get(span.clone()).unwrap_or_default().trim();
+            let table = text[..span.start]
+                .lines()
+                .rev()
+                .map(str::trim)
+                .find(|l| l.starts_with('['))
+                .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_owned());
+            field = match table {
+                Some(t) if !t.is_empty() => join(&t, key),
+                _ => key.to_owned(),
+            };
+            message = format!("duplicate key `{key}`: a key may be given once in its table");
+        }
+        // A custom deserializer reports a nested field as "at `a.b`: …"
+        // (its span is the enclosing table's).
+        if let Some((inner, rest)) = message
+            .strip_prefix("at `")
+            .and_then(|r| r.split_once("`: "))
+        {
+            field = join(&field, inner);
+            message = rest.to_owned();
+            if let Some(span) = locator.span_of(&field) {
+                offset = span.start;
+            }
+        }
+        // "missing field `x`" points at the enclosing table, and so may
+        // "unknown field `x`" from a buffered table: name the field itself.
+        for prefix in ["missing field `", "unknown field `"] {
+            if let Some(name) = message
+                .strip_prefix(prefix)
+                .and_then(|r| r.split('`').next())
+                && !field.ends_with(name)
+            {
+                field = join(&field, name);
+                if prefix.starts_with("unknown")
+                    && let Some(span) = locator.span_of(&field)
+                {
+                    offset = span.start;
+                }
+            }
+        }
+        let (line, column) = locator.line_col(offset);
+        LoadError::Invalid {
+            file: file.to_owned(),
+            errors: vec![ScriptError {
+                file: file.to_owned(),
+                line,
+                column,
+                field,
+                message,
+            }],
+        }
+    })
+}
+
+/// A located error for one field of a file already read (for checks made
+/// after loading, such as a log rate against the plant's step): reads the
+/// file again to find the field.
+pub fn locate_field(file: &Path, field: &str, message: impl Into<String>) -> LoadError {
+    let text = std::fs::read_to_string(file).unwrap_or_default();
+    locate_issues(&text, file, vec![(field.to_owned(), message.into())])
+}
+
+/// Locates validation issues (field path, message) in `text`.
+pub fn locate_issues(text: &str, file: &Path, issues: Vec<(String, String)>) -> LoadError {
+    let locator = Locator::new(text);
+    let mut errors: Vec<ScriptError> = issues
+        .into_iter()
+        .map(|(field, message)| {
+            let offset = locator.span_of(&field).map_or(0, |s| s.start);
+            let (line, column) = locator.line_col(offset);
+            ScriptError {
+                file: file.to_owned(),
+                line,
+                column,
+                field,
+                message,
+            }
+        })
+        .collect();
+    errors.sort_by_key(|e| (e.line, e.column));
+    LoadError::Invalid {
+        file: file.to_owned(),
+        errors,
+    }
+}
