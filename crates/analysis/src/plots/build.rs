@@ -1,0 +1,130 @@
+//! A run's figure from its specification: the spec's columns taken from
+//! the run's data, its labels and title filled in.
+
+use gtt_sim::camera::stats::CameraSummary;
+use gtt_sim::summary::{Frame, Summary};
+
+use super::camera::CameraFigure;
+use super::figure::Figure;
+use super::legs::LegSpan;
+use super::run_data::RunData;
+use super::series::{Panel, Series};
+use super::spec::{FigureSpec, Kind, LineSpec, Needs, PanelSpec, Style};
+use super::stack::Stack;
+use super::title::fill;
+use super::tracks::Tracks;
+
+/// Points on each circle about the target.
+const CIRCLE_SEGMENTS: u32 = 72;
+
+/// `spec` drawn from the run's `data`, or `None` where the run lacks what
+/// the figure needs.
+pub(super) fn figure(
+    spec: &FigureSpec,
+    data: &RunData,
+    summary: &Summary,
+    legs: &[LegSpan],
+) -> Option<Figure> {
+    match spec.needs {
+        Needs::Nothing => {}
+        Needs::Column(c) if !data.has(c) => return None,
+        Needs::Column(_) => {}
+        Needs::Camera if summary.camera.is_none() => return None,
+        Needs::Camera => {}
+    }
+    let title = fill(spec.title, summary);
+    Some(match spec.kind {
+        Kind::Stack { x_label, panels } => Figure::Stack(Stack {
+            title,
+            x_label: x_label.into(),
+            panels: panels.iter().map(|p| panel(p, data)).collect(),
+            legs: legs.to_vec(),
+        }),
+        Kind::Tracks {
+            x_label,
+            y_label,
+            instants,
+        } => Figure::Tracks(Tracks {
+            title,
+            x_label,
+            y_label,
+            uav: data.uav.clone(),
+            target: data.target.clone(),
+            circles: circles(&data.target, &summary.frame, instants),
+        }),
+        Kind::Camera { image, bars } => {
+            Figure::Camera(camera(data, summary.camera.as_ref()?, title, (image, bars)))
+        }
+    })
+}
+
+/// A panel of the spec's lines that the run has.
+fn panel(spec: &PanelSpec, data: &RunData) -> Panel {
+    Panel::of(spec.y_label, spec.lines.iter().map(|l| line(l, data)))
+}
+
+/// A line of the spec, in its style, if the run has its column.
+fn line(spec: &LineSpec, data: &RunData) -> Option<Series> {
+    let mut s = data.line(spec.column, spec.label, spec.color)?;
+    match spec.style {
+        Style::Line => {}
+        Style::Dots => s.dots = true,
+        Style::Wrapped(period) => s.wrap = Some(period),
+    }
+    Some(s)
+}
+
+/// The circle of the frame's radius about the target at `instants`
+/// instants, the first and the last of the track among them.
+fn circles(target: &[(f64, f64)], frame: &Frame, instants: usize) -> Vec<Vec<(f64, f64)>> {
+    let gaps = instants.saturating_sub(1).max(1);
+    (0..instants)
+        .filter_map(|k| target.get(k * target.len().saturating_sub(1) / gaps))
+        .map(|&(e, n)| {
+            (0..=CIRCLE_SEGMENTS)
+                .map(|i| {
+                    let a = f64::from(i) * std::f64::consts::TAU / f64::from(CIRCLE_SEGMENTS);
+                    (e + frame.radius_m * a.sin(), n + frame.radius_m * a.cos())
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The camera figure: the pixel track grouped by leg (in the order the
+/// legs first appear), and the in-view fractions of the legs that have
+/// one.
+fn camera(
+    data: &RunData,
+    c: &CameraSummary,
+    title: String,
+    (image_labels, bar_labels): ((&'static str, &'static str), (&'static str, &'static str)),
+) -> CameraFigure {
+    let mut track: Vec<(usize, Vec<(f64, f64)>)> = Vec::new();
+    for &(leg, u, v) in &data.pixels {
+        match track.iter_mut().find(|(l, _)| *l == leg) {
+            Some((_, pts)) => pts.push((u, v)),
+            None => track.push((leg, vec![(u, v)])),
+        }
+    }
+    let in_view = c
+        .legs
+        .iter()
+        .filter_map(|l| {
+            let whole = l.whole_leg?.in_view_fraction;
+            Some((
+                l.leg,
+                whole,
+                l.after_convergence.map(|a| a.in_view_fraction),
+            ))
+        })
+        .collect();
+    CameraFigure {
+        title,
+        image_labels,
+        bar_labels,
+        image_px: (f64::from(c.image_px[0]), f64::from(c.image_px[1])),
+        track,
+        in_view,
+    }
+}

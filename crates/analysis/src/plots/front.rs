@@ -1,0 +1,121 @@
+//! Trade-off fronts side by side (`gtt tune`): every evaluation, those
+//! that broke a constraint, the front, and marked points.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::axes::bounds;
+use super::colors::{BLUE, GREEN, GREY, ORANGE, RED};
+use super::legend::legend;
+
+/// One trade-off panel of `write_fronts`: every
+/// evaluation, those that broke a constraint, the front, and marked points
+/// (the defaults, the chosen one).
+#[derive(Debug, Clone, Default)]
+pub struct FrontPanel {
+    /// The x axis's label (a tracking figure).
+    pub x_label: String,
+    /// The y axis's label (a wear or energy figure).
+    pub y_label: String,
+    /// Evaluations that met every constraint.
+    pub feasible: Vec<(f64, f64)>,
+    /// Evaluations that broke one.
+    pub infeasible: Vec<(f64, f64)>,
+    /// The front, along x.
+    pub front: Vec<(f64, f64)>,
+    /// Labelled marks.
+    pub marks: Vec<(String, (f64, f64))>,
+}
+
+/// Trade-off panels side by side under a title.
+pub(super) struct Fronts {
+    pub(super) title: String,
+    pub(super) panels: Vec<FrontPanel>,
+}
+
+/// Draws `fronts` on `root`, the panels side by side.
+pub(super) fn draw_fronts<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fronts: &Fronts,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
+    let root = root.titled(&fronts.title, ("sans-serif", 22)).map_err(e)?;
+    let areas = root.split_evenly((1, fronts.panels.len().max(1)));
+    for (area, panel) in areas.iter().zip(&fronts.panels) {
+        draw_front(area, panel)?;
+    }
+    Ok(())
+}
+
+/// One trade-off panel: the evaluations as dots (hollow where a
+/// constraint was broken), the front as a line, the marks as large dots.
+fn draw_front<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &FrontPanel,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
+    let all = || {
+        p.feasible
+            .iter()
+            .chain(&p.infeasible)
+            .chain(p.marks.iter().map(|m| &m.1))
+            .copied()
+    };
+    let ((x0, x1), (y0, y1)) = bounds(all());
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc(p.x_label.as_str())
+        .y_desc(p.y_label.as_str())
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(e)?;
+    if !p.infeasible.is_empty() {
+        chart
+            .draw_series(
+                p.infeasible
+                    .iter()
+                    .map(|q| Circle::new(*q, 3, GREY.stroke_width(1))),
+            )
+            .map_err(e)?
+            .label("broke a constraint")
+            .legend(|(x, y)| Circle::new((x + 10, y), 3, GREY.stroke_width(1)));
+    }
+    chart
+        .draw_series(
+            p.feasible
+                .iter()
+                .map(|q| Circle::new(*q, 3, BLUE.mix(0.6).filled())),
+        )
+        .map_err(e)?
+        .label("evaluations")
+        .legend(|(x, y)| Circle::new((x + 10, y), 3, BLUE.filled()));
+    chart
+        .draw_series(LineSeries::new(
+            p.front.iter().copied(),
+            BLACK.stroke_width(2),
+        ))
+        .map_err(e)?
+        .label("front")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    for (k, (label, q)) in p.marks.iter().enumerate() {
+        let color = [RED, GREEN, ORANGE][k % 3];
+        chart
+            .draw_series([Circle::new(*q, 7, color.filled())])
+            .map_err(e)?
+            .label(label.as_str())
+            .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
+    }
+    legend(&mut chart, all(), ((x0, x1), (y0, y1)), 13)
+}

@@ -1,0 +1,124 @@
+//! The writers: a figure as PNG and SVG, each drawn under a temporary
+//! name and renamed when whole ([`gtt_sim::files`]), so that a reader
+//! never sees half a figure.
+
+use std::path::{Path, PathBuf};
+
+use plotters::prelude::*;
+
+use super::error::PlotError;
+use super::figure::{Figure, draw};
+
+/// Renders `fig` as `stem`.png and `stem`.svg of `size` pixels.
+pub(super) fn render(
+    fig: &Figure,
+    stem: &Path,
+    size: (u32, u32),
+) -> Result<Vec<PathBuf>, PlotError> {
+    let png = stem.with_extension("png");
+    let tmp = gtt_sim::files::partial_path(&png);
+    let drawn = draw(&BitMapBackend::new(&tmp, size).into_drawing_area(), fig);
+    finish(drawn, &tmp, &png)?;
+    let svg = stem.with_extension("svg");
+    let tmp = gtt_sim::files::partial_path(&svg);
+    let drawn = draw(&SVGBackend::new(&tmp, size).into_drawing_area(), fig);
+    finish(drawn, &tmp, &svg)?;
+    Ok(vec![png, svg])
+}
+
+/// Renames a drawn figure to its name, or removes what was drawn of it.
+fn finish(drawn: Result<(), String>, tmp: &Path, file: &Path) -> Result<(), PlotError> {
+    match drawn {
+        Ok(()) if tmp.is_file() => gtt_sim::files::commit(tmp, file).map_err(|e| PlotError::Draw {
+            file: file.to_owned(),
+            message: e.source.to_string(),
+        }),
+        other => {
+            let _ = std::fs::remove_file(tmp);
+            Err(PlotError::Draw {
+                file: file.to_owned(),
+                message: other
+                    .err()
+                    .unwrap_or_else(|| "nothing was written".to_owned()),
+            })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plots::font::ensure_font;
+    use crate::plots::legs::LegSpan;
+    use crate::plots::series::{Panel, Series};
+    use crate::plots::stack::Stack;
+
+    /// Drawn: a ψ̃ series that wraps twice is three polylines in the SVG,
+    /// none of them crossing the panel; each odd leg is a shaded band.
+    #[test]
+    fn a_drawn_wrap_is_three_lines_and_legs_are_shaded() {
+        ensure_font().unwrap();
+        let color = RGBColor(1, 2, 3);
+        let points: Vec<(f64, f64)> = (0..300)
+            .map(|k| {
+                let t = f64::from(k);
+                let v = (t * 2.0 + 150.0 + 180.0).rem_euclid(360.0) - 180.0;
+                (t, v)
+            })
+            .collect();
+        let fig = Figure::Stack(Stack {
+            title: "t".into(),
+            x_label: "t (s)".into(),
+            panels: vec![Panel {
+                y_label: "psi~ (deg)".into(),
+                series: vec![Series {
+                    label: "psi~".into(),
+                    color,
+                    points,
+                    dots: false,
+                    wrap: Some(360.0),
+                }],
+            }],
+            legs: vec![
+                LegSpan {
+                    leg: 0,
+                    start_s: 0.0,
+                    end_s: 100.0,
+                },
+                LegSpan {
+                    leg: 1,
+                    start_s: 100.0,
+                    end_s: 200.0,
+                },
+                LegSpan {
+                    leg: 2,
+                    start_s: 200.0,
+                    end_s: 300.0,
+                },
+            ],
+        });
+        let dir = std::env::temp_dir().join(format!("gtt-plot-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let files = render(&fig, &dir.join("wrap"), (800, 400)).unwrap();
+        let svg = std::fs::read_to_string(&files[1]).unwrap();
+        let lines = svg
+            .matches("<polyline")
+            .zip(svg.split("<polyline").skip(1))
+            .filter(|(_, rest)| {
+                rest.split('>')
+                    .next()
+                    .is_some_and(|tag| tag.contains("#010203"))
+            })
+            .count();
+        // 300 s at 2 deg/s from 150 deg: wraps at t = 15 s and 195 s; the
+        // legend's sample line is one more.
+        assert_eq!(lines, 3 + 1, "{lines} polylines of the series");
+        assert!(
+            svg.contains("\nleg 1\n") && svg.contains("\nleg 2\n"),
+            "leg labels"
+        );
+        // One shaded band, for the odd leg 1.
+        assert_eq!(svg.matches("fill=\"#E1E1EB\"").count(), 1, "shaded bands");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
