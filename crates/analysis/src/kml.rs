@@ -62,6 +62,89 @@ fn when(t_s: f64) -> String {
         .to_string()
 }
 
+/// A run's frame on the map: local metres (north, east, height above the
+/// ground) to (longitude, latitude, absolute altitude).
+struct MapFrame<'a> {
+    local: LocalFrame,
+    frame: &'a Frame,
+}
+
+impl<'a> MapFrame<'a> {
+    fn new(frame: &'a Frame) -> Self {
+        let local = LocalFrame::new(
+            frame.origin_lat_deg,
+            frame.origin_lon_deg,
+            frame.ground_elevation_m,
+        );
+        Self { local, frame }
+    }
+
+    /// (longitude, latitude, absolute altitude) of a local point.
+    fn geo(&self, n: f64, e: f64, above: f64) -> (f64, f64, f64) {
+        let (lat, lon) = self.local.to_degrees(n, e, above);
+        (lon, lat, self.frame.ground_elevation_m + above)
+    }
+
+    /// A `gx:Track`'s body: every row's time, then its position `pos`.
+    fn track(&self, valid: &[&LogRow], pos: fn(&LogRow) -> (f64, f64, f64)) -> String {
+        let mut s = String::new();
+        for r in valid {
+            let _ = writeln!(s, "<when>{}</when>", when(r.t_s));
+        }
+        for r in valid {
+            let (n, e, above) = pos(r);
+            let (lon, lat, h) = self.geo(n, e, above);
+            let _ = writeln!(s, "<gx:coord>{lon:.7} {lat:.7} {h:.1}</gx:coord>");
+        }
+        s
+    }
+
+    /// The coordinates of a circle of radius `r` about (`n0`, `e0`).
+    fn ring(&self, n0: f64, e0: f64, above: f64, r: f64) -> String {
+        let mut s = String::new();
+        for i in 0..=72 {
+            let a = f64::from(i) * std::f64::consts::TAU / 72.0;
+            let (lon, lat, h) = self.geo(n0 + r * a.cos(), e0 + r * a.sin(), above);
+            let _ = write!(s, "{lon:.7},{lat:.7},{h:.1} ");
+        }
+        s
+    }
+
+    /// The coordinates of a point on the ground.
+    fn point(&self, n: f64, e: f64) -> String {
+        let (lon, lat, _) = self.geo(n, e, 0.0);
+        format!("{lon:.7},{lat:.7},0")
+    }
+
+    /// The circle about the target at six instants, each a Placemark
+    /// shown at its time.
+    fn circles(&self, valid: &[&LogRow]) -> String {
+        let mut circles = String::new();
+        for k in 0..6 {
+            let Some(r) = valid.get(k * valid.len().saturating_sub(1) / 5) else {
+                continue;
+            };
+            let _ = writeln!(
+                circles,
+                "    <Placemark><name>t = {:.0} s</name><TimeStamp><when>{}</when></TimeStamp>\
+                 <styleUrl>#circle</styleUrl><LineString><altitudeMode>absolute</altitudeMode>\
+                 <coordinates>{}</coordinates></LineString></Placemark>",
+                r.t_s,
+                when(r.t_s),
+                self.ring(r.target_n_m, r.target_e_m, r.alt_m, self.frame.radius_m)
+            );
+        }
+        circles
+    }
+}
+
+/// `t` with XML's special characters escaped.
+fn escape(t: &str) -> String {
+    t.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
 /// The KML text of these rows (KML 2.2 with Google's `gx` extension):
 /// the UAV's and the target's time-stamped tracks (`gx:Track`, so a
 /// viewer's time slider plays the flight; flight time from [`EPOCH`]),
@@ -70,15 +153,7 @@ fn when(t_s: f64) -> String {
 /// origin. Altitudes are absolute: the script's ground elevation plus the
 /// height above it, so a viewer's own terrain does not move the track.
 pub fn to_string(rows: &[LogRow], frame: &Frame, name: &str) -> String {
-    let local = LocalFrame::new(
-        frame.origin_lat_deg,
-        frame.origin_lon_deg,
-        frame.ground_elevation_m,
-    );
-    let geo = |n: f64, e: f64, above: f64| {
-        let (lat, lon) = local.to_degrees(n, e, above);
-        (lon, lat, frame.ground_elevation_m + above)
-    };
+    let map = MapFrame::new(frame);
     let valid: Vec<&LogRow> = rows
         .iter()
         .filter(|r| {
@@ -87,53 +162,8 @@ pub fn to_string(rows: &[LogRow], frame: &Frame, name: &str) -> String {
                 .all(|v| v.is_finite())
         })
         .collect();
-    let track = |pos: fn(&LogRow) -> (f64, f64, f64)| {
-        let mut s = String::new();
-        for r in &valid {
-            let _ = writeln!(s, "<when>{}</when>", when(r.t_s));
-        }
-        for r in &valid {
-            let (n, e, above) = pos(r);
-            let (lon, lat, h) = geo(n, e, above);
-            let _ = writeln!(s, "<gx:coord>{lon:.7} {lat:.7} {h:.1}</gx:coord>");
-        }
-        s
-    };
-    let ring = |n0: f64, e0: f64, above: f64, r: f64| {
-        let mut s = String::new();
-        for i in 0..=72 {
-            let a = f64::from(i) * std::f64::consts::TAU / 72.0;
-            let (lon, lat, h) = geo(n0 + r * a.cos(), e0 + r * a.sin(), above);
-            let _ = write!(s, "{lon:.7},{lat:.7},{h:.1} ");
-        }
-        s
-    };
-    let mut circles = String::new();
-    for k in 0..6 {
-        let Some(r) = valid.get(k * valid.len().saturating_sub(1) / 5) else {
-            continue;
-        };
-        let _ = writeln!(
-            circles,
-            "    <Placemark><name>t = {:.0} s</name><TimeStamp><when>{}</when></TimeStamp>\
-             <styleUrl>#circle</styleUrl><LineString><altitudeMode>absolute</altitudeMode>\
-             <coordinates>{}</coordinates></LineString></Placemark>",
-            r.t_s,
-            when(r.t_s),
-            ring(r.target_n_m, r.target_e_m, r.alt_m, frame.radius_m)
-        );
-    }
     let alt0 = valid.first().map_or(0.0, |r| r.alt_m);
     let [ln, le, lr] = frame.lost_comm;
-    let point = |n: f64, e: f64| {
-        let (lon, lat, _) = geo(n, e, 0.0);
-        format!("{lon:.7},{lat:.7},0")
-    };
-    let esc = |t: &str| {
-        t.replace('&', "&amp;")
-            .replace('<', "&lt;")
-            .replace('>', "&gt;")
-    };
     format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
 <kml xmlns="http://www.opengis.net/kml/2.2" xmlns:gx="http://www.google.com/kml/ext/2.2">
@@ -157,14 +187,15 @@ pub fn to_string(rows: &[LogRow], frame: &Frame, name: &str) -> String {
 </Document>
 </kml>
 "#,
-        name = esc(name),
+        name = escape(name),
         ground = frame.ground_elevation_m,
-        uav = track(|r| (r.uav_n_m, r.uav_e_m, r.alt_m)),
-        target = track(|r| (r.target_n_m, r.target_e_m, 0.0)),
+        uav = map.track(&valid, |r| (r.uav_n_m, r.uav_e_m, r.alt_m)),
+        target = map.track(&valid, |r| (r.target_n_m, r.target_e_m, 0.0)),
         radius = frame.radius_m,
-        lost = point(ln, le),
-        loiter = ring(ln, le, alt0, lr.max(1.0)),
-        station = point(0.0, 0.0),
+        lost = map.point(ln, le),
+        loiter = map.ring(ln, le, alt0, lr.max(1.0)),
+        circles = map.circles(&valid),
+        station = map.point(0.0, 0.0),
     )
 }
 
