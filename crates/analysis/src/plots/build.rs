@@ -25,12 +25,13 @@ pub(super) fn figure(
     summary: &Summary,
     legs: &[LegSpan],
 ) -> Option<Figure> {
-    match spec.needs {
-        Needs::Nothing => {}
-        Needs::Column(c) if !data.has(c) => return None,
-        Needs::Column(_) => {}
-        Needs::Camera if summary.camera.is_none() => return None,
-        Needs::Camera => {}
+    let has_what_it_needs = match spec.needs {
+        Needs::Nothing => true,
+        Needs::Column(c) => data.has(c),
+        Needs::Camera => summary.camera.is_some(),
+    };
+    if !has_what_it_needs {
+        return None;
     }
     let title = fill(spec.title, summary);
     Some(match spec.kind {

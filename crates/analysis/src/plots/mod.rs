@@ -67,7 +67,6 @@ use font::ensure_font;
 use front::Fronts;
 use run_data::RunData;
 use series::{Panel, Series};
-use spec::StackSpec;
 use stack::Stack;
 use writer::render;
 
@@ -107,18 +106,18 @@ pub fn write_overlays(
         (&spec.timeseries, time_panels),
         (&spec.histograms, hist_panels),
     ] {
-        let fig = stack(s, panels);
+        let fig = stack(s.title.into(), s.x_label.into(), panels);
         let size = spec.size.pixels(fig.panels());
         written.extend(render(&fig, &dir.join(s.stem), size)?);
     }
     Ok(written)
 }
 
-/// Stacked `panels` titled and labelled as `spec` says, no legs shaded.
-fn stack(spec: &StackSpec, panels: Vec<Panel>) -> Figure {
+/// Stacked `panels` under `title`, no legs shaded.
+fn stack(title: String, x_label: String, panels: Vec<Panel>) -> Figure {
     Figure::Stack(Stack {
-        title: spec.title.into(),
-        x_label: spec.x_label.into(),
+        title,
+        x_label,
         panels,
         legs: Vec::new(),
     })
@@ -147,12 +146,7 @@ pub fn write_xy(
                 .collect(),
         })
         .collect();
-    let fig = Figure::Stack(Stack {
-        title: title.to_owned(),
-        x_label: x_label.to_owned(),
-        panels,
-        legs: Vec::new(),
-    });
+    let fig = stack(title.to_owned(), x_label.to_owned(), panels);
     render(&fig, stem, catalogue::XY.pixels(fig.panels()))
 }
 

@@ -1,7 +1,24 @@
 //! The catalogue: every figure, each a specification (which log columns,
-//! axes, labels, units, colours, size) that the engine draws. A new figure
-//! of a run is a new file here with its [`FigureSpec`] and one line in
-//! [`RUN_FIGURES`].
+//! axes, labels, units, colours, size) that the engine draws.
+//!
+//! A new figure of a run is one file here holding its [`FigureSpec`], say
+//! `fig15_altitude.rs`:
+//!
+//! ```text
+//! pub(super) const SPEC: FigureSpec = FigureSpec {
+//!     stem: "fig15_altitude",
+//!     title: "{scenario}: altitude",
+//!     needs: Needs::Nothing,
+//!     kind: Kind::Stack {
+//!         x_label: TIME,
+//!         panels: &[Panel { y_label: "altitude (m)", lines: &[Line::new(Altitude, "altitude", BLUE)] }],
+//!     },
+//!     size: TIME_SERIES,
+//! };
+//! ```
+//!
+//! and one line in [`RUN_FIGURES`]; a quantity the log has but no figure
+//! drew yet is one more `Column` (`columns.rs`), read off a log row.
 
 mod compare;
 mod fig07_tracks;
