@@ -4,14 +4,18 @@
 //! [`parse_located`]; checks after parsing collect [`Issues`] and
 //! [`locate_issues`] places them.
 
+mod fields;
 mod issues;
 mod locator;
+pub mod suggest;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+pub use fields::fields_of;
 pub use issues::{End, Issues};
 use locator::Locator;
+pub use suggest::{Quote, did_you_mean};
 
 /// One problem in a script, at a place in it.
 #[derive(Debug, Clone, PartialEq, Eq)]

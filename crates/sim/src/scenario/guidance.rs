@@ -6,6 +6,7 @@ use serde::{Deserialize, Deserializer};
 
 use super::defaults;
 use crate::ground::laws::LawSpec;
+use crate::located::{Quote, did_you_mean};
 
 /// The tracking law and its gains.
 ///
@@ -67,14 +68,10 @@ struct Shared {
     turn_commitment: bool,
 }
 
-const SHARED: [&str; 6] = [
-    "radius_m",
-    "direction",
-    "bank_limit_deg",
-    "latency_compensation",
-    "placement",
-    "turn_commitment",
-];
+/// The shared fields' names, from their schema.
+fn shared_fields() -> &'static [&'static str] {
+    crate::located::fields_of::<Shared>()
+}
 
 /// Deserializes `T` from a TOML table. An error inside names its field as
 /// `at `path`: …`, which the script loader turns into a located error.
@@ -96,9 +93,9 @@ impl<'de> Deserialize<'de> for Guidance {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let mut rest = toml::Table::deserialize(d)?;
         let mut shared = toml::Table::new();
-        for key in SHARED {
-            if let Some(v) = rest.remove(key) {
-                shared.insert(key.to_owned(), v);
+        for key in shared_fields() {
+            if let Some(v) = rest.remove(*key) {
+                shared.insert((*key).to_owned(), v);
             }
         }
         let s: Shared = from_table(shared)?;
@@ -112,8 +109,12 @@ impl<'de> Deserialize<'de> for Guidance {
                 )));
             }
         };
-        let law = LawSpec::from_table::<D::Error>(&name, rest)
-            .map_err(|e| explain_unknown_field::<D::Error>(&e.to_string(), &name))?;
+        if let Some(own) = LawSpec::fields(&name)
+            && let Some(key) = rest.keys().find(|k| !own.contains(&k.as_str()))
+        {
+            return Err(unknown_field(key, &name, own));
+        }
+        let law = LawSpec::from_table::<D::Error>(&name, rest)?;
         Ok(Self {
             radius_m: s.radius_m,
             direction: s.direction,
@@ -126,39 +127,19 @@ impl<'de> Deserialize<'de> for Guidance {
     }
 }
 
-/// Rewrites serde's "unknown field `x`, expected …" of a law's fields so
-/// that it names the law, lists the shared fields too and suggests the
-/// nearest name.
-fn explain_unknown_field<E: serde::de::Error>(message: &str, law: &str) -> E {
-    // The field's path prefix ("at `k_orbit`: "), if any, stays in front.
-    let (at, message) = match message.split_once("`: ") {
-        Some((p, rest)) if p.starts_with("at `") => (&message[..p.len() + 3], rest),
-        _ => ("", message),
-    };
-    let Some(rest) = message.strip_prefix("unknown field `") else {
-        return E::custom(format!("{at}{message}"));
-    };
-    let field = rest.split('`').next().unwrap_or_default();
-    let own: Vec<&str> = rest
-        .split_once("expected")
-        .map(|(_, list)| list.split('`').skip(1).step_by(2).collect())
-        .unwrap_or_default();
-    let all: Vec<&str> = own.iter().copied().chain(SHARED).collect();
-    let nearest = all
-        .iter()
-        .map(|c| (strsim::jaro_winkler(field, c), *c))
-        .filter(|(score, _)| *score > 0.8)
-        .max_by(|a, b| a.0.total_cmp(&b.0))
-        .map(|(_, c)| format!(" (did you mean `{c}`?)"))
-        .unwrap_or_default();
+/// A field neither the chosen law nor every law has: named with the law,
+/// the fields it does take and the nearest of them.
+fn unknown_field<E: serde::de::Error>(field: &str, law: &str, own: &[&str]) -> E {
+    let all = own.iter().chain(shared_fields()).copied();
     E::custom(format!(
-        "{at}unknown field `{field}`{nearest}: law = \"{law}\" takes {}; every law takes {}",
+        "at `{field}`: unknown field `{field}`{}: law = \"{law}\" takes {}; every law takes {}",
+        did_you_mean(field, all, Quote::Key),
         if own.is_empty() {
             "no fields of its own".to_owned()
         } else {
             own.join(", ")
         },
-        SHARED.join(", ")
+        shared_fields().join(", ")
     ))
 }
 

@@ -29,6 +29,7 @@ pub use orbit::OrbitSpec;
 use gtt_guidance::{GroundSpeedModel, GuidanceError, TrackingLaw};
 use serde::Deserialize;
 
+use crate::located::{Quote, did_you_mean};
 use crate::scenario::{Guidance, Issues};
 
 /// What the registry needs of a law's script parameters.
@@ -76,6 +77,15 @@ macro_rules! register_laws {
                 match self { $(LawSpec::$variant(s) => s,)* }
             }
 
+            /// The fields of the law called `name` (none for a name
+            /// nobody registered), from its parameters' schema.
+            pub fn fields(name: &str) -> Option<&'static [&'static str]> {
+                match name {
+                    $($name => Some(crate::located::fields_of::<$spec>()),)*
+                    _ => None,
+                }
+            }
+
             /// The law called `name` from its fields (the rest of
             /// `[guidance]`): an error names the field at fault as
             /// "at `field`: …".
@@ -100,13 +110,7 @@ register_laws! {
 
 /// The message for a law nobody registered.
 fn unknown_law(name: &str) -> String {
-    let nearest = LawSpec::NAMES
-        .iter()
-        .map(|c| (strsim::jaro_winkler(name, c), *c))
-        .filter(|(score, _)| *score > 0.7)
-        .max_by(|a, b| a.0.total_cmp(&b.0))
-        .map(|(_, c)| format!(" (did you mean {c:?}?)"))
-        .unwrap_or_default();
+    let nearest = did_you_mean(name, LawSpec::NAMES.iter().copied(), Quote::Value);
     format!(
         "at `law`: unknown law `{name}`{nearest}; the laws are {}",
         LawSpec::NAMES.join(", ")
