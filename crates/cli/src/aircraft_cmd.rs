@@ -22,8 +22,30 @@ Examples:
   gtt aircraft check antex_x02
   gtt aircraft check ./my_models/my_uav --out runs/my_uav-check";
 
+#[derive(clap::Subcommand)]
+pub enum AircraftCommand {
+    /// Fly MODEL's validation flights; print the table, write
+    /// DIR/validation.md and DIR/validation.json; exit 1 naming each
+    /// bound missed.
+    #[command(after_help = HELP)]
+    Check {
+        /// A model: a folder name in aircraft/, or a model folder's path
+        /// (with its gtt.toml).
+        model: String,
+        /// Output folder (default runs/aircraft-check-MODEL).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
+}
+
+/// Runs the subcommand; returns the exit code.
+pub fn run(c: AircraftCommand) -> u8 {
+    let AircraftCommand::Check { model, out } = c;
+    check(&model, out.as_deref())
+}
+
 /// Runs the check and reports; returns the exit code.
-pub fn check(model: &str, out: Option<&Path>) -> u8 {
+fn check(model: &str, out: Option<&Path>) -> u8 {
     let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
     let vehicle = match Vehicle::resolve_from(model, &cwd) {
         Ok(v) => v,

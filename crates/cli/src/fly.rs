@@ -9,9 +9,11 @@ use gtt_sim::plant::{Plant, PlantEntry, PlantError};
 use gtt_sim::runner::{self, RunOptions, SetupError, Stop};
 use gtt_sim::scenario::{self, locate_field};
 
+use gtt_lab::plants;
+use gtt_lab::rundir::RunDir;
+use gtt_lab::signals::{self, Stops};
+
 use crate::exit;
-use crate::rundir::RunDir;
-use crate::signals::{self, Stops};
 
 /// `gtt fly --help`'s epilogue: the plants and examples.
 pub fn help() -> String {
@@ -21,19 +23,34 @@ pub fn help() -> String {
          gtt fly scripts/still_target.toml --plant ideal --out runs/still --force\n  \
          gtt fly scripts/link_outage.toml --seed 3\n\n\
          Exit codes: 0 done, 1 the run or a write failed (log kept), 2 bad input,\n  130/143/129 stopped by SIGINT/SIGTERM/SIGHUP (log and summary kept).",
-        crate::plants::help()
+        plants::help()
     )
 }
 
+// The arguments of `gtt fly` (no doc comment: the subcommand's is its help).
+#[derive(clap::Args)]
 pub struct FlyArgs {
-    pub script: PathBuf,
-    pub plant: Option<String>,
-    pub out: Option<PathBuf>,
-    pub seed: Option<u64>,
-    pub force: bool,
-    pub duration: Option<f64>,
-    /// Draw the figures and the map after a completed run.
-    pub figures: bool,
+    /// The flight script (TOML).
+    script: PathBuf,
+    /// Plant; overrides the script's `plant` (see the list below).
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(plants::names()))]
+    plant: Option<String>,
+    /// Output folder [default: runs/NAME, NAME the script's `name`].
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Seed of every random process; overrides the script's `seed`.
+    #[arg(long, value_name = "N")]
+    seed: Option<u64>,
+    /// Overwrite the outputs in a non-empty DIR.
+    #[arg(long)]
+    force: bool,
+    /// Fly only this many seconds of the script (in (0, 86400]).
+    #[arg(long, value_name = "S")]
+    duration: Option<f64>,
+    /// Write the log and summary only: no figures, no map (`gtt plot`
+    /// draws them later).
+    #[arg(long)]
+    no_figures: bool,
 }
 
 /// Files `fly` writes; `--force` replaces exactly these.
@@ -126,7 +143,7 @@ fn prepare(args: &FlyArgs) -> Result<(scenario::Scenario, &'static PlantEntry), 
         }
         s.duration_s = d;
     }
-    let entry = crate::plants::chosen(args.plant.as_deref(), s.plant.as_deref())
+    let entry = plants::chosen(args.plant.as_deref(), s.plant.as_deref())
         // A name from the script is located in it; one from --plant was
         // checked by clap already.
         .map_err(|msg| bad(locate_field(&args.script, "plant", msg)))?;
@@ -156,6 +173,20 @@ fn start(
     })
 }
 
+/// The run folder, locked, with the script as flown copied into it.
+fn open_dir(args: &FlyArgs, out: &Path) -> Result<RunDir, Fail> {
+    // Held until the figures are drawn: no other run writes here meanwhile.
+    let dir = RunDir::open(out, args.force, &OUTPUTS).map_err(bad)?;
+    // The script as flown, for the report and for whoever reads the run
+    // later (a copy: the script itself may change).
+    let script_copy = dir.join("script-as-flown.toml");
+    std::fs::read(&args.script)
+        .map_err(|e| anyhow!("reading {}: {e}", args.script.display()))
+        .and_then(|b| Ok(write_atomic(&script_copy, &b)?))
+        .map_err(failed)?;
+    Ok(dir)
+}
+
 fn fly(args: FlyArgs) -> Result<u8, Fail> {
     let (s, entry) = prepare(&args)?;
     if !entry.turbulence && s.wind.turbulence.is_some() {
@@ -171,15 +202,7 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
     // From here a stop signal is the run's to handle: before the first
     // output file exists, so no signal finds files without a handler.
     let stops = Stops::install();
-    // Held until the figures are drawn: no other run writes here meanwhile.
-    let dir = RunDir::open(&out, args.force, &OUTPUTS).map_err(bad)?;
-    // The script as flown, for the report and for whoever reads the run
-    // later (a copy: the script itself may change).
-    let script_copy = dir.join("script-as-flown.toml");
-    std::fs::read(&args.script)
-        .map_err(|e| anyhow!("reading {}: {e}", args.script.display()))
-        .and_then(|b| Ok(write_atomic(&script_copy, &b)?))
-        .map_err(failed)?;
+    let dir = open_dir(&args, &out)?;
     let mut plant = start(&args, &s, entry)?;
 
     let mut log_file = RowFile::create(&dir.join("log.csv")).map_err(failed)?;
@@ -237,7 +260,7 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
             written.kept()
         )));
     }
-    out!("{}", crate::report::table(&summary));
+    out!("{}", gtt_lab::report::table(&summary));
     conclude(&args, &dir, &stop, stops.signal(), &written)
 }
 
@@ -272,7 +295,7 @@ fn conclude(
     w: &Written,
 ) -> Result<u8, Fail> {
     match stop {
-        Stop::Completed if !args.figures => {
+        Stop::Completed if args.no_figures => {
             crate::plot_cmd::write_report(dir.path()).map_err(failed)?;
             outln!(
                 "wrote {} ({} rows) and {} (no figures: draw them with `gtt plot {}`)",
@@ -308,7 +331,7 @@ fn conclude(
                 signal.map_or("a stop request", signals::name),
                 w.kept()
             );
-            Ok(signal.map_or(exit::INTERRUPTED, signals::exit_code))
+            Ok(exit::stopped(signal))
         }
         Stop::Failed { t_s, error } => {
             eprintln!(

@@ -28,20 +28,25 @@ pub fn draw(dir: &Path) -> Result<Vec<PathBuf>> {
 pub fn write_report(dir: &Path) -> Result<PathBuf> {
     let summary = Summary::read(&dir.join("summary.json"))?;
     let path = dir.join("report.html");
-    let html = crate::html::run_report(dir, &summary);
+    let html = gtt_lab::html::run_report(dir, &summary);
     gtt_sim::files::write_atomic(&path, html.as_bytes())?;
     Ok(path)
 }
 
-pub fn run(dir: &Path) -> u8 {
+// The arguments of `gtt plot` (no doc comment: the subcommand's is its help).
+#[derive(clap::Args)]
+pub struct PlotArgs {
+    /// A folder written by `gtt fly`.
+    run_dir: PathBuf,
+}
+
+pub fn run(a: PlotArgs) -> u8 {
+    let dir = a.run_dir.as_path();
     match draw(dir) {
         Ok(files) => {
             outln!("wrote {} files in {}", files.len(), dir.display());
             exit::OK
         }
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            exit::FAILED
-        }
+        Err(e) => exit::error(e, exit::FAILED),
     }
 }

@@ -3,12 +3,12 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use gtt_sim::field_path::FieldPath;
 use serde::Deserialize;
 
 use super::optim::Solver;
-use crate::sweep::{PValue, derive_script};
+use crate::script::{PValue, derive_script};
 
 /// The tune file as written.
 #[derive(Debug, Deserialize)]
@@ -229,22 +229,41 @@ pub struct Front {
 /// A tune file read and checked.
 #[derive(Debug, Clone)]
 pub struct Tune {
-    pub file: PathBuf,
-    pub text: String,
-    pub plant: Option<String>,
-    pub duration_s: Option<f64>,
-    pub budget: usize,
-    pub solver: Solver,
-    pub particles: usize,
-    pub seed: u64,
-    pub scripts: Vec<ScriptRef>,
-    pub params: Vec<Param>,
-    pub objective: Vec<ObjectiveTerm>,
-    pub constraints: Vec<Constraint>,
-    pub front: Front,
+    pub(crate) file: PathBuf,
+    pub(crate) text: String,
+    pub(crate) plant: Option<String>,
+    pub(crate) duration_s: Option<f64>,
+    pub(crate) budget: usize,
+    pub(crate) solver: Solver,
+    pub(crate) particles: usize,
+    pub(crate) seed: u64,
+    pub(crate) scripts: Vec<ScriptRef>,
+    pub(crate) params: Vec<Param>,
+    pub(crate) objective: Vec<ObjectiveTerm>,
+    pub(crate) constraints: Vec<Constraint>,
+    pub(crate) front: Front,
 }
 
 impl Tune {
+    /// What `gtt tune --check` says of it: its parameters and how much it
+    /// would fly.
+    pub fn check_line(&self) -> String {
+        let per = self.scripts.iter().map(|s| s.seeds.len()).sum::<usize>();
+        format!(
+            "{}: {} parameters ({}), {} scripts, {per} flights per evaluation; at most {} flights with the defaults, by {}",
+            self.file.display(),
+            self.params.len(),
+            self.params
+                .iter()
+                .map(|p| format!("{} in [{}, {}]", p.name, p.lo, p.hi))
+                .collect::<Vec<_>>()
+                .join(", "),
+            self.scripts.len(),
+            per * (self.budget + 1),
+            self.solver.name()
+        )
+    }
+
     /// The script `s` with the parameters at `values` (none: the script as
     /// it is), flown with `seed` and logging at `log_rate_hz` where given.
     pub fn script(
@@ -563,7 +582,7 @@ fn check_range_ends(params: &[Param], scripts: &[ScriptRef], issues: &mut Issues
                 )
                 .and_then(|doc| {
                     gtt_sim::scenario::parse_str(&doc.to_string(), &s.path)
-                        .map_err(anyhow::Error::from)
+                        .map_err(crate::Error::from)
                 });
                 if let Err(e) = checked {
                     issue(
@@ -572,7 +591,7 @@ fn check_range_ends(params: &[Param], scripts: &[ScriptRef], issues: &mut Issues
                             "{} = {end} is refused in {}: {}",
                             p.name,
                             s.path.display(),
-                            format!("{e:#}").replace('\n', " ")
+                            e.chain().replace('\n', " ")
                         ),
                     );
                 }

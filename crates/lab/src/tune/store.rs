@@ -5,13 +5,13 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context as _, Result, bail};
+use crate::error::{Context as _, Result, bail};
 use gtt_sim::summary::Summary;
 use serde::{Deserialize, Serialize};
 
 use super::optim::Stop;
 use super::spec::Tune;
-use crate::jobs::{Job, run_jobs};
+use crate::pool::{Job, Pool};
 use crate::signals::{self, Stops};
 
 /// Log rate of the tune's flights, Hz: the summary does not depend on it
@@ -98,14 +98,14 @@ impl Folder<'_> {
         s.complete.then(|| s.to_value())
     }
 
-    /// Flies `batch` (id, values), `jobs` at a time; returns the records
+    /// Flies `batch` (id, values) in `pool`; returns the records
     /// of the evaluations that finished (each written to its folder), and
     /// the signal that arrived meanwhile, if one did: then the
     /// evaluations it may have cut short are not recorded.
     pub(super) fn fly(
         &self,
         batch: &[(String, Option<Vec<f64>>)],
-        jobs: usize,
+        pool: &Pool,
         stops: &Stops,
     ) -> Result<(Vec<Record>, Option<&'static str>), Stop> {
         let mut all_jobs = Vec::new();
@@ -113,11 +113,11 @@ impl Folder<'_> {
         for (id, values) in batch {
             let (j, r) = self
                 .jobs(id, values.as_deref())
-                .map_err(|e| Stop::Failed(format!("{e:#}")))?;
+                .map_err(|e| Stop::Failed(e.chain()))?;
             all_jobs.extend(j);
             records.push(r);
         }
-        let outcomes = run_jobs(&all_jobs, jobs);
+        let outcomes = pool.run(&all_jobs);
         // A flight that never started says nothing of its candidate: the
         // tune stops, recording nothing of this round.
         if let Some(o) = outcomes.iter().find(|o| !o.started) {

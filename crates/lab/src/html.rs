@@ -18,35 +18,6 @@ pub fn esc(t: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// Where a result came from: gtt's version and commit, jsbsim's version,
-/// the host and the date (UTC).
-pub fn provenance() -> Vec<(&'static str, String)> {
-    let commit = std::process::Command::new("git")
-        .arg("-C")
-        .arg(gtt_sim::paths::project_dir())
-        .args(["rev-parse", "--short=12", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
-        .filter(|c| !c.is_empty())
-        .unwrap_or_else(|| "unknown (not a git checkout)".into());
-    vec![
-        (
-            "gtt",
-            format!("{} (commit {commit})", env!("CARGO_PKG_VERSION")),
-        ),
-        ("jsbsim", gtt_jsbsim::env::JSBSIM_VERSION.to_owned()),
-        ("host", crate::fidelity::hostname()),
-        (
-            "date",
-            chrono::DateTime::<chrono::Utc>::from(std::time::SystemTime::now())
-                .format("%Y-%m-%d %H:%M:%S UTC")
-                .to_string(),
-        ),
-    ]
-}
-
 const STYLE: &str = "body{font-family:sans-serif;margin:2em;max-width:1300px;color:#222}\
 table{border-collapse:collapse;margin:0.5em 0 1.5em}\
 td,th{border:1px solid #bbb;padding:0.25em 0.6em;text-align:right}\
@@ -66,7 +37,7 @@ fn page(title: &str, body: &str) -> String {
 
 fn provenance_table() -> String {
     let mut s = String::from("<table>");
-    for (k, v) in provenance() {
+    for (k, v) in crate::provenance::provenance() {
         let _ = write!(s, "<tr><th>{k}</th><td>{}</td></tr>", esc(&v));
     }
     s.push_str("</table>\n");

@@ -3,7 +3,7 @@
 //! once the defaults have flown (a metric must be a number in each of
 //! their summaries).
 
-use anyhow::{Context as _, Result};
+use crate::error::{Context as _, Result};
 use gtt_sim::field_path::FieldPath;
 
 use super::spec::{Bound, Tune};
@@ -95,15 +95,9 @@ impl Judge {
             .collect()
     }
 
-    pub(super) fn score(&self, record: &Record, metrics: &[Vec<Option<f64>>]) -> Score {
-        let n = self.metrics.len();
-        let mean = |k: usize| -> f64 {
-            let v: Option<Vec<f64>> = metrics.iter().map(|m| m[k]).collect();
-            v.map_or(f64::NAN, |v| v.iter().sum::<f64>() / v.len().max(1) as f64)
-        };
-        let means: Vec<f64> = (0..n).map(mean).collect();
-        let worst: Vec<f64> = self
-            .constraints
+    /// Each constraint's worst figure over the flights.
+    fn worst(&self, metrics: &[Vec<Option<f64>>]) -> Vec<f64> {
+        self.constraints
             .iter()
             .map(|c| {
                 let v = metrics
@@ -115,7 +109,17 @@ impl Judge {
                     Bound::Min(_) => v.fold(f64::INFINITY, f64::min),
                 }
             })
-            .collect();
+            .collect()
+    }
+
+    pub(super) fn score(&self, record: &Record, metrics: &[Vec<Option<f64>>]) -> Score {
+        let n = self.metrics.len();
+        let mean = |k: usize| -> f64 {
+            let v: Option<Vec<f64>> = metrics.iter().map(|m| m[k]).collect();
+            v.map_or(f64::NAN, |v| v.iter().sum::<f64>() / v.len().max(1) as f64)
+        };
+        let means: Vec<f64> = (0..n).map(mean).collect();
+        let worst = self.worst(metrics);
         let failed = |status: String| Score {
             cost: FAILED,
             feasible: false,
@@ -183,7 +187,7 @@ impl Judge {
 }
 
 /// A located error about a metric of the tune file.
-fn metric_error(t: &Tune, field: String, message: String) -> anyhow::Error {
+fn metric_error(t: &Tune, field: String, message: String) -> crate::Error {
     gtt_sim::scenario::locate_issues(&t.text, &t.file, vec![(field, message)]).into()
 }
 

@@ -1,5 +1,6 @@
 //! Flights as parallel `gtt fly` processes (JSBSim's Python binding holds
-//! the GIL in `run()`, so parallel flights are processes, not threads).
+//! the GIL in `run()`, so parallel flights are processes, not threads): a
+//! [`Pool`] of so many processes at a time of a given `gtt` binary.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -8,7 +9,9 @@ use std::time::{Duration, Instant};
 
 /// A flight to run: its output folder and `gtt fly` arguments.
 pub struct Job {
+    /// The flight's output folder.
     pub out: PathBuf,
+    /// The arguments of the `gtt` binary.
     pub args: Vec<String>,
 }
 
@@ -44,26 +47,62 @@ impl Job {
 
 /// How one job ended: `Ok` or gtt's message, and its wall time.
 pub struct Outcome {
+    /// `Ok`, or what gtt said on stderr.
     pub result: Result<(), String>,
+    /// The process's wall time.
     pub wall: Duration,
     /// Whether the process started at all (a job that never started says
     /// nothing about its flight).
     pub started: bool,
 }
 
-/// Runs `jobs`, at most `parallel` at once; a slot freed by any job is
-/// refilled the moment it ends (each child is waited on by its own thread,
-/// which reports on a channel: no polling, no waiting in job order).
-/// Outcomes are in job order.
-pub fn run_jobs(jobs: &[Job], parallel: usize) -> Vec<Outcome> {
-    let exe = own_binary();
+/// Where flights run: the `gtt` binary to start and how many of its
+/// processes at a time.
+#[derive(Debug, Clone)]
+pub struct Pool {
+    exe: PathBuf,
+    parallel: usize,
+}
+
+impl Pool {
+    /// `parallel` processes at a time of the `gtt` binary `exe`.
+    pub fn new(exe: impl Into<PathBuf>, parallel: usize) -> Self {
+        Self {
+            exe: exe.into(),
+            parallel,
+        }
+    }
+
+    /// `parallel` processes at a time of the running binary (for `gtt`
+    /// itself). If its file was replaced while it runs (a rebuild, an
+    /// upgrade), Linux names the running image `PATH (deleted)`: the file
+    /// now at PATH is what can be started.
+    pub fn this_binary(parallel: usize) -> Self {
+        Self::new(own_binary(), parallel)
+    }
+
+    /// Processes at a time, as given.
+    pub fn parallel(&self) -> usize {
+        self.parallel
+    }
+
+    /// Runs `jobs`, at most [`Pool::parallel`] at once; a slot freed by
+    /// any job is refilled the moment it ends (each child is waited on by
+    /// its own thread, which reports on a channel: no polling, no waiting
+    /// in job order). Outcomes are in job order.
+    pub fn run(&self, jobs: &[Job]) -> Vec<Outcome> {
+        run_jobs(&self.exe, jobs, self.parallel)
+    }
+}
+
+fn run_jobs(exe: &Path, jobs: &[Job], parallel: usize) -> Vec<Outcome> {
     let mut outcomes: Vec<Option<Outcome>> = (0..jobs.len()).map(|_| None).collect();
     let (done_tx, done_rx) = mpsc::channel::<(usize, Outcome)>();
     let mut running = 0usize;
     let mut next = 0;
     while next < jobs.len() || running > 0 {
         while running < parallel.max(1) && next < jobs.len() {
-            match spawn(&exe, next, &jobs[next], done_tx.clone()) {
+            match spawn(exe, next, &jobs[next], done_tx.clone()) {
                 Ok(()) => running += 1,
                 Err(e) => {
                     outcomes[next] = Some(Outcome {
@@ -100,9 +139,7 @@ pub fn run_jobs(jobs: &[Job], parallel: usize) -> Vec<Outcome> {
         .collect()
 }
 
-/// This binary, to run the jobs with. If its file was replaced while it
-/// runs (a rebuild, an upgrade), Linux names the running image
-/// `PATH (deleted)`: the file now at PATH is what can be started.
+/// The running binary's file.
 fn own_binary() -> PathBuf {
     let exe = std::env::current_exe().unwrap_or_else(|_| PathBuf::from("gtt"));
     match exe.to_str().and_then(|s| s.strip_suffix(" (deleted)")) {
@@ -146,4 +183,61 @@ fn spawn(
         ));
     });
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fly_jobs_carry_their_overrides() {
+        let j = Job::fly(
+            Path::new("a.toml"),
+            PathBuf::from("out"),
+            Some("ideal"),
+            Some(30.0),
+            false,
+        );
+        assert_eq!(
+            j.args,
+            [
+                "fly",
+                "a.toml",
+                "--out",
+                "out",
+                "--force",
+                "--plant",
+                "ideal",
+                "--duration",
+                "30",
+                "--no-figures"
+            ]
+        );
+        let j = Job::fly(Path::new("a.toml"), PathBuf::from("out"), None, None, true);
+        assert_eq!(j.args, ["fly", "a.toml", "--out", "out", "--force"]);
+    }
+
+    /// Every job gets its outcome, in job order, whatever order they end
+    /// in; one that cannot start says so and was not started.
+    #[test]
+    fn outcomes_are_in_job_order() {
+        let job = |secs: &str| Job {
+            out: PathBuf::from(secs),
+            args: vec![secs.to_owned()],
+        };
+        let pool = Pool::new("sleep", 2);
+        let o = pool.run(&[job("0.3"), job("0"), job("x")]);
+        assert_eq!(o.len(), 3);
+        assert!(o[0].result.is_ok() && o[1].result.is_ok() && o[0].started);
+        assert!(o[2].result.is_err() && o[2].started, "sleep x fails");
+        assert!(o[0].wall > o[1].wall);
+        let missing = Pool::new("/nonexistent/gtt", 1).run(&[job("0")]);
+        assert!(!missing[0].started);
+        assert!(
+            missing[0]
+                .result
+                .as_ref()
+                .is_err_and(|e| e.contains("cannot start"))
+        );
+    }
 }

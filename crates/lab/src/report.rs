@@ -114,34 +114,39 @@ pub fn table(s: &Summary) -> String {
         let _ = writeln!(o, "camera     {}", camera_line(c));
     }
     if s.legs.len() > 1 {
-        let _ = writeln!(
-            o,
-            "leg   start     end   y1 rms   y1 max  psi~ rms  bank sat   (after convergence)"
-        );
-        for leg in &s.legs {
-            match &leg.after_convergence {
-                Some(a) => {
-                    let _ = writeln!(
-                        o,
-                        "{:>3} {:7.1} {:7.1} {:7.2} m {:6.1} m {:6.2} deg {:7.1} %",
-                        leg.leg,
-                        leg.start_s,
-                        leg.end_s,
-                        a.y1_rms_m,
-                        a.y1_max_m,
-                        a.psi_tilde_rms_rad.to_degrees(),
-                        100.0 * a.bank_saturation_fraction
-                    );
-                }
-                None => {
-                    let _ = writeln!(
-                        o,
-                        "{:>3} {:7.1} {:7.1}   (before convergence)",
-                        leg.leg, leg.start_s, leg.end_s
-                    );
-                }
+        legs_table(s, &mut o);
+    }
+    o
+}
+
+/// A row per target leg: its span and its errors after convergence.
+fn legs_table(s: &Summary, o: &mut String) {
+    let _ = writeln!(
+        o,
+        "leg   start     end   y1 rms   y1 max  psi~ rms  bank sat   (after convergence)"
+    );
+    for leg in &s.legs {
+        match &leg.after_convergence {
+            Some(a) => {
+                let _ = writeln!(
+                    o,
+                    "{:>3} {:7.1} {:7.1} {:7.2} m {:6.1} m {:6.2} deg {:7.1} %",
+                    leg.leg,
+                    leg.start_s,
+                    leg.end_s,
+                    a.y1_rms_m,
+                    a.y1_max_m,
+                    a.psi_tilde_rms_rad.to_degrees(),
+                    100.0 * a.bank_saturation_fraction
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    o,
+                    "{:>3} {:7.1} {:7.1}   (before convergence)",
+                    leg.leg, leg.start_s, leg.end_s
+                );
             }
         }
     }
-    o
 }

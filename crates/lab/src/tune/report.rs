@@ -2,17 +2,18 @@
 //! fronts, best.json, the chosen scripts, the comparison flights, and the
 //! table on stdout.
 
+use std::io::Write;
 use std::path::Path;
 
-use anyhow::{Context as _, Result};
+use crate::error::{Context as _, Result};
 
 use super::front::nondominated;
 use super::judge::{Evaluation, Judge, best};
 use super::optim::Ended;
+use super::run::Status;
 use super::spec::Tune;
 use super::store::first_line;
-use crate::exit;
-use crate::jobs::{Job, run_jobs};
+use crate::pool::{Job, Pool};
 
 /// A search's evaluations and how they were judged: what the outputs are
 /// made of.
@@ -86,7 +87,7 @@ pub(super) fn write_evaluations(res: &Results<'_>, out: &Path) -> Result<()> {
         row.extend(e.score.worst.iter().map(|x| cell(*x)));
         w.write_record(&row)?;
     }
-    let bytes = w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?;
+    let bytes = w.into_inner().map_err(crate::Error::msg)?;
     gtt_sim::files::write_atomic(&out.join("evaluations.csv"), &bytes)?;
     Ok(())
 }
@@ -120,7 +121,7 @@ fn front_of(
         row.extend([cell(pts[i].0), cell(pts[i].1), cell(e.score.cost)]);
         w.write_record(&row)?;
     }
-    let bytes = w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?;
+    let bytes = w.into_inner().map_err(crate::Error::msg)?;
     gtt_sim::files::write_atomic(&out.join(format!("front_{name}.csv")), &bytes)?;
     let at = |e: &Evaluation| (e.score.means[x], e.score.means[y]);
     Ok(gtt_analysis::plots::FrontPanel {
@@ -143,17 +144,22 @@ fn front_of(
 }
 
 /// The outputs of a finished search: best.json, the fronts, the chosen
-/// scripts, the comparison; and the table on stdout.
-pub(super) fn finish(res: &Results<'_>, out: &Path, how: &Ended, jobs: usize) -> Result<u8> {
-    let t = res.tune;
+/// scripts, the comparison; and the table to `w`.
+pub(super) fn finish(
+    res: &Results<'_>,
+    out: &Path,
+    how: &Ended,
+    pool: &Pool,
+    w: &mut dyn Write,
+) -> Result<Status> {
     let j = &res.judge;
-    let defaults = &res.evals[0];
     let Some(chosen) = best(res.evals) else {
-        outln!(
+        let _ = writeln!(
+            w,
             "gtt tune: none of {} evaluations met every constraint (evaluations.csv says why each failed)",
             res.evals.len()
         );
-        return Ok(exit::FAILED);
+        return Ok(Status::Failed);
     };
     let mut panels = vec![front_of(res, out, "wear", j.wear, chosen)?];
     if let Some(e) = j.energy {
@@ -167,8 +173,37 @@ pub(super) fn finish(res: &Results<'_>, out: &Path, how: &Ended, jobs: usize) ->
         ),
         panels,
     )?;
-    let values: Option<&[f64]> = chosen.record.values.as_deref();
-    let names: Vec<String> = t.params.iter().map(|p| p.name.clone()).collect();
+    let best = best_json(res, how, chosen);
+    gtt_sim::files::write_atomic(
+        &out.join("best.json"),
+        serde_json::to_string_pretty(&best)
+            .unwrap_or_default()
+            .as_bytes(),
+    )?;
+    write_chosen(res, out, chosen)?;
+    print_table(res, chosen, how, w);
+    if chosen.record.values.is_none() {
+        let _ = writeln!(
+            w,
+            "the defaults are the best evaluated: nothing to compare (see front.png)"
+        );
+        return Ok(Status::Done);
+    }
+    compare(res, out, chosen, pool, w)
+}
+
+/// The parameters' names.
+fn names(t: &Tune) -> Vec<String> {
+    t.params.iter().map(|p| p.name.clone()).collect()
+}
+
+/// best.json: the chosen evaluation, the defaults, and the least wear and
+/// energy at the defaults' tracking.
+fn best_json(res: &Results<'_>, how: &Ended, chosen: &Evaluation) -> serde_json::Value {
+    let t = res.tune;
+    let j = &res.judge;
+    let defaults = &res.evals[0];
+    let names = names(t);
     let as_map = |v: Option<&[f64]>| -> serde_json::Value {
         match v {
             Some(v) => serde_json::json!(
@@ -189,7 +224,7 @@ pub(super) fn finish(res: &Results<'_>, out: &Path, how: &Ended, jobs: usize) ->
             .collect::<serde_json::Map<_, _>>()
             .into()
     };
-    let best = serde_json::json!({
+    serde_json::json!({
         "tune": t.file.display().to_string(),
         "solver": t.solver,
         "budget": t.budget,
@@ -197,7 +232,7 @@ pub(super) fn finish(res: &Results<'_>, out: &Path, how: &Ended, jobs: usize) ->
         "ended": match how { Ended::BudgetSpent => "budget spent", Ended::Converged => "converged" },
         "chosen": {
             "evaluation": chosen.record.id,
-            "values": as_map(values),
+            "values": as_map(chosen.record.values.as_deref()),
             "cost": chosen.score.cost,
             "means": metric_map(chosen),
         },
@@ -213,14 +248,15 @@ pub(super) fn finish(res: &Results<'_>, out: &Path, how: &Ended, jobs: usize) ->
                 "means": metric_map(e),
             })))
             .collect::<serde_json::Map<_, _>>(),
-    });
-    gtt_sim::files::write_atomic(
-        &out.join("best.json"),
-        serde_json::to_string_pretty(&best)
-            .unwrap_or_default()
-            .as_bytes(),
-    )?;
-    // Each script with the chosen values, ready to fly anywhere.
+    })
+}
+
+/// chosen/SCRIPT.toml: each script with the chosen values, ready to fly
+/// anywhere.
+fn write_chosen(res: &Results<'_>, out: &Path, chosen: &Evaluation) -> Result<()> {
+    let t = res.tune;
+    let names = names(t);
+    let values: Option<&[f64]> = chosen.record.values.as_deref();
     let chosen_dir = out.join("chosen");
     std::fs::create_dir_all(&chosen_dir)?;
     for s in &t.scripts {
@@ -237,12 +273,7 @@ pub(super) fn finish(res: &Results<'_>, out: &Path, how: &Ended, jobs: usize) ->
             format!("{head}{text}").as_bytes(),
         )?;
     }
-    print_table(res, chosen, how);
-    if chosen.record.values.is_none() {
-        outln!("the defaults are the best evaluated: nothing to compare (see front.png)");
-        return Ok(exit::OK);
-    }
-    compare(res, out, chosen, jobs)
+    Ok(())
 }
 
 /// The least wear and the least energy among the evaluations that track
@@ -267,12 +298,13 @@ fn describe(names: &[String], values: Option<&[f64]>) -> String {
     }
 }
 
-fn print_table(res: &Results<'_>, chosen: &Evaluation, how: &Ended) {
+fn print_table(res: &Results<'_>, chosen: &Evaluation, how: &Ended, w: &mut dyn Write) {
     let t = res.tune;
     let defaults = &res.evals[0];
-    let names: Vec<String> = t.params.iter().map(|p| p.name.clone()).collect();
+    let names = names(t);
     let reused = res.evals.iter().filter(|e| e.reused).count();
-    outln!(
+    let _ = writeln!(
+        w,
         "gtt tune: {} evaluations asked, {} distinct and the defaults ({reused} read back), of {} flights each, by {}; {}",
         res.asked,
         res.evals.len() - 1,
@@ -283,7 +315,8 @@ fn print_table(res: &Results<'_>, chosen: &Evaluation, how: &Ended) {
             Ended::Converged => "the simplex converged",
         }
     );
-    outln!(
+    let _ = writeln!(
+        w,
         "chosen {}: {}; cost {:.4} (defaults {:.4})",
         chosen.record.id,
         describe(&names, chosen.record.values.as_deref()),
@@ -298,12 +331,10 @@ fn print_table(res: &Results<'_>, chosen: &Evaluation, how: &Ended) {
         .max()
         .unwrap_or(10)
         + 8;
-    outln!(
+    let _ = writeln!(
+        w,
         "{:<width$} {:>12} {:>12} {:>9}",
-        "mean over flights",
-        "defaults",
-        "chosen",
-        "change"
+        "mean over flights", "defaults", "chosen", "change"
     );
     for (k, m) in res.judge.metrics.iter().enumerate() {
         let (d, c) = (defaults.score.means[k], chosen.score.means[k]);
@@ -312,7 +343,7 @@ fn print_table(res: &Results<'_>, chosen: &Evaluation, how: &Ended) {
         } else {
             String::new()
         };
-        outln!("{m:<width$} {d:>12.4} {c:>12.4} {change:>9}");
+        let _ = writeln!(w, "{m:<width$} {d:>12.4} {c:>12.4} {change:>9}");
     }
     let j = &res.judge;
     let pct = |k: usize, e: &Evaluation| -> String {
@@ -324,10 +355,10 @@ fn print_table(res: &Results<'_>, chosen: &Evaluation, how: &Ended) {
             100.0 * (e.score.means[k] - d) / d.abs().max(1e-300)
         )
     };
-    outln!(
+    let _ = writeln!(
+        w,
         "at the defaults' tracking or better ({} <= {:.4}):",
-        j.metrics[j.tracking],
-        defaults.score.means[j.tracking]
+        j.metrics[j.tracking], defaults.score.means[j.tracking]
     );
     for (what, e) in at_defaults_tracking(res) {
         let k = if what == "least_wear" {
@@ -335,7 +366,8 @@ fn print_table(res: &Results<'_>, chosen: &Evaluation, how: &Ended) {
         } else {
             j.energy.unwrap_or(j.wear)
         };
-        outln!(
+        let _ = writeln!(
+            w,
             "  {} {} ({}): {}; {}",
             what.replace('_', " "),
             e.record.id,
@@ -348,10 +380,16 @@ fn print_table(res: &Results<'_>, chosen: &Evaluation, how: &Ended) {
 
 /// The first script, first seed, flown with the defaults and the chosen
 /// values at its own log rate with figures, and `gtt compare` of the two.
-fn compare(res: &Results<'_>, out: &Path, chosen: &Evaluation, jobs: usize) -> Result<u8> {
+fn compare(
+    res: &Results<'_>,
+    out: &Path,
+    chosen: &Evaluation,
+    pool: &Pool,
+    w: &mut dyn Write,
+) -> Result<Status> {
     let t = res.tune;
     let Some(s) = t.scripts.first() else {
-        return Ok(exit::OK);
+        return Ok(Status::Done);
     };
     let seed = s.seeds.first().copied();
     let dir = out.join("compare");
@@ -373,22 +411,30 @@ fn compare(res: &Results<'_>, out: &Path, chosen: &Evaluation, jobs: usize) -> R
             true,
         ));
     }
-    for (f, o) in flights.iter().zip(run_jobs(&flights, jobs)) {
+    for (f, o) in flights.iter().zip(pool.run(&flights)) {
         if let Err(e) = o.result {
             eprintln!(
                 "error: the comparison flight {} failed: {}",
                 f.out.display(),
                 first_line(&e)
             );
-            return Ok(exit::FAILED);
+            return Ok(Status::Failed);
         }
     }
-    outln!("\n{} with the defaults and with the chosen values:", s.stem);
-    Ok(crate::compare_cmd::run(crate::compare_cmd::CompareArgs {
-        runs: flights.iter().map(|f| f.out.clone()).collect(),
-        align: "time".into(),
-        out: Some(dir),
-        golden: None,
-        tolerance: None,
-    }))
+    let _ = writeln!(
+        w,
+        "\n{} with the defaults and with the chosen values:",
+        s.stem
+    );
+    crate::compare::compare_runs(
+        &crate::compare::Options {
+            runs: flights.iter().map(|f| f.out.clone()).collect(),
+            align: gtt_analysis::compare::Align::Time,
+            out: Some(dir),
+            golden: None,
+            tolerance: None,
+        },
+        w,
+    )?;
+    Ok(Status::Done)
 }

@@ -53,8 +53,3 @@ pub fn name(sig: i32) -> &'static str {
         _ => "a signal",
     }
 }
-
-/// The exit code of a run stopped by `sig`: 128 + its number.
-pub fn exit_code(sig: i32) -> u8 {
-    u8::try_from(128 + sig).unwrap_or(crate::exit::INTERRUPTED)
-}

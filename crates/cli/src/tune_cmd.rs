@@ -1,20 +1,14 @@
 //! `gtt tune`: gains (or any numeric script fields) chosen for tracking,
-//! surface wear and energy over several scripts and seeds, by argmin's
-//! particle swarm or Nelder–Mead, flights as parallel processes; every
-//! evaluation kept, the trade-off fronts drawn, a restart reusing what a
-//! folder already holds.
-
-mod front;
-mod judge;
-mod optim;
-mod report;
-mod run;
-mod spec;
-mod store;
+//! surface wear and energy over several scripts and seeds
+//! ([`gtt_lab::tune`]).
 
 use std::path::PathBuf;
 
-pub use run::tune;
+use gtt_lab::Pool;
+use gtt_lab::signals::Stops;
+use gtt_lab::tune::{Status, load};
+
+use crate::exit;
 
 pub const HELP: &str = "A tune file (TOML; paths relative to it):
 
@@ -62,12 +56,45 @@ Examples:
   gtt tune scripts/tune/paper_gains.toml --check
   gtt tune scripts/tune/paper_gains.toml --out runs/tune --jobs 2";
 
-/// The command line of `gtt tune`.
+// The arguments of `gtt tune` (no doc comment: the subcommand's is its
+// help).
+#[derive(clap::Args)]
 pub struct TuneArgs {
-    pub file: PathBuf,
-    pub out: PathBuf,
-    pub jobs: usize,
-    pub force: bool,
-    /// Check the file and fly nothing.
-    pub check: bool,
+    /// The tune file (TOML).
+    file: PathBuf,
+    /// Output folder (a tune in it is continued).
+    #[arg(long, value_name = "DIR", default_value = "runs/tune")]
+    out: PathBuf,
+    /// Flights at a time.
+    #[arg(long, value_name = "J", default_value_t = 2)]
+    jobs: usize,
+    /// Start over: remove the evaluations DIR holds.
+    #[arg(long)]
+    force: bool,
+    /// Read and check the tune file and its scripts, say what would be
+    /// flown, and fly nothing.
+    #[arg(long)]
+    check: bool,
+}
+
+/// `gtt tune`: exit code as documented in its help.
+pub fn run(a: TuneArgs) -> u8 {
+    let t = match load(&a.file) {
+        Ok(t) => t,
+        Err(e) => return exit::error(e, exit::USAGE),
+    };
+    if a.check {
+        outln!("{}", t.check_line());
+        return exit::OK;
+    }
+    // Handlers first: a signal from here on ends the tune keeping what
+    // finished.
+    let stops = Stops::install();
+    let pool = Pool::this_binary(a.jobs);
+    match gtt_lab::tune::run(&t, &a.out, a.force, &pool, &stops, &mut std::io::stdout()) {
+        Ok(Status::Done) => exit::OK,
+        Ok(Status::Failed) => exit::FAILED,
+        Ok(Status::Interrupted(sig)) => exit::stopped(sig),
+        Err(e) => exit::error(e, exit::USAGE),
+    }
 }

@@ -3,28 +3,28 @@
 //! what an earlier run finished), then the outputs ([`super::report`]).
 
 use std::collections::HashMap;
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
+use std::path::Path;
 
-use anyhow::{Context as _, Result, bail};
+use crate::error::{Context as _, Result, bail};
 use gtt_sim::scenario::Scenario;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::TuneArgs;
 use super::judge::{Evaluation, Judge, best, judge};
 use super::optim::{self, Batch, Ended, Settings, Stop};
 use super::report::{Results, finish, write_evaluations};
 use super::spec::{self, Tune};
 use super::store::{Folder, Record, claim, key};
-use crate::exit;
+use crate::pool::Pool;
 use crate::rundir::RunDir;
-use crate::signals::{self, Stops};
+use crate::signals::Stops;
 
 /// The search's side of the tune: evaluates candidates for the optimiser.
 pub(super) struct Tuner<'a> {
     pub(super) tune: &'a Tune,
     pub(super) folder: Folder<'a>,
     pub(super) judge: Judge,
-    pub(super) jobs: usize,
+    pub(super) pool: &'a Pool,
     pub(super) stops: &'a Stops,
     pub(super) earlier: HashMap<Vec<u64>, Record>,
     pub(super) next: usize,
@@ -102,7 +102,7 @@ impl Batch for Tuner<'_> {
                 }
             }
         }
-        let (records, interrupted) = self.folder.fly(&to_fly, self.jobs, self.stops)?;
+        let (records, interrupted) = self.folder.fly(&to_fly, self.pool, self.stops)?;
         for r in records {
             let m = metrics_of(&self.folder, &r, &self.judge).ok_or_else(|| {
                 Stop::Failed(format!(
@@ -129,33 +129,35 @@ impl Batch for Tuner<'_> {
     }
 }
 
-/// `gtt tune`: exit code as documented in its help.
-pub fn tune(a: TuneArgs) -> u8 {
-    match run(&a) {
-        Ok(code) => code,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            exit::USAGE
-        }
-    }
+/// How a tune ended (an error aside).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// The search finished and its outputs are written.
+    Done,
+    /// No candidate met the constraints, the scripts as they are do not
+    /// fly, a comparison flight failed, or the search failed (said on
+    /// stderr).
+    Failed,
+    /// Stopped by a signal (the one given, if known); what finished is
+    /// kept and a run of the same tune goes on from it.
+    Interrupted(Option<i32>),
 }
 
-pub(super) fn run(a: &TuneArgs) -> Result<u8> {
-    let t = spec::load(&a.file)?;
-    if a.check {
-        print_check(a, &t);
-        return Ok(exit::OK);
-    }
-    // Handlers first: a signal from here on ends the tune keeping what
-    // finished.
-    let stops = Stops::install();
-    let lock = RunDir::open(&a.out, true, &[])?;
+/// Runs the tune `t` into the folder `out` (continuing a tune it holds,
+/// unless `force`), its flights in `pool`, stopping early when `stops` is
+/// raised; the outcome's table (and the comparison's) goes to `w`.
+pub fn run(
+    t: &Tune,
+    out: &Path,
+    force: bool,
+    pool: &Pool,
+    stops: &Stops,
+    w: &mut dyn Write,
+) -> Result<Status> {
+    let lock = RunDir::open(out, true, &[])?;
     let out = lock.path().to_owned();
-    claim(&out, &t, a.force)?;
-    let folder = Folder {
-        tune: &t,
-        out: &out,
-    };
+    claim(&out, t, force)?;
+    let folder = Folder { tune: t, out: &out };
     let (earlier, next) = folder.finished()?;
     eprintln!(
         "gtt tune: {} parameters, {} flights per evaluation, {} evaluations by {}; {} finished evaluations in {}",
@@ -168,9 +170,9 @@ pub(super) fn run(a: &TuneArgs) -> Result<u8> {
     );
 
     // The defaults: the scripts as they are.
-    let (defaults, defaults_reused) = match fly_defaults(&folder, &earlier, a.jobs, &stops)? {
+    let (defaults, defaults_reused) = match fly_defaults(&folder, &earlier, pool, stops)? {
         Ok(d) => d,
-        Err(code) => return Ok(code),
+        Err(status) => return Ok(status),
     };
     if let Some(f) = defaults.flights.iter().find(|f| f.error.is_some()) {
         eprintln!(
@@ -180,7 +182,7 @@ pub(super) fn run(a: &TuneArgs) -> Result<u8> {
             f.error.as_deref().unwrap_or(""),
             out.join(&f.dir).display()
         );
-        return Ok(exit::FAILED);
+        return Ok(Status::Failed);
     }
     let summaries: Vec<serde_json::Value> = defaults
         .flights
@@ -188,28 +190,30 @@ pub(super) fn run(a: &TuneArgs) -> Result<u8> {
         .map(|f| folder.summary(f))
         .collect::<Option<_>>()
         .context("the defaults' summaries went missing")?;
-    let judge = judge(&t, &summaries, &defaults.flights)?;
+    let judge = judge(t, &summaries, &defaults.flights)?;
     let default_metrics: Vec<Vec<Option<f64>>> = summaries.iter().map(|v| judge.read(v)).collect();
-
-    let bar = progress_bar(t.budget);
     let mut tuner = Tuner {
-        tune: &t,
+        tune: t,
         folder,
         judge,
-        jobs: a.jobs,
-        stops: &stops,
+        pool,
+        stops,
         earlier,
         next,
         evals: Vec::new(),
         by_key: HashMap::new(),
         asked: 0,
-        bar,
-        as_they_are: scripts_as_they_are(&t),
+        bar: progress_bar(t.budget),
+        as_they_are: scripts_as_they_are(t),
     };
     tuner.push(defaults, defaults_reused, &default_metrics);
+    search(tuner, &out, w)
+}
 
+/// The search from the defaults, then its outputs.
+fn search(mut tuner: Tuner<'_>, out: &Path, w: &mut dyn Write) -> Result<Status> {
+    let t = tuner.tune;
     tuner.report();
-    let start = defaults_in_cube(&t);
     let ended = optim::search(
         &mut tuner,
         &Settings {
@@ -217,58 +221,38 @@ pub(super) fn run(a: &TuneArgs) -> Result<u8> {
             budget: t.budget,
             particles: t.particles,
             seed: t.seed,
-            start,
+            start: defaults_in_cube(t),
         },
     );
     if let Some(bar) = tuner.bar.take() {
         bar.finish_and_clear();
     }
     let results = Results {
-        tune: &t,
+        tune: t,
         judge: &tuner.judge,
         evals: &tuner.evals,
         asked: tuner.asked,
     };
-    conclude(ended, &results, &out, a.jobs, &stops)
-}
-
-/// What `--check` prints: the file's parameters and how much it would fly.
-fn print_check(a: &TuneArgs, t: &Tune) {
-    let per = t.scripts.iter().map(|s| s.seeds.len()).sum::<usize>();
-    outln!(
-        "{}: {} parameters ({}), {} scripts, {per} flights per evaluation; at most {} flights with the defaults, by {}",
-        a.file.display(),
-        t.params.len(),
-        t.params
-            .iter()
-            .map(|p| format!("{} in [{}, {}]", p.name, p.lo, p.hi))
-            .collect::<Vec<_>>()
-            .join(", "),
-        t.scripts.len(),
-        per * (t.budget + 1),
-        t.solver.name()
-    );
+    conclude(ended, &results, out, tuner.pool, tuner.stops, w)
 }
 
 /// The scripts as they are: read back if an earlier run finished them
-/// (then `true`), else flown; or the exit code if a signal stopped them.
+/// (then `true`), else flown; or the status if a signal stopped them.
 fn fly_defaults(
     folder: &Folder<'_>,
     earlier: &HashMap<Vec<u64>, Record>,
-    jobs: usize,
+    pool: &Pool,
     stops: &Stops,
-) -> Result<Result<(Record, bool), u8>> {
+) -> Result<Result<(Record, bool), Status>> {
     if let Some(r) = earlier.get(&key(None))
         && r.flights.iter().all(|f| folder.summary(f).is_some())
     {
         return Ok(Ok((r.clone(), true)));
     }
-    match folder.fly(&[("defaults".into(), None)], jobs, stops) {
+    match folder.fly(&[("defaults".into(), None)], pool, stops) {
         Ok((_, Some(sig))) => {
             eprintln!("gtt tune: interrupted by {sig} while flying the defaults");
-            Ok(Err(stops
-                .signal()
-                .map_or(exit::INTERRUPTED, signals::exit_code)))
+            Ok(Err(Status::Interrupted(stops.signal())))
         }
         Ok((mut r, None)) if !r.is_empty() => Ok(Ok((r.remove(0), false))),
         Ok(_) => bail!("the defaults were not flown"),
@@ -293,15 +277,16 @@ fn progress_bar(budget: usize) -> Option<ProgressBar> {
 fn conclude(
     ended: Result<Ended, Stop>,
     results: &Results<'_>,
-    out: &std::path::Path,
-    jobs: usize,
+    out: &Path,
+    pool: &Pool,
     stops: &Stops,
-) -> Result<u8> {
+    w: &mut dyn Write,
+) -> Result<Status> {
     let written = write_evaluations(results, out);
     match ended {
         Ok(how) => {
             written?;
-            finish(results, out, &how, jobs)
+            finish(results, out, &how, pool, w)
         }
         Err(Stop::Interrupted(sig)) => {
             let _ = written;
@@ -310,7 +295,7 @@ fn conclude(
                 results.evals.len(),
                 out.join("evals").display()
             );
-            Ok(stops.signal().map_or(exit::INTERRUPTED, signals::exit_code))
+            Ok(Status::Interrupted(stops.signal()))
         }
         Err(e) => {
             written?;
@@ -318,7 +303,7 @@ fn conclude(
                 "error: {e}; the finished evaluations are kept in {}",
                 out.join("evals").display()
             );
-            Ok(exit::FAILED)
+            Ok(Status::Failed)
         }
     }
 }

@@ -16,7 +16,7 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use crate::error::{Context, Result};
 use gtt_sim::field_path::FieldPath;
 use gtt_sim::summary::Summary;
 use rusqlite::{Connection, params};

@@ -1,0 +1,130 @@
+//! `gtt sweep`: many flights over a grid or a Latin hypercube of scenario
+//! fields, as parallel processes, in shards a batch scheduler can spread;
+//! `gtt sweep merge` joins the shards ([`gtt_lab::sweep`]).
+
+use std::path::PathBuf;
+
+use gtt_lab::sweep::{Shard, Sweep, merge};
+use gtt_lab::{Pool, Result};
+
+use crate::exit;
+
+pub const HELP: &str = "A sweep file (TOML; paths relative to it):
+
+  base = \"../paper_flight_test.toml\"   # the script every run starts from
+  plant = \"kinematic\"                   # optional
+  duration_s = 400                      # optional
+  design = \"grid\"                       # grid (every combination) or lhs
+  samples = 20                          # lhs: how many runs
+  seed = 1                              # lhs: sampling seed
+
+  [[parameter]]
+  field = [\"target.speed_mps\", \"target.leg[0].speed_mps\"]   # one field or several set together
+  values = [0, 3.6, 7.2, 10.8, 14.4, 18]                        # grid values, or:
+  # range = [0, 18]                     # lhs: uniform in range; grid: with steps
+  # steps = 6
+  [[parameter]]
+  field = \"guidance.law\"
+  values = [\"moving-path\", \"lgvf\", \"orbit\"]   # values: numbers, names or true/false
+
+Each run goes to DIR/runs/rNNNN/ (its script, params.json, log, summary, figures). A run whose
+summary is complete is skipped, so an interrupted sweep restarted goes on where it stopped; a
+failing run leaves error.txt and does not stop the sweep. --shard K/N runs every N-th run from
+the K-th, so GNU parallel can spread shards over machines; --shard slurm takes K and N from the
+Slurm job array it runs in (`sbatch --array=0-7 …`, see the README); `gtt sweep
+merge DIR...` joins them into DIR/merged.csv and plots each metric against each parameter.
+
+Examples:
+  gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio --jobs 2
+  gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio --shard 3/8
+  gtt sweep merge runs/ratio";
+
+// The arguments of `gtt sweep` (no doc comment: the subcommand's is its
+// help).
+#[derive(clap::Args)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    merge: Option<SweepCommand>,
+    /// The sweep file (TOML).
+    #[arg(required = true)]
+    file: Option<PathBuf>,
+    /// Output folder.
+    #[arg(long, value_name = "DIR", default_value = "runs/sweep")]
+    out: PathBuf,
+    /// Flights at a time.
+    #[arg(long, value_name = "J", default_value_t = 2)]
+    jobs: usize,
+    /// Run only shard K of N (every N-th run from the K-th); `slurm`
+    /// takes K and N from the Slurm job array the command runs in
+    /// (SLURM_ARRAY_TASK_ID within SLURM_ARRAY_TASK_MIN..MAX).
+    #[arg(long, value_name = "K/N|slurm")]
+    shard: Option<String>,
+}
+
+#[derive(clap::Subcommand)]
+enum SweepCommand {
+    /// Join sweep folders (shards) into DIR₁/merged.csv and plots.
+    Merge {
+        /// Sweep output folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+    },
+}
+
+/// `gtt sweep` and `gtt sweep merge`: 0 done, 1 a run failed, 2 bad input.
+pub fn run(a: SweepArgs) -> u8 {
+    let result = match (&a.merge, &a.file) {
+        (Some(SweepCommand::Merge { dirs }), _) => merged(dirs),
+        (None, Some(file)) => sweep(&a, file),
+        (None, None) => Ok(exit::USAGE),
+    };
+    result.unwrap_or_else(|e| exit::error(e, exit::USAGE))
+}
+
+/// The sweep file's runs of this shard flown.
+fn sweep(a: &SweepArgs, file: &std::path::Path) -> Result<u8> {
+    let s = Sweep::load(file)?;
+    let shard = a.shard.as_deref().map(Shard::parse).transpose()?;
+    let Shard { k, n } = shard.unwrap_or(Shard::WHOLE);
+    let batch = s.prepare(&a.out, Shard { k, n })?;
+    eprintln!(
+        "gtt sweep: {} runs in all; shard {k}/{n}: {} to fly, {} already done; {} at a time",
+        batch.total,
+        batch.flights(),
+        batch.skipped,
+        a.jobs
+    );
+    let skipped = batch.skipped;
+    let flown = batch.run(&Pool::this_binary(a.jobs))?;
+    for (dir, e) in &flown.failed {
+        eprintln!(
+            "  failed {}: {}",
+            dir.display(),
+            e.lines().next().unwrap_or("")
+        );
+    }
+    outln!(
+        "{} flown, {skipped} skipped (done before), {} failed; merge with `gtt sweep merge {}`",
+        flown.flown,
+        flown.failed.len(),
+        a.out.display()
+    );
+    Ok(if flown.failed.is_empty() {
+        exit::OK
+    } else {
+        exit::FAILED
+    })
+}
+
+/// `gtt sweep merge DIR…`.
+fn merged(dirs: &[PathBuf]) -> Result<u8> {
+    let m = merge(dirs)?;
+    outln!(
+        "merged {} runs ({} failed) into {} and {} plot files",
+        m.runs,
+        m.failed,
+        m.table.display(),
+        m.plot_files
+    );
+    Ok(exit::OK)
+}

@@ -1,0 +1,272 @@
+//! `gtt sweep merge`: the runs of a sweep's shards joined into one table
+//! (merged.csv) and one plot per numeric parameter, each metric against
+//! it, a line per law.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use gtt_sim::field_path::FieldPath;
+use gtt_sim::summary::Summary;
+
+use crate::error::{Context, Result, bail};
+use crate::script::PValue;
+
+const METRICS: [(&str, &str); 6] = [
+    ("after_settling.y1_rms_m", "y1 RMS (m)"),
+    ("after_settling.y1_max_m", "y1 max (m)"),
+    ("after_settling.psi_tilde_rms_rad", "psi~ RMS (rad)"),
+    ("after_settling.psi_tilde_max_rad", "psi~ max (rad)"),
+    ("after_settling.bank_saturation_fraction", "bank saturation"),
+    ("convergence.time_s", "convergence (s)"),
+];
+
+/// What the camera got, merged for runs with one (the settled window, as
+/// the tracking's).
+const CAMERA_METRICS: [(&str, &str); 5] = [
+    ("camera.after_settling.in_view_fraction", "in view"),
+    (
+        "camera.after_settling.pixel_offset_rms_px",
+        "pixel offset RMS (px)",
+    ),
+    ("camera.after_settling.gsd_mean_m", "GSD (m/px)"),
+    (
+        "camera.after_settling.gimbal_limit_fraction",
+        "gimbal at a stop",
+    ),
+    (
+        "camera.after_settling.geolocation_rms_m",
+        "geolocation RMS (m)",
+    ),
+];
+
+/// One run of a merge: id, parameters, summary (as JSON, for lookups by
+/// path), whether it completed, error.
+type MergedRun = (
+    String,
+    BTreeMap<String, PValue>,
+    Option<(serde_json::Value, bool)>,
+    Option<String>,
+);
+
+/// The metrics a merge tabulates: the tracking's, and the camera's when
+/// any run had one.
+fn merged_metrics(rows: &[MergedRun]) -> Vec<(&'static str, &'static str)> {
+    let with_camera = rows
+        .iter()
+        .any(|r| r.2.as_ref().is_some_and(|(s, _)| !s["camera"].is_null()));
+    METRICS
+        .iter()
+        .chain(CAMERA_METRICS.iter().filter(|_| with_camera))
+        .copied()
+        .collect()
+}
+
+/// Every run under the shards' `runs/` folders, in name order within
+/// each; an error if there is none.
+fn read_runs(dirs: &[PathBuf]) -> Result<Vec<MergedRun>> {
+    let mut rows: Vec<MergedRun> = Vec::new();
+    for d in dirs {
+        let runs = d.join("runs");
+        let mut entries: Vec<PathBuf> = std::fs::read_dir(&runs)
+            .with_context(|| format!("reading {}", runs.display()))?
+            .flatten()
+            .map(|e| e.path())
+            .collect();
+        entries.sort();
+        for r in entries {
+            let Ok(p) = std::fs::read_to_string(r.join("params.json")) else {
+                continue;
+            };
+            let params: BTreeMap<String, PValue> = serde_json::from_str(&p)
+                .with_context(|| format!("{}", r.join("params.json").display()))?;
+            let summary = Summary::read(&r.join("summary.json"))
+                .ok()
+                .map(|s| (s.to_value(), s.complete));
+            let error = std::fs::read_to_string(r.join("error.txt")).ok();
+            let id = r
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            rows.push((id, params, summary, error));
+        }
+    }
+    if rows.is_empty() {
+        bail!(
+            "no runs found under {}",
+            dirs.iter()
+                .map(|d| d.join("runs").display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    Ok(rows)
+}
+
+/// What a merge wrote.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Merged {
+    /// Runs merged.
+    pub runs: usize,
+    /// Of which failed.
+    pub failed: usize,
+    /// The table.
+    pub table: PathBuf,
+    /// Plot files written.
+    pub plot_files: usize,
+}
+
+/// The merge's rows and what is read of each.
+struct Table {
+    rows: Vec<MergedRun>,
+    /// The parameters' names.
+    pnames: Vec<String>,
+    metrics: Vec<(&'static str, &'static str)>,
+    paths: Vec<FieldPath>,
+}
+
+impl Table {
+    /// Metric `k` of a run's summary, if it has a number there.
+    fn get(&self, s: &Option<(serde_json::Value, bool)>, k: usize) -> Option<f64> {
+        self.paths[k].get_json(&s.as_ref()?.0)?.as_f64()
+    }
+}
+
+/// Every run of the shards `dirs` into `DIR₁/merged.csv`, and one plot per
+/// numeric parameter of every metric against it, a line per law (or per
+/// value of the first text parameter).
+pub fn merge(dirs: &[PathBuf]) -> Result<Merged> {
+    let rows = read_runs(dirs)?;
+    let pnames: Vec<String> = rows[0].1.keys().cloned().collect();
+    let metrics = merged_metrics(&rows);
+    let paths: Vec<FieldPath> = metrics
+        .iter()
+        .map(|(m, _)| FieldPath::parse(m))
+        .collect::<Result<_, _>>()?;
+    let t = Table {
+        rows,
+        pnames,
+        metrics,
+        paths,
+    };
+    let out = &dirs[0];
+    let merged = out.join("merged.csv");
+    write_table(&t, &merged)?;
+    let plot_files = write_plots(&t, out)?;
+    Ok(Merged {
+        runs: t.rows.len(),
+        failed: t.rows.iter().filter(|r| r.3.is_some()).count(),
+        table: merged,
+        plot_files,
+    })
+}
+
+/// merged.csv: a row per run, its parameters, metrics and status.
+fn write_table(t: &Table, merged: &Path) -> Result<()> {
+    let mut w =
+        csv::Writer::from_path(merged).with_context(|| format!("creating {}", merged.display()))?;
+    let header: Vec<&str> = std::iter::once("run")
+        .chain(t.pnames.iter().map(String::as_str))
+        .chain(t.metrics.iter().map(|m| m.0))
+        .chain(std::iter::once("status"))
+        .collect();
+    w.write_record(&header)?;
+    for (id, params, summary, error) in &t.rows {
+        let mut rec = vec![id.clone()];
+        for p in &t.pnames {
+            rec.push(params.get(p).map(PValue::cell).unwrap_or_default());
+        }
+        for k in 0..t.metrics.len() {
+            rec.push(t.get(summary, k).map(|v| v.to_string()).unwrap_or_default());
+        }
+        rec.push(match (summary, error) {
+            (_, Some(e)) => format!("failed: {}", e.lines().next().unwrap_or("")),
+            (Some((_, true)), _) => "ok".into(),
+            (Some(_), _) => "incomplete".into(),
+            (None, _) => "not run".into(),
+        });
+        w.write_record(&rec)?;
+    }
+    w.flush()
+        .with_context(|| format!("writing {}", merged.display()))?;
+    Ok(())
+}
+
+/// The plots: each metric against each numeric parameter, a line per law
+/// (or per value of the first text parameter); returns the files written.
+fn write_plots(t: &Table, out: &Path) -> Result<usize> {
+    let rows = &t.rows;
+    let group_key = t
+        .pnames
+        .iter()
+        .find(|p| {
+            rows.iter()
+                .any(|r| matches!(r.1.get(*p), Some(PValue::Text(_) | PValue::Bool(_))))
+        })
+        .cloned();
+    let mut files = 0;
+    for x in t.pnames.iter().filter(|p| {
+        rows.iter()
+            .all(|r| matches!(r.1.get(*p), Some(PValue::Num(_))))
+    }) {
+        let mut panels = Vec::new();
+        for (k, (_, label)) in t.metrics.iter().enumerate() {
+            let mut groups: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
+            for (_, params, summary, _) in rows {
+                let (Some(PValue::Num(xv)), Some(yv)) = (params.get(x), t.get(summary, k)) else {
+                    continue;
+                };
+                let g = group_key
+                    .as_ref()
+                    .and_then(|k| params.get(k))
+                    .map(PValue::cell)
+                    .unwrap_or_else(|| "runs".into());
+                groups.entry(g).or_default().push((*xv, yv));
+            }
+            for pts in groups.values_mut() {
+                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            }
+            panels.push(((*label).to_owned(), groups.into_iter().collect::<Vec<_>>()));
+        }
+        let stem = format!("sweep_{}", x.replace(['.', '[', ']'], "_"));
+        let written = gtt_analysis::plots::write_xy(
+            &out.join(&stem),
+            &format!("metrics against {x}"),
+            x,
+            panels,
+        )?;
+        files += written.len();
+    }
+    Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(camera: bool) -> MergedRun {
+        let summary = serde_json::json!({ "camera": if camera { serde_json::json!({}) } else { serde_json::Value::Null } });
+        ("r0000".into(), BTreeMap::new(), Some((summary, true)), None)
+    }
+
+    /// The camera's metrics are merged only when a run had a camera.
+    #[test]
+    fn camera_metrics_only_with_a_camera() {
+        assert_eq!(merged_metrics(&[run(false)]).len(), METRICS.len());
+        assert_eq!(
+            merged_metrics(&[run(false), run(true)]).len(),
+            METRICS.len() + CAMERA_METRICS.len()
+        );
+    }
+
+    #[test]
+    fn no_runs_is_an_error_naming_the_folders() {
+        let dir = std::env::temp_dir().join(format!("gtt-lab-merge-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("runs")).unwrap();
+        let e = merge(std::slice::from_ref(&dir)).unwrap_err().to_string();
+        assert!(
+            e.starts_with("no runs found under ") && e.contains("runs"),
+            "{e}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
