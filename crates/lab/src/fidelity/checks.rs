@@ -8,7 +8,7 @@ use gtt_analysis::golden;
 use gtt_sim::field_path::FieldPath;
 use gtt_sim::summary::Summary;
 
-use super::{Agreement, BOUND_KINDS, Case, Flown};
+use super::suite::{Agreement, BOUND_KINDS, Case, Flown};
 use crate::check::{Check, Failure};
 use crate::pool::{Job, Outcome};
 

@@ -2,8 +2,8 @@
 
 use std::fmt::Write as _;
 
+use super::suite::{BOUND_KINDS, Flown};
 use super::trend::Section;
-use super::{BOUND_KINDS, Flown};
 use crate::check::Check;
 use crate::error::Result;
 use crate::html::{CheckLine, suite_report};

@@ -9,8 +9,8 @@ use chrono::{DateTime, Utc};
 use gtt_analysis::plots::XyPanel;
 use gtt_sim::summary::Summary;
 
-use super::Flown;
 use super::checks::check_kind;
+use super::suite::Flown;
 use crate::check::Check;
 use crate::error::Result;
 use crate::history::{CheckRow, History, METRICS, Night, case_metrics, floor, trend};

@@ -23,5 +23,6 @@ mod run;
 mod spec;
 mod store;
 
-pub use run::{Status, run};
+pub use report::Status;
+pub use run::run;
 pub use spec::{Tune, load};

@@ -10,10 +10,23 @@ use crate::error::{Context as _, Result};
 use super::front::nondominated;
 use super::judge::{Evaluation, Judge, best};
 use super::optim::Ended;
-use super::run::Status;
 use super::spec::Tune;
 use super::store::first_line;
 use crate::pool::{Job, Pool};
+
+/// How a tune ended (an error aside).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// The search finished and its outputs are written.
+    Done,
+    /// No candidate met the constraints, the scripts as they are do not
+    /// fly, a comparison flight failed, or the search failed (said on
+    /// stderr).
+    Failed,
+    /// Stopped by a signal (the one given, if known); what finished is
+    /// kept and a run of the same tune goes on from it.
+    Interrupted(Option<i32>),
+}
 
 /// A search's evaluations and how they were judged: what the outputs are
 /// made of.

@@ -12,7 +12,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::judge::{Evaluation, Judge, best, judge};
 use super::optim::{self, Batch, Ended, Settings, Stop};
-use super::report::{Results, finish, write_evaluations};
+use super::report::{Results, Status, finish, write_evaluations};
 use super::spec::{self, Tune};
 use super::store::{Folder, Record, claim, key};
 use crate::pool::Pool;
@@ -127,20 +127,6 @@ impl Batch for Tuner<'_> {
             })
             .collect()
     }
-}
-
-/// How a tune ended (an error aside).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Status {
-    /// The search finished and its outputs are written.
-    Done,
-    /// No candidate met the constraints, the scripts as they are do not
-    /// fly, a comparison flight failed, or the search failed (said on
-    /// stderr).
-    Failed,
-    /// Stopped by a signal (the one given, if known); what finished is
-    /// kept and a run of the same tune goes on from it.
-    Interrupted(Option<i32>),
 }
 
 /// Runs the tune `t` into the folder `out` (continuing a tune it holds,
