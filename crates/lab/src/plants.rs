@@ -50,3 +50,31 @@ pub fn help() -> String {
         .collect::<Vec<_>>()
         .join("\n")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_plant_is_found_by_name_or_a_near_one_is_named() {
+        assert_eq!(names(), ["jsbsim", "kinematic", "ideal"]);
+        assert_eq!(find("ideal").map(|p| p.name), Ok("ideal"));
+        let e = find("kinematc").map(|p| p.name).unwrap_err();
+        assert!(e.contains("did you mean \"kinematic\"?"), "{e}");
+        assert!(
+            e.ends_with("the plants are jsbsim, kinematic, ideal"),
+            "{e}"
+        );
+        // --plant wins over the script's, which wins over the default.
+        assert_eq!(
+            chosen(Some("ideal"), Some("kinematic")).map(|p| p.name),
+            Ok("ideal")
+        );
+        assert_eq!(
+            chosen(None, Some("kinematic")).map(|p| p.name),
+            Ok("kinematic")
+        );
+        assert_eq!(chosen(None, None).map(|p| p.name), Ok("jsbsim"));
+        assert_eq!(help().lines().count(), PLANTS.len());
+    }
+}

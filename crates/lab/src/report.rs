@@ -150,3 +150,20 @@ fn legs_table(s: &Summary, o: &mut String) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every part of a summary has its line, and a run of several legs its
+    /// table.
+    #[test]
+    fn the_table_has_a_line_per_part() {
+        let s = Summary::example();
+        let t = table(&s);
+        for head in ["scenario ", "simulated ", "converged ", "guards ", "link "] {
+            assert!(t.lines().any(|l| l.starts_with(head)), "{head} in\n{t}");
+        }
+        assert_eq!(shown(s.whole_run.as_ref().unwrap()).len(), 6);
+    }
+}

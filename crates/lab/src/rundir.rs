@@ -99,3 +99,35 @@ impl RunDir {
         self.dir.join(name)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A folder is held by one run at a time; a non-empty one is refused
+    /// unless forced, and forcing removes exactly the outputs named.
+    #[test]
+    fn a_folder_is_held_once_and_kept_unless_forced() {
+        let dir = std::env::temp_dir().join(format!("gtt-lab-rundir-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let held = RunDir::open(&dir, false, &[]).unwrap();
+        assert_eq!(held.path(), dir);
+        let e = RunDir::open(&dir, true, &[]).err().unwrap().to_string();
+        assert!(e.contains("is in use by another gtt run"), "{e}");
+        assert!(e.contains(&format!("PID {}", std::process::id())), "{e}");
+        drop(held);
+        std::fs::write(dir.join("log.csv"), "t\n").unwrap();
+        std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+        std::fs::write(dir.join("x.partial"), "").unwrap();
+        let e = RunDir::open(&dir, false, &["log.csv"])
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.contains("is not empty; pass --force"), "{e}");
+        let d = RunDir::open(&dir, true, &["log.csv"]).unwrap();
+        assert!(!d.join("log.csv").exists() && !d.join("x.partial").exists());
+        assert!(d.join("notes.txt").exists());
+        drop(d);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -53,3 +53,16 @@ pub fn name(sig: i32) -> &'static str {
         _ => "a signal",
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn signals_are_named() {
+        assert_eq!(name(SIGINT), "SIGINT");
+        assert_eq!(name(SIGTERM), "SIGTERM");
+        assert_eq!(name(SIGHUP), "SIGHUP");
+        assert_eq!(name(0), "a signal");
+    }
+}

@@ -206,3 +206,44 @@ pub(super) fn check_kind(c: &Check) -> &'static str {
             "agreement"
         })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bound is met inside its limits (both included), not met outside,
+    /// and not met where the summary has no number.
+    #[test]
+    fn a_bound_is_met_missed_or_missing() {
+        let v = serde_json::json!({ "convergence": { "time_s": 40.0 }, "legs": [] });
+        let (f, detail) = bound_check("physical", &v, "convergence.time_s", 0.0, 40.0);
+        assert!(f.is_none(), "{detail}");
+        let (f, detail) = bound_check("regression", &v, "convergence.time_s", 0.0, 39.0);
+        let f = f.unwrap();
+        assert_eq!((f.kind, f.error), ("regression", false));
+        assert_eq!(f.message, "convergence.time_s = 40.0000, outside [0, 39]");
+        assert_eq!(detail, "40.0000 not in [0, 39]");
+        let (f, detail) = bound_check("physical", &v, "legs[0].end_s", 0.0, 1.0);
+        assert!(f.unwrap().message.contains("no number there"));
+        assert_eq!(detail, "missing");
+    }
+
+    #[test]
+    fn a_stored_check_is_kinded_by_its_name() {
+        let check = |name: &str| Check {
+            case: "c".into(),
+            name: name.into(),
+            failure: None,
+            detail: String::new(),
+            time: std::time::Duration::ZERO,
+        };
+        assert_eq!(check_kind(&check("physical: a.b")), "physical");
+        assert_eq!(check_kind(&check("regression: a.b")), "regression");
+        assert_eq!(check_kind(&check("golden tests/golden/x")), "golden");
+        assert_eq!(check_kind(&check("flight")), "flight");
+        assert_eq!(
+            check_kind(&check("kinematic vs 6-DOF over 60 s")),
+            "agreement"
+        );
+    }
+}

@@ -252,3 +252,44 @@ pub(super) struct Flown<'a> {
     pub(super) results: &'a [Outcome],
     pub(super) started: SystemTime,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bound_needs_ordered_finite_limits_on_a_summary_number() {
+        assert_eq!(bound_issue("convergence.time_s", 0.0, 10.0), None);
+        assert!(bound_issue("convergence.time_s", 2.0, 1.0).is_some());
+        assert!(bound_issue("convergence.time_s", 0.0, f64::NAN).is_some());
+        let e = bound_issue("convergence.time", 0.0, 1.0).unwrap();
+        assert!(e.contains("did you mean `convergence.time_s`?"), "{e}");
+    }
+
+    /// Every issue of a suite is reported at once, by field.
+    #[test]
+    fn a_suite_names_each_issue() {
+        let dir = std::env::temp_dir().join(format!("gtt-lab-suite-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("suite.toml");
+        std::fs::write(
+            &path,
+            "[[case]]\nname = \"a\"\nscript = \"nope.toml\"\nduration_s = -1\n\
+             [[agreement]]\nname = \"a\"\nscript = \"nope.toml\"\nhorizon_s = 0\nmax_distance_m = 1\n",
+        )
+        .unwrap();
+        let e = Suite::load(&path).unwrap_err().to_string();
+        for field in [
+            "case[0].script",
+            "case[0].duration_s",
+            "agreement[0].name",
+            "agreement[0].horizon_s",
+        ] {
+            assert!(e.contains(field), "{field} in {e}");
+        }
+        std::fs::write(&path, "").unwrap();
+        let e = Suite::load(&path).unwrap_err().to_string();
+        assert!(e.contains("no [[case]] and no [[agreement]]"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

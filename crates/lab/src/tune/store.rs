@@ -246,3 +246,23 @@ pub(super) fn claim(out: &Path, t: &Tune, force: bool) -> Result<()> {
     gtt_sim::files::write_atomic(&out.join("tune-as-run.toml"), t.text.as_bytes())?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_message_is_one_line_and_a_key_is_the_values_bits() {
+        assert_eq!(
+            first_line("gtt fly exited with 1:\n\nerror: x\n  at y"),
+            "gtt fly exited with 1: error: x   at y"
+        );
+        assert_eq!(first_line(&"x".repeat(500)).len(), 400);
+        assert_eq!(key(None), Vec::<u64>::new());
+        assert_eq!(
+            key(Some(&[1.0, -0.0])),
+            [1.0f64.to_bits(), (-0.0f64).to_bits()]
+        );
+        assert_ne!(key(Some(&[0.0])), key(Some(&[-0.0])));
+    }
+}
