@@ -54,7 +54,15 @@ pub fn name(sig: i32) -> &'static str {
     }
 }
 
-/// The exit code of a run stopped by `sig`: 128 + its number.
-pub fn exit_code(sig: i32) -> u8 {
-    u8::try_from(128 + sig).unwrap_or(crate::exit::INTERRUPTED)
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn signals_are_named() {
+        assert_eq!(name(SIGINT), "SIGINT");
+        assert_eq!(name(SIGTERM), "SIGTERM");
+        assert_eq!(name(SIGHUP), "SIGHUP");
+        assert_eq!(name(0), "a signal");
+    }
 }

@@ -1,0 +1,140 @@
+//! A fidelity suite: 6-DOF flights with pass/fail bounds, golden profiles
+//! and kinematic-vs-6-DOF agreement, flown as parallel processes and
+//! reported as Markdown, HTML and JUnit XML, each run optionally appended
+//! to a SQLite history whose trends are reported too.
+//!
+//! ```no_run
+//! # fn main() -> gtt_lab::Result<()> {
+//! use gtt_lab::{Pool, fidelity};
+//! let options = fidelity::Options::new("tests/fidelity/smoke.toml", "runs/fidelity");
+//! let report = fidelity::plan(&options)?.run(&Pool::this_binary(2))?;
+//! println!("{} checks, {} failed", report.checks.len(), report.failed());
+//! # Ok(())
+//! # }
+//! ```
+
+mod checks;
+mod report;
+mod suite;
+mod trend;
+
+use std::path::PathBuf;
+use std::time::SystemTime;
+
+pub use suite::Suite;
+
+use crate::check::Check;
+use crate::error::{Context, Result};
+use crate::history::DEFAULT_NIGHTS;
+use crate::pool::{Job, Pool};
+use suite::Flown;
+
+/// What to run: the suite, where its outputs go, and the history to
+/// append to.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// The suite file (TOML).
+    pub suite: PathBuf,
+    /// The output folder: a run folder per flight, the reports.
+    pub out: PathBuf,
+    /// A SQLite history to append this run's checks and metrics to, and
+    /// to judge each metric's trend by.
+    pub history: Option<PathBuf>,
+    /// Runs of the history a metric's band is drawn from.
+    pub nights: usize,
+}
+
+impl Options {
+    /// The suite at `suite` into `out`, without a history.
+    pub fn new(suite: impl Into<PathBuf>, out: impl Into<PathBuf>) -> Self {
+        Self {
+            suite: suite.into(),
+            out: out.into(),
+            history: None,
+            nights: DEFAULT_NIGHTS,
+        }
+    }
+}
+
+/// A suite read and checked, its output folder made, its flights listed:
+/// ready to [`Plan::run`].
+pub struct Plan {
+    options: Options,
+    suite: Suite,
+    jobs: Vec<Job>,
+    started: SystemTime,
+}
+
+/// Reads and checks the suite of `options` and makes its output folder.
+pub fn plan(options: &Options) -> Result<Plan> {
+    let started = SystemTime::now();
+    let suite = Suite::load(&options.suite)?;
+    let out = &options.out;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    Ok(Plan {
+        jobs: suite.jobs(out),
+        options: options.clone(),
+        suite,
+        started,
+    })
+}
+
+/// A suite's run: its checks and where its reports are.
+#[derive(Debug)]
+pub struct SuiteReport {
+    /// Every check, case by case: the flight, the bounds, the golden
+    /// profile; then each agreement.
+    pub checks: Vec<Check>,
+    /// The Markdown report.
+    pub markdown: PathBuf,
+    /// The JUnit XML report.
+    pub junit: PathBuf,
+    /// The self-contained HTML report.
+    pub html: PathBuf,
+}
+
+impl SuiteReport {
+    /// How many checks failed.
+    pub fn failed(&self) -> usize {
+        self.checks.iter().filter(|c| !c.passed()).count()
+    }
+}
+
+impl Plan {
+    /// The flights it will fly.
+    pub fn flights(&self) -> usize {
+        self.jobs.len()
+    }
+
+    /// Flies the suite in `pool`, checks every flight, appends the run to
+    /// the history (if any) and writes report.md, report.html and
+    /// junit.xml into the output folder.
+    pub fn run(self, pool: &Pool) -> Result<SuiteReport> {
+        let results = pool.run(&self.jobs);
+        let out = self.options.out.as_path();
+        let flown = Flown {
+            name: self
+                .options
+                .suite
+                .file_stem()
+                .map_or_else(|| "suite".into(), |n| n.to_string_lossy().into_owned()),
+            out,
+            suite: &self.suite,
+            jobs: &self.jobs,
+            results: &results,
+            started: self.started,
+        };
+        let checks = checks::all(&flown);
+        let history = match &self.options.history {
+            Some(db) => trend::record(db, self.options.nights, &flown, &checks)?,
+            None => trend::Section::default(),
+        };
+        report::write(&flown, &checks, &history)?;
+        Ok(SuiteReport {
+            checks,
+            markdown: out.join("report.md"),
+            junit: out.join("junit.xml"),
+            html: out.join("report.html"),
+        })
+    }
+}
