@@ -290,25 +290,6 @@ pub trait TrackingLaw {
     fn command(&self, input: &TrackingInput) -> Result<TurnCommand, GuidanceError>;
 }
 
-/// Coordinated-turn bank for a course rate (seed Eq. 46), clamped to
-/// ±`bank_limit_rad`. Returns the bank and whether it was clamped.
-#[inline]
-pub fn coordinated_bank(
-    psidot_rps: f64,
-    airspeed_mps: f64,
-    gravity_mps2: f64,
-    bank_limit_rad: f64,
-) -> (f64, bool) {
-    let bank = libm::atan(psidot_rps * airspeed_mps / gravity_mps2);
-    if bank > bank_limit_rad {
-        (bank_limit_rad, true)
-    } else if bank < -bank_limit_rad {
-        (-bank_limit_rad, true)
-    } else {
-        (bank, false)
-    }
-}
-
 /// Checks a bank limit: finite and in (0, π/2).
 pub(crate) fn check_bank_limit(bank_limit_rad: f64) -> Result<f64, GuidanceError> {
     finite("bank_limit_rad", bank_limit_rad)?;

@@ -40,6 +40,7 @@ pub mod lgvf;
 pub mod moving_path;
 pub mod orbit;
 pub mod path;
+pub mod steer;
 
 pub use error::GuidanceError;
 pub use law::{

@@ -37,7 +37,7 @@ use crate::law::{
     Direction, Guard, Guards, STANDARD_GRAVITY_MPS2, TrackingInput, TrackingLaw, TurnCommand,
     check_bank_limit,
 };
-use crate::moving_path::{bank_for_course_rate, guard_limits, guarded_ground_speed};
+use crate::steer::{bank_for_course_rate, guard_limits, guarded_ground_speed};
 
 /// Parameters of [`OrbitFollower`].
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,6 +1,7 @@
 //! Every plant a script can name, registered in one place: one line each.
 //! The first is the default.
 
+use gtt_sim::located::{Quote, did_you_mean};
 use gtt_sim::plant::PlantEntry;
 
 /// The registry.
@@ -19,13 +20,7 @@ pub fn names() -> Vec<&'static str> {
 /// nearest one.
 pub fn find(name: &str) -> Result<&'static PlantEntry, String> {
     PLANTS.iter().find(|p| p.name == name).ok_or_else(|| {
-        let nearest = PLANTS
-            .iter()
-            .map(|p| (strsim::jaro_winkler(name, p.name), p.name))
-            .filter(|(score, _)| *score > 0.7)
-            .max_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, n)| format!(" (did you mean {n:?}?)"))
-            .unwrap_or_default();
+        let nearest = did_you_mean(name, PLANTS.iter().map(|p| p.name), Quote::Value);
         format!(
             "{name:?} is not a plant{nearest}; the plants are {}",
             names().join(", ")

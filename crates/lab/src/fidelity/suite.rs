@@ -1,6 +1,7 @@
 //! A suite file: its cases and agreements, read and checked, and the
 //! flights they make.
 
+use gtt_sim::located::{Quote, did_you_mean};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
@@ -227,13 +228,7 @@ fn bound_issue(k: &str, lo: f64, hi: f64) -> Option<String> {
         Err(e) => Some(e.to_string()),
         Ok(p) if !Summary::has_numeric_key(&p) => {
             let keys = Summary::numeric_keys();
-            let nearest = keys
-                .iter()
-                .map(|n| (strsim::jaro_winkler(k, n), n))
-                .max_by(|a, b| a.0.total_cmp(&b.0))
-                .filter(|(score, _)| *score > 0.8)
-                .map(|(_, n)| format!(" (did you mean `{n}`?)"))
-                .unwrap_or_default();
+            let nearest = did_you_mean(k, keys.iter().map(String::as_str), Quote::Key);
             Some(format!(
                 "`{k}` is not a number in any summary.json{nearest}; \
                  the keys are the numeric ones of a run's summary.json"
