@@ -28,6 +28,7 @@ mod replay;
 mod report;
 mod runner;
 mod scripts;
+mod sensor;
 mod sixdof;
 mod slurm;
 mod start;

@@ -220,6 +220,7 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
             interrupt: Some(&stops.flag),
             progress: Some(&mut on_tick),
             commands: Some(&mut commands),
+            ..RunOptions::default()
         },
     );
     let mut rows = log.rows();

@@ -136,6 +136,11 @@ pub struct Summary {
     /// target (runs with a `[camera]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub camera: Option<crate::records::camera::CameraSummary>,
+    /// The figures of the sensors a caller added to the run
+    /// (`runner::RunOptions::sensors`), by sensor, then by figure (absent
+    /// without any).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub sensors: BTreeMap<String, BTreeMap<String, f64>>,
     /// The run's frame (for plots and maps).
     pub frame: Frame,
 }
@@ -214,6 +219,7 @@ impl Summary {
             legs: Vec::new(),
             surfaces,
             camera: None,
+            sensors: BTreeMap::new(),
             frame: Frame::of(s),
         }
     }
@@ -305,6 +311,9 @@ impl Summary {
                 }],
             },
             camera: Some(crate::records::camera::CameraSummary::example()),
+            // Sensors are named by whoever adds them: no key is known
+            // before a run.
+            sensors: BTreeMap::new(),
             frame: Frame {
                 origin_lat_deg: 0.0,
                 origin_lon_deg: 0.0,

@@ -61,6 +61,12 @@ pub struct RunOptions<'a> {
     /// Where every change of the references given to the plant goes
     /// (`commands.csv`).
     pub commands: Option<&'a mut dyn crate::records::log::CommandSink>,
+    /// Sensors (or any passive observers) added to the loop by the caller:
+    /// each samples the board at its own ticks after the built-in
+    /// observers, owns its state, never writes the board, and reports its
+    /// figures in the summary's `sensors` (see [`stage::Observer`]). A
+    /// flight with them flies exactly as without.
+    pub sensors: Vec<Box<dyn stage::Observer + 'a>>,
 }
 
 /// Checks that `rate_hz` divides the plant's step rate.
@@ -132,7 +138,7 @@ pub fn run<'a>(
     let plant: &mut dyn Plant = plant;
     let mut log = Counted { sink: log, rows: 0 };
     let (stop, summary) = {
-        let mut schedule = Schedule::build(s, clock, plant, commands, &mut log)?;
+        let mut schedule = Schedule::build(s, clock, plant, commands, &mut log, opts.sensors)?;
         let (stop, end) = schedule.fly(clock.tick_at(s.duration_s), opts.interrupt, opts.progress);
         let stop = match (stop, schedule.flush()) {
             (Stop::Completed, Err(e)) => Stop::Failed {

@@ -79,6 +79,7 @@ impl<'a> Schedule<'a> {
         plant: &'a mut dyn Plant,
         commands: Option<&'a mut dyn CommandSink>,
         log: &'a mut dyn LogSink,
+        sensors: Vec<Box<dyn Observer + 'a>>,
     ) -> Result<Self, SetupError> {
         let trace = s
             .link
@@ -137,7 +138,10 @@ impl<'a> Schedule<'a> {
             onboard,
             target,
             plant,
-            observers: observers(s, clock, log)?,
+            observers: observers(s, clock, log)?
+                .into_iter()
+                .chain(sensors)
+                .collect(),
         })
     }
 
