@@ -50,13 +50,18 @@ impl FdmPaths {
 /// A property handle: validated against the model's catalog, reading and
 /// writing SI units.
 ///
-/// Reads go through the property node (fast: no name lookup). Writes go
-/// through `FGFDMExec.set_property_value`, which translates JSBSim's C++
-/// exceptions (a failed trim) into Python ones; the node's own
-/// `set_double_value` does not, and a C++ exception through it would abort
-/// the process.
+/// Reads go through the property node (fast: no name lookup), calling
+/// the class's `FGPropertyNode.get_double_value` with the node as its
+/// argument: the same function as the node's bound method, without the
+/// bound method's extra call layer (some 12 % of a read's instructions;
+/// the rest is Cython's call protocol, JSBSim's getter and the Python
+/// float, which no Python-side batching avoids). Writes go through `FGFDMExec.set_property_value`, which
+/// translates JSBSim's C++ exceptions (a failed trim) into Python ones;
+/// the node's own `set_double_value` does not, and a C++ exception through
+/// it would abort the process.
 pub struct Property {
     name: String,
+    node: Py<PyAny>,
     get: Py<PyAny>,
     set: Py<PyAny>,
     to_si: f64,
@@ -149,7 +154,7 @@ impl Property {
     pub(crate) fn get_with(&self, py: Python<'_>) -> Result<f64, BridgeError> {
         self.get
             .bind(py)
-            .call0()
+            .call1((self.node.bind(py),))
             .and_then(|v| v.extract::<f64>())
             .map(|v| v * self.to_si)
             .map_err(|e| from_pyerr(py, format!("reading {}", self.name), &e))
@@ -353,6 +358,7 @@ impl Fdm {
                 .and_then(|pm| pm.call_method1("get_node", (name, false)))
                 .map_err(|e| from_pyerr(py, format!("looking up {name}"), &e))?;
             let get = node
+                .get_type()
                 .getattr("get_double_value")
                 .map_err(|e| from_pyerr(py, name.to_owned(), &e))?;
             let set = self
@@ -362,6 +368,7 @@ impl Fdm {
                 .map_err(|e| from_pyerr(py, name.to_owned(), &e))?;
             Ok(Property {
                 name: name.into(),
+                node: node.unbind(),
                 get: get.unbind(),
                 set: set.unbind(),
                 to_si: Unit::of(name).to_si(),
