@@ -15,9 +15,11 @@
 //!   antimeridian and near the poles).
 //! - Commands: bank, airspeed and altitude references are written to the
 //!   adaptor's reference properties only when they change.
-//! - State: read once per advance (one interpreter entry), cached for the
-//!   runner's several reads at an event; bank, surfaces and throttle also
-//!   after every step, for the surface figures; positions from geodetic latitude
+//! - State: read once per advance (one interpreter entry for the whole
+//!   advance), cached for the runner's several reads at an event; bank,
+//!   surfaces and throttle after every step, for the surface figures (the
+//!   state takes them from the last step's reading rather than reading
+//!   them twice); positions from geodetic latitude
 //!   and longitude about the script's origin (WGS-84 radii at the origin);
 //!   the surfaces and throttle the adaptor names.
 //! - Wind: the script's steady wind and gust steps are written when they
@@ -31,10 +33,11 @@ use gtt_sim::plant::{
 };
 use gtt_sim::scenario::Scenario;
 use gtt_sim::wind::WindField;
+use pyo3::prelude::*;
 
 use crate::BridgeError;
 use crate::aircraft::{Autopilot, StartOptions, start};
-use crate::fdm::{Fdm, InitialConditions, Property, read_all};
+use crate::fdm::{Fdm, InitialConditions, Property};
 use crate::wind::{Turbulence, WindControl};
 
 /// The registry entry of the 6-DOF plant.
@@ -93,6 +96,10 @@ const N_PROPS: usize = STATE.len() + 4;
 /// The properties read after every step, as indices into the plant's
 /// properties: bank, then aileron, elevator, rudder and throttle.
 const PER_STEP: [usize; 5] = [6, 10, 11, 12, 13];
+
+/// The properties read once at the end of an advance, as indices: every
+/// one not in [`PER_STEP`] (those the last step's reading gives).
+const PER_ADVANCE: [usize; N_PROPS - PER_STEP.len()] = [0, 1, 2, 3, 4, 5, 7, 8, 9];
 
 /// The JSBSim plant.
 pub struct JsbsimPlant {
@@ -295,8 +302,36 @@ impl JsbsimPlant {
 
     /// Reads every property once and rebuilds the cached state.
     fn read(&mut self) -> Result<(), BridgeError> {
-        let refs: Vec<&Property> = self.props.iter().collect();
-        read_all(&refs, &mut self.raw)?;
+        Python::attach(|py| {
+            for (p, v) in self.props.iter().zip(self.raw.iter_mut()) {
+                *v = p.get_with(py)?;
+            }
+            Ok::<_, BridgeError>(())
+        })?;
+        self.rebuild();
+        Ok(())
+    }
+
+    /// Rebuilds the cached state after an advance whose last step's
+    /// reading of [`PER_STEP`] is `last`: reads only the other properties
+    /// (nothing has run since `last` was read, so it is what a second
+    /// read would give, bit for bit).
+    fn read_after(&mut self, last: &[f64]) -> Result<(), BridgeError> {
+        for (&i, &v) in PER_STEP.iter().zip(last) {
+            self.raw[i] = v;
+        }
+        Python::attach(|py| {
+            for i in PER_ADVANCE {
+                self.raw[i] = self.props[i].get_with(py)?;
+            }
+            Ok::<_, BridgeError>(())
+        })?;
+        self.rebuild();
+        Ok(())
+    }
+
+    /// The cached state from the raw property values.
+    fn rebuild(&mut self) {
         let [
             lat,
             lon,
@@ -335,7 +370,6 @@ impl JsbsimPlant {
                 throttle: thr,
             }),
         };
-        Ok(())
     }
 
     fn check(&self) -> Result<(), PlantError> {
@@ -410,6 +444,21 @@ impl Plant for JsbsimPlant {
         env: &Environment,
         trace: &mut Vec<StepSample>,
     ) -> Result<(), PlantError> {
+        // One attachment to the interpreter for the whole advance: the
+        // bridge's own calls inside it find the thread attached.
+        Python::attach(|_| self.advance_attached(steps, env, trace))?;
+        self.check()
+    }
+}
+
+impl JsbsimPlant {
+    /// [`Plant::advance`] up to the state's check, the thread attached.
+    fn advance_attached(
+        &mut self,
+        steps: u32,
+        env: &Environment,
+        trace: &mut Vec<StepSample>,
+    ) -> Result<(), PlantError> {
         // Exact comparison on purpose: any change of the wind is written.
         if env.wind_ned_mps.map(f64::to_bits) != self.last_wind.map(f64::to_bits) {
             self.wind
@@ -437,7 +486,27 @@ impl Plant for JsbsimPlant {
                 }),
         );
         self.t_s += f64::from(steps) * self.dt;
-        self.read().map_err(|e| failed(self.t_s, e))?;
-        self.check()
+        // The last step's reading, if the advance stepped at all.
+        let mut last = [0.0; PER_STEP.len()];
+        let read = match self.per_step.rchunks_exact(PER_STEP.len()).next() {
+            Some(l) => {
+                last.copy_from_slice(l);
+                self.read_after(&last)
+            }
+            None => self.read(),
+        };
+        read.map_err(|e| failed(self.t_s, e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_property_is_read_per_step_or_per_advance_exactly_once() {
+        let mut all: Vec<usize> = PER_STEP.iter().chain(&PER_ADVANCE).copied().collect();
+        all.sort_unstable();
+        assert_eq!(all, (0..N_PROPS).collect::<Vec<_>>());
     }
 }
