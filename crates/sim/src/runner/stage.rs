@@ -41,6 +41,7 @@ pub trait Stage {
 }
 
 /// Steps `stage` if it has work at `now`.
+#[inline]
 pub fn step_if_due<S: Stage>(
     stage: &mut S,
     now: Tick,
