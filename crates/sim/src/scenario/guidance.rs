@@ -5,8 +5,9 @@ use gtt_guidance::Direction;
 use serde::{Deserialize, Deserializer};
 
 use super::defaults;
-use crate::ground::laws::LawSpec;
-use crate::located::{Quote, did_you_mean};
+use crate::ground::laws::{LawFieldsError, LawSpec};
+use crate::located::End::{Closed, Open};
+use crate::located::{Issues, Quote, did_you_mean};
 
 /// The tracking law and its gains.
 ///
@@ -147,5 +148,50 @@ impl Guidance {
     /// The law's factory.
     pub fn factory(&self) -> &dyn crate::ground::laws::LawFactory {
         self.law.factory()
+    }
+
+    /// The range and consistency checks of a script's `[guidance]`: the
+    /// shared fields', then the law's own. Paths are relative to
+    /// `guidance` (`"radius_m"` is reported as `guidance.radius_m` by a
+    /// script).
+    pub fn check(&self, v: &mut Issues) {
+        v.range("radius_m", self.radius_m, Closed(20.0), Closed(5000.0), "m");
+        v.range(
+            "bank_limit_deg",
+            self.bank_limit_deg,
+            Open(0.0),
+            Closed(60.0),
+            "deg",
+        );
+        self.factory().check(v);
+        if self.latency_compensation && self.placement == Placement::Onboard {
+            v.push(
+                "latency_compensation",
+                "applies to placement = \"ground\" only: onboard the law already flies the aircraft's state as it is (set it false, or placement = \"ground\")",
+            );
+        }
+    }
+
+    /// The `[guidance]` of a script that names `law` and writes `fields`
+    /// (the table's other keys, `law` not among them), read and checked
+    /// exactly as the script's would be: the same messages, each naming
+    /// its field relative to `guidance`.
+    pub fn from_fields(law: &str, mut fields: toml::Table) -> Result<Self, LawFieldsError> {
+        if fields.contains_key("law") {
+            return Err(LawFieldsError::at(
+                "law",
+                "the law is named apart from its fields",
+            ));
+        }
+        fields.insert("law".to_owned(), toml::Value::String(law.to_owned()));
+        let g = Self::deserialize(toml::Value::Table(fields))
+            .map_err(|e| LawFieldsError::from_message(e.message()))?;
+        let mut issues = Issues::default();
+        g.check(&mut issues);
+        if issues.is_empty() {
+            Ok(g)
+        } else {
+            Err(LawFieldsError::Fields(issues.into_inner()))
+        }
     }
 }

@@ -491,28 +491,7 @@ fn link_loss(s: &Scenario, v: &mut Issues) {
 
 /// The law and its options.
 fn guidance(s: &Scenario, v: &mut Issues) {
-    let g = &s.guidance;
-    v.range(
-        "guidance.radius_m",
-        g.radius_m,
-        Closed(20.0),
-        Closed(5000.0),
-        "m",
-    );
-    v.range(
-        "guidance.bank_limit_deg",
-        g.bank_limit_deg,
-        Open(0.0),
-        Closed(60.0),
-        "deg",
-    );
-    v.within("guidance", |v| g.factory().check(v));
-    if g.latency_compensation && g.placement == super::Placement::Onboard {
-        v.push(
-            "guidance.latency_compensation",
-            "applies to placement = \"ground\" only: onboard the law already flies the aircraft's state as it is (set it false, or placement = \"ground\")",
-        );
-    }
+    v.within("guidance", |v| s.guidance.check(v));
 }
 
 /// How the summary judges convergence.

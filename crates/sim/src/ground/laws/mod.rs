@@ -17,6 +17,10 @@
 //!
 //! Adding a law: its math in `gtt-guidance` (a [`TrackingLaw`]), a file
 //! here with its parameters and factory, and one line in the list.
+//!
+//! Outside a script, [`build_named`] builds any registered law from its
+//! name and the fields its `[guidance]` table would hold, read and checked
+//! as the script's would be.
 
 mod lgvf;
 mod moving_path;
@@ -30,6 +34,7 @@ use gtt_guidance::{GroundSpeedModel, GuidanceError, TrackingLaw};
 use serde::Deserialize;
 
 use crate::located::{Quote, did_you_mean};
+use crate::scenario::Guidance as GuidanceTable;
 use crate::scenario::{Guidance, Issues};
 
 /// What the registry needs of a law's script parameters.
@@ -109,7 +114,7 @@ register_laws! {
 }
 
 /// The message for a law nobody registered.
-fn unknown_law(name: &str) -> String {
+pub(crate) fn unknown_law(name: &str) -> String {
     let nearest = did_you_mean(name, LawSpec::NAMES.iter().copied(), Quote::Value);
     format!(
         "at `law`: unknown law `{name}`{nearest}; the laws are {}",
@@ -123,3 +128,77 @@ impl Default for LawSpec {
         LawSpec::MovingPath(MovingPathSpec::default())
     }
 }
+
+/// Why [`build_named`] built no law.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LawFieldsError {
+    /// Fields a script's `[guidance]` would refuse: each its path relative
+    /// to `guidance` (`""` for the table as a whole) and the script's
+    /// message.
+    #[error("{}", describe(.0))]
+    Fields(Vec<(String, String)>),
+    /// The law refused its checked parameters.
+    #[error(transparent)]
+    Build(#[from] GuidanceError),
+}
+
+impl LawFieldsError {
+    /// One field's problem.
+    pub(crate) fn at(field: &str, message: &str) -> Self {
+        Self::Fields(vec![(field.to_owned(), message.to_owned())])
+    }
+
+    /// A reading error of the table: "at `field`: …" names its field, as
+    /// does serde's "missing field `x`".
+    pub(crate) fn from_message(message: &str) -> Self {
+        if let Some((field, rest)) = message
+            .strip_prefix("at `")
+            .and_then(|r| r.split_once("`: "))
+        {
+            return Self::at(field, rest);
+        }
+        let missing = message
+            .strip_prefix("missing field `")
+            .and_then(|r| r.split('`').next())
+            .unwrap_or_default();
+        Self::at(missing, message)
+    }
+}
+
+/// "field `a`: …; field `b`: …" (a whole-table problem without a field).
+fn describe(fields: &[(String, String)]) -> String {
+    let one = |(f, m): &(String, String)| {
+        if f.is_empty() {
+            m.clone()
+        } else {
+            format!("field `{f}`: {m}")
+        }
+    };
+    fields.iter().map(one).collect::<Vec<_>>().join("; ")
+}
+
+/// Builds the law a script names `name` with `fields`, the rest of its
+/// `[guidance]` table (the shared fields, `radius_m` required, beside the
+/// law's own): read with the script's messages and did-you-mean, checked
+/// with its ranges ([`crate::scenario::Guidance::from_fields`]), then built.
+///
+/// ```
+/// # use gtt_sim::laws::build_named;
+/// let fields: toml::Table = toml::from_str("radius_m = 200.0\nk_orbit = 2.0").unwrap();
+/// let law = build_named("orbit", fields).unwrap();
+/// assert_eq!(law.name(), "orbit");
+///
+/// let typo: toml::Table = toml::from_str("radius_m = 200.0\nk_orbt = 2.0").unwrap();
+/// let e = build_named("orbit", typo).err().unwrap().to_string();
+/// assert!(e.starts_with("field `k_orbt`: unknown field `k_orbt` (did you mean `k_orbit`?)"));
+/// ```
+pub fn build_named(
+    name: &str,
+    fields: toml::Table,
+) -> Result<Box<dyn TrackingLaw>, LawFieldsError> {
+    let g = GuidanceTable::from_fields(name, fields)?;
+    Ok(g.factory().build(&g)?)
+}
+
+#[cfg(test)]
+mod tests;
