@@ -83,10 +83,10 @@ enum Command {
     /// summary.
     #[command(after_help = fly::help())]
     Fly(fly::FlyArgs),
-    /// Evaluate the moving-path law on JSON lines from stdin: golden vectors
-    /// for ports of the law.
+    /// Evaluate the moving-path law (or, with --law, any registered law) on
+    /// JSON lines from stdin: golden vectors for ports of the law.
     #[command(after_help = law_cmd::HELP)]
-    Law,
+    Law(law_cmd::LawArgs),
     /// Show (provisioning it if needed) the Python environment with the
     /// pinned jsbsim that gtt embeds.
     #[command(after_help = env_cmd::HELP)]
@@ -126,7 +126,7 @@ enum Command {
 fn main() -> ExitCode {
     ExitCode::from(match Cli::parse().command {
         Command::Fly(a) => fly::run(a),
-        Command::Law => law_cmd::run(),
+        Command::Law(a) => law_cmd::run(a),
         Command::Env => env_cmd::run(),
         Command::Compare(a) => compare_cmd::run(a),
         Command::Golden(a) => compare_cmd::golden(a),

@@ -36,7 +36,7 @@ pub mod world;
 // The modules' paths before they were grouped by domain, for the crates
 // outside this one.
 pub use aircraft::{adaptor, plant, watchdog};
-pub use ground::{commitment, estimators, laws, sensing};
+pub use ground::{commitment, estimators, law_lines, laws, sensing};
 pub use records::{frame, log, quantiles, stats, summary, surfaces};
 pub use world::{atmosphere, geo, target, wind};
 

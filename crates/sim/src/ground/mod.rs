@@ -1,10 +1,12 @@
 //! The ground station: the target sensed ([`sensing`]: its GPS fixes and
 //! the estimator on them, with the filters of [`estimators`]), located
 //! from the camera's pixels ([`geolocation`]), and the registry of laws
-//! that track it ([`laws`]) with their turn-direction [`commitment`].
+//! that track it ([`laws`]) with their turn-direction [`commitment`];
+//! [`law_lines`] runs a law on JSON lines (`gtt law`).
 
 pub mod commitment;
 pub mod estimators;
 pub mod geolocation;
+pub mod law_lines;
 pub mod laws;
 pub mod sensing;
