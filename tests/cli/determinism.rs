@@ -19,7 +19,7 @@ fn fly(seed: &str, dir: &TempDir) -> Vec<u8> {
 }
 
 #[test]
-fn same_script_and_seed_give_identical_logs() {
+fn a_flight_is_reproducible_for_a_seed_and_changes_with_it() {
     let (a, b, c) = (
         TempDir::new("det-a"),
         TempDir::new("det-b"),
@@ -28,7 +28,13 @@ fn same_script_and_seed_give_identical_logs() {
     let la = fly("11", &a);
     let lb = fly("11", &b);
     let lc = fly("12", &c);
-    assert!(la.len() > 100_000, "log too small: {} bytes", la.len());
+    // A whole flight's log, so that the comparisons below mean something:
+    // a header and one row per 1/log_rate_hz over duration_s (the
+    // script's), both ends included (was `> 100_000` bytes).
+    let sc = gtt_sim::scenario::load(&script("paper_flight_test.toml")).unwrap();
+    let rows = (sc.duration_s * sc.log_rate_hz).round() as usize + 1;
+    let lines = la.iter().filter(|&&b| b == b'\n').count();
+    assert_eq!(lines, 1 + rows, "log of {} bytes", la.len());
     assert!(la == lb, "same seed, different logs");
     assert!(la != lc, "a different seed must change the noisy run");
     let sa = std::fs::read(a.path().join("summary.json")).unwrap();

@@ -4,7 +4,7 @@
 use crate::support::{TempDir, run, script, stderr, stdout};
 
 #[test]
-fn writes_log_and_summary_and_prints_a_table() {
+fn fly_writes_a_full_rate_log_and_a_self_consistent_summary() {
     let dir = TempDir::new("fly");
     let s = script("still_target.toml");
     let o = run(&[
@@ -55,8 +55,11 @@ fn writes_log_and_summary_and_prints_a_table() {
     ] {
         assert!(header.split(',').any(|c| c == col), "missing column {col}");
     }
-    // 600 s at 10 Hz, both ends included.
-    assert_eq!(log.lines().count(), 1 + 6001);
+    // One row per 1/log_rate_hz over duration_s (the script's), both ends
+    // included, under the header.
+    let sc = gtt_sim::scenario::load(&s).unwrap();
+    let rows = (sc.duration_s * sc.log_rate_hz).round() as u64 + 1;
+    assert_eq!(log.lines().count() as u64, 1 + rows);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
             .unwrap();
@@ -66,18 +69,23 @@ fn writes_log_and_summary_and_prints_a_table() {
     // convergence are within the whole run's, and the criterion's bound
     // held at convergence.
     let t_conv = summary["convergence"]["time_s"].as_f64().unwrap();
-    assert!(t_conv > 0.0 && t_conv < 600.0);
+    assert!(t_conv > 0.0 && t_conv < sc.duration_s);
     let after = &summary["after_convergence"];
     let whole = &summary["whole_run"];
-    assert_eq!(whole["samples"], 6001);
-    assert!(after["samples"].as_u64().unwrap() < 6001);
+    assert_eq!(whole["samples"], rows);
+    assert!(after["samples"].as_u64().unwrap() < rows);
     assert!(after["y1_max_m"].as_f64().unwrap() <= whole["y1_max_m"].as_f64().unwrap());
     assert!(after["y1_p95_m"].as_f64().unwrap() <= after["y1_max_m"].as_f64().unwrap());
-    assert_eq!(summary["law_evaluations"], 600);
+    // The ideal plant's law answers each telemetry packet: one per
+    // 1/link.rate_hz over the flight (no loss on this script's link).
+    assert_eq!(
+        summary["law_evaluations"],
+        (sc.duration_s * sc.link.rate_hz).round() as u64
+    );
 }
 
 #[test]
-fn refuses_a_non_empty_output_folder_without_force() {
+fn fly_refuses_a_non_empty_output_folder_without_force() {
     let dir = TempDir::new("force");
     std::fs::write(dir.path().join("notes.txt"), "keep me").unwrap();
     let s = script("still_target.toml");

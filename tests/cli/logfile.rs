@@ -19,6 +19,9 @@ const NOT_FLOAT: [&str; 5] = [
     "bank_saturated",
 ];
 
+/// The flight's length, s (`--duration`), shorter than the script's.
+const DURATION_S: u32 = 200;
+
 fn fly(plant: &str, dir: &TempDir) -> std::path::PathBuf {
     let out = dir.path().join(plant);
     let o = run(&[
@@ -27,7 +30,7 @@ fn fly(plant: &str, dir: &TempDir) -> std::path::PathBuf {
         "--plant",
         plant,
         "--duration",
-        "200",
+        &DURATION_S.to_string(),
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -36,7 +39,7 @@ fn fly(plant: &str, dir: &TempDir) -> std::path::PathBuf {
 }
 
 #[test]
-fn float_columns_are_floats_in_every_row() {
+fn log_float_columns_are_floats_in_every_row_on_every_plant() {
     let dir = TempDir::new("logfile");
     for plant in ["ideal", "kinematic", "jsbsim"] {
         let path = fly(plant, &dir);
@@ -73,7 +76,13 @@ fn float_columns_are_floats_in_every_row() {
                 );
             }
         }
-        assert_eq!(rows, 2001, "{plant}: 200 s at 10 Hz");
+        // Every row was read: one per 1/log_rate_hz (the script's) over the
+        // flight, both ends included.
+        let rate = gtt_sim::scenario::load(&script("paper_flight_test.toml"))
+            .unwrap()
+            .log_rate_hz;
+        let want = (f64::from(DURATION_S) * rate).round() as usize + 1;
+        assert_eq!(rows, want, "{plant}: {DURATION_S} s at {rate} Hz");
         pandas_reads_floats(&path, &header);
     }
 }

@@ -40,8 +40,14 @@ fn check_passive(s: &Scenario, rates: &[f64], mut plant: impl FnMut(&Scenario) -
         })
         .collect();
     let (base_rate, base, base_summary) = &runs[0];
-    // The common instants: the slowest log's rows.
-    assert!(base.len() > 100, "{} rows", base.len());
+    // The common instants: the slowest log's rows, one per 1/rate over
+    // the flight, both ends included (was `> 100`).
+    assert_eq!(
+        base.len(),
+        (s.duration_s * base_rate).round() as usize + 1,
+        "{} rows",
+        base.len()
+    );
     for (rate, rows, summary) in &runs[1..] {
         let every = (rate / base_rate).round() as usize;
         assert_eq!(
@@ -110,8 +116,20 @@ fn surface_figures_do_not_depend_on_the_log_rate() {
         base.sample_rate_hz
     );
     let aileron = base.whole_run.aileron.expect("6-DOF runs have an aileron");
-    assert_eq!(aileron.samples, 160 * 120 + 1);
-    assert_eq!(base.legs.len(), 2, "legs in 160 s");
+    // One sample per plant step (the 120 Hz checked above) over the
+    // shortened flight, both ends included.
+    let steps = (s.duration_s * base.sample_rate_hz).round() as u64;
+    assert_eq!(aileron.samples, steps + 1);
+    // The legs that start within the flight (the first is 150 s long: two).
+    let mut start = 0.0;
+    let mut started = 0;
+    for leg in &s.target.leg {
+        if start < s.duration_s {
+            started += 1;
+        }
+        start += leg.duration_s;
+    }
+    assert_eq!(base.legs.len(), started, "legs in {} s", s.duration_s);
     for (rows, summary) in &runs[1..] {
         assert_eq!(&summary.surfaces, base, "{} rows", rows.len());
     }
