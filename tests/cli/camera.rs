@@ -1,6 +1,7 @@
 //! The onboard camera (the paper's future work: the target located by a
-//! sensor onboard): its goals (docs/design.md, 'Tracking goals') on the
-//! paper's flight in 6-DOF, the gimbal's angles in a steady orbit against
+//! sensor onboard): the project's goals for it (in view ≥ 95 % of the
+//! frames after convergence, geolocation ≤ 10 m RMS with 0.5° of attitude
+//! noise, y₁ p95 ≤ 50 m flown on it) on the paper's flight in 6-DOF, the gimbal's angles in a steady orbit against
 //! their closed form, a target outside the gimbal's travel, a camera that
 //! only watches (the flight is the same with it), and located errors for
 //! bad sections.
@@ -37,19 +38,42 @@ fn num(v: &serde_json::Value, path: &str) -> f64 {
 /// fixes): the target in view ≥ 95 % of the frames after convergence and
 /// located within 10 m RMS, with 0.5° of attitude noise.
 #[test]
-fn on_the_paper_flight_the_camera_keeps_the_target_in_view_and_locates_it() {
+fn camera_meets_its_in_view_and_geolocation_goals_on_the_paper_flight() {
     let dir = TempDir::new("camera-paper");
     let t = text("paper_camera.toml");
     assert!(t.contains("attitude_noise_deg = 0.5"));
     let s = fly_6dof(dir.path(), "paper_camera", &t);
     let in_view = num(&s, "camera.after_convergence.in_view_fraction");
     let geo = num(&s, "camera.after_convergence.geolocation_rms_m");
+    // 95 % and 10 m are the project's goals for the camera (requirements,
+    // not measurements), checked as written.
     assert!(in_view >= 0.95, "in view {in_view:.4} after convergence");
     assert!(geo <= 10.0, "geolocation RMS {geo:.2} m");
     assert_eq!(count(&s, "camera.geolocation.dropped_late"), 0);
-    assert!(10 * count(&s, "camera.detections_sent") > 9 * count(&s, "camera.whole_run.frames"));
-    // Every leg is reported.
-    assert_eq!(s["camera"]["legs"].as_array().unwrap().len(), 4);
+    // The script's detector finds the target in every frame that shows it
+    // (detection_probability = 1), so the detections sent are exactly the
+    // frames in view over the whole run. Those are ≥ 90 % of the frames: a
+    // floor, not a derivation (measured 8194 of 8201, 99.9 %, on
+    // 2026-12-17 with `gtt fly scripts/paper_camera.toml --plant jsbsim`),
+    // which a camera that loses the target for 82 s of the 820 s fails.
+    let sc = parse_str(&t, &script("paper_camera.toml")).unwrap();
+    assert!(exactly(
+        sc.camera.as_ref().unwrap().detection_probability,
+        1.0
+    ));
+    let frames = count(&s, "camera.whole_run.frames");
+    let shown = num(&s, "camera.whole_run.in_view_fraction") * frames as f64;
+    assert_eq!(
+        count(&s, "camera.detections_sent"),
+        shown.round() as u64,
+        "detections against frames in view"
+    );
+    assert!(10 * count(&s, "camera.detections_sent") > 9 * frames);
+    // Every leg of the script is reported.
+    assert_eq!(
+        s["camera"]["legs"].as_array().unwrap().len(),
+        sc.target.leg.len()
+    );
 
     // Watching changes nothing: the same flight without the camera has
     // the same tracking and surface figures, bit for bit.
@@ -69,7 +93,7 @@ fn on_the_paper_flight_the_camera_keeps_the_target_in_view_and_locates_it() {
 /// range ρ and depression ε (sin ε = h / ρ), on top of the unbiased
 /// flight's own error: RMS ≈ √(bias² + unbiased²), within 10 %.
 #[test]
-fn a_roll_bias_adds_its_first_order_geolocation_error_in_flight() {
+fn camera_roll_bias_adds_its_first_order_geolocation_error() {
     let dir = TempDir::new("camera-bias");
     let t = text("paper_camera.toml");
     let plain = fly_6dof(dir.path(), "plain", &t);
@@ -80,11 +104,20 @@ fn a_roll_bias_adds_its_first_order_geolocation_error_in_flight() {
     assert_ne!(biased, t);
     let s = fly_6dof(dir.path(), "biased", &biased);
     let range = num(&s, "camera.after_convergence.slant_range_mean_m");
-    let sin_e = 200.0 / range;
+    // h: the script's altitude above the (flat) ground; δ: the 1° above.
+    let h = parse_str(&biased, &script("paper_camera.toml"))
+        .unwrap()
+        .aircraft
+        .altitude_m;
+    let sin_e = h / range;
     let first_order = range * 1f64.to_radians() / sin_e;
     let unbiased = num(&plain, "camera.after_convergence.geolocation_rms_m");
     let expected = first_order.hypot(unbiased);
     let got = num(&s, "camera.after_convergence.geolocation_rms_m");
+    // 10 %: the first order drops the δ² term, δ/ tan ε ≈ 2 % at 1° and
+    // ε ≈ 45°, and the mean range stands for the range's spread around
+    // the orbit (± a few %); the sum adds in quadrature only if the bias
+    // and the noise are uncorrelated.
     assert!(
         (got - expected).abs() < 0.1 * expected,
         "geolocation RMS {got:.2} m; first order {first_order:.2} m with {unbiased:.2} m unbiased: {expected:.2} m"
@@ -95,11 +128,12 @@ fn a_roll_bias_adds_its_first_order_geolocation_error_in_flight() {
 /// convergence ≤ 50 m. Fused with the fixes, the late fixes are filtered
 /// in (none dropped) and the goal holds too.
 #[test]
-fn flying_on_the_camera_s_estimate_keeps_y1_p95_within_50_m() {
+fn flying_on_the_camera_s_estimate_meets_the_y1_p95_goal() {
     let dir = TempDir::new("camera-flown");
     let t = text("paper_camera_flown.toml");
     assert!(t.contains("source = \"camera\""));
     let s = fly_6dof(dir.path(), "camera", &t);
+    // 50 m: the project's goal for flying on the camera (a requirement).
     let p95 = num(&s, "after_convergence.y1_p95_m");
     assert!(p95 <= 50.0, "y1 p95 {p95:.1} m on the camera");
     assert_eq!(count(&s, "camera.geolocation.fixes"), 0);
@@ -111,7 +145,19 @@ fn flying_on_the_camera_s_estimate_keeps_y1_p95_within_50_m() {
     );
     let p95 = num(&fused, "after_convergence.y1_p95_m");
     assert!(p95 <= 50.0, "y1 p95 {p95:.1} m fused");
-    assert!(count(&fused, "camera.geolocation.fixes") > 700);
+    // Every GPS fix that arrives in the flight is filtered in: one per
+    // 1/rate_hz, less those still in flight (delay_s) at the end; the
+    // script's fixes are never lost. 820 s at 1 Hz, 1 s late: ≥ 819
+    // (measured 820 on 2026-12-17, `gtt fly` of this script with source =
+    // "fused", --plant jsbsim). Was `> 700`, without a reason.
+    let sc = parse_str(&t, &script("paper_camera_flown.toml")).unwrap();
+    let gps = &sc.target.gps;
+    let arrived = ((sc.duration_s - gps.delay_s) * gps.rate_hz).floor() as u64;
+    assert!(
+        count(&fused, "camera.geolocation.fixes") >= arrived,
+        "{} fixes filtered in, {arrived} arrived",
+        count(&fused, "camera.geolocation.fixes")
+    );
     assert_eq!(count(&fused, "camera.geolocation.dropped_late"), 0);
 }
 
@@ -157,9 +203,22 @@ fn fly_kinematic(
 }
 
 #[test]
-fn in_a_steady_orbit_the_gimbal_angles_are_the_closed_form() {
+fn camera_gimbal_angles_in_a_steady_orbit_are_the_closed_form() {
     let dir = TempDir::new("camera-orbit");
     let (s, rows) = fly_kinematic(dir.path(), "orbit", &orbit_script(""));
+    // The closed form holds for an exact circle; what is left is the
+    // orbit's residual course error, largest at the window's start. Measured
+    // 2026-12-17 (`gtt fly` of orbit_script("") --plant kinematic, the log
+    // from 200 s): pan within 0.002° of −90°, tilt within 5e-6° of the
+    // closed form, the target within 1.2e-4 px of the centre. Bounds: pan
+    // 0.1° (50× the measurement), tilt 0.01° (and pixel 1 px: one pixel,
+    // the image's own resolution), tightened from 1°, 0.2° and 10 px.
+    let sc = parse_str(&orbit_script(""), std::path::Path::new("orbit.toml")).unwrap();
+    let cam = sc.camera.as_ref().unwrap();
+    let centre = (
+        f64::from(cam.width_px) / 2.0,
+        f64::from(cam.height_px) / 2.0,
+    );
     let mut checked = 0;
     for r in rows.iter().filter(|r| r.t_s >= 200.0) {
         let d = (r.uav_n_m - r.target_n_m).hypot(r.uav_e_m - r.target_e_m);
@@ -167,13 +226,13 @@ fn in_a_steady_orbit_the_gimbal_angles_are_the_closed_form() {
         let (pan_got, tilt_got) = (r.cam_pan_rad.unwrap(), r.cam_tilt_rad.unwrap());
         assert!(r.bank_rad < 0.0, "a ccw orbit banks left");
         assert!(
-            (pan_got.to_degrees() + 90.0).abs() < 1.0,
+            (pan_got.to_degrees() + 90.0).abs() < 0.1,
             "t {}: pan {:.2} deg",
             r.t_s,
             pan_got.to_degrees()
         );
         assert!(
-            (tilt_got - tilt).abs().to_degrees() < 0.2,
+            (tilt_got - tilt).abs().to_degrees() < 0.01,
             "t {}: tilt {:.3} deg, closed form {:.3} deg",
             r.t_s,
             tilt_got.to_degrees(),
@@ -181,12 +240,15 @@ fn in_a_steady_orbit_the_gimbal_angles_are_the_closed_form() {
         );
         let (u, v) = (r.cam_u_px.unwrap(), r.cam_v_px.unwrap());
         assert!(
-            (u - 640.0).hypot(v - 360.0) < 10.0,
+            (u - centre.0).hypot(v - centre.1) < 1.0,
             "pixel ({u:.1}, {v:.1})"
         );
         checked += 1;
     }
-    assert!(checked > 900, "{checked} rows");
+    // Every logged row from 200 s to the end, both ends included: read
+    // from the script (was `> 900`).
+    let expected = ((sc.duration_s - 200.0) * sc.log_rate_hz).round() as usize + 1;
+    assert_eq!(checked, expected, "{checked} rows from 200 s");
     assert!(exactly(
         num(&s, "camera.after_convergence.in_view_fraction"),
         1.0
@@ -201,7 +263,7 @@ fn in_a_steady_orbit_the_gimbal_angles_are_the_closed_form() {
 /// the target (90° to the left) is outside its travel, reported at the
 /// limit and out of view in every frame.
 #[test]
-fn a_target_outside_the_gimbal_s_travel_is_reported_out_of_view() {
+fn camera_reports_a_target_outside_the_gimbal_s_travel_out_of_view() {
     let dir = TempDir::new("camera-travel");
     let (s, rows) = fly_kinematic(
         dir.path(),
@@ -229,7 +291,7 @@ fn a_target_outside_the_gimbal_s_travel_is_reported_out_of_view() {
 /// sends half the detections (within 4σ of the binomial), and the frames
 /// still count as in view.
 #[test]
-fn a_detector_misses_frames_at_its_stated_rate() {
+fn camera_detector_misses_frames_at_its_stated_rate() {
     let dir = TempDir::new("camera-pd");
     let (s, _) = fly_kinematic(
         dir.path(),
@@ -252,7 +314,7 @@ fn a_detector_misses_frames_at_its_stated_rate() {
 /// Same script and seed, the same camera, bit for bit; another seed,
 /// other navigation and pixel noise.
 #[test]
-fn the_camera_is_deterministic_for_a_seed() {
+fn camera_is_deterministic_for_a_seed() {
     let dir = TempDir::new("camera-seed");
     let noisy = orbit_script("")
         .replace("attitude_noise_deg = 0", "attitude_noise_deg = 0.5")
@@ -271,7 +333,7 @@ fn the_camera_is_deterministic_for_a_seed() {
 /// tracking's: a gimbal panning ±30° sees nothing of the orbit's target,
 /// one panning ±180° sees all of it.
 #[test]
-fn a_sweep_merges_the_camera_s_figures() {
+fn sweep_merges_the_camera_s_figures() {
     let dir = TempDir::new("camera-sweep");
     std::fs::write(dir.path().join("base.toml"), orbit_script("")).unwrap();
     let sweep = dir.path().join("travel.toml");
@@ -322,7 +384,7 @@ fn a_sweep_merges_the_camera_s_figures() {
 }
 
 #[test]
-fn bad_camera_sections_get_located_errors() {
+fn camera_sections_out_of_range_get_located_errors() {
     let base = orbit_script("");
     let file = std::path::Path::new("/scripts/cam.toml");
     let cases: [(&str, &str, &str, &str); 6] = [
@@ -397,7 +459,7 @@ fn bad_camera_sections_get_located_errors() {
 /// A frame rate the plant's step cannot keep is refused before the
 /// flight, naming the field and the rates it can.
 #[test]
-fn a_frame_rate_off_the_plant_s_grid_is_refused() {
+fn camera_frame_rate_off_the_plant_s_grid_is_refused() {
     let dir = TempDir::new("camera-rate");
     let f = dir.path().join("rate.toml");
     std::fs::write(
