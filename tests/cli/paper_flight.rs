@@ -57,12 +57,14 @@ fn leg(summary: &Summary, k: usize) -> ErrorStats {
 }
 
 #[test]
-fn paper_flight_as_scripted_stays_bounded() {
+fn kinematic_paper_flight_keeps_y1_and_course_error_within_derived_bounds() {
     let s = load(&script("paper_flight_test.toml")).unwrap();
     let (summary, log) = fly(&s);
     let t_conv = summary.convergence.time_s.expect("converges");
-    // ~2 km of approach at 18 m/s plus the ~25 s slow pole: well inside 150 s.
-    assert!(t_conv < 150.0, "converged at {t_conv} s");
+    // ~2 km of approach at 18 m/s plus the ~25 s slow pole: well inside
+    // the first leg (150 s), so that every leg is judged after convergence.
+    let first_leg = s.target.leg[0].duration_s;
+    assert!(t_conv < first_leg, "converged at {t_conv} s");
     for k in [0, 1, 3] {
         let st = leg(&summary, k);
         assert!(
@@ -84,19 +86,22 @@ fn paper_flight_as_scripted_stays_bounded() {
     // The fast leg: the target at 15 m/s against the UAV's ≈ 15.2 m/s ground
     // speed into the wind. The estimate's ±1 m/s noise makes the target
     // outrun the UAV at times (the guard), and the UAV falls behind on the
-    // circle; it must stay within half a radius of it.
+    // circle; it must stay within half a radius (the script's 200 m) of it.
     let fast = leg(&summary, 2);
+    let half_radius = s.guidance.radius_m / 2.0;
     assert!(
-        fast.y1_max_m <= 100.0,
+        fast.y1_max_m <= half_radius,
         "fast leg: max |y1| {:.1} m",
         fast.y1_max_m
     );
     // The guard acts only where the target nears the UAV's ground speed:
-    // on the fast leg or within the 30 s after it (the estimate lags).
+    // on the fast leg or within the 30 s after it (the estimate lags: the
+    // filter's ≈ 5 s correlation time and the loop's ≈ 25 s slow pole).
+    let fast_leg_end: f64 = s.target.leg[..3].iter().map(|l| l.duration_s).sum();
     for row in &log.0 {
         if !row.guard.is_empty() {
             assert!(
-                row.target_leg == 2 || (row.target_leg == 3 && row.t_s < 430.0 + 30.0),
+                row.target_leg == 2 || (row.target_leg == 3 && row.t_s < fast_leg_end + 30.0),
                 "unexpected guard {} at t = {:.1} s (leg {})",
                 row.guard,
                 row.t_s,
@@ -105,7 +110,10 @@ fn paper_flight_as_scripted_stays_bounded() {
         }
     }
     // The seed's Fig. 12 shows brief bank saturation; here it must stay
-    // brief: under 5 % of the time.
+    // brief: under 5 % of the time after convergence (a choice, not a
+    // derivation: the target's three turns, 90°, 90° and 120° at 6°/s, last
+    // 50 s, ≈ 7 % of the ≈ 750 s after convergence, so a bank saturated
+    // through every turn fails it).
     let after = summary.after_convergence.unwrap();
     assert!(
         after.bank_saturation_fraction < 0.05,
@@ -124,7 +132,7 @@ fn paper_flight_as_scripted_stays_bounded() {
 /// 5 m. Leg 1 also holds the target's two 90° turns, whose transients the
 /// conversion does not touch: there it must only do better.
 #[test]
-fn paper_turn_conversion_error_and_its_fix() {
+fn seed_turn_conversion_leaves_its_derived_oscillation_and_heading_rate_removes_it() {
     let mut s = load(&script("paper_flight_test.toml")).unwrap();
     s.target.estimator.kind = EstimatorKind::Truth;
     s.link.rate_hz = 20.0;
@@ -145,7 +153,8 @@ fn paper_turn_conversion_error_and_its_fix() {
             a.y1_max_m
         );
         // The derived oscillation is there (so the test fails if the plant
-        // stopped modelling heading vs course): at least 5 m.
+        // stopped modelling heading vs course): at least 5 m, under half
+        // the derived 12 m, far above the ≈ 1 m the bank lag alone leaves.
         assert!(
             a.y1_max_m >= 5.0,
             "leg {k}: max |y1| {:.1} m: the wind effect vanished?",
@@ -165,6 +174,9 @@ fn paper_turn_conversion_error_and_its_fix() {
         "leg 3, heading-rate conversion: max |y1| {:.2} m > 5 m",
         fixed3.y1_max_m
     );
+    // Derived above: ≈ 1 m of amplitude (0.7 m RMS) left against the
+    // seed's 12 m sinusoid (8.5 m RMS), a ratio ≈ 0.08; 0.4 leaves 5× for
+    // the harmonics and the bank lag's own shape.
     assert!(
         fixed3.y1_rms_m <= 0.4 * seed3.y1_rms_m,
         "leg 3: heading-rate conversion RMS {:.2} m vs seed {:.2} m",

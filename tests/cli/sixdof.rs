@@ -30,17 +30,21 @@ fn fly(s: &Scenario) -> (Summary, MemLog) {
 /// sources remain: the seed's Eq. 46 in wind (≈ 12 m), the target estimate
 /// (≈ 17 m 1σ) and the link (≈ 1 m). After convergence on these two legs:
 /// max |y₁| ≤ 63 m, y₁ RMS ≤ 19 m, ψ̃ RMS ≤ 14°. Surfaces inside their
-/// linear range (15°, aircraft/README.md) throughout; the bank reference at
+/// linear range (15°: antex_x02's surfaces are linear to there) throughout; the bank reference at
 /// its limit under 5 % of the time (the seed's Fig. 12 shows brief
 /// saturation); no guard on these legs (the target is at 8 m/s, half the
 /// UAV's slowest ground speed).
 #[test]
-fn paper_flight_first_300_s_in_6dof() {
+fn six_dof_tracks_the_paper_flight_s_first_two_legs_within_bounds() {
     let mut s = load(&script("paper_flight_test.toml")).unwrap();
-    s.duration_s = 300.0;
+    // The first two legs (northbound, westbound): 150 + 150 = 300 s.
+    s.duration_s = s.target.leg[..2].iter().map(|l| l.duration_s).sum();
     let (summary, log) = fly(&s);
+    // Converged within the first leg (150 s), so that both legs are
+    // judged after convergence.
     let t_conv = summary.convergence.time_s.expect("converges");
-    assert!(t_conv < 150.0, "converged at {t_conv} s");
+    let first_leg = s.target.leg[0].duration_s;
+    assert!(t_conv < first_leg, "converged at {t_conv} s");
     for leg in summary.legs.iter().filter(|l| l.leg <= 1) {
         let st = leg.after_convergence.unwrap();
         assert!(
@@ -115,7 +119,7 @@ fn paper_flight_first_300_s_in_6dof() {
 /// kinematic plant (`support::check_outage_sequence`), and the lost-comm
 /// loiter really flies — the bank reference leaves the last command.
 #[test]
-fn outage_in_6dof_goes_hold_lost_comm_recovery() {
+fn six_dof_outage_goes_hold_lost_comm_recovery() {
     let s = load(&script("link_outage.toml")).unwrap();
     let (summary, log) = fly(&s);
     check_outage_sequence(&log.0);
@@ -150,6 +154,11 @@ fn six_dof_runs_are_deterministic() {
         log.into_inner().unwrap()
     };
     let (a, b) = (csv(), csv());
-    assert!(a.len() > 50_000);
+    // A whole log, so that the comparison means something: a header and
+    // one row per 1/log_rate_hz over the shortened flight, both ends
+    // included (was `> 50_000` bytes).
+    let rows = (s.duration_s * s.log_rate_hz).round() as usize + 1;
+    let lines = a.iter().filter(|&&b| b == b'\n').count();
+    assert_eq!(lines, 1 + rows, "log of {} bytes", a.len());
     assert!(a == b, "two 6-DOF runs of the same script and seed differ");
 }
