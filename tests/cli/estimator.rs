@@ -1,6 +1,6 @@
 //! The target estimate on the paper's flight in 6-DOF: the default IMM
-//! meets the goal set when it became the default (y₁ RMS after convergence
-//! ≤ 12 m: docs/design.md, 'Tracking goals'), beats the
+//! meets the goal the project set when it became the default (y₁ RMS after
+//! convergence ≤ 12 m, a requirement), beats the
 //! constant-acceleration filter it replaced on tracking and on aileron
 //! wear, and the true target remains the reference below both.
 
@@ -23,11 +23,12 @@ fn fly(dir: &std::path::Path, kind: &str) -> (f64, f64) {
 }
 
 #[test]
-fn the_default_estimator_tracks_the_paper_target_within_the_goal() {
+fn imm_estimator_meets_its_y1_goal_and_beats_constant_acceleration() {
     let dir = TempDir::new("estimator");
     let (imm, imm_wear) = fly(dir.path(), "imm");
     let (kalman, kalman_wear) = fly(dir.path(), "kalman");
     let (truth, _) = fly(dir.path(), "truth");
+    // 12 m: the goal as set (a requirement, not a measurement).
     assert!(imm <= 12.0, "the IMM's y1 RMS {imm:.2} m, the goal 12 m");
     assert!(
         imm < kalman,

@@ -19,7 +19,7 @@ fn with_lost_comm(mode_lines: &str) -> String {
 /// horizon the target data are already too old when lost-comm begins, so
 /// the flight is the fixed point's, exactly.
 #[test]
-fn the_predicted_target_holds_the_circle_within_its_horizon_only() {
+fn predicted_target_fallback_holds_the_circle_within_its_horizon_only() {
     let dir = TempDir::new("fallback");
     let fixed = fly_6dof(dir.path(), "fixed", &with_lost_comm(""));
     let short = fly_6dof(
@@ -51,14 +51,14 @@ fn the_predicted_target_holds_the_circle_within_its_horizon_only() {
     );
 }
 
-/// The goal set for the fallback (docs/design.md, 'Tracking goals') on
+/// The goal the project set for the fallback (a requirement) on
 /// `scripts/poor_link.toml` (1.5 s latency, ~15 % bursty loss, 9–12 s
 /// outages), as written: y₁ p95 after 200 s ≤ 80 m, and the turn never
 /// reverses at a wrap. The seed's autopilot on the same link (fixed point,
 /// one packet to recover, no compensation or commitment) is shown to fail
 /// it, so the bound can fail.
 #[test]
-fn the_poor_link_flight_keeps_its_target() {
+fn poor_link_fallback_meets_its_y1_goal_without_turn_reversals() {
     let dir = TempDir::new("poor-link");
     let text = std::fs::read_to_string(script("poor_link.toml")).unwrap();
     let fallback = fly_6dof(dir.path(), "fallback", &text);
@@ -72,6 +72,12 @@ fn the_poor_link_flight_keeps_its_target() {
         .replace("turn_commitment = true", "turn_commitment = false");
     assert_ne!(seed_text, text);
     let seed = fly_6dof(dir.path(), "seed", &seed_text);
+    // 80 m: the goal as set (a requirement); the window is the script's
+    // [metrics] settle_s (200 s), which the reversal count below shares.
+    let settle_s = gtt_sim::scenario::parse_str(&text, &script("poor_link.toml"))
+        .unwrap()
+        .metrics
+        .settle_s;
     let p95 = |s: &serde_json::Value| s["after_settling"]["y1_p95_m"].as_f64().unwrap();
     assert!(
         p95(&fallback) <= 80.0,
@@ -84,7 +90,9 @@ fn the_poor_link_flight_keeps_its_target() {
         p95(&seed)
     );
     // Turn reversals at the wrap: the applied bank reference changing sign
-    // between log rows while |psi~| > 150 deg, after 200 s.
+    // between log rows while |psi~| > 150 deg (within 30° of the ±180°
+    // wrap, where the two turn directions are nearly equally short), after
+    // settle_s.
     let reversals = |name: &str| -> usize {
         let mut r = csv::Reader::from_path(dir.path().join(name).join("log.csv")).unwrap();
         let h = r.headers().unwrap().clone();
@@ -102,7 +110,7 @@ fn the_poor_link_flight_keeps_its_target() {
                 prev = None;
                 continue;
             };
-            if tt > 200.0 && p.abs() > 150f64.to_radians() {
+            if tt > settle_s && p.abs() > 150f64.to_radians() {
                 if prev.is_some_and(|q| q * b < 0.0) {
                     n += 1;
                 }

@@ -3,7 +3,7 @@
 //! is the error left to remove: evaluating the law where the aircraft will
 //! be when the command takes effect tracks closer than evaluating it where
 //! the telemetry says it was. (With the estimated target it does not help:
-//! README, the target estimate.)
+//! the estimate's own error dominates the link's delay.)
 
 use crate::support::{TempDir, fly_6dof, script};
 
@@ -29,7 +29,7 @@ fn y1_rms(dir: &std::path::Path, compensate: bool) -> (f64, f64) {
 }
 
 #[test]
-fn compensating_the_link_s_latency_tracks_closer() {
+fn latency_compensation_tracks_closer_on_the_true_target() {
     let dir = TempDir::new("latency");
     let (plain, plain_psi) = y1_rms(dir.path(), false);
     let (compensated, compensated_psi) = y1_rms(dir.path(), true);

@@ -63,7 +63,7 @@ impl Output {
 }
 
 #[test]
-fn the_model_flies_its_orbit_and_airspeed_step_in_plain_jsbsim() {
+fn antex_x02_flies_its_orbit_and_airspeed_step_in_plain_jsbsim() {
     let bin = gtt_jsbsim::runtime::runtime()
         .unwrap()
         .env
@@ -121,7 +121,8 @@ fn the_model_flies_its_orbit_and_airspeed_step_in_plain_jsbsim() {
     let (lo, _, hi) = out.window("velocities/vc-kts", kts, 130.0, 160.0);
     assert!(lo > 21.7 && hi < 22.3, "22 m/s: {lo:.2}–{hi:.2}");
     // Altitude held through all of it within the model's validation bound
-    // (10 m, aircraft/README.md).
+    // (10 m: the altitude loss `gtt aircraft check` allows in the airspeed
+    // step).
     let (lo, _, hi) = out.window("position/h-agl-ft", ft, 5.0, 160.0);
     assert!(lo > 190.0 && hi < 210.0, "altitude {lo:.1}–{hi:.1} m");
     // The trims the autopilot sampled itself at engagement.
