@@ -5,7 +5,7 @@ use crate::support::{TempDir, antex_with_gain, copy_dir, repo, run, stderr, stdo
 
 /// The shipped model passes, and the table and its files say so.
 #[test]
-fn antex_x02_passes_and_writes_its_table() {
+fn aircraft_check_passes_antex_x02_and_writes_its_table() {
     let dir = TempDir::new("acheck");
     let out = dir.path().join("out");
     let o = run(&[
@@ -21,6 +21,10 @@ fn antex_x02_passes_and_writes_its_table() {
         serde_json::from_str(&std::fs::read_to_string(out.join("validation.json")).unwrap())
             .unwrap();
     let checks = json["checks"].as_array().unwrap();
+    // 58: a pin, not a derivation: the checks the validation defines for
+    // a model with antex_x02's adaptor (each design figure in each
+    // condition it is flown in). A check dropped or added must change it
+    // here, deliberately; the printed count is the file's.
     assert_eq!(checks.len(), 58);
     assert!(checks.iter().all(|c| c["pass"] == true));
     let md = std::fs::read_to_string(out.join("validation.md")).unwrap();

@@ -101,7 +101,18 @@ fn each_stop_signal_keeps_whole_rows_and_the_summary() {
         );
         let log = std::fs::read_to_string(out.join("log.csv")).unwrap();
         let rows = log.lines().count() - 1;
-        assert!(rows > 10 && rows < 864_001, "SIG{sig}: {rows} rows");
+        // Some rows (the writer flushed its first 64 KiB, some hundred rows,
+        // before the signal; 10 is a floor well below that) and not the
+        // whole day's: 86 400 s at the script's 10 Hz, both ends, is
+        // 864 001 rows.
+        let day = 86_400.0
+            * gtt_sim::scenario::load(&script("still_target.toml"))
+                .unwrap()
+                .log_rate_hz;
+        assert!(
+            rows > 10 && rows < day as usize + 1,
+            "SIG{sig}: {rows} rows"
+        );
         // Every row written is whole, and every buffered row was flushed:
         // the log reaches the time the summary says the run stopped at.
         assert!(log.ends_with('\n'));
@@ -157,6 +168,9 @@ fn a_second_run_into_a_folder_in_use_fails_at_once_naming_the_holder() {
         e.contains(&out.display().to_string()) && e.contains(&format!("PID {}", first_pid(&e))),
         "{e}"
     );
+    // "At once": the lock is tried, not waited on; a refusal that waited
+    // would wait for the day-long first run. 10 s allows for a loaded
+    // machine's process start-up (a refused run does nothing else).
     assert!(waited < Duration::from_secs(10), "it waited {waited:?}");
     // The first run was not disturbed: its log is one run's, in order.
     assert_eq!(first.status.code(), Some(130), "{}", stderr(&first));
@@ -179,6 +193,9 @@ fn first_pid(e: &str) -> u32 {
         .unwrap_or_else(|| panic!("no PID in: {e}"))
 }
 
+/// The racing runs' length, s (`--duration`).
+const RACE_S: u32 = 120;
+
 #[test]
 fn concurrent_forced_runs_never_mix_their_logs() {
     // Two runs with different seeds into one folder at once: exactly one
@@ -191,7 +208,7 @@ fn concurrent_forced_runs_never_mix_their_logs() {
             gtt()
                 .args(["fly", s.to_str().unwrap(), "--plant", "kinematic"])
                 .args(["--out", out.to_str().unwrap(), "--force", "--seed", seed])
-                .args(["--duration", "120"])
+                .args(["--duration", &RACE_S.to_string()])
                 .stdout(Stdio::null())
                 .stderr(Stdio::piped())
                 .spawn()
@@ -218,8 +235,8 @@ fn concurrent_forced_runs_never_mix_their_logs() {
         );
         let log = std::fs::read_to_string(out.join("log.csv")).unwrap();
         let rate = sum["log_rate_hz"].as_f64().unwrap();
-        // The header, then rows at 0, 1/rate, …, 120 s.
-        let rows = (120.0 * rate).round() as usize + 1;
+        // The header, then rows at 0, 1/rate, …, RACE_S.
+        let rows = (f64::from(RACE_S) * rate).round() as usize + 1;
         assert_eq!(log.lines().count(), 1 + rows, "rows of one run");
     }
 }

@@ -23,7 +23,7 @@ fn validate_junit(file: &Path) {
 /// The smoke suite (what the nightly suite is, in small) passes, and writes
 /// a Markdown report and JUnit XML.
 #[test]
-fn smoke_suite_passes_and_reports() {
+fn fidelity_smoke_suite_passes_and_reports_markdown_and_junit() {
     let dir = TempDir::new("fid");
     let suite = repo().join("tests/fidelity/smoke.toml");
     let o = run(&[
@@ -36,12 +36,39 @@ fn smoke_suite_passes_and_reports() {
         "2",
     ]);
     assert!(o.status.success(), "{}\n{}", stdout(&o), stderr(&o));
-    assert!(stdout(&o).contains("22 checks, 0 failed"), "{}", stdout(&o));
-    let junit = std::fs::read_to_string(dir.path().join("junit.xml")).unwrap();
+    // The checks, counted from the suite: per case one per physical and
+    // regression bound, one for the flight and one for a golden profile;
+    // one per agreement (22 for smoke.toml: 17 + 4 + 1).
+    let doc: toml_edit::DocumentMut = std::fs::read_to_string(&suite).unwrap().parse().unwrap();
+    let tables = |v: &toml_edit::Item| {
+        v.as_array_of_tables()
+            .map_or(0, toml_edit::ArrayOfTables::len)
+    };
+    let case_checks: Vec<(String, usize)> = doc["case"]
+        .as_array_of_tables()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            let bounds = |k: &str| c.get(k).and_then(|t| t.as_table()).map_or(0, |t| t.len());
+            let golden = usize::from(c.contains_key("golden"));
+            let name = c["name"].as_str().unwrap().to_owned();
+            (name, bounds("physical") + bounds("regression") + 1 + golden)
+        })
+        .collect();
+    let total = case_checks.iter().map(|(_, n)| n).sum::<usize>() + tables(&doc["agreement"]);
     assert!(
-        junit.contains("<testsuite name=\"paper_flight_120s\"")
-            && junit.contains("tests=\"17\" failures=\"0\" errors=\"0\""),
-        "{junit}"
+        stdout(&o).contains(&format!("{total} checks, 0 failed")),
+        "{total} checks: {}",
+        stdout(&o)
+    );
+    let junit = std::fs::read_to_string(dir.path().join("junit.xml")).unwrap();
+    let (paper, paper_checks) = &case_checks[0];
+    assert!(
+        junit.contains(&format!("<testsuite name=\"{paper}\""))
+            && junit.contains(&format!(
+                "tests=\"{paper_checks}\" failures=\"0\" errors=\"0\""
+            )),
+        "{paper}: {paper_checks} checks: {junit}"
     );
     // The flight's wall time is reported, not zero.
     let flight = junit
@@ -188,7 +215,7 @@ fn a_malformed_suite_names_file_line_and_field() {
 /// paper flight's first 120 s passes for a fresh run; the same run with its
 /// aileron's RMS scaled by 1.5 fails, naming the span and the metric.
 #[test]
-fn golden_profile_regression() {
+fn golden_profile_passes_a_fresh_run_and_fails_a_scaled_aileron() {
     let dir = TempDir::new("gold");
     let d = dir.path().join("run");
     let s = script("paper_flight_test.toml");

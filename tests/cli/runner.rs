@@ -14,7 +14,7 @@ use crate::support::{MemLog, check_outage_sequence, script};
 /// with a `recovering` state between lost-comm and normal (two packets are
 /// needed).
 #[test]
-fn outage_goes_hold_lost_comm_recovery() {
+fn kinematic_outage_goes_hold_lost_comm_recovery() {
     let s = load(&script("link_outage.toml")).unwrap();
     let mut plant = KinematicPlant::new(&s);
     let mut log = MemLog::default();
@@ -26,10 +26,18 @@ fn outage_goes_hold_lost_comm_recovery() {
         .iter()
         .find(|r| r.t_s >= lost && r.watchdog_state.as_str() == "recovering")
         .map(|r| r.t_s);
+    // The first telemetry after the outage is sent at 310 s and reaches
+    // the ground 0.4 ± 0.1 s later; its command arrives 0.4 ± 0.1 s after
+    // that: 310.6–311.0 s, the first of the two packets recovery needs.
+    // The window adds 0.2 s each side for the log's 0.1 s rows and the
+    // step the watchdog acts on.
     assert!(
         recovering.is_some_and(|t| (310.2..=311.2).contains(&t) && t < normal),
         "recovering at {recovering:?}"
     );
+    // Before the outage (300 s, less the last packet's 1 s period) and
+    // after the first 10 s of start-up, the watchdog only ever holds
+    // briefly for a late packet: never lost-comm or recovering.
     assert!(
         log.0
             .iter()
@@ -90,11 +98,25 @@ fn a_plant_failure_keeps_the_log_and_a_partial_summary() {
     let Stop::Failed { t_s, error } = &report.stop else {
         panic!("expected a failure, got {:?}", report.stop)
     };
-    assert!((42.0..42.2).contains(t_s), "failed at {t_s}");
+    // The plant fails on the first advance past fail_at_s: within one of
+    // the runner's advances (at most a log period, 1/log_rate_hz) of it.
+    let period = 1.0 / s.log_rate_hz;
+    let fail_at_s = plant.fail_at_s;
+    assert!(
+        (fail_at_s..fail_at_s + 2.0 * period).contains(t_s),
+        "failed at {t_s}"
+    );
     assert!(error.to_string().contains("test failure"));
-    // Rows up to the failure were logged (10 Hz from t = 0).
+    // Rows up to the failure were logged: one per log period from t = 0,
+    // fail_at_s · log_rate_hz of them, plus t = 0 and the row of the
+    // failing advance at most.
     assert_eq!(log.0.len(), report.rows);
-    assert!((420..=422).contains(&report.rows), "{} rows", report.rows);
+    let rows = (fail_at_s * s.log_rate_hz).round() as usize;
+    assert!(
+        (rows..=rows + 2).contains(&report.rows),
+        "{} rows",
+        report.rows
+    );
     assert!(!report.summary.complete);
     assert!(
         report
@@ -102,6 +124,6 @@ fn a_plant_failure_keeps_the_log_and_a_partial_summary() {
             .stop_reason
             .as_deref()
             .unwrap()
-            .contains("failed at t = 42")
+            .contains(&format!("failed at t = {fail_at_s}"))
     );
 }
