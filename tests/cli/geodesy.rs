@@ -56,7 +56,7 @@ fn track_gap(a: &[LogRow], b: &[LogRow]) -> f64 {
 }
 
 #[test]
-fn the_antimeridian_changes_nothing() {
+fn crossing_the_antimeridian_changes_nothing() {
     let s = load(&script("paper_flight_test.toml")).unwrap();
     let lat = s.origin.lat_deg;
     let (sintra, summary) = fly_at(&s, lat, s.origin.lon_deg);
@@ -77,7 +77,15 @@ fn the_antimeridian_changes_nothing() {
         eprintln!(
             "origin lon {lon}: largest track difference {gap:.2e} m, crossed the antimeridian: {crossed}"
         );
-        assert!(gap <= 0.5, "origin lon {lon}: tracks differ by {gap:.3} m");
+        // The same flight in other coordinates: only floating-point
+        // differences. Measured 2026-12-17 (this test, --nocapture): at most
+        // 6.8e-8 m. Tightened from 0.5 m to 0.1 mm (1500× the measurement):
+        // a wrap of the longitude mishandled anywhere moves the track by
+        // metres.
+        assert!(
+            gap <= 1e-4,
+            "origin lon {lon}: tracks differ by {gap:.3e} m"
+        );
         assert!(
             (other.after_convergence.unwrap().y1_rms_m
                 - summary.after_convergence.unwrap().y1_rms_m)

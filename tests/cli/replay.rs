@@ -14,6 +14,9 @@ use gtt_sim::log::{CommandRow, read_rows};
 
 use crate::support::{TempDir, repo, run, script, stderr};
 
+/// The flight's length, s (`--duration`).
+const DURATION_S: u32 = 240;
+
 #[test]
 fn a_pure_jsbsim_replay_reproduces_the_track() {
     let dir = TempDir::new("replay");
@@ -33,14 +36,24 @@ fn a_pure_jsbsim_replay_reproduces_the_track() {
         "fly",
         flight.to_str().unwrap(),
         "--duration",
-        "240",
+        &DURATION_S.to_string(),
         "--out",
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let mut rdr = csv::Reader::from_path(out.join("commands.csv")).unwrap();
     let commands: Vec<CommandRow> = rdr.deserialize().map(Result::unwrap).collect();
-    assert!(commands.len() > 100, "{} commands", commands.len());
+    // A reference written at the start, then at each command that arrives:
+    // one per telemetry packet (the script's link rate) on a link without
+    // loss. Measured 240 of 240 s at 1 Hz on 2026-12-17 (this test,
+    // --nocapture); 5 % for the packets at the ends. Was `> 100`.
+    let rate = gtt_sim::scenario::load(&flight).unwrap().link.rate_hz;
+    let packets = f64::from(DURATION_S) * rate;
+    assert!(
+        commands.len() as f64 >= 0.95 * packets,
+        "{} commands, {packets} packets",
+        commands.len()
+    );
     assert!(commands[0].t_s.abs() < 1e-12);
     let recipe: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("replay.json")).unwrap()).unwrap();

@@ -5,7 +5,7 @@
 //! track (−614, +13) m and (−402, −386) m from where the FDM flew).
 //!
 //! At t = 0, on every plant and in wind: the script's position within
-//! 0.5 m and its heading within 0.5°; and the map's coordinates are the
+//! 0.2 m and its heading within 0.5°; and the map's coordinates are the
 //! FDM's own geodetic track.
 
 use gtt_jsbsim::plant::JsbsimPlant;
@@ -24,7 +24,7 @@ fn plants(s: &Scenario) -> Vec<Box<dyn Plant>> {
 }
 
 #[test]
-fn every_plant_starts_where_and_as_the_script_says() {
+fn every_plant_starts_at_the_script_s_position_and_heading() {
     for name in [
         "still_target.toml",
         "paper_flight_test.toml",
@@ -42,7 +42,13 @@ fn every_plant_starts_where_and_as_the_script_says() {
                 p.name(),
                 heading.to_degrees()
             );
-            assert!(off <= 0.5, "{name} on {}: starts {off:.2} m off", p.name());
+            // The kinematic plants start exactly there; the 6-DOF one after
+            // its trim and wind pre-roll, re-placed at the start. Measured
+            // 2026-12-17 (this test, --nocapture): at most 0.040 m and
+            // 0.14° (strong_crosswind.toml on jsbsim). Position tightened
+            // from 0.5 to 0.2 m (5× the measurement); the heading keeps
+            // 0.5° (3.5×), the regression was 10°.
+            assert!(off <= 0.2, "{name} on {}: starts {off:.2} m off", p.name());
             assert!(
                 heading.abs() <= 0.5f64.to_radians(),
                 "{name} on {}: heading {:.2} deg off",
@@ -60,6 +66,10 @@ fn every_plant_starts_where_and_as_the_script_says() {
                     s.origin.ground_elevation_m + r.alt_m,
                 );
                 let gap = (n - r.uav_n_m).hypot(e - r.uav_e_m);
+                // The geodetic track (JSBSim's own, on the 6-DOF plant) and
+                // the local one through the origin's frame: 1 cm, below
+                // anything a map shows and far below the frame mismatch of
+                // the regression above (hundreds of metres).
                 assert!(
                     gap < 0.01,
                     "{name}: local and geodetic tracks {gap:.3} m apart"
@@ -68,6 +78,8 @@ fn every_plant_starts_where_and_as_the_script_says() {
             let kml = gtt_analysis::kml::to_string(&log.0, &report.summary.frame, "x");
             let v = gtt_analysis::kml::track_points(&kml, "UAV")[0];
             let r0 = &log.0[0];
+            // The KML prints 7 decimals of a degree (rounding ≤ 5e-8°, 6 mm
+            // of latitude); 2e-7° allows four roundings.
             assert!(
                 (v[0] - r0.uav_lon_deg).abs() < 2e-7 && (v[1] - r0.uav_lat_deg).abs() < 2e-7,
                 "{name}: the map starts at {v:?}, the FDM at {}, {}",
