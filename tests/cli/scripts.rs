@@ -5,6 +5,20 @@ use gtt_sim::scenario::{LoadError, load};
 
 use crate::support::{fixture, run, script, stderr};
 
+/// The 1-based line of `text` that starts with `prefix`: where an error
+/// about that line must point, found rather than counted by hand.
+fn line_of(text: &str, prefix: &str) -> usize {
+    text.lines()
+        .position(|l| l.starts_with(prefix))
+        .unwrap_or_else(|| panic!("no line starts with {prefix:?}"))
+        + 1
+}
+
+/// `line_of` in a fixture.
+fn fixture_line(name: &str, prefix: &str) -> usize {
+    line_of(&std::fs::read_to_string(fixture(name)).unwrap(), prefix)
+}
+
 /// Loads a fixture and returns its single error's text (and the error).
 fn one_error(name: &str) -> (String, gtt_sim::scenario::ScriptError) {
     let err = load(&fixture(name)).unwrap_err();
@@ -16,12 +30,15 @@ fn one_error(name: &str) -> (String, gtt_sim::scenario::ScriptError) {
 }
 
 #[test]
-fn wrong_type_names_file_line_and_field() {
+fn scripts_with_a_wrong_type_name_file_line_and_field() {
     let (text, e) = one_error("bad_wrong_type.toml");
     assert!(text.contains("bad_wrong_type.toml:"), "{text}");
     assert_eq!(
         (e.line, e.field.as_str()),
-        (8, "aircraft.airspeed_mps"),
+        (
+            fixture_line("bad_wrong_type.toml", "airspeed_mps ="),
+            "aircraft.airspeed_mps"
+        ),
         "{text}"
     );
     assert!(e.column > 1, "{text}");
@@ -32,9 +49,13 @@ fn wrong_type_names_file_line_and_field() {
 }
 
 #[test]
-fn unknown_field_names_it_and_the_allowed_ones() {
+fn scripts_with_an_unknown_field_name_it_and_the_allowed_ones() {
     let (text, e) = one_error("bad_unknown_field.toml");
-    assert_eq!(e.line, 13, "{text}");
+    assert_eq!(
+        e.line,
+        fixture_line("bad_unknown_field.toml", "bank_limit ="),
+        "{text}"
+    );
     assert!(e.field.contains("bank_limit"), "{text}");
     assert!(
         text.contains("unknown field `bank_limit`") && text.contains("bank_limit_deg"),
@@ -43,7 +64,7 @@ fn unknown_field_names_it_and_the_allowed_ones() {
 }
 
 #[test]
-fn out_of_range_values_are_all_reported_with_their_ranges() {
+fn scripts_out_of_range_values_are_all_reported_with_their_ranges() {
     let err = load(&fixture("bad_out_of_range.toml")).unwrap_err();
     let errors = err.errors();
     let fields: Vec<&str> = errors.iter().map(|e| e.field.as_str()).collect();
@@ -58,8 +79,25 @@ fn out_of_range_values_are_all_reported_with_their_ranges() {
         ],
         "{err}"
     );
+    // Each error's line is its value's (the fixture's lines 3, 6, 19, 24
+    // and 28; the second leg's is its one negative speed).
     let lines: Vec<usize> = errors.iter().map(|e| e.line).collect();
-    assert_eq!(lines, [3, 6, 19, 24, 28], "{err}");
+    let text = std::fs::read_to_string(fixture("bad_out_of_range.toml")).unwrap();
+    let leg1_speed = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.starts_with("speed_mps = -3"))
+        .map(|(i, _)| i + 1)
+        .collect::<Vec<_>>();
+    assert_eq!(leg1_speed.len(), 1);
+    let want = [
+        line_of(&text, "duration_s ="),
+        line_of(&text, "airspeed_mps ="),
+        leg1_speed[0],
+        line_of(&text, "probability ="),
+        line_of(&text, "g1 ="),
+    ];
+    assert_eq!(lines, want, "{err}");
     let text = err.to_string();
     assert!(
         text.contains("target.leg[1].speed_mps`: = -3: must be in [0, 60] m/s"),
@@ -72,7 +110,7 @@ fn out_of_range_values_are_all_reported_with_their_ranges() {
 }
 
 #[test]
-fn missing_field_and_inconsistent_tables() {
+fn scripts_with_a_missing_field_or_inconsistent_tables_are_refused() {
     let (text, e) = one_error("bad_missing_field.toml");
     assert_eq!(e.field, "guidance.radius_m", "{text}");
     assert!(text.contains("missing field `radius_m`"), "{text}");
@@ -138,9 +176,10 @@ fn a_field_of_another_law_is_rejected() {
         gtt_sim::scenario::parse_str(&format!("{base}law = \"moving-path\"\nk_orbit = 2\n"), file)
             .unwrap_err();
     let e = &err.errors()[0];
+    // The line of `k_orbit`: the base's lines, then `law`, then it.
     assert_eq!(
         (e.line, e.field.as_str()),
-        (13, "guidance.k_orbit"),
+        (base.lines().count() + 2, "guidance.k_orbit"),
         "{err}"
     );
     let text = err.to_string();
@@ -165,7 +204,12 @@ fn a_field_of_another_law_is_rejected() {
     // A wrong type inside the law's fields keeps its field and line.
     let err = gtt_sim::scenario::parse_str(&format!("{base}g1 = \"fast\"\n"), file).unwrap_err();
     let e = &err.errors()[0];
-    assert_eq!((e.line, e.field.as_str()), (12, "guidance.g1"), "{err}");
+    // The line of `g1`: right after the base's lines.
+    assert_eq!(
+        (e.line, e.field.as_str()),
+        (base.lines().count() + 1, "guidance.g1"),
+        "{err}"
+    );
 }
 
 /// `[aircraft] model` by folder path: relative to the script, resolved to
