@@ -12,7 +12,7 @@ fn law(input: &str) -> std::process::Output {
 }
 
 #[test]
-fn on_the_circle_gives_the_circle_turn_rate() {
+fn law_on_the_circle_commands_the_circle_s_turn_rate() {
     // North of a still target at R, flying East (cw tangent): y₁ = 0,
     // ψ̃ = 0, ψ̇ = V/R = 0.09 rad/s, φ = atan(V²/(gR)) = 9.38°.
     let o = law(&format!("{{\"x_m\":200,\"y_m\":0,{BASE}}}\n"));
@@ -21,7 +21,7 @@ fn on_the_circle_gives_the_circle_turn_rate() {
     assert_eq!(v["line"], 1);
     assert!(v["y1_m"].as_f64().unwrap().abs() < 1e-9);
     assert!(v["psi_tilde_rad"].as_f64().unwrap().abs() < 1e-12);
-    assert!((v["psidot_cmd_rps"].as_f64().unwrap() - 0.09).abs() < 1e-12);
+    assert!((v["psidot_cmd_rps"].as_f64().unwrap() - 18.0 / 200.0).abs() < 1e-12);
     let bank = (18.0f64 * 18.0 / (9.80665 * 200.0)).atan();
     assert!((v["bank_cmd_rad"].as_f64().unwrap() - bank).abs() < 1e-12);
     assert_eq!(v["guard"], "none");

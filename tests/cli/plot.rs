@@ -125,6 +125,9 @@ fn figures_are_drawn_with_no_system_font() {
 /// viewer's time slider plays the flight. A broken copy must fail the
 /// check. Without the schemas the check skips with a message, except
 /// under CI.
+/// The mapped flight's length, s (`--duration`), under an hour.
+const MAP_S: u32 = 100;
+
 #[test]
 fn the_map_is_valid_kml_with_timed_tracks() {
     let dir = TempDir::new("kml");
@@ -138,17 +141,21 @@ fn the_map_is_valid_kml_with_timed_tracks() {
         "--plant",
         "kinematic",
         "--duration",
-        "100",
+        &MAP_S.to_string(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let kml_path = dir.path().join("tracks.kml");
     let kml = std::fs::read_to_string(&kml_path).unwrap();
     let uav = gtt_analysis::kml::track_points(&kml, "UAV");
-    assert_eq!(
-        uav.len(),
-        1001,
-        "100 s at 10 Hz: under the map's 5000 points, all kept"
+    // One point per log row: MAP_S at the script's log rate, both ends
+    // (1001), under the map's 5000 points, so all kept.
+    let rate = gtt_sim::scenario::load(&s).unwrap().log_rate_hz;
+    let rows = (f64::from(MAP_S) * rate).round() as usize + 1;
+    assert!(
+        rows < gtt_analysis::kml::MAX_MAP_POINTS,
+        "the flight must fit the map unthinned"
     );
+    assert_eq!(uav.len(), rows, "{MAP_S} s at {rate} Hz, all kept");
     let whens: Vec<&str> = kml
         .split("<Placemark><name>UAV</name>")
         .nth(1)
@@ -162,7 +169,10 @@ fn the_map_is_valid_kml_with_timed_tracks() {
         .collect();
     assert_eq!(whens.len(), uav.len());
     assert_eq!(whens[0], "2000-01-01T00:00:00.000Z");
-    assert_eq!(whens[1000], "2000-01-01T00:01:40.000Z");
+    assert_eq!(
+        whens[rows - 1],
+        format!("2000-01-01T00:{:02}:{:02}.000Z", MAP_S / 60, MAP_S % 60)
+    );
     assert!(
         whens.windows(2).all(|w| w[0] < w[1]),
         "time stamps in order"

@@ -17,7 +17,7 @@ fn write_sweep(dir: &std::path::Path, values: &str) -> std::path::PathBuf {
 }
 
 #[test]
-fn shards_restart_failures_and_merge() {
+fn sweep_shards_restart_record_failures_and_merge() {
     let dir = TempDir::new("sweep");
     // −5 m/s is not a valid speed: those runs fail and are recorded.
     let f = write_sweep(dir.path(), "0.0, 9.0, -5.0");
@@ -75,7 +75,9 @@ fn shards_restart_failures_and_merge() {
     let o = run(&["sweep", "merge", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let merged = std::fs::read_to_string(out.join("merged.csv")).unwrap();
-    assert_eq!(merged.lines().count(), 1 + 6, "{merged}");
+    // The header and one row per run: 3 speeds × 2 laws, the two failed
+    // (−5 m/s) runs included.
+    assert_eq!(merged.lines().count(), 1 + 3 * 2, "{merged}");
     assert!(
         merged.lines().next().unwrap().contains("guidance.law") && merged.contains(",lgvf,"),
         "{merged}"
