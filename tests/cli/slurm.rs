@@ -216,7 +216,8 @@ fn the_headline_sweep_as_a_slurm_job_array_matches_the_unsharded_sweep() {
     let sweep = repo().join("scripts/sweeps/speed_ratio.toml");
     let sharded = tmp.path().join("sharded");
     let job = tmp.path().join("sweep.sbatch");
-    // The README's sbatch file, with this build's binary.
+    // A job-array sbatch file as a user writes it (four tasks, one shard
+    // each), with this build's binary.
     std::fs::write(
         &job,
         format!(

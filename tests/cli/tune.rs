@@ -15,7 +15,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::support::{TempDir, fixture, gtt, stderr, stdout};
+use crate::support::{TempDir, fixture, gtt, repo, stderr, stdout};
 
 const V: f64 = 18.0;
 const G2: f64 = 3.0e-5;
@@ -377,14 +377,30 @@ fn a_terminated_tune_keeps_what_finished_and_goes_on() {
 }
 
 /// The shipped tune files read and check (their flights are 6-DOF and
-/// minutes long: the README's findings run them).
+/// minutes long: too long for the default run), and the check states
+/// their cost: the budget's candidates and the defaults' evaluation, each
+/// flown on every script with each of its seeds (one if none are given):
+/// 65 × 3, 65 × 6 and 49 × 1 flights.
 #[test]
-fn the_shipped_tune_files_check() {
-    for (f, flights) in [
-        ("paper_gains.toml", 3 * 65),
-        ("paper_wear.toml", 6 * 65),
-        ("camera_zoom.toml", 49),
-    ] {
+fn the_shipped_tune_files_check_and_state_their_flights() {
+    for f in ["paper_gains.toml", "paper_wear.toml", "camera_zoom.toml"] {
+        let doc: toml_edit::DocumentMut =
+            std::fs::read_to_string(repo().join("scripts/tune").join(f))
+                .unwrap()
+                .parse()
+                .unwrap();
+        let evaluations = doc["budget"].as_integer().unwrap() + 1;
+        let runs: i64 = doc["script"]
+            .as_array_of_tables()
+            .unwrap()
+            .iter()
+            .map(|s| {
+                s.get("seeds")
+                    .and_then(|v| v.as_array())
+                    .map_or(1, |a| a.len() as i64)
+            })
+            .sum();
+        let flights = evaluations * runs;
         let o = gtt()
             .args(["tune", &format!("scripts/tune/{f}"), "--check"])
             .output()
