@@ -1,6 +1,6 @@
-//! The law evaluates without touching the heap (docs/design.md,
-//! 'Performance goals'): counted with a global allocator that records
-//! every allocation in this test binary.
+//! The law evaluates without touching the heap (a flight computer's
+//! control loop must not allocate): counted with a global allocator that
+//! records every allocation in this test binary.
 
 #![allow(clippy::unwrap_used, missing_docs)]
 

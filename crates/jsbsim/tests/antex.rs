@@ -3,7 +3,7 @@
 //! bound is stated and justified), calm, in a 3 m/s wind and in light
 //! Milspec turbulence, judged by the design figures in the model's adaptor
 //! (`aircraft/antex_x02/gtt.toml [validation]`). The table is printed
-//! (`--nocapture`) for aircraft/README.md.
+//! (`--nocapture`) for the model's documentation.
 
 #![allow(clippy::unwrap_used, missing_docs)]
 
@@ -23,7 +23,22 @@ fn antex_x02_passes_its_validation_flights() {
             assert!(report.get(metric, c).is_some(), "{metric}: no {c:?} check");
         }
     }
-    assert!(report.rows().len() >= 20, "{} rows", report.rows().len());
+    // The validation's 20 design figures: 19 flown in each of the three
+    // conditions and the turbulence-only raw |Δv|, 3 · 19 + 1 = 58 checks
+    // (the count `gtt aircraft check` prints, tests/cli/aircraft.rs).
+    // Was `>= 20`: the floor was the exact count.
+    assert_eq!(report.rows().len(), 20, "{} rows", report.rows().len());
+    let checks: usize = report
+        .rows()
+        .iter()
+        .map(|(metric, _)| {
+            Condition::ALL
+                .iter()
+                .filter(|&&c| report.get(metric, c).is_some())
+                .count()
+        })
+        .sum();
+    assert_eq!(checks, 58, "checks");
     let failed: Vec<String> = report
         .failed()
         .map(|c| {

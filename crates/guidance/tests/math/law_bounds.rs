@@ -1,5 +1,6 @@
 //! The law's output is finite and within the bank limit for every input,
-//! including the degenerate ones docs/design.md lists ('The guards').
+//! including the degenerate ones the law guards against (the UAV exactly
+//! over the target, a target much faster than the UAV, ψ̃ at 0 and ±π).
 
 use std::f64::consts::PI;
 
