@@ -5,32 +5,21 @@
 use gtt_guidance::GroundSpeedModel;
 use gtt_guidance::angle::wrap_pi;
 
+use super::held::{Held, STEP_S};
 use super::{
     AutopilotCommand, Environment, Plant, PlantError, PlantState, StepSample, check_finite,
 };
 use crate::scenario::Scenario;
-use crate::world::wind::WindField;
-
-/// Integration step, s.
-const STEP_S: f64 = 0.02;
 
 /// The ideal plant.
 #[derive(Debug, Clone)]
 pub struct IdealPlant {
     model: GroundSpeedModel,
     gravity: f64,
-    t_s: f64,
     n: f64,
     e: f64,
     course: f64,
-    alt: f64,
-    /// The origin's ground elevation above mean sea level, m.
-    ground_elevation_m: f64,
-    /// True over calibrated airspeed at the held altitude (ISA).
-    tas_per_cas: f64,
-    frame: crate::world::geo::LocalFrame,
-    cmd: AutopilotCommand,
-    wind: [f64; 3],
+    held: Held,
 }
 
 impl IdealPlant {
@@ -41,36 +30,23 @@ impl IdealPlant {
         Self {
             model: s.guidance.factory().yardstick_ground_speed(),
             gravity: gtt_guidance::law::STANDARD_GRAVITY_MPS2,
-            t_s: 0.0,
             n: a.north_m,
             e: a.east_m,
             course: wrap_pi(a.heading_deg.to_radians()),
-            alt: a.altitude_m,
-            ground_elevation_m: s.origin.ground_elevation_m,
-            tas_per_cas: crate::world::atmosphere::tas_from_cas(
-                1.0,
-                s.origin.ground_elevation_m + a.altitude_m,
-            ),
-            frame: s.origin.frame(),
-            cmd: AutopilotCommand {
-                bank_rad: 0.0,
-                airspeed_mps: a.airspeed_mps,
-                altitude_m: a.altitude_m,
-            },
-            wind: WindField::new(&s.wind).at(0.0),
+            held: Held::new(s),
         }
     }
 
     /// The true airspeed of the commanded calibrated airspeed at the held
     /// altitude (ISA).
     fn tas(&self) -> f64 {
-        self.cmd.airspeed_mps * self.tas_per_cas
+        self.held.cmd.airspeed_mps * self.held.tas_per_cas
     }
 
     fn ground_speed(&self, course: f64) -> f64 {
-        let (v, _, _) = self
-            .model
-            .ground_speed(course, self.tas(), self.wind[0], self.wind[1]);
+        let (v, _, _) =
+            self.model
+                .ground_speed(course, self.tas(), self.held.wind[0], self.held.wind[1]);
         v.max(0.0)
     }
 }
@@ -86,37 +62,32 @@ impl Plant for IdealPlant {
 
     fn state(&self) -> PlantState {
         let v = self.ground_speed(self.course);
-        let (lat_deg, lon_deg) = self.frame.to_degrees(self.n, self.e, self.alt);
+        let (lat_deg, lon_deg) = self.held.frame.to_degrees(self.n, self.e, self.held.alt);
         PlantState {
             n_m: self.n,
             e_m: self.e,
             lat_deg,
             lon_deg,
-            alt_m: self.alt,
+            alt_m: self.held.alt,
             course_rad: self.course,
             heading_rad: self.course,
-            cas_mps: self.cmd.airspeed_mps,
+            cas_mps: self.held.cmd.airspeed_mps,
             tas_mps: self.tas(),
             ground_speed_mps: v,
-            bank_rad: self.cmd.bank_rad,
+            bank_rad: self.held.cmd.bank_rad,
             pitch_rad: 0.0,
             // The seed's kinematics have no heading: the air data are
             // whatever makes the onboard estimate the true wind.
             air_velocity_ne_mps: [
-                v * self.course.cos() - self.wind[0],
-                v * self.course.sin() - self.wind[1],
+                v * self.course.cos() - self.held.wind[0],
+                v * self.course.sin() - self.held.wind[1],
             ],
             surfaces: None,
         }
     }
 
     fn command(&mut self, cmd: &AutopilotCommand) {
-        self.cmd = *cmd;
-        if self.alt.to_bits() != cmd.altitude_m.to_bits() {
-            self.alt = cmd.altitude_m;
-            self.tas_per_cas =
-                crate::world::atmosphere::tas_from_cas(1.0, self.ground_elevation_m + self.alt);
-        }
+        self.held.command(cmd);
     }
 
     fn advance(
@@ -125,8 +96,8 @@ impl Plant for IdealPlant {
         env: &Environment,
         trace: &mut Vec<StepSample>,
     ) -> Result<(), PlantError> {
-        self.wind = env.wind_ned_mps;
-        let rate = self.gravity * self.cmd.bank_rad.tan() / self.tas();
+        self.held.begin(env);
+        let rate = self.gravity * self.held.cmd.bank_rad.tan() / self.tas();
         for _ in 0..steps {
             // ψ̇ constant over the step: exact arc for the course; RK4 on the
             // position (V_t varies with ψ through the wind).
@@ -145,15 +116,11 @@ impl Plant for IdealPlant {
             self.n += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
             self.e += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
             self.course = wrap_pi(c0 + h * rate);
-            self.t_s += h;
-            trace.push(StepSample {
-                bank_rad: self.cmd.bank_rad,
-                surfaces: None,
-            });
+            self.held.stepped(self.held.cmd.bank_rad, trace);
         }
         check_finite(
             "ideal",
-            self.t_s,
+            self.held.t_s,
             &[("north", self.n), ("east", self.e), ("course", self.course)],
         )
     }

@@ -7,14 +7,11 @@
 
 use gtt_guidance::angle::wrap_pi;
 
+use super::held::{Held, STEP_S};
 use super::{
     AutopilotCommand, Environment, Plant, PlantError, PlantState, StepSample, check_finite,
 };
 use crate::scenario::Scenario;
-use crate::world::wind::WindField;
-
-/// Integration step, s.
-const STEP_S: f64 = 0.02;
 
 /// The kinematic plant.
 #[derive(Debug, Clone)]
@@ -23,21 +20,13 @@ pub struct KinematicPlant {
     bank_tau_s: f64,
     roll_rate_max_rps: f64,
     airspeed_tau_s: f64,
-    t_s: f64,
     n: f64,
     e: f64,
     heading: f64,
     bank: f64,
     /// Calibrated airspeed, m/s.
     airspeed: f64,
-    alt: f64,
-    /// The origin's ground elevation above mean sea level, m.
-    ground_elevation_m: f64,
-    /// True over calibrated airspeed at the held altitude.
-    tas_per_cas: f64,
-    frame: crate::world::geo::LocalFrame,
-    cmd: AutopilotCommand,
-    wind: [f64; 3],
+    held: Held,
 }
 
 /// The continuous state integrated by RK4.
@@ -60,49 +49,36 @@ impl KinematicPlant {
             bank_tau_s: a.bank_time_constant_s,
             roll_rate_max_rps: a.max_roll_rate_deg_s.to_radians(),
             airspeed_tau_s: a.airspeed_time_constant_s,
-            t_s: 0.0,
             n: a.north_m,
             e: a.east_m,
             heading: wrap_pi(a.heading_deg.to_radians()),
             bank: 0.0,
             airspeed: a.airspeed_mps,
-            alt: a.altitude_m,
-            ground_elevation_m: s.origin.ground_elevation_m,
-            tas_per_cas: crate::world::atmosphere::tas_from_cas(
-                1.0,
-                s.origin.ground_elevation_m + a.altitude_m,
-            ),
-            frame: s.origin.frame(),
-            cmd: AutopilotCommand {
-                bank_rad: 0.0,
-                airspeed_mps: a.airspeed_mps,
-                altitude_m: a.altitude_m,
-            },
-            wind: WindField::new(&s.wind).at(0.0),
+            held: Held::new(s),
         }
     }
 
     fn deriv(&self, x: &X) -> X {
-        let roll_rate = ((self.cmd.bank_rad - x.bank) / self.bank_tau_s)
+        let roll_rate = ((self.held.cmd.bank_rad - x.bank) / self.bank_tau_s)
             .clamp(-self.roll_rate_max_rps, self.roll_rate_max_rps);
-        let tas = x.airspeed * self.tas_per_cas;
+        let tas = x.airspeed * self.held.tas_per_cas;
         X {
-            n: tas * x.heading.cos() + self.wind[0],
-            e: tas * x.heading.sin() + self.wind[1],
+            n: tas * x.heading.cos() + self.held.wind[0],
+            e: tas * x.heading.sin() + self.held.wind[1],
             heading: self.gravity * x.bank.tan() / tas,
             bank: roll_rate,
-            airspeed: (self.cmd.airspeed_mps - x.airspeed) / self.airspeed_tau_s,
+            airspeed: (self.held.cmd.airspeed_mps - x.airspeed) / self.airspeed_tau_s,
         }
     }
 
     fn tas(&self) -> f64 {
-        self.airspeed * self.tas_per_cas
+        self.airspeed * self.held.tas_per_cas
     }
 
     fn ground_velocity(&self) -> (f64, f64) {
         (
-            self.tas() * self.heading.cos() + self.wind[0],
-            self.tas() * self.heading.sin() + self.wind[1],
+            self.tas() * self.heading.cos() + self.held.wind[0],
+            self.tas() * self.heading.sin() + self.held.wind[1],
         )
     }
 }
@@ -128,13 +104,13 @@ impl Plant for KinematicPlant {
 
     fn state(&self) -> PlantState {
         let (vn, ve) = self.ground_velocity();
-        let (lat_deg, lon_deg) = self.frame.to_degrees(self.n, self.e, self.alt);
+        let (lat_deg, lon_deg) = self.held.frame.to_degrees(self.n, self.e, self.held.alt);
         PlantState {
             n_m: self.n,
             e_m: self.e,
             lat_deg,
             lon_deg,
-            alt_m: self.alt,
+            alt_m: self.held.alt,
             course_rad: ve.atan2(vn),
             heading_rad: self.heading,
             cas_mps: self.airspeed,
@@ -151,12 +127,7 @@ impl Plant for KinematicPlant {
     }
 
     fn command(&mut self, cmd: &AutopilotCommand) {
-        self.cmd = *cmd;
-        if self.alt.to_bits() != cmd.altitude_m.to_bits() {
-            self.alt = cmd.altitude_m;
-            self.tas_per_cas =
-                crate::world::atmosphere::tas_from_cas(1.0, self.ground_elevation_m + self.alt);
-        }
+        self.held.command(cmd);
     }
 
     fn advance(
@@ -165,7 +136,7 @@ impl Plant for KinematicPlant {
         env: &Environment,
         trace: &mut Vec<StepSample>,
     ) -> Result<(), PlantError> {
-        self.wind = env.wind_ned_mps;
+        self.held.begin(env);
         let h = STEP_S;
         for _ in 0..steps {
             let x = X {
@@ -186,15 +157,11 @@ impl Plant for KinematicPlant {
                 wrap_pi(self.heading + step(k1.heading, k2.heading, k3.heading, k4.heading));
             self.bank += step(k1.bank, k2.bank, k3.bank, k4.bank);
             self.airspeed += step(k1.airspeed, k2.airspeed, k3.airspeed, k4.airspeed);
-            self.t_s += h;
-            trace.push(StepSample {
-                bank_rad: self.bank,
-                surfaces: None,
-            });
+            self.held.stepped(self.bank, trace);
         }
         check_finite(
             "kinematic",
-            self.t_s,
+            self.held.t_s,
             &[
                 ("north", self.n),
                 ("east", self.e),

@@ -6,6 +6,7 @@
 //! [`IDEAL`] and [`KINEMATIC`], `gtt-jsbsim` the 6-DOF one, and the `gtt`
 //! binary lists them in one place.
 
+mod held;
 mod ideal;
 mod kinematic;
 
