@@ -12,7 +12,8 @@
 
 use gtt_sim::summary::Summary;
 pub use gtt_sim::surfaces::{
-    Channel, ChannelFigures, ChannelLimits, ChannelSet, Limits, SetMeter, StepSample, limits_of,
+    ChannelFigures, ChannelLimits, ChannelSet, Limits, SetMeter, StepSample, SurfaceChannel,
+    limits_of,
 };
 use serde::Serialize;
 
@@ -122,7 +123,7 @@ pub fn compare(runs: &[RunInput<'_>], align: Align) -> Result<Comparison, Compar
                     ((l.start_s, l.end_s), l.channels)
                 }
             };
-        for ch in Channel::ALL {
+        for ch in SurfaceChannel::ALL {
             if channels.get(ch).is_none() {
                 notes.push(format!(
                     "{} has no {} data (a kinematic plant has no surfaces): left out",

@@ -13,7 +13,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use gtt_sim::summary::Summary;
-use gtt_sim::surfaces::{Channel, ChannelFigures, ChannelSet, SurfaceSummary};
+use gtt_sim::surfaces::{ChannelFigures, ChannelSet, SurfaceChannel, SurfaceSummary};
 use serde::{Deserialize, Serialize};
 
 use crate::runlog::RunLog;
@@ -162,16 +162,16 @@ pub fn write(summary: &Summary, log: &RunLog, dir: &Path) -> Result<Vec<PathBuf>
             continue;
         }
         next += PROFILE_STEP_S;
-        let cell = |ch: Channel, v: Option<f64>| {
+        let cell = |ch: SurfaceChannel, v: Option<f64>| {
             v.map(|v| round4(v * ch.scale())).filter(|v| v.is_finite())
         };
         w.serialize(ProfileRow {
             t_s: r.t_s,
-            aileron_deg: cell(Channel::Aileron, r.aileron_rad),
-            elevator_deg: cell(Channel::Elevator, r.elevator_rad),
-            rudder_deg: cell(Channel::Rudder, r.rudder_rad),
-            bank_deg: cell(Channel::Bank, Some(r.bank_rad)),
-            throttle: cell(Channel::Throttle, r.throttle),
+            aileron_deg: cell(SurfaceChannel::Aileron, r.aileron_rad),
+            elevator_deg: cell(SurfaceChannel::Elevator, r.elevator_rad),
+            rudder_deg: cell(SurfaceChannel::Rudder, r.rudder_rad),
+            bank_deg: cell(SurfaceChannel::Bank, Some(r.bank_rad)),
+            throttle: cell(SurfaceChannel::Throttle, r.throttle),
         })
         .map_err(|e| io_error(&path, e))?;
     }
@@ -261,7 +261,7 @@ impl GoldenCheck {
     }
 
     fn channels(&mut self, over: &str, golden: &ChannelSet, run: &ChannelSet, tol: &Tolerance) {
-        for ch in Channel::ALL {
+        for ch in SurfaceChannel::ALL {
             let (g, r) = (golden.get(ch), run.get(ch));
             for (name, abs) in &tol.absolute {
                 let (gv, rv) = (g.and_then(|f| f.get(name)), r.and_then(|f| f.get(name)));

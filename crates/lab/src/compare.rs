@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use gtt_analysis::RunLog;
 use gtt_analysis::compare::{
-    Align, Channel, ChannelFigures, Comparison, RunInput, compare, leg_start,
+    Align, ChannelFigures, Comparison, RunInput, SurfaceChannel, compare, leg_start,
 };
 use gtt_analysis::golden;
 use gtt_sim::summary::Summary;
@@ -102,11 +102,11 @@ fn metric_rows(c: &Comparison, w: usize, term: &mut String, md: &mut String) {
         ("at limit (s)", |m| m.at_limit_s),
         ("integral ({u}·s)", |m| Some(m.integral)),
     ];
-    for ch in Channel::ALL {
+    for ch in SurfaceChannel::ALL {
         for (label, f) in rows {
             // Throttle has no linear range or travel limit; its level and
             // integral say what its use does.
-            if ch == Channel::Throttle
+            if ch == SurfaceChannel::Throttle
                 && (label.contains('%')
                     || label.contains("limit")
                     || label.contains("p95")

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use gtt_sim::camera::stats::{CameraFigures, CameraSummary};
 use gtt_sim::summary::{ErrorStats, Summary};
-use gtt_sim::surfaces::{Channel, ChannelSet};
+use gtt_sim::surfaces::{ChannelSet, SurfaceChannel};
 
 /// Text for HTML.
 pub fn esc(t: &str) -> String {
@@ -63,7 +63,7 @@ fn surfaces_table(set: &ChannelSet) -> String {
         "<table><tr><th>channel</th><th>max |d|</th><th>p95 |d|</th><th>RMS</th>\
          <th>rate RMS (/s)</th><th>TV per min</th><th>beyond linear (%)</th><th>at limit (s)</th></tr>",
     );
-    for ch in Channel::ALL {
+    for ch in SurfaceChannel::ALL {
         let Some(f) = set.get(ch) else { continue };
         let opt = |v: Option<f64>, k: f64| v.map_or("–".into(), |x| format!("{:.2}", k * x));
         let _ = write!(

@@ -35,7 +35,7 @@ pub const AT_RATE_LIMIT: f64 = 0.95;
 /// A channel of the figures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Channel {
+pub enum SurfaceChannel {
     /// Aileron (the left one: the pair is antisymmetric), deg.
     Aileron,
     /// Elevator, deg.
@@ -49,31 +49,31 @@ pub enum Channel {
     Throttle,
 }
 
-impl Channel {
+impl SurfaceChannel {
     /// Every channel, in report order.
-    pub const ALL: [Channel; 5] = [
-        Channel::Aileron,
-        Channel::Elevator,
-        Channel::Rudder,
-        Channel::Bank,
-        Channel::Throttle,
+    pub const ALL: [SurfaceChannel; 5] = [
+        SurfaceChannel::Aileron,
+        SurfaceChannel::Elevator,
+        SurfaceChannel::Rudder,
+        SurfaceChannel::Bank,
+        SurfaceChannel::Throttle,
     ];
 
     /// Name in reports and summary keys.
     pub fn name(self) -> &'static str {
         match self {
-            Channel::Aileron => "aileron",
-            Channel::Elevator => "elevator",
-            Channel::Rudder => "rudder",
-            Channel::Bank => "bank",
-            Channel::Throttle => "throttle",
+            SurfaceChannel::Aileron => "aileron",
+            SurfaceChannel::Elevator => "elevator",
+            SurfaceChannel::Rudder => "rudder",
+            SurfaceChannel::Bank => "bank",
+            SurfaceChannel::Throttle => "throttle",
         }
     }
 
     /// Report units per SI unit: degrees per radian for angles, 1 for
     /// throttle.
     pub fn scale(self) -> f64 {
-        if self == Channel::Throttle {
+        if self == SurfaceChannel::Throttle {
             1.0
         } else {
             180.0 / std::f64::consts::PI
@@ -82,18 +82,22 @@ impl Channel {
 
     /// Unit label (`deg`, or empty for throttle).
     pub fn unit(self) -> &'static str {
-        if self == Channel::Throttle { "" } else { "deg" }
+        if self == SurfaceChannel::Throttle {
+            ""
+        } else {
+            "deg"
+        }
     }
 
     /// The channel's value in a step sample, SI, where the plant has it.
     pub fn value(self, s: &StepSample) -> Option<f64> {
         let sf = s.surfaces.as_ref();
         match self {
-            Channel::Aileron => sf.map(|s| s.aileron_rad),
-            Channel::Elevator => sf.map(|s| s.elevator_rad),
-            Channel::Rudder => sf.map(|s| s.rudder_rad),
-            Channel::Bank => Some(s.bank_rad),
-            Channel::Throttle => sf.map(|s| s.throttle),
+            SurfaceChannel::Aileron => sf.map(|s| s.aileron_rad),
+            SurfaceChannel::Elevator => sf.map(|s| s.elevator_rad),
+            SurfaceChannel::Rudder => sf.map(|s| s.rudder_rad),
+            SurfaceChannel::Bank => Some(s.bank_rad),
+            SurfaceChannel::Throttle => sf.map(|s| s.throttle),
         }
     }
 }
@@ -119,19 +123,19 @@ pub struct ChannelLimits {
     pub rate: Option<f64>,
 }
 
-/// The thresholds of every channel of [`Channel::ALL`], in its order.
+/// The thresholds of every channel of [`SurfaceChannel::ALL`], in its order.
 pub type Limits = [ChannelLimits; 5];
 
 /// The thresholds of the run whose summary has `frame`: its model's
 /// surface limits (the adaptor file) and its script's bank limit.
 pub fn limits_of(frame: &crate::records::frame::Frame) -> Limits {
-    Channel::ALL.map(|ch| match ch {
-        Channel::Bank => ChannelLimits {
+    SurfaceChannel::ALL.map(|ch| match ch {
+        SurfaceChannel::Bank => ChannelLimits {
             linear: None,
             travel: Some(frame.bank_limit_deg),
             rate: None,
         },
-        Channel::Throttle => ChannelLimits::default(),
+        SurfaceChannel::Throttle => ChannelLimits::default(),
         surface => frame
             .surfaces
             .get(surface.name())
@@ -349,23 +353,23 @@ pub struct ChannelSet {
 
 impl ChannelSet {
     /// The figures of `ch`.
-    pub fn get(&self, ch: Channel) -> Option<&ChannelFigures> {
+    pub fn get(&self, ch: SurfaceChannel) -> Option<&ChannelFigures> {
         match ch {
-            Channel::Aileron => self.aileron.as_ref(),
-            Channel::Elevator => self.elevator.as_ref(),
-            Channel::Rudder => self.rudder.as_ref(),
-            Channel::Bank => self.bank.as_ref(),
-            Channel::Throttle => self.throttle.as_ref(),
+            SurfaceChannel::Aileron => self.aileron.as_ref(),
+            SurfaceChannel::Elevator => self.elevator.as_ref(),
+            SurfaceChannel::Rudder => self.rudder.as_ref(),
+            SurfaceChannel::Bank => self.bank.as_ref(),
+            SurfaceChannel::Throttle => self.throttle.as_ref(),
         }
     }
 
-    fn set(&mut self, ch: Channel, f: Option<ChannelFigures>) {
+    fn set(&mut self, ch: SurfaceChannel, f: Option<ChannelFigures>) {
         *match ch {
-            Channel::Aileron => &mut self.aileron,
-            Channel::Elevator => &mut self.elevator,
-            Channel::Rudder => &mut self.rudder,
-            Channel::Bank => &mut self.bank,
-            Channel::Throttle => &mut self.throttle,
+            SurfaceChannel::Aileron => &mut self.aileron,
+            SurfaceChannel::Elevator => &mut self.elevator,
+            SurfaceChannel::Rudder => &mut self.rudder,
+            SurfaceChannel::Bank => &mut self.bank,
+            SurfaceChannel::Throttle => &mut self.throttle,
         } = f;
     }
 }
@@ -382,7 +386,7 @@ impl SetMeter {
 
     /// Adds a step sample at `t_s`.
     pub fn push(&mut self, t_s: f64, s: &StepSample) {
-        for (m, ch) in self.0.iter_mut().zip(Channel::ALL) {
+        for (m, ch) in self.0.iter_mut().zip(SurfaceChannel::ALL) {
             if let Some(v) = ch.value(s) {
                 m.push(t_s, v * ch.scale());
             }
@@ -390,14 +394,14 @@ impl SetMeter {
     }
 
     /// The meter of `ch`.
-    pub fn channel(&mut self, ch: Channel) -> &mut ChannelMeter {
+    pub fn channel(&mut self, ch: SurfaceChannel) -> &mut ChannelMeter {
         &mut self.0[ch as usize]
     }
 
     /// The figures.
     pub fn figures(&self) -> ChannelSet {
         let mut out = ChannelSet::default();
-        for (m, ch) in self.0.iter().zip(Channel::ALL) {
+        for (m, ch) in self.0.iter().zip(SurfaceChannel::ALL) {
             out.set(ch, m.figures());
         }
         out
