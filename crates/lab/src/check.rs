@@ -5,7 +5,7 @@ use std::time::Duration;
 
 /// One check's outcome.
 #[derive(Debug, Clone)]
-pub struct Check {
+pub struct CheckOutcome {
     /// The case (or agreement) it belongs to.
     pub case: String,
     /// What it checks.
@@ -19,7 +19,7 @@ pub struct Check {
     pub time: Duration,
 }
 
-impl Check {
+impl CheckOutcome {
     /// Whether it passed.
     pub fn passed(&self) -> bool {
         self.failure.is_none()
@@ -65,7 +65,7 @@ impl Failure {
 }
 
 /// The cases of `checks`, each once, in their first check's order.
-pub fn cases(checks: &[Check]) -> Vec<&str> {
+pub fn cases(checks: &[CheckOutcome]) -> Vec<&str> {
     let mut cases: Vec<&str> = Vec::new();
     for c in checks {
         if !cases.contains(&c.case.as_str()) {
@@ -81,7 +81,7 @@ mod tests {
 
     #[test]
     fn a_check_shows_its_failure_or_its_measure() {
-        let mut c = Check {
+        let mut c = CheckOutcome {
             case: "a".into(),
             name: "x".into(),
             failure: None,
@@ -92,7 +92,7 @@ mod tests {
         assert_eq!(c.shown(), "1.0 in [0, 2]");
         c.failure = Failure::failed("bound", "x = 3, outside".into());
         assert!(!c.passed() && c.shown() == "x = 3, outside");
-        let b = Check {
+        let b = CheckOutcome {
             case: "b".into(),
             ..c.clone()
         };

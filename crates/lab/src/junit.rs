@@ -6,7 +6,7 @@ use chrono::{DateTime, Utc};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesText, Event};
 
-use crate::check::{Check, cases};
+use crate::check::{CheckOutcome, cases};
 use crate::error::{Context, Result};
 use crate::provenance::hostname;
 
@@ -20,7 +20,7 @@ use crate::provenance::hostname;
 /// a bare `testsuites`) and pytest's `junit-10.xsd`. (quick-junit 0.8
 /// cannot be: it writes `skipped` and `timestamp` on `testsuites` and a
 /// zoned timestamp with milliseconds, which both refuse.)
-pub fn junit(suite_name: &str, checks: &[Check], started: SystemTime) -> Result<String> {
+pub fn junit(suite_name: &str, checks: &[CheckOutcome], started: SystemTime) -> Result<String> {
     let stamp = DateTime::<Utc>::from(started)
         .format("%Y-%m-%dT%H:%M:%S")
         .to_string();
@@ -30,7 +30,7 @@ pub fn junit(suite_name: &str, checks: &[Check], started: SystemTime) -> Result<
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     w.create_element("testsuites").write_inner_content(|w| {
         for (id, case) in cases.iter().enumerate() {
-            let mine: Vec<&Check> = checks.iter().filter(|c| c.case == *case).collect();
+            let mine: Vec<&CheckOutcome> = checks.iter().filter(|c| c.case == *case).collect();
             let count = |error: bool| {
                 mine.iter()
                     .filter(|c| c.failure.as_ref().is_some_and(|f| f.error == error))
@@ -72,7 +72,7 @@ pub fn junit(suite_name: &str, checks: &[Check], started: SystemTime) -> Result<
 
 /// One check as a `testcase`; what it measured goes in the message of a
 /// failure, or nowhere (Ant's schema allows no output in a test case).
-fn test_case(w: &mut Writer<Vec<u8>>, suite_name: &str, c: &Check) -> std::io::Result<()> {
+fn test_case(w: &mut Writer<Vec<u8>>, suite_name: &str, c: &CheckOutcome) -> std::io::Result<()> {
     let el = w.create_element("testcase").with_attributes([
         ("name", c.name.as_str()),
         (
@@ -114,7 +114,7 @@ mod tests {
     /// counts, ids and timestamp are what the schemas ask for.
     #[test]
     fn failures_and_errors_are_counted_per_case() {
-        let check = |case: &str, name: &str, failure| Check {
+        let check = |case: &str, name: &str, failure| CheckOutcome {
             case: case.into(),
             name: name.into(),
             failure,

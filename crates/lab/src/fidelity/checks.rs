@@ -9,11 +9,11 @@ use gtt_sim::field_path::FieldPath;
 use gtt_sim::summary::Summary;
 
 use super::suite::{Agreement, BOUND_KINDS, Case, Flown};
-use crate::check::{Check, Failure};
+use crate::check::{CheckOutcome, Failure};
 use crate::pool::{Job, Outcome};
 
 /// Every check of a flown suite: the cases', then the agreements'.
-pub(super) fn all(f: &Flown<'_>) -> Vec<Check> {
+pub(super) fn all(f: &Flown<'_>) -> Vec<CheckOutcome> {
     let mut checks = Vec::new();
     for (c, (job, r)) in f.suite.case.iter().zip(f.jobs.iter().zip(f.results)) {
         case_checks(c, job, r, &mut checks);
@@ -31,8 +31,8 @@ pub(super) fn all(f: &Flown<'_>) -> Vec<Check> {
 }
 
 /// A case's checks: its flight, then each bound, then its golden profile.
-fn case_checks(c: &Case, job: &Job, flown: &Outcome, checks: &mut Vec<Check>) {
-    let check = |name: String, failure, detail, time| Check {
+fn case_checks(c: &Case, job: &Job, flown: &Outcome, checks: &mut Vec<CheckOutcome>) {
+    let check = |name: String, failure, detail, time| CheckOutcome {
         case: c.name.clone(),
         name,
         failure,
@@ -134,7 +134,7 @@ fn bound_check(
 }
 
 /// The kinematic and 6-DOF tracks of an agreement, within its distance.
-fn agreement_check(g: &Agreement, jobs: [&Job; 2], flown: [&Outcome; 2]) -> Check {
+fn agreement_check(g: &Agreement, jobs: [&Job; 2], flown: [&Outcome; 2]) -> CheckOutcome {
     let started = Instant::now();
     let outcome = (|| -> Result<(f64, f64), String> {
         flown[0].result.clone()?;
@@ -161,7 +161,7 @@ fn agreement_check(g: &Agreement, jobs: [&Job; 2], flown: [&Outcome; 2]) -> Chec
         ),
         Err(e) => (Failure::failed("agreement", e.clone()), e),
     };
-    Check {
+    CheckOutcome {
         case: g.name.clone(),
         name: format!("kinematic vs 6-DOF over {} s", g.horizon_s),
         failure,
@@ -193,7 +193,7 @@ fn max_track_distance(a: &RunLog, b: &RunLog, horizon_s: f64) -> Option<(f64, f6
 }
 
 /// The kind a stored check has: its bound's kind, or what it checks.
-pub(super) fn check_kind(c: &Check) -> &'static str {
+pub(super) fn check_kind(c: &CheckOutcome) -> &'static str {
     let name = c.name.as_str();
     BOUND_KINDS
         .into_iter()
@@ -230,7 +230,7 @@ mod tests {
 
     #[test]
     fn a_stored_check_is_kinded_by_its_name() {
-        let check = |name: &str| Check {
+        let check = |name: &str| CheckOutcome {
             case: "c".into(),
             name: name.into(),
             failure: None,

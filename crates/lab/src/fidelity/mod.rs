@@ -23,7 +23,7 @@ use std::time::SystemTime;
 
 pub use suite::Suite;
 
-use crate::check::Check;
+use crate::check::CheckOutcome;
 use crate::error::{Context, Result};
 use crate::history::DEFAULT_NIGHTS;
 use crate::pool::{Job, Pool};
@@ -84,7 +84,7 @@ pub fn plan(options: &Options) -> Result<Plan> {
 pub struct SuiteReport {
     /// Every check, case by case: the flight, the bounds, the golden
     /// profile; then each agreement.
-    pub checks: Vec<Check>,
+    pub checks: Vec<CheckOutcome>,
     /// The Markdown report.
     pub markdown: PathBuf,
     /// The JUnit XML report.

@@ -4,12 +4,12 @@ use std::fmt::Write as _;
 
 use super::suite::{BOUND_KINDS, Flown};
 use super::trend::Section;
-use crate::check::Check;
+use crate::check::CheckOutcome;
 use crate::error::Result;
 use crate::html::{CheckLine, suite_report};
 
 /// Writes report.md, report.html and junit.xml into the suite's folder.
-pub(super) fn write(f: &Flown<'_>, checks: &[Check], history: &Section) -> Result<()> {
+pub(super) fn write(f: &Flown<'_>, checks: &[CheckOutcome], history: &Section) -> Result<()> {
     let mut md = markdown(f, checks);
     md.push_str(&history.md);
     gtt_sim::files::write_atomic(&f.out.join("report.md"), md.as_bytes())?;
@@ -38,7 +38,7 @@ pub(super) fn write(f: &Flown<'_>, checks: &[Check], history: &Section) -> Resul
 
 /// report.md without its history section: the counts, then a table per
 /// case with its figures.
-fn markdown(f: &Flown<'_>, checks: &[Check]) -> String {
+fn markdown(f: &Flown<'_>, checks: &[CheckOutcome]) -> String {
     let failed = checks.iter().filter(|c| !c.passed()).count();
     let mut md = format!(
         "# Fidelity report\n\n{} checks, {} failed.\n",
@@ -92,7 +92,7 @@ fn markdown(f: &Flown<'_>, checks: &[Check]) -> String {
 
 /// The cases of `checks` in order, a run of checks of the same case once
 /// (as the Markdown report has always grouped them).
-fn consecutive_cases(checks: &[Check]) -> Vec<&str> {
+fn consecutive_cases(checks: &[CheckOutcome]) -> Vec<&str> {
     let mut cases: Vec<&str> = checks.iter().map(|c| c.case.as_str()).collect();
     cases.dedup();
     cases
@@ -105,7 +105,7 @@ mod tests {
 
     #[test]
     fn cases_are_grouped_as_they_come() {
-        let check = |case: &str| Check {
+        let check = |case: &str| CheckOutcome {
             case: case.into(),
             name: "flight".into(),
             failure: None,

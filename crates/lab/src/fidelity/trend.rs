@@ -11,7 +11,7 @@ use gtt_sim::summary::Summary;
 
 use super::checks::check_kind;
 use super::suite::Flown;
-use crate::check::Check;
+use crate::check::CheckOutcome;
 use crate::error::Result;
 use crate::history::{CheckRow, History, METRICS, Night, case_metrics, floor, trend};
 use crate::html::{esc, inline_svg};
@@ -27,7 +27,12 @@ pub(super) struct Section {
 /// section: each case's metrics against their trailing median and band
 /// over the last `nights` runs, drifts flagged, with a trend figure per
 /// case (`history_CASE.png` and `.svg`).
-pub(super) fn record(db: &Path, nights: usize, f: &Flown<'_>, checks: &[Check]) -> Result<Section> {
+pub(super) fn record(
+    db: &Path,
+    nights: usize,
+    f: &Flown<'_>,
+    checks: &[CheckOutcome],
+) -> Result<Section> {
     let mut h = History::open(db)?;
     let rows: Vec<CheckRow<'_>> = checks
         .iter()
