@@ -101,32 +101,8 @@ pub fn read_numeric(
         file: path.to_owned(),
         source,
     })?;
-    // The file's line of a byte offset (the `csv` crate's own line count
-    // skips comment lines).
-    let newlines: Vec<usize> = text
-        .iter()
-        .enumerate()
-        .filter_map(|(i, b)| (*b == b'\n').then_some(i))
-        .collect();
-    let line_at = |byte: usize| newlines.partition_point(|&i| i < byte) + 1;
-    // A record's position is where the reader started, before the blank
-    // and comment lines it skipped.
-    let line_of = |p: &csv::Position| {
-        let mut b = usize::try_from(p.byte()).unwrap_or(usize::MAX);
-        while let Some(c) = text.get(b) {
-            match c {
-                b'\n' | b'\r' | b' ' | b'\t' => b += 1,
-                b'#' => {
-                    b = newlines
-                        .iter()
-                        .find(|&&i| i > b)
-                        .map_or(text.len(), |i| i + 1)
-                }
-                _ => break,
-            }
-        }
-        line_at(b)
-    };
+    let lines = Lines::of(&text);
+    let line_of = |p: &csv::Position| lines.of_record(p);
     let fmt = |line: usize, message: String| CsvError::Format {
         file: path.to_owned(),
         line,
@@ -141,44 +117,14 @@ pub fn read_numeric(
     if header.is_empty() {
         return Err(fmt(1, "the file is empty: expected a header row".into()));
     }
-    let names: Vec<&str> = header.iter().collect();
-    let mut index = Vec::new();
-    for want in required {
-        let i = names.iter().position(|n| n == want).ok_or_else(|| {
-            fmt(
-                header_line,
-                format!("missing column `{want}` (header has: {})", names.join(", ")),
-            )
-        })?;
-        index.push(Some(i));
-    }
-    for want in optional {
-        index.push(names.iter().position(|n| n == want));
-    }
+    let index =
+        column_index(&header, required, optional).map_err(|message| fmt(header_line, message))?;
     let wanted: Vec<&str> = required.iter().chain(optional).copied().collect();
     let mut rows = Vec::new();
     for record in rdr.records() {
         let record = record.map_err(|e| CsvError::from_csv_at(path, &e, line_of))?;
         let line = record.position().map_or(0, line_of);
-        let mut values = Vec::with_capacity(index.len());
-        for (col, idx) in wanted.iter().zip(&index) {
-            let v = match idx {
-                Some(i) => {
-                    let cell = record.get(*i).unwrap_or_default();
-                    cell.parse::<f64>()
-                        .ok()
-                        .filter(|v| v.is_finite())
-                        .ok_or_else(|| {
-                            fmt(
-                                line,
-                                format!("column `{col}`: {cell:?} is not a finite number"),
-                            )
-                        })?
-                }
-                None => f64::NAN,
-            };
-            values.push(v);
-        }
+        let values = row_values(&record, &wanted, &index).map_err(|message| fmt(line, message))?;
         rows.push((line, values));
     }
     if rows.is_empty() {
@@ -188,6 +134,96 @@ pub fn read_numeric(
         columns: wanted.iter().map(|s| (*s).to_owned()).collect(),
         rows,
     })
+}
+
+/// The file's line numbers (the `csv` crate's own line count skips
+/// comment lines).
+struct Lines<'a> {
+    text: &'a [u8],
+    /// The byte offsets of the newlines.
+    newlines: Vec<usize>,
+}
+
+impl<'a> Lines<'a> {
+    fn of(text: &'a [u8]) -> Self {
+        let newlines = text
+            .iter()
+            .enumerate()
+            .filter_map(|(i, b)| (*b == b'\n').then_some(i))
+            .collect();
+        Self { text, newlines }
+    }
+
+    /// The line of a byte offset.
+    fn at(&self, byte: usize) -> usize {
+        self.newlines.partition_point(|&i| i < byte) + 1
+    }
+
+    /// The line of a record: its position is where the reader started,
+    /// before the blank and comment lines it skipped.
+    fn of_record(&self, p: &csv::Position) -> usize {
+        let mut b = usize::try_from(p.byte()).unwrap_or(usize::MAX);
+        while let Some(c) = self.text.get(b) {
+            match c {
+                b'\n' | b'\r' | b' ' | b'\t' => b += 1,
+                b'#' => {
+                    b = self
+                        .newlines
+                        .iter()
+                        .find(|&&i| i > b)
+                        .map_or(self.text.len(), |i| i + 1)
+                }
+                _ => break,
+            }
+        }
+        self.at(b)
+    }
+}
+
+/// Where each wanted column is in the header: every `required` one (the
+/// message if one is missing), then each `optional` one if present.
+fn column_index(
+    header: &csv::StringRecord,
+    required: &[&str],
+    optional: &[&str],
+) -> Result<Vec<Option<usize>>, String> {
+    let names: Vec<&str> = header.iter().collect();
+    let mut index = Vec::new();
+    for want in required {
+        let i = names
+            .iter()
+            .position(|n| n == want)
+            .ok_or_else(|| format!("missing column `{want}` (header has: {})", names.join(", ")))?;
+        index.push(Some(i));
+    }
+    for want in optional {
+        index.push(names.iter().position(|n| n == want));
+    }
+    Ok(index)
+}
+
+/// A record's wanted cells as numbers (NaN for an absent optional column),
+/// or the message of the first that is not a finite number.
+fn row_values(
+    record: &csv::StringRecord,
+    wanted: &[&str],
+    index: &[Option<usize>],
+) -> Result<Vec<f64>, String> {
+    let mut values = Vec::with_capacity(index.len());
+    for (col, idx) in wanted.iter().zip(index) {
+        let v = match idx {
+            Some(i) => {
+                let cell = record.get(*i).unwrap_or_default();
+                cell.parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| format!("column `{col}`: {cell:?} is not a finite number"))?
+            }
+            None => f64::NAN,
+        };
+        values.push(v);
+    }
+    Ok(values)
 }
 
 #[cfg(test)]
