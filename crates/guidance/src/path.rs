@@ -283,68 +283,8 @@ impl MovingPath {
             PathShape::Line {
                 course_rad,
                 climb_rad,
-            } => {
-                let (sc, cc) = (libm::sin(course_rad), libm::cos(course_rad));
-                let (sg, cg) = (libm::sin(climb_rad), libm::cos(climb_rad));
-                let t = Vector3::new(cg * cc, cg * sc, -sg);
-                // Ṫ = 0: N horizontal, to the right of the direction of travel.
-                let n = Vector3::new(-sc, cc, 0.0);
-                let b = t.cross(&n);
-                let s = (q_m - anchor).dot(&t);
-                FrenetPoint {
-                    s_m: s,
-                    point_m: anchor + t * s,
-                    t,
-                    n,
-                    b,
-                    kappa_1pm: 0.0,
-                    tau_1pm: 0.0,
-                    phi_sf_rad: libm::atan2(n.z, b.z),
-                    theta_sf_rad: libm::asin(-t.z),
-                    psi_sf_rad: libm::atan2(t.y, t.x),
-                }
-            }
-            _ => {
-                let (r, d, gamma) = self.helix_params().ok_or(GuidanceError::Singular {
-                    reason: "not a curved path",
-                })?;
-                let rel = q_m - anchor;
-                let horiz = libm::hypot(rel.x, rel.y);
-                if horiz < 1e-9 * r {
-                    return Err(GuidanceError::Singular {
-                        reason: "the UAV is on the path's axis",
-                    });
-                }
-                let mut lambda = libm::atan2(rel.y, rel.x);
-                let cg = libm::cos(gamma);
-                let dz_dlambda = -d * r * libm::tan(gamma);
-                if dz_dlambda.abs() > 0.0 {
-                    // Pick the turn whose height is nearest the UAV's.
-                    let pitch = dz_dlambda * TAU;
-                    let z_at = rel.z - dz_dlambda * lambda;
-                    lambda += TAU * libm::round(z_at / pitch);
-                    // Newton on f(λ) = (q − p(λ))·T(λ) = 0, whose slope is
-                    // −(ds/dλ)(1 − κ y₁).
-                    for _ in 0..20 {
-                        let f = Self::helix_frame(anchor, r, d, gamma, lambda);
-                        let off = q_m - f.point_m;
-                        let res = off.dot(&f.t);
-                        let one_minus = 1.0 - f.kappa_1pm * off.dot(&f.n);
-                        if one_minus <= 1e-9 {
-                            return Err(GuidanceError::Singular {
-                                reason: "1 − κ y₁ ≤ 0: beyond the helix's centre of curvature",
-                            });
-                        }
-                        let ds_dlambda = d * r / cg;
-                        let step = res / (ds_dlambda * one_minus);
-                        lambda += step;
-                        if step.abs() < 1e-14 {
-                            break;
-                        }
-                    }
-                }
-                Self::helix_frame(anchor, r, d, gamma, lambda)
-            }
+            } => Self::line_frame(anchor, q_m, course_rad, climb_rad),
+            _ => self.closest_on_helix(anchor, q_m)?,
         };
         let off = q_m - frame.point_m;
         Ok(PathErrors {
@@ -353,6 +293,83 @@ impl MovingPath {
             y1_m: off.dot(&frame.n),
             z1_m: off.dot(&frame.b),
         })
+    }
+
+    /// The frame of a straight line through `anchor` at the point closest
+    /// to `q_m`.
+    fn line_frame(
+        anchor: Vector3<f64>,
+        q_m: Vector3<f64>,
+        course_rad: f64,
+        climb_rad: f64,
+    ) -> FrenetPoint {
+        let (sc, cc) = (libm::sin(course_rad), libm::cos(course_rad));
+        let (sg, cg) = (libm::sin(climb_rad), libm::cos(climb_rad));
+        let t = Vector3::new(cg * cc, cg * sc, -sg);
+        // Ṫ = 0: N horizontal, to the right of the direction of travel.
+        let n = Vector3::new(-sc, cc, 0.0);
+        let b = t.cross(&n);
+        let s = (q_m - anchor).dot(&t);
+        FrenetPoint {
+            s_m: s,
+            point_m: anchor + t * s,
+            t,
+            n,
+            b,
+            kappa_1pm: 0.0,
+            tau_1pm: 0.0,
+            phi_sf_rad: libm::atan2(n.z, b.z),
+            theta_sf_rad: libm::asin(-t.z),
+            psi_sf_rad: libm::atan2(t.y, t.x),
+        }
+    }
+
+    /// The frame of a circle or helix about `anchor` at the point closest
+    /// to `q_m`: the turn whose height is nearest, then Newton along it.
+    fn closest_on_helix(
+        &self,
+        anchor: Vector3<f64>,
+        q_m: Vector3<f64>,
+    ) -> Result<FrenetPoint, GuidanceError> {
+        let (r, d, gamma) = self.helix_params().ok_or(GuidanceError::Singular {
+            reason: "not a curved path",
+        })?;
+        let rel = q_m - anchor;
+        let horiz = libm::hypot(rel.x, rel.y);
+        if horiz < 1e-9 * r {
+            return Err(GuidanceError::Singular {
+                reason: "the UAV is on the path's axis",
+            });
+        }
+        let mut lambda = libm::atan2(rel.y, rel.x);
+        let cg = libm::cos(gamma);
+        let dz_dlambda = -d * r * libm::tan(gamma);
+        if dz_dlambda.abs() > 0.0 {
+            // Pick the turn whose height is nearest the UAV's.
+            let pitch = dz_dlambda * TAU;
+            let z_at = rel.z - dz_dlambda * lambda;
+            lambda += TAU * libm::round(z_at / pitch);
+            // Newton on f(λ) = (q − p(λ))·T(λ) = 0, whose slope is
+            // −(ds/dλ)(1 − κ y₁).
+            for _ in 0..20 {
+                let f = Self::helix_frame(anchor, r, d, gamma, lambda);
+                let off = q_m - f.point_m;
+                let res = off.dot(&f.t);
+                let one_minus = 1.0 - f.kappa_1pm * off.dot(&f.n);
+                if one_minus <= 1e-9 {
+                    return Err(GuidanceError::Singular {
+                        reason: "1 − κ y₁ ≤ 0: beyond the helix's centre of curvature",
+                    });
+                }
+                let ds_dlambda = d * r / cg;
+                let step = res / (ds_dlambda * one_minus);
+                lambda += step;
+                if step.abs() < 1e-14 {
+                    break;
+                }
+            }
+        }
+        Ok(Self::helix_frame(anchor, r, d, gamma, lambda))
     }
 
     /// Exact error rates (the module docs' form of Eq. 13) for a UAV with
