@@ -1,7 +1,7 @@
 //! Range and consistency checks of a parsed script. Each problem is a field
 //! path and a message that says what is allowed.
 
-use super::{LossModel, Scenario};
+use super::{LossModel, Scenario, Target};
 pub use crate::located::{End, Issues};
 
 use End::{Closed, None as Unbounded, Open};
@@ -200,7 +200,12 @@ fn wind(s: &Scenario, v: &mut Issues) {
 
 /// The target: its start, motion, GPS and estimator.
 fn target(s: &Scenario, v: &mut Issues) {
-    let t = &s.target;
+    target_start(&s.target, v);
+    target_motion(&s.target, v);
+}
+
+/// The target's start and the limits of its motion.
+fn target_start(t: &Target, v: &mut Issues) {
     v.range("target.north_m", t.north_m, Closed(-1e6), Closed(1e6), "m");
     v.range("target.east_m", t.east_m, Closed(-1e6), Closed(1e6), "m");
     v.finite("target.course_deg", t.course_deg);
@@ -232,6 +237,11 @@ fn target(s: &Scenario, v: &mut Issues) {
         Closed(1000.0),
         "m",
     );
+}
+
+/// The target's motion: exactly one kind, and each leg, waypoint or track
+/// file sound.
+fn target_motion(t: &Target, v: &mut Issues) {
     let motions = [
         !t.leg.is_empty(),
         !t.waypoint.is_empty(),
