@@ -222,43 +222,7 @@ impl Summary {
     /// every guard, a surface): the schema of the keys a summary can have,
     /// for checking a key named elsewhere (a fidelity bound) before a run.
     pub fn example() -> Self {
-        let stats = ErrorStats {
-            samples: 1,
-            y1_rms_m: 0.0,
-            y1_p95_m: 0.0,
-            y1_max_m: 0.0,
-            psi_tilde_rms_rad: 0.0,
-            psi_tilde_max_rad: 0.0,
-            bank_saturation_fraction: 0.0,
-            altitude_error_rms_m: 0.0,
-            altitude_error_max_m: 0.0,
-        };
-        let surface = SurfaceLimits {
-            travel_deg: 0.0,
-            linear_deg: 0.0,
-            rate_deg_s: Some(0.0),
-        };
-        let figures = Some(ChannelFigures {
-            samples: 0,
-            duration_s: 0.0,
-            max_abs: 0.0,
-            p95_abs: 0.0,
-            rms: 0.0,
-            rate_rms: 0.0,
-            tv_per_min: 0.0,
-            beyond_linear_fraction: Some(0.0),
-            at_limit_fraction: Some(0.0),
-            at_limit_s: Some(0.0),
-            at_rate_limit_fraction: Some(0.0),
-            integral: 0.0,
-        });
-        let channels = ChannelSet {
-            aileron: figures,
-            elevator: figures,
-            rudder: figures,
-            bank: figures,
-            throttle: figures,
-        };
+        let stats = example_stats();
         Self {
             scenario: String::new(),
             plant: String::new(),
@@ -294,27 +258,9 @@ impl Summary {
                 after_convergence: Some(stats),
                 whole_leg: Some(stats),
             }],
-            surfaces: SurfaceSummary {
-                sample_rate_hz: 0.0,
-                whole_run: channels,
-                legs: vec![LegSurfaces {
-                    leg: 0,
-                    start_s: 0.0,
-                    end_s: 0.0,
-                    channels,
-                }],
-            },
+            surfaces: example_surfaces(),
             camera: Some(crate::records::camera::CameraSummary::example()),
-            frame: Frame {
-                origin_lat_deg: 0.0,
-                origin_lon_deg: 0.0,
-                ground_elevation_m: 0.0,
-                radius_m: 0.0,
-                bank_limit_deg: 0.0,
-                model: String::new(),
-                surfaces: [(EXAMPLE_SURFACE.to_owned(), surface)].into(),
-                lost_comm: [0.0; 3],
-            },
+            frame: example_frame(),
         }
     }
 
@@ -394,6 +340,76 @@ impl Summary {
     /// The summary as a JSON value, for lookups by field path.
     pub fn to_value(&self) -> serde_json::Value {
         serde_json::to_value(self).unwrap_or(serde_json::Value::Null)
+    }
+}
+
+/// The example's error statistics: every one present.
+fn example_stats() -> ErrorStats {
+    ErrorStats {
+        samples: 1,
+        y1_rms_m: 0.0,
+        y1_p95_m: 0.0,
+        y1_max_m: 0.0,
+        psi_tilde_rms_rad: 0.0,
+        psi_tilde_max_rad: 0.0,
+        bank_saturation_fraction: 0.0,
+        altitude_error_rms_m: 0.0,
+        altitude_error_max_m: 0.0,
+    }
+}
+
+/// The example's surface figures: every channel with every figure, over
+/// the whole run and one leg.
+fn example_surfaces() -> SurfaceSummary {
+    let figures = Some(ChannelFigures {
+        samples: 0,
+        duration_s: 0.0,
+        max_abs: 0.0,
+        p95_abs: 0.0,
+        rms: 0.0,
+        rate_rms: 0.0,
+        tv_per_min: 0.0,
+        beyond_linear_fraction: Some(0.0),
+        at_limit_fraction: Some(0.0),
+        at_limit_s: Some(0.0),
+        at_rate_limit_fraction: Some(0.0),
+        integral: 0.0,
+    });
+    let channels = ChannelSet {
+        aileron: figures,
+        elevator: figures,
+        rudder: figures,
+        bank: figures,
+        throttle: figures,
+    };
+    SurfaceSummary {
+        sample_rate_hz: 0.0,
+        whole_run: channels,
+        legs: vec![LegSurfaces {
+            leg: 0,
+            start_s: 0.0,
+            end_s: 0.0,
+            channels,
+        }],
+    }
+}
+
+/// The example's frame: one surface with a rate limit.
+fn example_frame() -> Frame {
+    let surface = SurfaceLimits {
+        travel_deg: 0.0,
+        linear_deg: 0.0,
+        rate_deg_s: Some(0.0),
+    };
+    Frame {
+        origin_lat_deg: 0.0,
+        origin_lon_deg: 0.0,
+        ground_elevation_m: 0.0,
+        radius_m: 0.0,
+        bank_limit_deg: 0.0,
+        model: String::new(),
+        surfaces: [(EXAMPLE_SURFACE.to_owned(), surface)].into(),
+        lost_comm: [0.0; 3],
     }
 }
 
