@@ -4,8 +4,7 @@
 use gtt_guidance::{GuidanceError, LgvfLaw, LgvfParams, TrackingLaw};
 use serde::Deserialize;
 
-use super::LawFactory;
-use crate::located::End::{Closed, Open};
+use super::{LawFactory, check_k_course};
 use crate::scenario::{Guidance, Issues};
 
 /// The vector field's script parameters.
@@ -23,13 +22,7 @@ fn k_course() -> f64 {
 
 impl LawFactory for LgvfSpec {
     fn check(&self, v: &mut Issues) {
-        v.range(
-            "k_course_rps",
-            self.k_course_rps,
-            Open(0.0),
-            Closed(5.0),
-            "1/s",
-        );
+        check_k_course(v, self.k_course_rps);
     }
 
     fn build(&self, shared: &Guidance) -> Result<Box<dyn TrackingLaw>, GuidanceError> {

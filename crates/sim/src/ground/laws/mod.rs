@@ -109,6 +109,18 @@ register_laws! {
 }
 
 /// The message for a law nobody registered.
+/// The bound every course-steering law's course-error gain is held to:
+/// (0, 5] 1/s.
+fn check_k_course(v: &mut Issues, k_course_rps: f64) {
+    v.range(
+        "k_course_rps",
+        k_course_rps,
+        crate::located::End::Open(0.0),
+        crate::located::End::Closed(5.0),
+        "1/s",
+    );
+}
+
 fn unknown_law(name: &str) -> String {
     let nearest = did_you_mean(name, LawSpec::NAMES.iter().copied(), Quote::Value);
     format!(

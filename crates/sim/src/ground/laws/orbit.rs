@@ -4,7 +4,7 @@
 use gtt_guidance::{GuidanceError, OrbitFollower, OrbitParams, TrackingLaw};
 use serde::Deserialize;
 
-use super::LawFactory;
+use super::{LawFactory, check_k_course};
 use crate::located::End::{Closed, Open};
 use crate::scenario::{Guidance, Issues};
 
@@ -30,13 +30,7 @@ fn k_orbit() -> f64 {
 
 impl LawFactory for OrbitSpec {
     fn check(&self, v: &mut Issues) {
-        v.range(
-            "k_course_rps",
-            self.k_course_rps,
-            Open(0.0),
-            Closed(5.0),
-            "1/s",
-        );
+        check_k_course(v, self.k_course_rps);
         v.range("k_orbit", self.k_orbit, Open(0.0), Closed(20.0), "");
     }
 
