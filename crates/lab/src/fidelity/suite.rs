@@ -141,19 +141,14 @@ fn check_case(
     names: &mut BTreeSet<String>,
     issues: &mut Issues,
 ) {
-    c.script = base.join(&c.script);
-    if !c.script.is_file() {
-        issues.push((
-            format!("case[{i}].script"),
-            format!("file not found: {}", c.script.display()),
-        ));
-    }
-    if !names.insert(c.name.clone()) {
-        issues.push((
-            format!("case[{i}].name"),
-            format!("{:?} is used twice; names must be unique", c.name),
-        ));
-    }
+    script_and_name(
+        &format!("case[{i}]"),
+        &mut c.script,
+        &c.name,
+        base,
+        names,
+        issues,
+    );
     if let Some(p) = &c.plant
         && let Err(msg) = crate::plants::find(p)
     {
@@ -180,6 +175,32 @@ fn check_case(
     }
 }
 
+/// What a case and an agreement share, at `at` (`case[i]`, `agreement[i]`):
+/// its script made relative to the suite's folder `base` (an issue if it
+/// is not a file), its name unique among `names`.
+fn script_and_name(
+    at: &str,
+    script: &mut PathBuf,
+    name: &str,
+    base: &Path,
+    names: &mut BTreeSet<String>,
+    issues: &mut Issues,
+) {
+    *script = base.join(&*script);
+    if !script.is_file() {
+        issues.push((
+            format!("{at}.script"),
+            format!("file not found: {}", script.display()),
+        ));
+    }
+    if !names.insert(name.to_owned()) {
+        issues.push((
+            format!("{at}.name"),
+            format!("{name:?} is used twice; names must be unique"),
+        ));
+    }
+}
+
 /// Agreement `i`'s script made relative to the suite's folder `base`, and
 /// its issues.
 fn check_agreement(
@@ -189,19 +210,14 @@ fn check_agreement(
     names: &mut BTreeSet<String>,
     issues: &mut Issues,
 ) {
-    a.script = base.join(&a.script);
-    if !a.script.is_file() {
-        issues.push((
-            format!("agreement[{i}].script"),
-            format!("file not found: {}", a.script.display()),
-        ));
-    }
-    if !names.insert(a.name.clone()) {
-        issues.push((
-            format!("agreement[{i}].name"),
-            format!("{:?} is used twice; names must be unique", a.name),
-        ));
-    }
+    script_and_name(
+        &format!("agreement[{i}]"),
+        &mut a.script,
+        &a.name,
+        base,
+        names,
+        issues,
+    );
     if !a.horizon_s.is_finite() || a.horizon_s <= 0.0 {
         issues.push((
             format!("agreement[{i}].horizon_s"),
