@@ -193,12 +193,28 @@ pub(crate) fn test_limits() -> Limits {
     ]
 }
 
+/// The example summary with the surface figures of `rows` metered at
+/// `step_s` under [`test_limits`], for tests.
+#[cfg(test)]
+pub(crate) fn metered_example(rows: &[gtt_sim::log::LogRow], step_s: f64) -> Summary {
+    let mut m = gtt_sim::surfaces::SurfaceMeter::new(test_limits(), step_s);
+    for r in rows {
+        let s = StepSample {
+            bank_rad: r.bank_rad,
+            surfaces: r.surfaces(),
+        };
+        m.push(r.t_s, r.target_leg, &s);
+    }
+    let mut s = Summary::example();
+    s.surfaces = m.summary();
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use gtt_sim::log::LogRow;
     use gtt_sim::summary::Frame;
-    use gtt_sim::surfaces::SurfaceMeter;
 
     /// A test log: rows at the given times with surfaces (a 6-DOF run) or
     /// without (a kinematic run), bank and target leg.
@@ -228,17 +244,8 @@ mod tests {
 
     /// A summary whose surface figures are the meter's of `log`.
     fn summary(log: &RunLog, step_s: f64) -> Summary {
-        let mut m = SurfaceMeter::new(test_limits(), step_s);
-        for r in log.rows() {
-            let s = StepSample {
-                bank_rad: r.bank_rad,
-                surfaces: r.surfaces(),
-            };
-            m.push(r.t_s, r.target_leg, &s);
-        }
-        let mut s = Summary::example();
+        let mut s = metered_example(log.rows(), step_s);
         s.simulated_s = log.rows().last().map_or(0.0, |r| r.t_s);
-        s.surfaces = m.summary();
         s
     }
 

@@ -342,7 +342,6 @@ pub fn check(summary: &Summary, dir: &Path, tol: &Tolerance) -> Result<GoldenChe
 #[cfg(test)]
 mod tests {
     use super::*;
-    use gtt_sim::surfaces::{StepSample, SurfaceMeter};
 
     /// A run whose aileron swings with `amplitude` rad (bank twice it) over
     /// 300 s at 10 Hz, in two legs.
@@ -366,18 +365,9 @@ mod tests {
                 r
             })
             .collect();
-        let mut m = SurfaceMeter::new(crate::compare::test_limits(), 0.1);
-        for r in &rows {
-            let s = StepSample {
-                bank_rad: r.bank_rad,
-                surfaces: r.surfaces(),
-            };
-            m.push(r.t_s, r.target_leg, &s);
-        }
-        let mut s = Summary::example();
+        let mut s = crate::compare::metered_example(&rows, 0.1);
         s.plant = "jsbsim".into();
         s.simulated_s = 300.0;
-        s.surfaces = m.summary();
         (s, RunLog::from_rows(rows))
     }
 
