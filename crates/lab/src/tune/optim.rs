@@ -58,7 +58,7 @@ pub struct Settings {
 
 /// Why a batch was not evaluated, or the search stopped.
 #[derive(Debug, thiserror::Error)]
-pub enum Stop {
+pub enum SearchStop {
     #[error("the budget of {0} evaluations is spent")]
     Budget(usize),
     #[error("interrupted by {0}")]
@@ -70,7 +70,7 @@ pub enum Stop {
 /// What evaluates candidates: costs for points of the unit cube.
 pub trait Batch {
     /// The costs of `points`, in order.
-    fn costs(&mut self, points: &[Vec<f64>]) -> Result<Vec<f64>, Stop>;
+    fn costs(&mut self, points: &[Vec<f64>]) -> Result<Vec<f64>, SearchStop>;
 }
 
 /// How the search ended.
@@ -89,19 +89,19 @@ struct Problem<'a, B> {
 }
 
 impl<B: Batch> Problem<'_, B> {
-    fn evaluate(&self, points: Vec<Vec<f64>>) -> Result<Vec<f64>, Stop> {
+    fn evaluate(&self, points: Vec<Vec<f64>>) -> Result<Vec<f64>, SearchStop> {
         let mut used = self
             .used
             .lock()
-            .map_err(|_| Stop::Failed("tune: evaluation count poisoned".into()))?;
+            .map_err(|_| SearchStop::Failed("tune: evaluation count poisoned".into()))?;
         if *used + points.len() > self.budget {
-            return Err(Stop::Budget(self.budget));
+            return Err(SearchStop::Budget(self.budget));
         }
         *used += points.len();
         let mut batch = self
             .batch
             .lock()
-            .map_err(|_| Stop::Failed("tune: evaluator poisoned".into()))?;
+            .map_err(|_| SearchStop::Failed("tune: evaluator poisoned".into()))?;
         batch.costs(&points)
     }
 }
@@ -120,7 +120,7 @@ impl<B: Batch> CostFunction for Problem<'_, B> {
         costs
             .first()
             .copied()
-            .ok_or_else(|| Stop::Failed("tune: a cost is missing".into()).into())
+            .ok_or_else(|| SearchStop::Failed("tune: a cost is missing".into()).into())
     }
 
     fn bulk_cost<P>(&self, params: &[P]) -> Result<Vec<f64>, Error>
@@ -136,7 +136,7 @@ impl<B: Batch> CostFunction for Problem<'_, B> {
 /// Searches the unit cube of `settings.start.len()` dimensions for the
 /// least cost of `batch`. The batch keeps every evaluation; this says only
 /// how the search ended.
-pub fn search<B: Batch>(batch: &mut B, settings: &Settings) -> Result<Ended, Stop> {
+pub fn search<B: Batch>(batch: &mut B, settings: &Settings) -> Result<Ended, SearchStop> {
     let d = settings.start.len();
     let problem = Problem {
         batch: Mutex::new(batch),
@@ -170,7 +170,7 @@ pub fn search<B: Batch>(batch: &mut B, settings: &Settings) -> Result<Ended, Sto
             }
             let solver = NelderMead::new(simplex)
                 .with_sd_tolerance(1e-6)
-                .map_err(|e| Stop::Failed(format!("tune: {e}")))?;
+                .map_err(|e| SearchStop::Failed(format!("tune: {e}")))?;
             Executor::new(problem, solver)
                 .configure(|s| s.max_iters(settings.budget as u64))
                 .timer(false)
@@ -186,10 +186,12 @@ pub fn search<B: Batch>(batch: &mut B, settings: &Settings) -> Result<Ended, Sto
     };
     match result {
         Ok(e) => Ok(e),
-        Err(e) => match e.downcast::<Stop>() {
-            Ok(Stop::Budget(_)) => Ok(Ended::BudgetSpent),
+        Err(e) => match e.downcast::<SearchStop>() {
+            Ok(SearchStop::Budget(_)) => Ok(Ended::BudgetSpent),
             Ok(stop) => Err(stop),
-            Err(other) => Err(Stop::Failed(format!("tune: the solver failed: {other:#}"))),
+            Err(other) => Err(SearchStop::Failed(format!(
+                "tune: the solver failed: {other:#}"
+            ))),
         },
     }
 }
@@ -206,7 +208,7 @@ mod tests {
     }
 
     impl Batch for Bowl {
-        fn costs(&mut self, points: &[Vec<f64>]) -> Result<Vec<f64>, Stop> {
+        fn costs(&mut self, points: &[Vec<f64>]) -> Result<Vec<f64>, SearchStop> {
             self.batches += 1;
             self.asked.extend(points.iter().cloned());
             Ok(points
@@ -295,15 +297,15 @@ mod tests {
     fn an_interruption_ends_the_search_with_its_reason() {
         struct Once(usize);
         impl Batch for Once {
-            fn costs(&mut self, points: &[Vec<f64>]) -> Result<Vec<f64>, Stop> {
+            fn costs(&mut self, points: &[Vec<f64>]) -> Result<Vec<f64>, SearchStop> {
                 self.0 += 1;
                 if self.0 > 2 {
-                    return Err(Stop::Interrupted("SIGINT"));
+                    return Err(SearchStop::Interrupted("SIGINT"));
                 }
                 Ok(vec![1.0; points.len()])
             }
         }
         let e = search(&mut Once(0), &settings(Solver::ParticleSwarm, 100)).unwrap_err();
-        assert!(matches!(e, Stop::Interrupted("SIGINT")), "{e}");
+        assert!(matches!(e, SearchStop::Interrupted("SIGINT")), "{e}");
     }
 }

@@ -11,7 +11,7 @@ use gtt_sim::scenario::Scenario;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::judge::{Evaluation, Judge, best, judge};
-use super::optim::{self, Batch, Ended, Settings, Stop};
+use super::optim::{self, Batch, Ended, SearchStop, Settings};
 use super::report::{Results, Status, finish, write_evaluations};
 use super::spec::{self, Tune};
 use super::store::{Folder, Record, claim, key};
@@ -68,7 +68,7 @@ impl Tuner<'_> {
 }
 
 impl Batch for Tuner<'_> {
-    fn costs(&mut self, points: &[Vec<f64>]) -> Result<Vec<f64>, Stop> {
+    fn costs(&mut self, points: &[Vec<f64>]) -> Result<Vec<f64>, SearchStop> {
         let values: Vec<Vec<f64>> = points
             .iter()
             .map(|u| {
@@ -105,7 +105,7 @@ impl Batch for Tuner<'_> {
         let (records, interrupted) = self.folder.fly(&to_fly, self.pool, self.stops)?;
         for r in records {
             let m = metrics_of(&self.folder, &r, &self.judge).ok_or_else(|| {
-                Stop::Failed(format!(
+                SearchStop::Failed(format!(
                     "{}: a flight ended without a complete summary",
                     r.id
                 ))
@@ -113,7 +113,7 @@ impl Batch for Tuner<'_> {
             self.push(r, false, &m);
         }
         if let Some(sig) = interrupted {
-            return Err(Stop::Interrupted(sig));
+            return Err(SearchStop::Interrupted(sig));
         }
         self.asked += points.len();
         self.report();
@@ -123,7 +123,7 @@ impl Batch for Tuner<'_> {
                 self.by_key
                     .get(&key(Some(v)))
                     .map(|&i| self.evals[i].score.cost)
-                    .ok_or_else(|| Stop::Failed("tune: an evaluation went missing".into()))
+                    .ok_or_else(|| SearchStop::Failed("tune: an evaluation went missing".into()))
             })
             .collect()
     }
@@ -261,7 +261,7 @@ fn progress_bar(budget: usize) -> Option<ProgressBar> {
 /// The table written whatever happened, then the outputs of a finished
 /// search, or where an interrupted or failed one left its evaluations.
 fn conclude(
-    ended: Result<Ended, Stop>,
+    ended: Result<Ended, SearchStop>,
     results: &Results<'_>,
     out: &Path,
     pool: &Pool,
@@ -274,7 +274,7 @@ fn conclude(
             written?;
             finish(results, out, &how, pool, w)
         }
-        Err(Stop::Interrupted(sig)) => {
+        Err(SearchStop::Interrupted(sig)) => {
             let _ = written;
             eprintln!(
                 "gtt tune: interrupted by {sig}; {} finished evaluations are kept in {} (evaluations.csv); run the same command again to go on",

@@ -9,7 +9,7 @@ use crate::error::{Context as _, Result, bail};
 use gtt_sim::summary::Summary;
 use serde::{Deserialize, Serialize};
 
-use super::optim::Stop;
+use super::optim::SearchStop;
 use super::spec::Tune;
 use crate::pool::{Job, Pool};
 use crate::signals::{self, Stops};
@@ -107,13 +107,13 @@ impl Folder<'_> {
         batch: &[(String, Option<Vec<f64>>)],
         pool: &Pool,
         stops: &Stops,
-    ) -> Result<(Vec<Record>, Option<&'static str>), Stop> {
+    ) -> Result<(Vec<Record>, Option<&'static str>), SearchStop> {
         let mut all_jobs = Vec::new();
         let mut records = Vec::new();
         for (id, values) in batch {
             let (j, r) = self
                 .jobs(id, values.as_deref())
-                .map_err(|e| Stop::Failed(e.chain()))?;
+                .map_err(|e| SearchStop::Failed(e.chain()))?;
             all_jobs.extend(j);
             records.push(r);
         }
@@ -121,7 +121,7 @@ impl Folder<'_> {
         // A flight that never started says nothing of its candidate: the
         // tune stops, recording nothing of this round.
         if let Some(o) = outcomes.iter().find(|o| !o.started) {
-            return Err(Stop::Failed(format!(
+            return Err(SearchStop::Failed(format!(
                 "a flight could not be started: {}",
                 o.result.as_ref().err().map_or("", String::as_str)
             )));
@@ -143,7 +143,7 @@ impl Folder<'_> {
             let file = self.evals().join(&r.id).join("evaluation.json");
             let json = serde_json::to_string_pretty(&r).unwrap_or_default();
             gtt_sim::files::write_atomic(&file, json.as_bytes())
-                .map_err(|e| Stop::Failed(e.to_string()))?;
+                .map_err(|e| SearchStop::Failed(e.to_string()))?;
             finished.push(r);
         }
         Ok((finished, interrupted.map(signals::name)))
