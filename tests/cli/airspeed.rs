@@ -21,8 +21,8 @@
 //! the circle at 0 m elevation, 19.72 m at 1000 m, 43.07 m at 2500 m.
 
 use gtt_jsbsim::plant::JsbsimPlant;
-use gtt_sim::log::LogRow;
-use gtt_sim::plant::{KinematicPlant, Plant};
+use gtt_sim::aircraft::plant::{KinematicPlant, Plant};
+use gtt_sim::records::log::LogRow;
 use gtt_sim::runner::{RunOptions, Stop, run};
 use gtt_sim::scenario::{Scenario, load};
 
@@ -58,7 +58,7 @@ fn every_plant_flies_the_true_airspeed_at_any_elevation() {
         s.origin.ground_elevation_m = elevation;
         let (six, t6, tas6) = mean_radius(&s, &mut JsbsimPlant::new(&s).unwrap());
         let (kin, tk, taskin) = mean_radius(&s, &mut KinematicPlant::new(&s));
-        let tas = gtt_sim::atmosphere::tas_from_cas(
+        let tas = gtt_sim::world::atmosphere::tas_from_cas(
             s.aircraft.airspeed_mps,
             elevation + s.aircraft.altitude_m,
         );

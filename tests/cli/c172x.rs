@@ -24,9 +24,9 @@
 //! which is reached only in transients.
 
 use gtt_jsbsim::plant::JsbsimPlant;
+use gtt_sim::records::summary::ErrorStats;
 use gtt_sim::runner::{RunOptions, Stop, run};
 use gtt_sim::scenario::load;
-use gtt_sim::summary::ErrorStats;
 
 use crate::support::{MemLog, script};
 

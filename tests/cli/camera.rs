@@ -6,7 +6,7 @@
 //! only watches (the flight is the same with it), and located errors for
 //! bad sections.
 
-use gtt_sim::log::{LogRow, read_rows};
+use gtt_sim::records::log::{LogRow, read_rows};
 use gtt_sim::scenario::{LoadError, parse_str};
 
 use crate::support::{TempDir, fly_6dof, gtt, script, stderr};

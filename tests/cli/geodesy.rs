@@ -11,13 +11,13 @@
 //! where the FDM flew. A position jump no aircraft could fly fails the run.
 
 use gtt_jsbsim::plant::JsbsimPlant;
-use gtt_sim::log::LogRow;
-use gtt_sim::plant::{
+use gtt_sim::aircraft::plant::{
     AutopilotCommand, Environment, KinematicPlant, Plant, PlantError, PlantState, StepSample,
 };
+use gtt_sim::records::log::LogRow;
+use gtt_sim::records::summary::Summary;
 use gtt_sim::runner::{RunFailure, RunOptions, Stop, run};
 use gtt_sim::scenario::{Scenario, load};
-use gtt_sim::summary::Summary;
 
 use crate::support::{MemLog, script};
 
@@ -122,7 +122,7 @@ fn high_latitudes_fly_the_same_within_ten_percent_and_map_where_they_flew() {
         let kml = gtt_analysis::kml::to_string(&rows, &other.frame, "x");
         let coords = gtt_analysis::kml::track_points(&kml, "UAV");
         assert_eq!(coords.len(), rows.len());
-        let frame = gtt_sim::geo::LocalFrame::new(lat, 10.0, other.frame.ground_elevation_m);
+        let frame = gtt_sim::world::geo::LocalFrame::new(lat, 10.0, other.frame.ground_elevation_m);
         for (v, row) in coords.iter().zip(&rows) {
             let (lon_k, lat_k) = (v[0], v[1]);
             // Back to metres about the FDM's own position.

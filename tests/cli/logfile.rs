@@ -45,7 +45,7 @@ fn log_float_columns_are_floats_in_every_row_on_every_plant() {
         let path = fly(plant, &dir);
         let mut rdr = csv::Reader::from_path(&path).unwrap();
         let header: Vec<String> = rdr.headers().unwrap().iter().map(str::to_owned).collect();
-        assert_eq!(header, gtt_sim::log::columns(), "{plant}: header");
+        assert_eq!(header, gtt_sim::records::log::columns(), "{plant}: header");
         let (course, heading) = (
             header.iter().position(|c| c == "course_rad").unwrap(),
             header.iter().position(|c| c == "heading_rad").unwrap(),

@@ -31,11 +31,11 @@
 //! ≤ √(0.042² + 0.067²) ≈ 0.08 rad = 4.5°, bounded at 3× for the turns
 //! between legs: 14°.
 
-use gtt_sim::laws::LawSpec;
-use gtt_sim::plant::KinematicPlant;
+use gtt_sim::aircraft::plant::KinematicPlant;
+use gtt_sim::ground::laws::LawSpec;
+use gtt_sim::records::summary::{ErrorStats, Summary};
 use gtt_sim::runner::{RunOptions, Stop, run};
 use gtt_sim::scenario::{EstimatorKind, Scenario, load};
-use gtt_sim::summary::{ErrorStats, Summary};
 
 use crate::support::{MemLog, script};
 

@@ -10,11 +10,11 @@
 
 use gtt_analysis::RunLog;
 use gtt_jsbsim::plant::JsbsimPlant;
-use gtt_sim::log::LogRow;
-use gtt_sim::plant::{KinematicPlant, Plant};
+use gtt_sim::aircraft::plant::{KinematicPlant, Plant};
+use gtt_sim::records::log::LogRow;
+use gtt_sim::records::summary::Summary;
 use gtt_sim::runner::{RunOptions, SetupError, Stop, run};
 use gtt_sim::scenario::{Scenario, load};
-use gtt_sim::summary::Summary;
 
 use crate::support::{MemLog, TempDir, run as gtt, script, stderr};
 

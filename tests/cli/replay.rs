@@ -10,7 +10,7 @@
 
 use std::process::Command;
 
-use gtt_sim::log::{CommandRow, read_rows};
+use gtt_sim::records::log::{CommandRow, read_rows};
 
 use crate::support::{TempDir, repo, run, script, stderr};
 

@@ -1,7 +1,7 @@
 //! The runner end to end: the watchdog's hold → lost-comm → recovery
 //! around a scripted outage, and a plant failure that keeps the log.
 
-use gtt_sim::plant::{
+use gtt_sim::aircraft::plant::{
     AutopilotCommand, Environment, KinematicPlant, Plant, PlantError, PlantState, StepSample,
 };
 use gtt_sim::runner::{RunOptions, Stop, run};

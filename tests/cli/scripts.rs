@@ -191,7 +191,7 @@ fn a_field_of_another_law_is_rejected() {
     let s = gtt_sim::scenario::parse_str(&format!("{base}law = \"orbit\"\nk_orbit = 3\n"), file)
         .unwrap();
     assert!(
-        matches!(s.guidance.law, gtt_sim::laws::LawSpec::Orbit(o) if o.k_orbit.to_bits() == 3f64.to_bits())
+        matches!(s.guidance.law, gtt_sim::ground::laws::LawSpec::Orbit(o) if o.k_orbit.to_bits() == 3f64.to_bits())
     );
     // A law nobody registered: its line, and the names there are.
     let err =

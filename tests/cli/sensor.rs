@@ -13,15 +13,15 @@
 //!   the script's duration, the noise it was given, the lag's step
 //!   response.
 
-use gtt_sim::log::LogRow;
-use gtt_sim::plant::KinematicPlant;
+use gtt_sim::aircraft::plant::KinematicPlant;
+use gtt_sim::records::log::LogRow;
+use gtt_sim::records::summary::Summary;
 use gtt_sim::rng::Rng;
 use gtt_sim::runner::board::Board;
 use gtt_sim::runner::clock::{Clock, Tick, Timer};
 use gtt_sim::runner::stage::Observer;
 use gtt_sim::runner::{RunFailure, RunOptions, Stop, run};
 use gtt_sim::scenario::{Scenario, load};
-use gtt_sim::summary::Summary;
 
 use crate::support::{MemLog, script};
 
@@ -121,7 +121,7 @@ impl Observer for Altimeter {
 /// Flies `s` on the kinematic plant, with the altimeter or without.
 fn fly(s: &Scenario, altimeter: Option<AltimeterSpec>) -> (Vec<LogRow>, Summary) {
     let mut plant = KinematicPlant::new(s);
-    let clock = Clock::new(gtt_sim::plant::Plant::step_s(&plant));
+    let clock = Clock::new(gtt_sim::aircraft::plant::Plant::step_s(&plant));
     let mut log = MemLog::default();
     let opts = RunOptions {
         sensors: altimeter

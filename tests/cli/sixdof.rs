@@ -2,10 +2,10 @@
 //! the outage sequence, and the plant's own reporting.
 
 use gtt_jsbsim::plant::JsbsimPlant;
-use gtt_sim::log::CsvLog;
+use gtt_sim::records::log::CsvLog;
+use gtt_sim::records::summary::Summary;
 use gtt_sim::runner::{RunOptions, Stop, run};
 use gtt_sim::scenario::{Scenario, load};
-use gtt_sim::summary::Summary;
 
 use crate::support::{MemLog, check_outage_sequence, script};
 

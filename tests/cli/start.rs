@@ -9,7 +9,7 @@
 //! FDM's own geodetic track.
 
 use gtt_jsbsim::plant::JsbsimPlant;
-use gtt_sim::plant::{IdealPlant, KinematicPlant, Plant};
+use gtt_sim::aircraft::plant::{IdealPlant, KinematicPlant, Plant};
 use gtt_sim::runner::{RunOptions, run};
 use gtt_sim::scenario::{Scenario, load};
 

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use gtt_sim::log::{LogRow, LogSink};
+use gtt_sim::records::log::{LogRow, LogSink};
 
 /// The repository root.
 pub fn repo() -> PathBuf {

@@ -3,15 +3,15 @@
 //! surface deflections profile perspective … wear and tear").
 //!
 //! The figures compared are each run's own, measured by the runner at
-//! every plant step ([`gtt_sim::surfaces`]) and kept in its
+//! every plant step ([`gtt_sim::records::surfaces`]) and kept in its
 //! `summary.json`: over the whole flight when runs are aligned on time,
 //! over a target leg when they are aligned on its start. The log is not
 //! used for them (a 10 Hz log understates a 120 Hz model's aileron wear
 //! 2.5×); it draws the overlays. [`from_log`] measures a log with the same
 //! meter, for logs at the plant's rate and for tests.
 
-use gtt_sim::summary::Summary;
-pub use gtt_sim::surfaces::{
+use gtt_sim::records::summary::Summary;
+pub use gtt_sim::records::surfaces::{
     ChannelFigures, ChannelLimits, ChannelSet, Limits, SetMeter, StepSample, SurfaceChannel,
     limits_of,
 };
@@ -196,8 +196,8 @@ pub(crate) fn test_limits() -> Limits {
 /// The example summary with the surface figures of `rows` metered at
 /// `step_s` under [`test_limits`], for tests.
 #[cfg(test)]
-pub(crate) fn metered_example(rows: &[gtt_sim::log::LogRow], step_s: f64) -> Summary {
-    let mut m = gtt_sim::surfaces::SurfaceMeter::new(test_limits(), step_s);
+pub(crate) fn metered_example(rows: &[gtt_sim::records::log::LogRow], step_s: f64) -> Summary {
+    let mut m = gtt_sim::records::surfaces::SurfaceMeter::new(test_limits(), step_s);
     for r in rows {
         let s = StepSample {
             bank_rad: r.bank_rad,
@@ -213,8 +213,8 @@ pub(crate) fn metered_example(rows: &[gtt_sim::log::LogRow], step_s: f64) -> Sum
 #[cfg(test)]
 mod tests {
     use super::*;
-    use gtt_sim::log::LogRow;
-    use gtt_sim::summary::Frame;
+    use gtt_sim::records::log::LogRow;
+    use gtt_sim::records::summary::Frame;
 
     /// A test log: rows at the given times with surfaces (a 6-DOF run) or
     /// without (a kinematic run), bank and target leg.
@@ -229,7 +229,7 @@ mod tests {
                         ..LogRow::default()
                     };
                     if let Some(a) = ail {
-                        r.set_surfaces(Some(gtt_sim::plant::Surfaces {
+                        r.set_surfaces(Some(gtt_sim::aircraft::plant::Surfaces {
                             aileron_rad: a,
                             elevator_rad: 0.0,
                             rudder_rad: 0.0,
@@ -308,7 +308,7 @@ mod tests {
         ] {
             surfaces.insert(
                 n.to_owned(),
-                gtt_sim::summary::SurfaceLimits {
+                gtt_sim::records::summary::SurfaceLimits {
                     travel_deg: t,
                     linear_deg: l,
                     rate_deg_s: None,

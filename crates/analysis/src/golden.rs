@@ -4,7 +4,7 @@
 //! the eye (`profile.csv`), and a check of a new run's figures against
 //! them with per-metric tolerances.
 //!
-//! Both sides are the runner's own figures ([`gtt_sim::surfaces`]), so a
+//! Both sides are the runner's own figures ([`gtt_sim::records::surfaces`]), so a
 //! golden check compares what the model did at its own rate, not what a
 //! log's sampling kept of it. Golden files are written only by an explicit
 //! `gtt golden` command, and reviewed in the diff.
@@ -12,8 +12,8 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use gtt_sim::summary::Summary;
-use gtt_sim::surfaces::{ChannelFigures, ChannelSet, SurfaceChannel, SurfaceSummary};
+use gtt_sim::records::summary::Summary;
+use gtt_sim::records::surfaces::{ChannelFigures, ChannelSet, SurfaceChannel, SurfaceSummary};
 use serde::{Deserialize, Serialize};
 
 use crate::runlog::RunLog;
@@ -346,17 +346,17 @@ mod tests {
     /// A run whose aileron swings with `amplitude` rad (bank twice it) over
     /// 300 s at 10 Hz, in two legs.
     fn run(amplitude: f64) -> (Summary, RunLog) {
-        let rows: Vec<gtt_sim::log::LogRow> = (0..=3000)
+        let rows: Vec<gtt_sim::records::log::LogRow> = (0..=3000)
             .map(|k| {
                 let t = f64::from(k) * 0.1;
                 let a = amplitude * (0.2 * t).sin();
-                let mut r = gtt_sim::log::LogRow {
+                let mut r = gtt_sim::records::log::LogRow {
                     t_s: t,
                     bank_rad: 2.0 * a,
                     target_leg: usize::from(t >= 150.0),
                     ..Default::default()
                 };
-                r.set_surfaces(Some(gtt_sim::plant::Surfaces {
+                r.set_surfaces(Some(gtt_sim::aircraft::plant::Surfaces {
                     aileron_rad: a,
                     elevator_rad: 0.5 * a,
                     rudder_rad: 0.1 * a,

@@ -3,9 +3,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use gtt_sim::geo::LocalFrame;
-use gtt_sim::log::{LogRow, read_rows};
-use gtt_sim::summary::{Frame, Summary};
+use gtt_sim::records::log::{LogRow, read_rows};
+use gtt_sim::records::summary::{Frame, Summary};
+use gtt_sim::world::geo::LocalFrame;
 
 use crate::decimate::Every;
 use crate::runlog::RunLogError;

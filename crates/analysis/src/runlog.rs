@@ -1,9 +1,9 @@
-//! A run's `log.csv` read back as typed rows ([`gtt_sim::log::LogRow`]),
+//! A run's `log.csv` read back as typed rows ([`gtt_sim::records::log::LogRow`]),
 //! and the run folder's other file, `summary.json`.
 
 use std::path::Path;
 
-use gtt_sim::log::{LogRow, read_rows};
+use gtt_sim::records::log::{LogRow, read_rows};
 
 /// Why a log could not be read: the same errors as the other CSV files gtt
 /// reads, naming the file and line.

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use gtt_jsbsim::validation::{Condition, Report, check as validate};
-use gtt_sim::adaptor::Vehicle;
+use gtt_sim::aircraft::adaptor::Vehicle;
 
 use crate::exit;
 

@@ -3,9 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
+use gtt_sim::aircraft::plant::{Plant, PlantEntry, PlantError};
 use gtt_sim::files::{RowFile, write_atomic};
-use gtt_sim::log::{CsvCommands, CsvLog};
-use gtt_sim::plant::{Plant, PlantEntry, PlantError};
+use gtt_sim::records::log::{CsvCommands, CsvLog};
 use gtt_sim::runner::{self, RunOptions, SetupError, Stop};
 use gtt_sim::scenario::{self, locate_field};
 

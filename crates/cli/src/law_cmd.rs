@@ -1,10 +1,10 @@
 //! `gtt law`: a tracking law on JSON lines (every term of the moving-path
 //! law, or any registered law's command with `--law`). Golden vectors for
-//! anyone porting a law; the evaluation is `gtt_sim::law_lines`.
+//! anyone porting a law; the evaluation is `gtt_sim::ground::law_lines`.
 
 use std::io::{BufRead, Write};
 
-use gtt_sim::law_lines;
+use gtt_sim::ground::law_lines;
 
 use crate::exit;
 

@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use gtt_sim::summary::Summary;
+use gtt_sim::records::summary::Summary;
 
 use crate::exit;
 
@@ -12,7 +12,7 @@ use crate::exit;
 pub fn draw(dir: &Path) -> Result<Vec<PathBuf>> {
     let log = dir.join("log.csv");
     // The log first: a folder without a run is named by its missing log.
-    gtt_sim::log::read_rows(&log)?;
+    gtt_sim::records::log::read_rows(&log)?;
     let summary = Summary::read(&dir.join("summary.json"))?;
     let mut files = gtt_analysis::plots::write_all(&log, &summary, dir)?;
     let kml = dir.join("tracks.kml");

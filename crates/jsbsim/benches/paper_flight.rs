@@ -16,10 +16,10 @@ use std::time::Instant;
 use gtt_jsbsim::aircraft::{StartOptions, start};
 use gtt_jsbsim::fdm::InitialConditions;
 use gtt_jsbsim::plant::JsbsimPlant;
-use gtt_sim::log::CsvLog;
+use gtt_sim::records::log::CsvLog;
 use gtt_sim::runner::{RunOptions, run};
 use gtt_sim::scenario::load;
-use gtt_sim::wind::WindField;
+use gtt_sim::world::wind::WindField;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);

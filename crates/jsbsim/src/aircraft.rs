@@ -1,5 +1,5 @@
 //! Starting a model in flight: trimmed, with its autopilot engaged without
-//! a bump, as its adaptor file (`gtt.toml`, [`gtt_sim::adaptor`]) says.
+//! a bump, as its adaptor file (`gtt.toml`, [`gtt_sim::aircraft::adaptor`]) says.
 //!
 //! The start has four steps, every duration and throttle from the adaptor:
 //!
@@ -25,7 +25,7 @@
 
 use std::path::Path;
 
-use gtt_sim::adaptor::{Adaptor, TrimKind, Vehicle};
+use gtt_sim::aircraft::adaptor::{Adaptor, TrimKind, Vehicle};
 
 use crate::error::BridgeError;
 use crate::fdm::{Fdm, FdmPaths, InitialConditions, Property, TrimMode};

@@ -11,7 +11,7 @@
 //!   [`START_TOLERANCE_M`] and [`START_TOLERANCE_RAD`], in the frame in
 //!   which JSBSim itself flies.
 //! - Position: geodetic latitude, longitude and height from JSBSim, in the
-//!   origin's local NED frame through [`gtt_sim::geo`] (valid across the
+//!   origin's local NED frame through [`gtt_sim::world::geo`] (valid across the
 //!   antimeridian and near the poles).
 //! - Commands: bank, airspeed and altitude references are written to the
 //!   adaptor's reference properties only when they change.
@@ -27,12 +27,12 @@
 //! - Air data for the onboard wind estimator: heading and true airspeed.
 
 use gtt_guidance::angle::wrap_pi;
-use gtt_sim::geo::LocalFrame;
-use gtt_sim::plant::{
+use gtt_sim::aircraft::plant::{
     AutopilotCommand, Environment, Plant, PlantEntry, PlantError, PlantState, StepSample, Surfaces,
 };
 use gtt_sim::scenario::Scenario;
-use gtt_sim::wind::WindField;
+use gtt_sim::world::geo::LocalFrame;
+use gtt_sim::world::wind::WindField;
 use pyo3::prelude::*;
 
 use crate::BridgeError;

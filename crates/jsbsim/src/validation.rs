@@ -1,7 +1,7 @@
 //! A model's validation flights (`gtt aircraft check MODEL`): what a user
 //! flies before trusting an airframe and its inner loop with gtt. Any model
 //! with an adaptor and its `[validation]` design figures
-//! ([`gtt_sim::adaptor::Validation`]) is flown, through the same start as
+//! ([`gtt_sim::aircraft::adaptor::Validation`]) is flown, through the same start as
 //! `gtt fly`, calm, in a 3 m/s wind (from 200°, brought in after the trim)
 //! and in light Milspec turbulence (MIL-F-8785C below 1000 ft: 15 kt at
 //! 20 ft, index 3, seed 11), and judged:
@@ -34,7 +34,7 @@
 //!   twice, with and without the step, and the response is their
 //!   difference (the gusts move the airspeed as much as the settling).
 
-use gtt_sim::adaptor::{Validation, Vehicle};
+use gtt_sim::aircraft::adaptor::{Validation, Vehicle};
 use serde::Serialize;
 
 use crate::BridgeError;

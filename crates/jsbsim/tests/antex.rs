@@ -8,7 +8,7 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use gtt_jsbsim::validation::{Condition, check};
-use gtt_sim::adaptor::Vehicle;
+use gtt_sim::aircraft::adaptor::Vehicle;
 
 #[test]
 fn antex_x02_passes_its_validation_flights() {

@@ -10,7 +10,7 @@ use gtt_analysis::compare::{
     Align, ChannelFigures, Comparison, RunInput, SurfaceChannel, compare, leg_start,
 };
 use gtt_analysis::golden;
-use gtt_sim::summary::Summary;
+use gtt_sim::records::summary::Summary;
 
 use crate::error::{Context, Result, bail};
 

@@ -54,7 +54,7 @@ pub enum Error {
     Write(#[from] gtt_sim::files::WriteError),
     /// A run's summary could not be read.
     #[error(transparent)]
-    Summary(#[from] gtt_sim::summary::SummaryError),
+    Summary(#[from] gtt_sim::records::summary::SummaryError),
     /// A run's log could not be read.
     #[error(transparent)]
     RunLog(#[from] gtt_analysis::runlog::RunLogError),

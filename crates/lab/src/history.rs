@@ -18,7 +18,7 @@ use std::path::Path;
 
 use crate::error::{Context, Result};
 use gtt_sim::field_path::FieldPath;
-use gtt_sim::summary::Summary;
+use gtt_sim::records::summary::Summary;
 use rusqlite::{Connection, params};
 
 /// The metrics kept per case, by summary path.

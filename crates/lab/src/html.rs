@@ -6,9 +6,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use gtt_sim::camera::stats::{CameraFigures, CameraSummary};
-use gtt_sim::summary::{ErrorStats, Summary};
-use gtt_sim::surfaces::{ChannelSet, SurfaceChannel};
+use gtt_sim::records::camera::{CameraFigures, CameraSummary};
+use gtt_sim::records::summary::{ErrorStats, Summary};
+use gtt_sim::records::surfaces::{ChannelSet, SurfaceChannel};
 
 /// Text for HTML.
 pub fn esc(t: &str) -> String {

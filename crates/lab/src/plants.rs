@@ -1,14 +1,14 @@
 //! Every plant a script can name, registered in one place: one line each.
 //! The first is the default.
 
+use gtt_sim::aircraft::plant::PlantEntry;
 use gtt_sim::located::{Quote, did_you_mean};
-use gtt_sim::plant::PlantEntry;
 
 /// The registry.
 pub const PLANTS: [PlantEntry; 3] = [
     gtt_jsbsim::plant::PLANT,
-    gtt_sim::plant::KINEMATIC,
-    gtt_sim::plant::IDEAL,
+    gtt_sim::aircraft::plant::KINEMATIC,
+    gtt_sim::aircraft::plant::IDEAL,
 ];
 
 /// The registered names, in registry order.

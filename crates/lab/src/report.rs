@@ -2,7 +2,7 @@
 
 use std::fmt::Write as _;
 
-use gtt_sim::summary::{ErrorStats, Summary};
+use gtt_sim::records::summary::{ErrorStats, Summary};
 
 /// The figures a report shows of error statistics, in its units: y₁ RMS,
 /// p95 and max (m), ψ̃ RMS and max (deg), bank saturation (%).
@@ -26,7 +26,7 @@ fn stats_line(s: &ErrorStats) -> String {
 
 /// The camera's line: after convergence if the tracking converged, else
 /// over the whole run.
-fn camera_line(c: &gtt_sim::camera::stats::CameraSummary) -> String {
+fn camera_line(c: &gtt_sim::records::camera::CameraSummary) -> String {
     let (span, f) = match (&c.after_convergence, &c.whole_run) {
         (Some(a), _) => ("after convergence", a),
         (None, Some(w)) => ("whole run", w),

@@ -9,8 +9,8 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use gtt_sim::log::{CsvLog, NullLog};
-use gtt_sim::plant::KinematicPlant;
+use gtt_sim::aircraft::plant::KinematicPlant;
+use gtt_sim::records::log::{CsvLog, NullLog};
 use gtt_sim::runner::{RunOptions, run};
 use gtt_sim::scenario::load;
 

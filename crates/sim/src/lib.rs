@@ -32,20 +32,3 @@ pub mod rng;
 pub mod runner;
 pub mod scenario;
 pub mod world;
-
-// The modules' paths before they were grouped by domain, for the crates
-// outside this one.
-pub use aircraft::{adaptor, plant, watchdog};
-pub use ground::{commitment, estimators, law_lines, laws, sensing};
-pub use records::{frame, log, quantiles, stats, summary, surfaces};
-pub use world::{atmosphere, geo, target, wind};
-
-/// The camera's parts by their paths before the grouping: the camera and
-/// gimbal ([`aircraft::camera`]), the geolocation filter
-/// ([`ground::geolocation`]) and the camera's figures
-/// ([`records::camera`]).
-pub mod camera {
-    pub use crate::aircraft::camera::{geometry, gimbal, pinhole};
-    pub use crate::ground::geolocation;
-    pub use crate::records::camera as stats;
-}

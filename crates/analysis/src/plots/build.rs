@@ -1,8 +1,8 @@
 //! A run's figure from its specification: the spec's columns taken from
 //! the run's data, its labels and title filled in.
 
-use gtt_sim::camera::stats::CameraSummary;
-use gtt_sim::summary::{Frame, Summary};
+use gtt_sim::records::camera::CameraSummary;
+use gtt_sim::records::summary::{Frame, Summary};
 
 use super::camera::CameraFigure;
 use super::figure::Figure;

@@ -1,7 +1,7 @@
 //! The log columns the figures draw, each in the unit its figures show
 //! (angles in degrees), read off a row of `log.csv`.
 
-use gtt_sim::log::LogRow;
+use gtt_sim::records::log::LogRow;
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 

@@ -1,7 +1,7 @@
 //! The target's legs on time-series panels: every other leg shaded, each
 //! labelled in the top panel, under the data.
 
-use gtt_sim::summary::Summary;
+use gtt_sim::records::summary::Summary;
 use plotters::prelude::*;
 
 use super::axes::{Chart, Ranges};

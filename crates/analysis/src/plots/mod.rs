@@ -54,7 +54,7 @@ mod writer;
 
 use std::path::{Path, PathBuf};
 
-use gtt_sim::summary::Summary;
+use gtt_sim::records::summary::Summary;
 
 pub use error::PlotError;
 pub use font::{FontSource, font_source};

@@ -5,8 +5,8 @@
 
 use std::path::Path;
 
-use gtt_sim::log::read_rows;
-use gtt_sim::summary::Summary;
+use gtt_sim::records::log::read_rows;
+use gtt_sim::records::summary::Summary;
 use plotters::style::RGBColor;
 
 use super::axes::Point;

@@ -1,7 +1,7 @@
 //! A figure's title from its template: `{key}`s filled in from the run's
 //! summary.
 
-use gtt_sim::summary::Summary;
+use gtt_sim::records::summary::Summary;
 
 /// The value of `key` for the run of `summary`, if it has one.
 fn value(key: &str, summary: &Summary) -> Option<String> {

@@ -6,7 +6,7 @@ use std::time::Instant;
 use gtt_analysis::RunLog;
 use gtt_analysis::golden;
 use gtt_sim::field_path::FieldPath;
-use gtt_sim::summary::Summary;
+use gtt_sim::records::summary::Summary;
 
 use super::suite::{Agreement, BOUND_KINDS, Case, Flown};
 use crate::check::{CheckOutcome, Failure};

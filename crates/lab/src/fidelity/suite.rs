@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::SystemTime;
 
 use gtt_sim::field_path::FieldPath;
-use gtt_sim::summary::Summary;
+use gtt_sim::records::summary::Summary;
 use serde::Deserialize;
 
 use crate::error::{Context, Result};

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use chrono::{DateTime, Utc};
 use gtt_analysis::plots::XyPanel;
-use gtt_sim::summary::Summary;
+use gtt_sim::records::summary::Summary;
 
 use super::checks::check_kind;
 use super::suite::Flown;

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use gtt_sim::field_path::FieldPath;
-use gtt_sim::summary::Summary;
+use gtt_sim::records::summary::Summary;
 
 use crate::error::{Context, Result, bail};
 use crate::script::PValue;

@@ -22,8 +22,8 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use gtt_sim::field_path::FieldPath;
+use gtt_sim::records::summary::Summary;
 use gtt_sim::rng::Rng;
-use gtt_sim::summary::Summary;
 use serde::Deserialize;
 
 pub use merge::{Merged, merge};

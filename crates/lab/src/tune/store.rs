@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Context as _, Result, bail};
-use gtt_sim::summary::Summary;
+use gtt_sim::records::summary::Summary;
 use serde::{Deserialize, Serialize};
 
 use super::optim::SearchStop;

@@ -5,7 +5,7 @@
 //!
 //! - [`terms_line`]: the moving-path law with its parameters in the guidance
 //!   crate's units, every intermediate term of the paper's law out;
-//! - [`named_line`]: any registered law ([`crate::laws`]) from the fields a
+//! - [`named_line`]: any registered law ([`crate::ground::laws`]) from the fields a
 //!   script's `[guidance]` would hold, its turn command out.
 
 use gtt_guidance::law::STANDARD_GRAVITY_MPS2;
@@ -278,9 +278,9 @@ impl<'de> Deserialize<'de> for Members {
 /// Whether `name` is a registered law; the error lists the laws and the
 /// nearest.
 pub fn known_law(name: &str) -> Result<(), String> {
-    match crate::laws::LawSpec::fields(name) {
+    match crate::ground::laws::LawSpec::fields(name) {
         Some(_) => Ok(()),
-        None => Err(crate::laws::unknown_law(name)
+        None => Err(crate::ground::laws::unknown_law(name)
             .trim_start_matches("at `law`: ")
             .to_owned()),
     }
@@ -289,7 +289,7 @@ pub fn known_law(name: &str) -> Result<(), String> {
 /// The turn command of the law a script names `law`, for one line: the
 /// [`state_fields`] beside the law's script fields (`radius_m`,
 /// `direction`, `bank_limit_deg`, the law's own), read and checked as a
-/// script's `[guidance]` ([`crate::laws::build_named`]). One JSON object
+/// script's `[guidance]` ([`crate::ground::laws::build_named`]). One JSON object
 /// (`line`, `psidot_cmd_rps`, `bank_cmd_rad`, `bank_saturated`, `guard`);
 /// the error names the field.
 pub fn named_line(law: &str, line_no: usize, text: &str) -> Result<String, String> {
@@ -316,7 +316,7 @@ pub fn named_line(law: &str, line_no: usize, text: &str) -> Result<String, Strin
     }
     let s: State = serde_path_to_error::deserialize(serde_json::Value::Object(state))
         .map_err(|e| field_error(&e.path().to_string(), e.inner()))?;
-    let law = crate::laws::build_named(law, fields).map_err(|e| e.to_string())?;
+    let law = crate::ground::laws::build_named(law, fields).map_err(|e| e.to_string())?;
     let c = law.command(&s.input()).map_err(|e| e.to_string())?;
     let out = Command {
         line: line_no,

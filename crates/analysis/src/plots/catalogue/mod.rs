@@ -63,7 +63,7 @@ mod tests {
 
     #[test]
     fn every_figure_has_its_own_file_and_a_title_with_known_keys() {
-        let s = gtt_sim::summary::Summary::example();
+        let s = gtt_sim::records::summary::Summary::example();
         assert!(s.camera.is_some(), "the example has a camera");
         let mut stems: Vec<&str> = RUN_FIGURES.iter().map(|f| f.stem).collect();
         stems.extend([OVERLAYS.timeseries.stem, OVERLAYS.histograms.stem]);

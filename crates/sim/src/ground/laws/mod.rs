@@ -195,7 +195,7 @@ fn describe(fields: &[(String, String)]) -> String {
 /// with its ranges ([`crate::scenario::Guidance::from_fields`]), then built.
 ///
 /// ```
-/// # use gtt_sim::laws::build_named;
+/// # use gtt_sim::ground::laws::build_named;
 /// let fields: toml::Table = toml::from_str("radius_m = 200.0\nk_orbit = 2.0").unwrap();
 /// let law = build_named("orbit", fields).unwrap();
 /// assert_eq!(law.name(), "orbit");
