@@ -23,7 +23,7 @@
 //!    bank reference ([`HEADING_HOLD_GAIN`]) so that the wind does not
 //!    turn it away.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use gtt_sim::aircraft::adaptor::{Adaptor, TrimKind, Vehicle};
 
@@ -59,54 +59,100 @@ pub fn vehicle_paths(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
 /// input makes a new one. The model's own files (the package's) are never
 /// edited. The root stays, so that a run's `replay.json` can point at it.
 fn compose(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
-    let m = &vehicle.adaptor.model;
     let model = &vehicle.model;
-    let (src, engine, systems) = match &m.jsbsim_package {
-        Some(name) => {
-            let root = crate::runtime::runtime()?.stock_root_dir()?;
-            (
-                root.join("aircraft").join(name),
-                root.join("engine"),
-                root.join("systems"),
-            )
-        }
-        None => (
-            vehicle.dir.clone(),
-            vehicle.dir.join("Engines"),
-            vehicle.dir.join("Systems"),
-        ),
-    };
-    let start = |e: std::io::Error, what: &str| BridgeError::Start(format!("{what}: {e}"));
-    let xml_path = src.join(format!("{model}.xml"));
+    let sources = Sources::of(vehicle)?;
+    let xml_path = sources.model.join(format!("{model}.xml"));
     let xml = std::fs::read_to_string(&xml_path).map_err(|_| BridgeError::ModelNotFound {
         model: model.clone(),
         tried: vec![xml_path.clone()],
         log: Vec::new(),
     })?;
-    let attached: Vec<(String, String)> = m
-        .attach
-        .iter()
-        .map(|a| {
-            std::fs::read_to_string(vehicle.dir.join(a))
-                .map(|t| (a.clone(), t))
-                .map_err(|e| start(e, &format!("reading {}", vehicle.dir.join(a).display())))
-        })
-        .collect::<Result<_, _>>()?;
-    let digest = {
-        use std::hash::{Hash, Hasher};
-        // Stable across runs of one build (SipHash with fixed keys): the
-        // folder is a cache, not a security boundary.
-        let mut h = std::collections::hash_map::DefaultHasher::new();
-        (&xml, &attached, &src, &engine, &systems).hash(&mut h);
-        h.finish()
-    };
-    let root = std::env::temp_dir()
-        .join("gtt-models")
-        .join(format!("{model}-{digest:016x}"));
+    let attached = read_attached(vehicle)?;
+    let root = std::env::temp_dir().join("gtt-models").join(format!(
+        "{model}-{:016x}",
+        digest(&xml, &attached, &sources)
+    ));
     let paths = FdmPaths::standard(&root);
     if paths.model_file(model).is_file() {
         return Ok(paths);
     }
+    let composed = with_systems(&xml, &xml_path, &attached, vehicle)?;
+    write_root(&root, &paths, model, &sources, &composed, &attached).map_err(|e| {
+        BridgeError::Start(format!("composing {} in {}: {e}", model, root.display()))
+    })?;
+    Ok(paths)
+}
+
+/// Where a model's files come from: its own folder, or the jsbsim
+/// package's, with the engines and systems folders it uses.
+#[derive(Hash)]
+struct Sources {
+    model: PathBuf,
+    engine: PathBuf,
+    systems: PathBuf,
+}
+
+impl Sources {
+    fn of(vehicle: &Vehicle) -> Result<Self, BridgeError> {
+        Ok(match &vehicle.adaptor.model.jsbsim_package {
+            Some(name) => {
+                let root = crate::runtime::runtime()?.stock_root_dir()?;
+                Self {
+                    model: root.join("aircraft").join(name),
+                    engine: root.join("engine"),
+                    systems: root.join("systems"),
+                }
+            }
+            None => Self {
+                model: vehicle.dir.clone(),
+                engine: vehicle.dir.join("Engines"),
+                systems: vehicle.dir.join("Systems"),
+            },
+        })
+    }
+}
+
+/// The adaptor's attached systems: (file name, text).
+fn read_attached(vehicle: &Vehicle) -> Result<Vec<(String, String)>, BridgeError> {
+    vehicle
+        .adaptor
+        .model
+        .attach
+        .iter()
+        .map(|a| {
+            let file = vehicle.dir.join(a);
+            std::fs::read_to_string(&file)
+                .map(|t| (a.clone(), t))
+                .map_err(|e| BridgeError::Start(format!("reading {}: {e}", file.display())))
+        })
+        .collect()
+}
+
+/// The digest of every input of a composition.
+fn digest(xml: &str, attached: &[(String, String)], sources: &Sources) -> u64 {
+    use std::hash::{Hash, Hasher};
+    // Stable across runs of one build (SipHash with fixed keys): the
+    // folder is a cache, not a security boundary.
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    (
+        xml,
+        attached,
+        &sources.model,
+        &sources.engine,
+        &sources.systems,
+    )
+        .hash(&mut h);
+    h.finish()
+}
+
+/// The model's text with a `<system file=…/>` line for each attached
+/// system before its closing tag.
+fn with_systems(
+    xml: &str,
+    xml_path: &Path,
+    attached: &[(String, String)],
+    vehicle: &Vehicle,
+) -> Result<String, BridgeError> {
     let Some(end) = xml.rfind("</fdm_config>") else {
         return Err(BridgeError::Start(format!(
             "{}: no </fdm_config>: not a JSBSim model file",
@@ -123,40 +169,46 @@ fn compose(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
             )
         })
         .collect();
-    let composed = format!("{}{lines}{}", &xml[..end], &xml[end..]);
-    // Built beside, then renamed: two runs composing at once both end
-    // with a whole folder.
+    Ok(format!("{}{lines}{}", &xml[..end], &xml[end..]))
+}
+
+/// Writes the composed root: built beside, then renamed, so that two runs
+/// composing at once both end with a whole folder.
+fn write_root(
+    root: &Path,
+    paths: &FdmPaths,
+    model: &str,
+    sources: &Sources,
+    composed: &str,
+    attached: &[(String, String)],
+) -> std::io::Result<()> {
     let tmp = root.with_extension(format!("partial-{}", std::process::id()));
-    let build = || -> std::io::Result<()> {
-        let _ = std::fs::remove_dir_all(&tmp);
-        let dir = tmp.join("aircraft").join(model);
-        std::fs::create_dir_all(dir.join("Systems"))?;
-        for e in std::fs::read_dir(&src)? {
-            let e = e?;
-            if e.file_type()?.is_file() {
-                std::fs::copy(e.path(), dir.join(e.file_name()))?;
-            }
+    let _ = std::fs::remove_dir_all(&tmp);
+    let dir = tmp.join("aircraft").join(model);
+    std::fs::create_dir_all(dir.join("Systems"))?;
+    for e in std::fs::read_dir(&sources.model)? {
+        let e = e?;
+        if e.file_type()?.is_file() {
+            std::fs::copy(e.path(), dir.join(e.file_name()))?;
         }
-        std::fs::write(dir.join(format!("{model}.xml")), &composed)?;
-        for (a, text) in &attached {
-            std::fs::write(dir.join("Systems").join(a), text)?;
+    }
+    std::fs::write(dir.join(format!("{model}.xml")), composed)?;
+    for (a, text) in attached {
+        std::fs::write(dir.join("Systems").join(a), text)?;
+    }
+    for (link, target) in [("engine", &sources.engine), ("systems", &sources.systems)] {
+        if target.is_dir() {
+            std::os::unix::fs::symlink(target, tmp.join(link))?;
+        } else {
+            std::fs::create_dir_all(tmp.join(link))?;
         }
-        for (link, target) in [("engine", &engine), ("systems", &systems)] {
-            if target.is_dir() {
-                std::os::unix::fs::symlink(target, tmp.join(link))?;
-            } else {
-                std::fs::create_dir_all(tmp.join(link))?;
-            }
-        }
-        match std::fs::rename(&tmp, &root) {
-            Ok(()) => Ok(()),
-            // Another run made it first: theirs is the same.
-            Err(_) if paths.model_file(model).is_file() => std::fs::remove_dir_all(&tmp),
-            Err(e) => Err(e),
-        }
-    };
-    build().map_err(|e| start(e, &format!("composing {} in {}", model, root.display())))?;
-    Ok(paths)
+    }
+    match std::fs::rename(&tmp, root) {
+        Ok(()) => Ok(()),
+        // Another run made it first: theirs is the same.
+        Err(_) if paths.model_file(model).is_file() => std::fs::remove_dir_all(&tmp),
+        Err(e) => Err(e),
+    }
 }
 
 /// The autopilot's reference properties (docs/design.md, 'The autopilot
