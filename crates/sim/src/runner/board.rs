@@ -56,11 +56,6 @@ impl<T> Mailbox<T> {
         }
     }
 
-    /// Whether anything was posted at `now`.
-    pub fn has(&self, now: Tick) -> bool {
-        !self.at(now).is_empty()
-    }
-
     /// Posts `item` at `now`, dropping what an earlier tick left.
     pub fn post(&mut self, now: Tick, item: T) {
         if self.posted != Some(now) {
@@ -372,7 +367,7 @@ mod tests {
         m.post(3, 'a');
         m.post(3, 'b');
         assert_eq!(m.at(3), &['a', 'b']);
-        assert!(m.at(4).is_empty() && !m.has(2));
+        assert!(m.at(4).is_empty() && m.at(2).is_empty());
         m.post(5, 'c');
         assert_eq!(m.at(5), &['c']);
         assert!(m.at(3).is_empty());
