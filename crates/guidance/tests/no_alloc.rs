@@ -1,11 +1,16 @@
 //! The law evaluates without touching the heap (a flight computer's
 //! control loop must not allocate): counted with a global allocator that
-//! records every allocation in this test binary.
+//! records every allocation made on the thread that evaluates the law.
+//!
+//! Only that thread counts: the test harness's own threads (its main
+//! thread waiting for results, its output capture) may allocate at any
+//! moment, and counting them made the test fail on a loaded machine
+//! with allocations the law never made.
 
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use gtt_guidance::path::{FlightVelocity, MovingPath, PathShape};
 use gtt_guidance::{
@@ -15,13 +20,23 @@ use gtt_guidance::{
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // Const-initialised cells of `Copy` types: reading them never
+    // allocates and registers no destructor, so the allocator may use them.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Allocations made so far on the calling thread.
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 // SAFETY: defers to the system allocator; only counts.
 #[allow(unsafe_code)]
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // `try_with`: a thread being torn down has no cell left to count in.
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc(layout) }
     }
@@ -60,7 +75,12 @@ fn law_and_error_space_do_not_allocate() {
         },
         ..Default::default()
     };
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    // The counter sees this thread's allocations (else a pass proves nothing).
+    let probe = allocations();
+    drop(std::hint::black_box(Box::new(1_u64)));
+    assert_eq!(allocations(), probe + 1, "the counting allocator counts");
+
+    let before = allocations();
     let mut acc = 0.0;
     for k in 0..10_000 {
         input.course_rad = f64::from(k) * 1e-3;
@@ -80,7 +100,7 @@ fn law_and_error_space_do_not_allocate() {
             )
             .y1_dot_mps;
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert!(acc.is_finite());
     assert_eq!(
         after - before,
