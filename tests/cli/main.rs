@@ -13,6 +13,7 @@ mod determinism;
 mod env;
 mod estimator;
 mod fallback;
+mod feasible;
 mod fidelity;
 mod fly;
 mod geodesy;

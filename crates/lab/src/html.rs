@@ -148,6 +148,34 @@ pub fn inline_svg(path: &Path) -> Option<String> {
     Some(text[start..].to_owned())
 }
 
+/// What was infeasible and flown anyway, and the flight's hard regimes
+/// (`summary.regime`); nothing when there is neither.
+fn regime_section(r: &gtt_sim::scenario::feasible::Regime) -> String {
+    if r.is_empty() {
+        return String::new();
+    }
+    let mut b = String::from("<h2>Regime</h2>");
+    if !r.infeasible.is_empty() {
+        b.push_str(
+            "<p><b>Flown on purpose outside what the aircraft can fly</b> \
+             (<code>allow_infeasible = true</code>); its figures are not the law's:</p><ul>",
+        );
+        for m in &r.infeasible {
+            let _ = write!(b, "<li>{}</li>", esc(m));
+        }
+        b.push_str("</ul>");
+    }
+    if !r.notes.is_empty() {
+        b.push_str("<p>A hard regime, flown by design:</p><ul>");
+        for m in &r.notes {
+            let _ = write!(b, "<li>{}</li>", esc(m));
+        }
+        b.push_str("</ul>");
+    }
+    b.push('\n');
+    b
+}
+
 /// The report of the run in `dir`, with `summary`.
 pub fn run_report(dir: &Path, summary: &Summary) -> String {
     let mut b = provenance_table();
@@ -169,6 +197,7 @@ pub fn run_report(dir: &Path, summary: &Summary) -> String {
             None => "never converged".into(),
         }
     );
+    b.push_str(&regime_section(&summary.regime));
     b.push_str(
         "<h2>Tracking</h2><table><tr><th>span</th><th>y1 RMS (m)</th><th>y1 p95 (m)</th>\
          <th>y1 max (m)</th><th>psi~ RMS (deg)</th><th>psi~ max (deg)</th><th>bank saturated (%)</th></tr>",

@@ -113,6 +113,15 @@ pub fn table(s: &Summary) -> String {
     if let Some(c) = &s.camera {
         let _ = writeln!(o, "camera     {}", camera_line(c));
     }
+    for m in &s.regime.infeasible {
+        let _ = writeln!(
+            o,
+            "INFEASIBLE flown on purpose (allow_infeasible = true): {m}"
+        );
+    }
+    for m in &s.regime.notes {
+        let _ = writeln!(o, "regime     {m}");
+    }
     if s.legs.len() > 1 {
         legs_table(s, &mut o);
     }

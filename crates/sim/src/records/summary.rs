@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 use crate::link::ChannelStats;
 pub use crate::records::frame::{Frame, SurfaceLimits};
 use crate::records::surfaces::{ChannelFigures, ChannelSet, LegSurfaces, SurfaceSummary};
+use crate::scenario::feasible::Regime;
 
 /// Error statistics over a set of samples.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -132,6 +133,11 @@ pub struct Summary {
     /// (not from the log: they do not depend on `log_rate_hz`), overall
     /// and per leg.
     pub surfaces: SurfaceSummary,
+    /// What the aircraft could not fly but was flown anyway
+    /// (`allow_infeasible`), and the hard regimes of the flight
+    /// ([`crate::scenario::feasible`]); absent when there is neither.
+    #[serde(default, skip_serializing_if = "Regime::is_empty")]
+    pub regime: Regime,
     /// What the onboard camera saw and how well its pixels located the
     /// target (runs with a `[camera]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -218,6 +224,7 @@ impl Summary {
             link: LinkSummary::default(),
             legs: Vec::new(),
             surfaces,
+            regime: Regime::of(s),
             camera: None,
             sensors: BTreeMap::new(),
             frame: Frame::of(s),
@@ -265,6 +272,10 @@ impl Summary {
                 whole_leg: Some(stats),
             }],
             surfaces: example_surfaces(),
+            regime: Regime {
+                infeasible: vec![String::new()],
+                notes: vec![String::new()],
+            },
             camera: Some(crate::records::camera::CameraSummary::example()),
             // Sensors are named by whoever adds them: no key is known
             // before a run.

@@ -65,5 +65,11 @@ pub fn parse_str(text: &str, file: &Path) -> Result<Scenario, LoadError> {
             }
         })?,
     );
+    if !scenario.allow_infeasible {
+        let infeasible = super::feasible::infeasible(&scenario);
+        if !infeasible.is_empty() {
+            return Err(locate_issues(text, file, infeasible));
+        }
+    }
     Ok(scenario)
 }

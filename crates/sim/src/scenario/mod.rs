@@ -7,6 +7,7 @@
 //! accepted range ([`load`]).
 
 mod camera;
+pub mod feasible;
 mod guidance;
 mod load;
 pub(crate) mod validate;
@@ -53,6 +54,13 @@ pub struct Scenario {
     /// overrides it.
     #[serde(default)]
     pub plant: Option<String>,
+    /// Fly a script its aircraft cannot fly ([`feasible`]: a circle
+    /// tighter than the bank limit allows, an airspeed outside the model's
+    /// flyable range), on purpose; default false, which refuses it with
+    /// the arithmetic. The summary's `regime.infeasible` then lists what was
+    /// infeasible.
+    #[serde(default)]
+    pub allow_infeasible: bool,
     /// Geodetic origin of the local NED frame (the ground station).
     #[serde(default)]
     pub origin: Origin,
