@@ -87,14 +87,20 @@ fn log_float_columns_are_floats_in_every_row_on_every_plant() {
     }
 }
 
-/// pandas, where the machine has it: every float column is float64.
+/// pandas, where the machine has it (from the hash-pinned lock in
+/// target/test-tools/venv, else python3's): every float column is float64.
 fn pandas_reads_floats(path: &std::path::Path, header: &[String]) {
-    let probe = Command::new("python3")
-        .args(["-c", "import pandas"])
-        .output();
+    let venv = crate::support::repo().join("target/test-tools/venv/bin/python");
+    let python = if venv.is_file() {
+        venv.into_os_string()
+    } else {
+        "python3".into()
+    };
+    let probe = Command::new(&python).args(["-c", "import pandas"]).output();
     if !probe.is_ok_and(|o| o.status.success()) {
         eprintln!(
-            "note: pandas is not installed for python3; its dtype check is skipped (.ci/run installs it)"
+            "note: pandas is not installed for {}; its dtype check is skipped (scripts/provision-test-tools.sh installs it)",
+            python.to_string_lossy()
         );
         return;
     }
@@ -102,10 +108,7 @@ fn pandas_reads_floats(path: &std::path::Path, header: &[String]) {
         "import pandas, sys\nd = pandas.read_csv({:?})\nprint('\\n'.join(f'{{c}} {{t}}' for c, t in d.dtypes.items()))",
         path.display().to_string()
     );
-    let o = Command::new("python3")
-        .args(["-c", &code])
-        .output()
-        .unwrap();
+    let o = Command::new(&python).args(["-c", &code]).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8_lossy(&o.stdout);
     for line in text.lines() {

@@ -7,6 +7,14 @@
 //! environment is provisioned from `requirements-jsbsim.txt` (once; later
 //! runs reuse it), unless `GTT_NO_PROVISION=1`, in which case the error
 //! prints the exact commands to run.
+//!
+//! `requirements-jsbsim.txt` is a lock: jsbsim and every package pip installs
+//! with it, each pinned `==` with the sha256 of every file PyPI has for that
+//! version. Provisioning installs it with `--require-hashes` (pip refuses a
+//! file whose digest is not listed, and any package the lock does not pin)
+//! and `--only-binary=:all:` (wheels only: no package's build code runs on
+//! the user's machine). Python runs isolated (`-I`) there too, so the
+//! caller's `PYTHONPATH` and user site take no part.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -15,6 +23,13 @@ use std::process::Command;
 /// The jsbsim version the project is pinned to (see
 /// `requirements-jsbsim.txt`).
 pub const JSBSIM_VERSION: &str = "1.3.3";
+
+/// How pip installs the lock: every file's digest checked, wheels only.
+pub const PIP_INSTALL_FLAGS: [&str; 3] = [
+    "--require-hashes",
+    "--only-binary=:all:",
+    "--disable-pip-version-check",
+];
 
 /// The embedded interpreter's `major.minor` (from the build).
 pub const EMBEDDED_PYTHON_VERSION: &str = env!("GTT_EMBEDDED_PYTHON_VERSION");
@@ -43,8 +58,11 @@ impl fmt::Display for EnvSource {
 /// A Python environment with the pinned jsbsim.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct PythonEnv {
-    /// The environment's root (the folder with `pyvenv.cfg`).
+    /// The environment's root (the folder with `pyvenv.cfg`), absolute.
     pub root: PathBuf,
+    /// Its interpreter (`bin/python`): the embedded interpreter is started
+    /// as this program, so that it reads the environment's `pyvenv.cfg`.
+    pub executable: PathBuf,
     /// Its `site-packages`.
     pub site_packages: PathBuf,
     /// Its Python `major.minor`.
@@ -167,10 +185,11 @@ impl EnvOptions {
     pub fn provision_command(&self) -> String {
         let env = self.project_env();
         format!(
-            "{} -m venv {} && {}/bin/python -m pip install -r {}",
+            "{} -I -m venv {} && {}/bin/python -I -m pip install {} -r {}",
             self.python.display(),
             env.display(),
             env.display(),
+            PIP_INSTALL_FLAGS.join(" "),
             self.requirements().display()
         )
     }
@@ -179,6 +198,7 @@ impl EnvOptions {
 /// Inspects one environment: its site-packages and Python version, and
 /// whether it has the pinned jsbsim. `Err` says why it does not qualify.
 fn inspect(root: &Path, source: EnvSource) -> Result<PythonEnv, Reason> {
+    let root = &std::path::absolute(root).unwrap_or_else(|_| root.to_owned());
     let lib = root.join("lib");
     let entries = std::fs::read_dir(&lib)
         .map_err(|_| Reason::NotAnEnv(format!("{} has no lib/ folder", root.display())))?;
@@ -212,8 +232,25 @@ fn inspect(root: &Path, source: EnvSource) -> Result<PythonEnv, Reason> {
             None => format!("{} has no jsbsim", root.display()),
         }));
     }
+    // The interpreter is what CPython's path computation starts from; without
+    // it the environment cannot be started as itself.
+    let executable = ["python", "python3"]
+        .into_iter()
+        .map(|n| root.join("bin").join(n))
+        .chain(std::iter::once(
+            root.join("bin").join(format!("python{python_version}")),
+        ))
+        .find(|p| p.is_file())
+        .ok_or_else(|| {
+            Reason::NotAnEnv(format!(
+                "{} has no interpreter (bin/python, bin/python3 or bin/python{python_version}); \
+                 it is not a usable environment: recreate it with python{python_version} -m venv",
+                root.display()
+            ))
+        })?;
     Ok(PythonEnv {
         root: root.to_owned(),
+        executable,
         site_packages,
         python_version,
         source,
@@ -329,12 +366,16 @@ fn provision(opts: &EnvOptions, checked: &[String]) -> Result<PythonEnv, EnvErro
     };
     step(
         "creating the venv",
-        Command::new(&opts.python).arg("-m").arg("venv").arg(&root),
+        Command::new(&opts.python)
+            .args(["-I", "-m", "venv"])
+            .arg(&root),
     )?;
     step(
         "installing jsbsim",
         Command::new(root.join("bin/python"))
-            .args(["-m", "pip", "install", "--disable-pip-version-check", "-r"])
+            .args(["-I", "-m", "pip", "install"])
+            .args(PIP_INSTALL_FLAGS)
+            .arg("-r")
             .arg(opts.requirements()),
     )?;
     let mut env = inspect(&root, EnvSource::ProjectLocal).map_err(|r| fail(r.text(&root)))?;
@@ -360,6 +401,8 @@ mod tests {
     fn fake_env(root: &Path, version: &str, jsbsim: Option<&str>) {
         let sp = root.join(format!("lib/python{version}/site-packages"));
         std::fs::create_dir_all(&sp).unwrap();
+        std::fs::create_dir_all(root.join("bin")).unwrap();
+        std::fs::write(root.join("bin/python"), "").unwrap();
         if let Some(v) = jsbsim {
             std::fs::create_dir_all(sp.join(format!("jsbsim-{v}.dist-info"))).unwrap();
         }
@@ -408,5 +451,122 @@ mod tests {
             "{err}"
         );
         let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+#[cfg(test)]
+mod lock_tests {
+    use super::*;
+
+    /// The repository's pip lock files: what provisioning installs, and the
+    /// test tools.
+    const LOCKS: [&str; 3] = [
+        "requirements-jsbsim.txt",
+        "requirements-test-tools.txt",
+        "requirements-test-sources.txt",
+    ];
+
+    /// The requirements of a pip lock: each `name==version` with its
+    /// hashes. A line continued with `\` belongs to the requirement above.
+    fn requirements(text: &str) -> Vec<(String, Vec<String>)> {
+        let joined = text.replace("\\\n", " ");
+        joined
+            .lines()
+            .map(|l| l.split('#').next().unwrap_or_default().trim())
+            .filter(|l| !l.is_empty())
+            .map(|l| {
+                let mut words = l.split_whitespace();
+                let spec = words.next().unwrap_or_default().to_owned();
+                let hashes = words.map(str::to_owned).collect();
+                (spec, hashes)
+            })
+            .collect()
+    }
+
+    /// Why a requirement of a lock is not pinned and hashed, if it is not.
+    fn unpinned(spec: &str, hashes: &[String]) -> Option<String> {
+        let Some((name, version)) = spec.split_once("==") else {
+            return Some(format!("`{spec}` is not pinned with =="));
+        };
+        let bad_name = name.is_empty()
+            || !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
+        let bad_version = version.is_empty()
+            || !version
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '.');
+        if bad_name || bad_version {
+            return Some(format!("`{spec}` is not a plain name==version"));
+        }
+        let is_sha256 = |h: &String| {
+            h.strip_prefix("--hash=sha256:")
+                .is_some_and(|d| d.len() == 64 && d.chars().all(|c| c.is_ascii_hexdigit()))
+        };
+        if hashes.is_empty() || !hashes.iter().all(is_sha256) {
+            return Some(format!(
+                "`{spec}` needs one or more --hash=sha256:<64 hex digits> and nothing else, has {hashes:?}"
+            ));
+        }
+        None
+    }
+
+    fn read(name: &str) -> String {
+        let path = default_project_dir().join(name);
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("reading {}: {e}", path.display()))
+    }
+
+    #[test]
+    fn every_lock_pins_every_requirement_with_a_sha256() {
+        for lock in LOCKS {
+            let reqs = requirements(&read(lock));
+            assert!(!reqs.is_empty(), "{lock} pins nothing");
+            for (spec, hashes) in &reqs {
+                assert_eq!(unpinned(spec, hashes), None, "{lock}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_lock_pins_the_jsbsim_the_bridge_and_the_readme_name() {
+        let reqs = requirements(&read("requirements-jsbsim.txt"));
+        let pinned = format!("jsbsim=={JSBSIM_VERSION}");
+        assert!(reqs.iter().any(|(s, _)| *s == pinned), "{reqs:?}");
+        assert!(
+            reqs.iter().any(|(s, _)| s.starts_with("numpy==")),
+            "numpy, which jsbsim needs, is pinned: {reqs:?}"
+        );
+        let readme = read("README.md");
+        assert!(
+            readme.contains(&format!("`{pinned}`")),
+            "README quotes {pinned}"
+        );
+    }
+
+    #[test]
+    fn the_lock_check_refuses_what_pip_would_not_check() {
+        // Each is a lock line the checks above must refuse.
+        let refused = [
+            "jsbsim==1.3.3",
+            "jsbsim>=1.3.3 --hash=sha256:0000000000000000000000000000000000000000000000000000000000000000",
+            "jsbsim --hash=sha256:0000000000000000000000000000000000000000000000000000000000000000",
+            "jsbsim==1.3.3 --hash=md5:00000000000000000000000000000000",
+            "jsbsim==1.3.3 --hash=sha256:00",
+            "jsbsim==1.3.3 --hash=sha256:0000000000000000000000000000000000000000000000000000000000000000 --index-url=http://x",
+            "jsbsim==1.3.3;python_version<'3' --hash=sha256:0000000000000000000000000000000000000000000000000000000000000000",
+        ];
+        for line in refused {
+            let reqs = requirements(line);
+            assert_eq!(reqs.len(), 1, "{line}");
+            assert!(
+                unpinned(&reqs[0].0, &reqs[0].1).is_some(),
+                "accepted: {line}"
+            );
+        }
+        let ok = requirements(
+            "numpy==2.4.6 \\\n    --hash=sha256:1111111111111111111111111111111111111111111111111111111111111111 \\\n    --hash=sha256:2222222222222222222222222222222222222222222222222222222222222222\n    # via jsbsim\n",
+        );
+        assert_eq!(ok.len(), 1);
+        assert_eq!(unpinned(&ok[0].0, &ok[0].1), None);
     }
 }

@@ -14,6 +14,25 @@ pub enum BridgeError {
     /// No usable Python environment.
     #[error(transparent)]
     Env(#[from] EnvError),
+    /// CPython refused to start the embedded interpreter.
+    #[error(
+        "the embedded Python could not start as {} (pyvenv.cfg home: {}): {step} failed: {reason}; \
+         the environment's interpreter or its standard library is missing or broken: recreate it, \
+         or name another with GTT_PYTHON_ENV",
+        executable.display(),
+        home.as_deref().unwrap_or("none")
+    )]
+    InterpreterStart {
+        /// CPython's step that failed (e.g. `init_fs_encoding`).
+        step: String,
+        /// CPython's reason.
+        reason: String,
+        /// The interpreter it was started as.
+        executable: PathBuf,
+        /// The `home` of the environment's `pyvenv.cfg`, where CPython
+        /// looked for the standard library.
+        home: Option<String>,
+    },
     /// A Python exception.
     #[error("{context}: Python raised {kind}: {message}\n{traceback}")]
     Python {

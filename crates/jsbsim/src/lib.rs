@@ -37,6 +37,7 @@ pub mod aircraft;
 pub mod env;
 pub mod error;
 pub mod fdm;
+mod interpreter;
 pub mod plant;
 pub mod runtime;
 pub mod units;

@@ -1,5 +1,6 @@
-//! The embedded interpreter: started once per process, pointed at the
-//! environment's site-packages, with jsbsim imported and checked.
+//! The embedded interpreter: started once per process, isolated from the
+//! caller's Python settings and as the environment's own interpreter
+//! (`crate::interpreter`), with jsbsim imported and checked.
 
 use std::ffi::CString;
 use std::sync::{Mutex, OnceLock};
@@ -39,6 +40,7 @@ pub fn runtime_with(opts: &EnvOptions) -> Result<&'static Runtime, BridgeError> 
         return Ok(rt);
     }
     let env = env::locate(opts)?;
+    crate::interpreter::start_isolated(&env)?;
     let rt = Python::attach(|py| start(py, env))?;
     Ok(RUNTIME.get_or_init(|| rt))
 }
@@ -67,12 +69,7 @@ fn start(py: Python<'_>, env: PythonEnv) -> Result<Runtime, BridgeError> {
         .into());
     }
     debug_assert_eq!(running, EMBEDDED_PYTHON_VERSION);
-    let site_packages = env.site_packages.to_string_lossy().into_owned();
-    // The environment's packages first, then its .pth files.
-    sys.getattr("path")
-        .and_then(|p| p.call_method1("insert", (0, site_packages.as_str())))
-        .and_then(|_| py.import("site"))
-        .and_then(|site| site.call_method1("addsitedir", (site_packages.as_str(),)))
+    ensure_site_packages(py, &sys, &env)
         .map_err(|e| from_pyerr(py, ctx("adding site-packages"), &e))?;
     let jsbsim = py
         .import("jsbsim")
@@ -108,6 +105,31 @@ fn start(py: Python<'_>, env: PythonEnv) -> Result<Runtime, BridgeError> {
         env,
         bridge: bridge.unbind(),
     })
+}
+
+/// Makes sure the environment's site-packages is on `sys.path`. Started as
+/// the environment's interpreter, `site` has added it already (with its
+/// `.pth` files); an environment without `pyvenv.cfg` whose interpreter
+/// computes another prefix gets it added here, first, as before isolation.
+fn ensure_site_packages(
+    py: Python<'_>,
+    sys: &Bound<'_, PyModule>,
+    env: &PythonEnv,
+) -> PyResult<()> {
+    let wanted = std::fs::canonicalize(&env.site_packages).ok();
+    let path: Vec<String> = sys.getattr("path")?.extract()?;
+    if path
+        .iter()
+        .any(|p| std::fs::canonicalize(p).ok() == wanted && wanted.is_some())
+    {
+        return Ok(());
+    }
+    let site_packages = env.site_packages.to_string_lossy().into_owned();
+    sys.getattr("path")?
+        .call_method1("insert", (0, site_packages.as_str()))?;
+    py.import("site")?
+        .call_method1("addsitedir", (site_packages.as_str(),))?;
+    Ok(())
 }
 
 impl Runtime {
