@@ -19,6 +19,7 @@ mod geodesy;
 mod latency;
 mod law;
 mod logfile;
+mod names;
 mod native;
 mod paper_flight;
 mod placement;

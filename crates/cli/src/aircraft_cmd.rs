@@ -123,12 +123,14 @@ fn table(r: &Report) -> String {
 
 fn write(r: &Report, v: &Vehicle, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    use gtt_lab::escape::markdown::{code, text};
+    // The model's name and folders are the user's: text and code spans.
     let md = format!(
-        "# Validation of {}\n\nModel folder `{}`, adaptor `{}`, jsbsim {}; flown by `gtt aircraft \
+        "# Validation of {}\n\nModel folder {}, adaptor {}, jsbsim {}; flown by `gtt aircraft \
          check` (gtt {}).\n\n{}\n{} checks, {} missed.\n",
-        r.model,
-        v.dir.display(),
-        v.adaptor_path.display(),
+        text(&r.model),
+        code(&v.dir.display().to_string()),
+        code(&v.adaptor_path.display().to_string()),
         gtt_jsbsim::env::JSBSIM_VERSION,
         env!("CARGO_PKG_VERSION"),
         r.markdown(),

@@ -13,6 +13,7 @@ use gtt_analysis::golden;
 use gtt_sim::records::summary::Summary;
 
 use crate::error::{Context, Result, bail};
+use crate::escape::markdown;
 
 /// `time`, or `leg:N` to align on the start of target leg N.
 pub fn parse_align(s: &str) -> Result<Align> {
@@ -60,9 +61,13 @@ fn tables(c: &Comparison) -> (String, String) {
         .collect::<Vec<_>>()
         .join("; ");
     let mut term = format!("over the {}: {spans}\n", c.over);
+    // Run names are folder names, and the notes may quote them: text.
     let mut md = format!(
-        "# Surface-deflection profiles\n\nOver the {}, measured at every plant step: {spans}.\n\n",
-        c.over
+        "# Surface-deflection profiles\n\n{}\n\n",
+        markdown::text(&format!(
+            "Over the {}, measured at every plant step: {spans}.",
+            c.over
+        ))
     );
     let _ = writeln!(
         term,
@@ -74,13 +79,17 @@ fn tables(c: &Comparison) -> (String, String) {
     let _ = writeln!(
         md,
         "| channel | metric | {} |\n|---|---|{}",
-        names.join(" | "),
+        names
+            .iter()
+            .map(|n| markdown::cell(n))
+            .collect::<Vec<_>>()
+            .join(" | "),
         "---|".repeat(names.len())
     );
     metric_rows(c, w, &mut term, &mut md);
     for n in &c.notes {
         let _ = writeln!(term, "note: {n}");
-        let _ = writeln!(md, "\nNote: {n}");
+        let _ = writeln!(md, "\nNote: {}", markdown::text(n));
     }
     (term, md)
 }

@@ -10,13 +10,7 @@ use gtt_sim::records::camera::{CameraFigures, CameraSummary};
 use gtt_sim::records::summary::{ErrorStats, Summary};
 use gtt_sim::records::surfaces::{ChannelSet, SurfaceChannel};
 
-/// Text for HTML.
-pub fn esc(t: &str) -> String {
-    t.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
+use crate::escape::html::{href, text as esc};
 
 const STYLE: &str = "body{font-family:sans-serif;margin:2em;max-width:1300px;color:#222}\
 table{border-collapse:collapse;margin:0.5em 0 1.5em}\
@@ -267,13 +261,14 @@ pub fn suite_report(
     }
     for case in cases {
         let _ = write!(b, "<h2>{}</h2>", esc(case));
-        if let Some((dir, _)) = dirs
+        if let Some((dir, link)) = dirs
             .iter()
             .find(|(d, has)| *has && (d == case || d.starts_with(&format!("{case}-"))))
+            .and_then(|(d, _)| Some((d, href(&[d, "report.html"])?)))
         {
             let _ = write!(
                 b,
-                "<p><a href=\"{0}/report.html\">the run's report ({0})</a></p>",
+                "<p><a href=\"{link}\">the run's report ({})</a></p>",
                 esc(dir)
             );
         }
@@ -310,5 +305,45 @@ mod tests {
             !p.contains("http://") && !p.contains("https://"),
             "no network"
         );
+    }
+
+    /// A suite's report with hostile case and check names (and a run
+    /// folder of that name): a real HTML tokenizer finds only the report's
+    /// own elements and attributes, the names come back as text, and the
+    /// link to a case's run is relative, with no scheme.
+    #[test]
+    fn hostile_names_in_a_suite_report_stay_text() {
+        use crate::escape::html::tests::{HOSTILE, tags, texts};
+        let lines: Vec<CheckLine<'_>> = HOSTILE
+            .iter()
+            .map(|h| CheckLine {
+                case: h,
+                name: h,
+                passed: false,
+                detail: h,
+            })
+            .collect();
+        let dirs: Vec<(String, bool)> = HOSTILE.iter().map(|h| ((*h).to_owned(), true)).collect();
+        let page = suite_report(HOSTILE[0], &lines, &dirs, "");
+        let own = [
+            "html", "head", "meta", "title", "style", "body", "h1", "table", "tr", "th", "td", "p",
+            "span", "h2", "a", "br",
+        ];
+        let text = texts(&page);
+        for (tag, attrs) in tags(&page) {
+            assert!(own.contains(&tag.as_str()), "<{tag}> came from a name");
+            for (k, v) in attrs {
+                assert!(
+                    ["lang", "charset", "class", "colspan", "href"].contains(&k.as_str()),
+                    "<{tag} {k}>"
+                );
+                if k == "href" {
+                    assert!(!v.contains(':') && v.ends_with("/report.html"), "href {v}");
+                }
+            }
+        }
+        for h in HOSTILE {
+            assert!(text.contains(h), "{h} shown as text");
+        }
     }
 }

@@ -25,6 +25,7 @@
 pub mod check;
 pub mod compare;
 pub mod error;
+pub mod escape;
 pub mod fidelity;
 pub mod history;
 pub mod html;

@@ -6,6 +6,7 @@ use super::suite::{BOUND_KINDS, Flown};
 use super::trend::Section;
 use crate::check::CheckOutcome;
 use crate::error::Result;
+use crate::escape::{markdown, url};
 use crate::html::{CheckLine, suite_report};
 
 /// Writes report.md, report.html and junit.xml into the suite's folder.
@@ -65,15 +66,16 @@ fn markdown(f: &Flown<'_>, checks: &[CheckOutcome]) -> String {
     for case in consecutive_cases(checks) {
         let _ = writeln!(
             md,
-            "\n## {case}\n\n| check | result | detail |\n|---|---|---|"
+            "\n## {}\n\n| check | result | detail |\n|---|---|---|",
+            markdown::text(case)
         );
         for c in checks.iter().filter(|c| c.case == case) {
             let _ = writeln!(
                 md,
                 "| {} | {} | {} |",
-                c.name,
+                markdown::cell(&c.name),
                 if c.passed() { "pass" } else { "**FAIL**" },
-                c.shown().replace('\n', "<br>")
+                markdown::cell(c.shown())
             );
         }
         let dir = if f.suite.case.iter().any(|c| c.name == case) {
@@ -82,8 +84,11 @@ fn markdown(f: &Flown<'_>, checks: &[CheckOutcome]) -> String {
             format!("{case}-jsbsim")
         };
         for fig in ["fig07_tracks", "fig10_errors", "fig08_surfaces"] {
-            if f.out.join(&dir).join(format!("{fig}.png")).exists() {
-                let _ = writeln!(md, "\n![{fig}]({dir}/{fig}.png)");
+            let png = format!("{fig}.png");
+            if let Some(link) = url::relative(&[&dir, &png])
+                && f.out.join(&dir).join(&png).exists()
+            {
+                let _ = writeln!(md, "\n![{fig}]({link})");
             }
         }
     }
@@ -115,5 +120,60 @@ mod tests {
         let checks = [check("a"), check("a"), check("b")];
         assert_eq!(consecutive_cases(&checks), ["a", "b"]);
         assert_eq!(cases(&checks), ["a", "b"]);
+    }
+
+    /// report.md with hostile case names, check names and messages, read
+    /// by a real Markdown parser: no HTML, link, image or code from them,
+    /// and every row of each case's table keeps its three cells.
+    #[test]
+    fn hostile_strings_in_report_md_stay_text_in_their_cells() {
+        use pulldown_cmark::{Event, Options, Parser, Tag, TagEnd};
+        let hostile = [
+            "<script>alert(1)</script>",
+            "<img src=x onerror=alert(1)>",
+            "a | b",
+            "`x` [l](javascript:alert(1))",
+        ];
+        let checks: Vec<CheckOutcome> = hostile
+            .iter()
+            .map(|h| CheckOutcome {
+                case: (*h).into(),
+                name: format!("physical: {h}"),
+                failure: Some(crate::check::Failure {
+                    error: false,
+                    kind: "physical",
+                    message: format!("{h}\nmore | {h}"),
+                }),
+                detail: String::new(),
+                time: std::time::Duration::ZERO,
+            })
+            .collect();
+        let suite: super::super::suite::Suite = toml::from_str("").unwrap();
+        let out = std::env::temp_dir().join(format!("gtt-lab-md-{}", std::process::id()));
+        let flown = Flown {
+            name: "s".into(),
+            out: &out,
+            suite: &suite,
+            jobs: &[],
+            results: &[],
+            started: std::time::SystemTime::UNIX_EPOCH,
+        };
+        let md = markdown(&flown, &checks);
+        let mut row_cells = Vec::new();
+        for e in Parser::new_ext(&md, Options::ENABLE_TABLES) {
+            match e {
+                Event::Start(Tag::TableRow | Tag::TableHead) => row_cells.push(0),
+                Event::End(TagEnd::TableCell) => *row_cells.last_mut().unwrap() += 1,
+                Event::Html(h) | Event::InlineHtml(h) => {
+                    assert!(h.as_ref() == "<br>", "HTML {h:?} in\n{md}")
+                }
+                Event::Code(c) => panic!("code {c:?} in\n{md}"),
+                Event::Start(t @ (Tag::Link { .. } | Tag::Image { .. })) => {
+                    panic!("{t:?} in\n{md}")
+                }
+                _ => {}
+            }
+        }
+        assert_eq!(row_cells, vec![3; 2 * hostile.len()], "{md}");
     }
 }

@@ -177,7 +177,8 @@ fn check_case(
 
 /// What a case and an agreement share, at `at` (`case[i]`, `agreement[i]`):
 /// its script made relative to the suite's folder `base` (an issue if it
-/// is not a file), its name unique among `names`.
+/// is not a file), its name a path component
+/// ([`gtt_sim::paths::name_issue`]) unique among `names`.
 fn script_and_name(
     at: &str,
     script: &mut PathBuf,
@@ -193,7 +194,11 @@ fn script_and_name(
             format!("file not found: {}", script.display()),
         ));
     }
-    if !names.insert(name.to_owned()) {
+    // The name is the run's folder in --out (an agreement's with
+    // `-kinematic` and `-jsbsim` added) and a heading in the reports.
+    if let Some(m) = gtt_sim::paths::name_issue(name) {
+        issues.push((format!("{at}.name"), m));
+    } else if !names.insert(name.to_owned()) {
         issues.push((
             format!("{at}.name"),
             format!("{name:?} is used twice; names must be unique"),

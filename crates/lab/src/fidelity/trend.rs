@@ -13,8 +13,10 @@ use super::checks::check_kind;
 use super::suite::Flown;
 use crate::check::CheckOutcome;
 use crate::error::Result;
+use crate::escape::html::text as esc;
+use crate::escape::{markdown, url};
 use crate::history::{CheckRow, History, METRICS, Night, case_metrics, floor, trend};
-use crate::html::{esc, inline_svg};
+use crate::html::inline_svg;
 
 /// The history section of a suite's reports, in both formats.
 #[derive(Default)]
@@ -87,7 +89,8 @@ fn case_history(
 ) -> Result<usize> {
     let _ = writeln!(
         report.md,
-        "\n### {case}\n\n| metric | this run | median | band | verdict |\n|---|---|---|---|---|"
+        "\n### {}\n\n| metric | this run | median | band | verdict |\n|---|---|---|---|---|",
+        markdown::text(case)
     );
     let _ = write!(
         report.html,
@@ -131,7 +134,10 @@ fn case_history(
     let stem = out.join(format!("history_{case}"));
     match gtt_analysis::plots::write_xy(&stem, &format!("{case}: the last runs"), "run", panels) {
         Ok(_) => {
-            let _ = writeln!(report.md, "\n![history of {case}](history_{case}.png)");
+            if let Some(link) = url::relative(&[&format!("history_{case}.png")]) {
+                let alt = markdown::text(&format!("history of {case}"));
+                let _ = writeln!(report.md, "\n![{alt}]({link})");
+            }
             if let Some(svg) = inline_svg(&stem.with_extension("svg")) {
                 let _ = writeln!(report.html, "<figure>{svg}</figure>");
             }

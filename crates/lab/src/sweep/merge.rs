@@ -227,7 +227,13 @@ fn write_plots(t: &Table, out: &Path) -> Result<usize> {
             }
             panels.push(((*label).to_owned(), groups.into_iter().collect::<Vec<_>>()));
         }
-        let stem = format!("sweep_{}", x.replace(['.', '[', ']'], "_"));
+        // A field path as a file name: anything but a letter, a digit, '_'
+        // or '-' becomes '_', so that no field can name a path elsewhere.
+        let safe = x.replace(
+            |c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'),
+            "_",
+        );
+        let stem = format!("sweep_{safe}");
         let written = gtt_analysis::plots::write_xy(
             &out.join(&stem),
             &format!("metrics against {x}"),

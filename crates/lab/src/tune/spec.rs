@@ -406,7 +406,9 @@ fn read_scripts(f: &TuneFile, dir: &Path, issues: &mut Issues) -> Vec<ScriptRef>
                     .file_stem()
                     .map(|x| x.to_string_lossy().into_owned())
                     .unwrap_or_else(|| format!("script{i}"));
-                if scripts.iter().any(|r: &ScriptRef| r.stem == stem) {
+                if let Some(m) = stem_issue(&stem, &seeds) {
+                    issue(format!("script[{i}].path"), m);
+                } else if scripts.iter().any(|r: &ScriptRef| r.stem == stem) {
                     issue(
                         format!("script[{i}].path"),
                         format!(
@@ -425,6 +427,26 @@ fn read_scripts(f: &TuneFile, dir: &Path, issues: &mut Issues) -> Vec<ScriptRef>
     }
 
     scripts
+}
+
+/// Why a script's file stem cannot name its flights, if it cannot: it is
+/// their folders' name (`evals/ID/STEM-sSEED`, `chosen/STEM.toml`) and,
+/// with the evaluation and seed, each flight's `name`, so both follow
+/// [`gtt_sim::paths::name_issue`] (the longest flight name is the
+/// defaults' with the largest seed).
+fn stem_issue(stem: &str, seeds: &[u64]) -> Option<String> {
+    if let Some(m) = gtt_sim::paths::name_issue(stem) {
+        return Some(format!("the file's stem {m}; rename the file"));
+    }
+    let seed = seeds.iter().max().copied().unwrap_or(0);
+    let longest = format!("defaults-{stem}-s{seed}");
+    (longest.len() > gtt_sim::paths::NAME_MAX).then(|| {
+        format!(
+            "the file's stem {stem:?} is too long: its flights' names ({longest:?}) would be \
+             longer than {} bytes; rename the file",
+            gtt_sim::paths::NAME_MAX
+        )
+    })
 }
 
 /// The parameters: field paths, ranges and scales, each named once.

@@ -18,7 +18,13 @@ pub fn load(path: &Path) -> Result<Scenario, LoadError> {
     })?;
     let mut scenario = parse_str(&text, path)?;
     if scenario.name.is_none() {
-        scenario.name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+        // The stem stands in for `name` and becomes a folder the same way.
+        if let Some(m) = stem.as_deref().and_then(crate::paths::name_issue) {
+            let why = format!("the script has no `name`, and its file's stem {m}; add a `name`");
+            return Err(locate_issues(&text, path, vec![("name".to_owned(), why)]));
+        }
+        scenario.name = stem;
     }
     Ok(scenario)
 }

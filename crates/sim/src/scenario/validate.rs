@@ -32,6 +32,10 @@ fn camera(s: &Scenario, v: &mut Issues) {
 /// Every problem found in `s`, as (field path, message).
 pub(crate) fn validate(s: &Scenario) -> Vec<(String, String)> {
     let mut v = Issues::default();
+    // The name becomes the run's folder (`runs/NAME`) and is shown in reports.
+    if let Some(m) = s.name.as_deref().and_then(crate::paths::name_issue) {
+        v.push("name", m);
+    }
     v.range("duration_s", s.duration_s, Open(0.0), Closed(86_400.0), "s");
     v.range(
         "log_rate_hz",
