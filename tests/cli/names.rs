@@ -144,3 +144,79 @@ fn a_script_stem_that_is_not_a_folder_name_is_refused() {
     assert!(e.contains("field `name`: the script has no `name`"), "{e}");
     assert_eq!(tree(dir.path()), before, "something was written");
 }
+
+/// Every suite, sweep and tune file the repository ships still loads under
+/// the name rule (their cases' names and their scripts' stems are folder
+/// names).
+#[test]
+fn every_shipped_suite_sweep_and_tune_loads() {
+    let files = |dir: &Path| -> Vec<PathBuf> {
+        let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+            .unwrap()
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        v.sort();
+        assert!(!v.is_empty(), "{}", dir.display());
+        v
+    };
+    let repo = crate::support::repo();
+    let mut loaded = 0;
+    for f in files(&repo.join("tests/fidelity")) {
+        gtt_lab::fidelity::Suite::load(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        loaded += 1;
+    }
+    for f in files(&repo.join("scripts/sweeps")) {
+        // Base scripts of the sweeps sit beside them.
+        if std::fs::read_to_string(&f)
+            .unwrap()
+            .contains("[[parameter]]")
+        {
+            gtt_lab::sweep::Sweep::load(&f)
+                .map(drop)
+                .map_err(|e| e.to_string())
+        } else {
+            gtt_sim::scenario::load(&f)
+                .map(drop)
+                .map_err(|e| e.to_string())
+        }
+        .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        loaded += 1;
+    }
+    for f in files(&repo.join("scripts/tune")) {
+        gtt_lab::tune::load(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        loaded += 1;
+    }
+    assert!(loaded >= 10, "{loaded} files");
+}
+
+/// A tune's script stem names its flights' folders and, with the
+/// evaluation and the seed, their scripts' `name`: a stem outside the rule
+/// is refused by `--check`, before any flight (which its name would fail).
+#[test]
+fn a_tune_script_stem_that_is_not_a_folder_name_is_refused() {
+    let dir = TempDir::new("names-tune");
+    let s = dir.path().join("my flight.toml");
+    std::fs::copy(crate::support::fixture("tune_ideal_ise.toml"), &s).unwrap();
+    let tune = dir.path().join("tune.toml");
+    std::fs::write(
+        &tune,
+        format!(
+            "budget = 4\nsolver = \"nelder-mead\"\n\n[[script]]\npath = {:?}\n\n\
+             [[parameter]]\nfield = \"guidance.g1\"\nrange = [0.02, 0.5]\n\n\
+             [[objective]]\nmetric = \"whole_run.y1_rms_m\"\nweight = 1.0\n",
+            s.display().to_string()
+        ),
+    )
+    .unwrap();
+    let o = gtt().args(["tune", "--check"]).arg(&tune).output().unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains(
+            "tune.toml:5:8: field `script[0].path`: the file's stem = \"my flight\" has ' '"
+        ),
+        "{e}"
+    );
+}
