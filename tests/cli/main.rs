@@ -20,6 +20,7 @@ mod geodesy;
 mod latency;
 mod law;
 mod logfile;
+mod names;
 mod native;
 mod paper_flight;
 mod placement;
