@@ -405,3 +405,127 @@ fn image_is_whole(p: &Path) {
         p.display()
     );
 }
+
+/// Mounts a read-only tmpfs at `dir` (root is not stopped by a folder's
+/// mode bits: a read-only file system stops everyone), if this machine
+/// lets the test do so.
+fn read_only_disk(dir: &Path) -> bool {
+    if !small_disk(dir, "1m") {
+        return false;
+    }
+    let ok = Command::new("mount")
+        .args(["-o", "remount,ro"])
+        .arg(dir)
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(ok, "remounting {} read-only", dir.display());
+    ok
+}
+
+/// The `error:` lines of a command's stderr.
+fn error_lines(e: &str) -> Vec<&str> {
+    e.lines().filter(|l| l.starts_with("error:")).collect()
+}
+
+/// `gtt fidelity` of one kinematic still-target case into `out`.
+fn fidelity_into(dir: &Path, out: &Path) -> Output {
+    let suite = dir.join("suite.toml");
+    std::fs::write(
+        &suite,
+        format!(
+            "[[case]]\nname = \"still\"\nscript = {:?}\nplant = \"kinematic\"\nduration_s = 120\n",
+            script("still_target.toml").display().to_string()
+        ),
+    )
+    .unwrap();
+    run(&[
+        "fidelity",
+        "--suite",
+        suite.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
+/// `gtt sweep` of two kinematic still-target flights into `out`.
+fn sweep_into(dir: &Path, out: &Path) -> Output {
+    let f = dir.join("sweep.toml");
+    std::fs::write(
+        &f,
+        format!(
+            "base = {:?}\nplant = \"kinematic\"\nduration_s = 120\n[[parameter]]\nfield = \"seed\"\nvalues = [1, 2]\n",
+            script("still_target.toml").display().to_string()
+        ),
+    )
+    .unwrap();
+    run(&["sweep", f.to_str().unwrap(), "--out", out.to_str().unwrap()])
+}
+
+/// On a read-only file system a write failed: `fly`, `sweep` and
+/// `fidelity` exit 1 (not 2: no input was wrong), naming the path they
+/// could not write, the system's reason said once.
+#[test]
+fn a_read_only_folder_is_a_failed_write_named_once() {
+    let dir = TempDir::new("rofs");
+    let out = dir.path().join("ro");
+    std::fs::create_dir_all(&out).unwrap();
+    if !read_only_disk(&out) {
+        return;
+    }
+    let _unmount = Unmount(&out);
+    let flown = fly_kinematic(&script("still_target.toml"), &out);
+    let swept = sweep_into(dir.path(), &out);
+    let suite = fidelity_into(dir.path(), &out);
+    for (what, o) in [("fly", flown), ("sweep", swept), ("fidelity", suite)] {
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{what}: {e}");
+        let lines = error_lines(&e);
+        assert_eq!(lines.len(), 1, "{what}: {e}");
+        assert!(
+            lines[0].contains(&out.display().to_string()),
+            "{what}: the path is not named: {e}"
+        );
+        assert_eq!(e.matches("Read-only file system").count(), 1, "{what}: {e}");
+    }
+}
+
+/// On a full disk `sweep` and `fidelity` exit 1 naming what they could not
+/// write, the reason once, leaving no empty error.txt; `fidelity` still
+/// says every verdict it has and writes each report it can.
+#[test]
+fn a_full_disk_fails_a_sweep_and_a_suite_naming_the_file() {
+    let dir = TempDir::new("fullbatch");
+    for what in ["sweep", "fidelity"] {
+        let out = dir.path().join(what);
+        std::fs::create_dir_all(&out).unwrap();
+        if !small_disk(&out, "64k") {
+            return;
+        }
+        let _unmount = Unmount(&out);
+        let o = if what == "sweep" {
+            sweep_into(dir.path(), &out)
+        } else {
+            fidelity_into(dir.path(), &out)
+        };
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{what}: {e}");
+        for l in error_lines(&e) {
+            assert!(l.contains(&out.display().to_string()), "{what}: {l}");
+            assert!(l.matches("No space left").count() <= 1, "{what}: {l}");
+        }
+        for run in ["r0000", "r0001"] {
+            let err = out.join("runs").join(run).join("error.txt");
+            if let Ok(m) = std::fs::metadata(&err) {
+                assert!(m.len() > 0, "{what}: an empty {}", err.display());
+            }
+        }
+        if what == "fidelity" {
+            assert!(e.contains("  FAIL still / flight"), "{e}");
+            let junit = out.join("junit.xml");
+            let written = std::fs::read_to_string(&junit)
+                .is_ok_and(|j| j.trim_end().ends_with("</testsuites>"));
+            let named = error_lines(&e).iter().any(|l| l.contains("junit.xml"));
+            assert!(written != named, "junit.xml neither whole nor named: {e}");
+        }
+    }
+}

@@ -521,3 +521,71 @@ fn the_history_flags_a_creeping_metric_before_any_bound_fails() {
     // Every bound still passes: drift is news, not a failure.
     assert!(md.contains("0 failed"), "{md}");
 }
+
+/// A suite of two kinematic still-target cases of `duration_s` into
+/// `dir/suite.toml`.
+fn two_case_suite(dir: &Path, duration_s: u32) -> std::path::PathBuf {
+    let s = script("still_target.toml");
+    let suite = dir.join("suite.toml");
+    let case = |name: &str| {
+        format!(
+            "[[case]]\nname = \"{name}\"\nscript = {:?}\nplant = \"kinematic\"\nduration_s = {duration_s}\n",
+            s.display().to_string()
+        )
+    };
+    std::fs::write(&suite, format!("{}{}", case("a"), case("b"))).unwrap();
+    suite
+}
+
+/// SIGHUP to a suite reaches both of its flights (each stops and is
+/// reaped: no orphan) and the suite exits 129 saying where what they left
+/// is; meanwhile a second suite into its folder is refused naming it; the
+/// next suite into the folder runs (no stale lock).
+#[test]
+fn a_stopped_suite_stops_its_flights() {
+    use crate::sweep::{alive, flight_pid, kill, wait_flying};
+    let dir = TempDir::new("fidsig");
+    let out = dir.path().join("out");
+    let suite = two_case_suite(dir.path(), 86_400);
+    let args = |suite: &Path| {
+        vec![
+            "fidelity".to_owned(),
+            "--suite".into(),
+            suite.display().to_string(),
+            "--out".into(),
+            out.display().to_string(),
+            "--jobs".into(),
+            "2".into(),
+        ]
+    };
+    let first = crate::support::gtt()
+        .args(args(&suite))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let flights: Vec<u32> = wait_flying(&[out.join("a"), out.join("b")])
+        .iter()
+        .map(|d| flight_pid(d))
+        .collect();
+    let a: Vec<String> = args(&suite);
+    let second = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let e = stderr(&second);
+    assert_eq!(second.status.code(), Some(2), "{e}");
+    assert!(e.contains(&format!("PID {}", first.id())), "{e}");
+    kill(first.id(), "HUP");
+    let o = first.wait_with_output().unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(129), "{e}");
+    assert!(
+        e.contains("interrupted by SIGHUP") && e.contains(&out.display().to_string()),
+        "{e}"
+    );
+    for pid in flights {
+        assert!(!alive(pid), "flight {pid} outlived its suite");
+    }
+    let short = two_case_suite(dir.path(), 20);
+    let a: Vec<String> = args(&short);
+    let o = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}

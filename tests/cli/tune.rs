@@ -483,3 +483,40 @@ fn a_bad_tune_file_gets_located_errors() {
         assert_eq!(flown, 0, "case {k}: candidates were flown");
     }
 }
+
+/// Seeds are integers: `seeds = [1, 2]` on a script that does not set
+/// `seed` flies every flight with its seed (not `seed = 1.0`, which the
+/// script's schema refuses), as `--check` said it would.
+#[test]
+fn seeds_fly_as_integers() {
+    let dir = TempDir::new("tune-seeds");
+    let text = std::fs::read_to_string(fixture("tune_ideal_ise.toml")).unwrap();
+    assert!(text.contains("\nseed = 1\n"));
+    let script = dir.path().join("seedless.toml");
+    std::fs::write(&script, text.replace("\nseed = 1\n", "\n")).unwrap();
+    let f = dir.path().join("tune.toml");
+    std::fs::write(
+        &f,
+        format!(
+            "budget = 2\nparticles = 2\nduration_s = 60\n[[script]]\npath = {:?}\nseeds = [1, 2]\n\n{G1_ONLY}",
+            script.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let check = tune(&f, &out, &["--check"]);
+    assert!(check.status.success(), "{}", stderr(&check));
+    let o = tune(&f, &out, &[]);
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    for seed in [1, 2] {
+        let s: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(
+                out.join(format!("evals/defaults/seedless-s{seed}/summary.json")),
+            )
+            .unwrap(),
+        )
+        .unwrap();
+        assert_eq!(s["seed"], seed);
+        assert_eq!(s["complete"], true);
+    }
+}

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use gtt_lab::Pool;
 use gtt_lab::fidelity::{Options, SuiteReport, plan};
 use gtt_lab::history::DEFAULT_NIGHTS;
+use gtt_lab::signals::{self, Stops};
 
 use crate::exit;
 
@@ -31,8 +32,9 @@ pub const HELP: &str = "A suite file (TOML) lists cases and agreements; paths ar
   horizon_s = 60
   max_distance_m = 100
 
-Writes DIR/report.md, DIR/junit.xml and one run folder per flight. Exit codes: 0 all checks
-passed, 1 a check failed, 2 bad input.
+Writes DIR/report.md, DIR/junit.xml and one run folder per flight; one suite at a time holds
+DIR. Exit codes: 0 all checks passed, 1 a check or a write failed (each report is tried), 2 bad
+input, 128+N stopped by signal N (every flight stopped; the reports judge what they left).
 
 Examples:
   gtt fidelity --suite tests/fidelity/nightly.toml --out runs/nightly --jobs 2
@@ -68,22 +70,26 @@ pub fn run(a: FidelityArgs) -> u8 {
         history: a.history,
         nights: a.nights,
     };
+    // Handlers before the first child: a signal from here on stops the
+    // suite, passed on to every flight.
+    let stops = Stops::install();
     let report = plan(&options).and_then(|p| {
         eprintln!(
             "gtt fidelity: {} flights, {} at a time",
             p.flights(),
             a.jobs
         );
-        p.run(&Pool::this_binary(a.jobs))
+        p.run(&Pool::this_binary(a.jobs), &stops)
     });
     match report {
-        Ok(r) => said(&r),
-        Err(e) => exit::error(e, exit::USAGE),
+        Ok(r) => said(&r, &options.out),
+        Err(e) => exit::lab_error(e),
     }
 }
 
-/// Each check's verdict on stderr, the counts and reports on stdout.
-fn said(r: &SuiteReport) -> u8 {
+/// Each check's verdict on stderr, the counts and reports on stdout, then
+/// any report that could not be written, or the signal that stopped it.
+fn said(r: &SuiteReport, out: &std::path::Path) -> u8 {
     for c in &r.checks {
         let verdict = if c.passed() { "  pass" } else { "  FAIL" };
         eprintln!("{verdict} {} / {}: {}", c.case, c.name, c.shown());
@@ -96,5 +102,20 @@ fn said(r: &SuiteReport) -> u8 {
         r.markdown.display(),
         r.junit.display()
     );
-    if failed == 0 { exit::OK } else { exit::FAILED }
+    for e in &r.unwritten {
+        eprintln!("error: {}", e.chain());
+    }
+    if let Some(sig) = r.signal {
+        eprintln!(
+            "gtt fidelity: interrupted by {}; every flight was stopped and ended; what they left and the reports of it are in {}",
+            signals::name(sig),
+            out.display()
+        );
+        return exit::signal(sig);
+    }
+    if failed > 0 || !r.unwritten.is_empty() {
+        exit::FAILED
+    } else {
+        exit::OK
+    }
 }

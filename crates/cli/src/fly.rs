@@ -176,7 +176,11 @@ fn start(
 /// The run folder, locked, with the script as flown copied into it.
 fn open_dir(args: &FlyArgs, out: &Path) -> Result<RunDir, Fail> {
     // Held until the figures are drawn: no other run writes here meanwhile.
-    let dir = RunDir::open(out, args.force, &OUTPUTS).map_err(bad)?;
+    // A folder in use or not empty is the caller's to change (2); one that
+    // cannot be made or written (a read-only or full disk) is a failed
+    // write (1).
+    let dir = RunDir::open(out, args.force, &OUTPUTS)
+        .map_err(|e| if e.is_failure() { failed(e) } else { bad(e) })?;
     // The script as flown, for the report and for whoever reads the run
     // later (a copy: the script itself may change).
     let script_copy = dir.join("script-as-flown.toml");

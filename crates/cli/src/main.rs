@@ -36,8 +36,9 @@ use clap::{Parser, Subcommand};
 pub mod exit {
     /// The command did what was asked.
     pub const OK: u8 = 0;
-    /// The run started but failed (plant diverged, log not writable), or a
-    /// `law` input line failed.
+    /// The run started but failed (plant diverged), a write failed (a
+    /// read-only or full disk: the message names the path), or a `law`
+    /// input line failed.
     pub const FAILED: u8 = 1;
     /// Bad input: a script, a flag, an output folder.
     pub const USAGE: u8 = 2;
@@ -52,6 +53,13 @@ pub mod exit {
     /// The exit code of a run stopped by `sig`, if known, else by Ctrl-C.
     pub fn stopped(sig: Option<i32>) -> u8 {
         sig.map_or(INTERRUPTED, signal)
+    }
+
+    /// Says a library error on stderr and gives its code: 1 if a run or
+    /// a write failed (a read-only or full disk), 2 if an input was refused.
+    pub fn lab_error(e: gtt_lab::Error) -> u8 {
+        let code = if e.is_failure() { FAILED } else { USAGE };
+        error(e, code)
     }
 
     /// Says `e` on stderr (its causes after it) and gives `code`.

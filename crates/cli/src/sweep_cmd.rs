@@ -4,6 +4,7 @@
 
 use std::path::PathBuf;
 
+use gtt_lab::signals::{self, Stops};
 use gtt_lab::sweep::{Shard, Sweep, merge};
 use gtt_lab::{Pool, Result};
 
@@ -71,14 +72,15 @@ enum SweepCommand {
     },
 }
 
-/// `gtt sweep` and `gtt sweep merge`: 0 done, 1 a run failed, 2 bad input.
+/// `gtt sweep` and `gtt sweep merge`: 0 done, 1 a run or a write failed,
+/// 2 bad input, 128+N stopped by signal N.
 pub fn run(a: SweepArgs) -> u8 {
     let result = match (&a.merge, &a.file) {
         (Some(SweepCommand::Merge { dirs }), _) => merged(dirs),
         (None, Some(file)) => sweep(&a, file),
         (None, None) => Ok(exit::USAGE),
     };
-    result.unwrap_or_else(|e| exit::error(e, exit::USAGE))
+    result.unwrap_or_else(exit::lab_error)
 }
 
 /// The sweep file's runs of this shard flown.
@@ -86,6 +88,9 @@ fn sweep(a: &SweepArgs, file: &std::path::Path) -> Result<u8> {
     let s = Sweep::load(file)?;
     let shard = a.shard.as_deref().map(Shard::parse).transpose()?;
     let Shard { k, n } = shard.unwrap_or(Shard::WHOLE);
+    // Handlers before the first child: a signal from here on stops the
+    // sweep, passed on to every flight.
+    let stops = Stops::install();
     let batch = s.prepare(&a.out, Shard { k, n })?;
     eprintln!(
         "gtt sweep: {} runs in all; shard {k}/{n}: {} to fly, {} already done; {} at a time",
@@ -95,7 +100,7 @@ fn sweep(a: &SweepArgs, file: &std::path::Path) -> Result<u8> {
         a.jobs
     );
     let skipped = batch.skipped;
-    let flown = batch.run(&Pool::this_binary(a.jobs))?;
+    let flown = batch.run(&Pool::this_binary(a.jobs), &stops)?;
     for (dir, e) in &flown.failed {
         eprintln!(
             "  failed {}: {}",
@@ -104,11 +109,25 @@ fn sweep(a: &SweepArgs, file: &std::path::Path) -> Result<u8> {
         );
     }
     outln!(
-        "{} flown, {skipped} skipped (done before), {} failed; merge with `gtt sweep merge {}`",
+        "{} flown, {skipped} skipped (done before), {} failed{}; merge with `gtt sweep merge {}`",
         flown.flown,
         flown.failed.len(),
+        if flown.stopped > 0 {
+            format!(", {} stopped", flown.stopped)
+        } else {
+            String::new()
+        },
         a.out.display()
     );
+    if let Some(sig) = flown.signal {
+        eprintln!(
+            "gtt sweep: interrupted by {}; {} flights stopped (every one ended); the finished runs are kept in {}; run the same command again to go on",
+            signals::name(sig),
+            flown.stopped,
+            a.out.join("runs").display()
+        );
+        return Ok(exit::signal(sig));
+    }
     Ok(if flown.failed.is_empty() {
         exit::OK
     } else {

@@ -22,6 +22,18 @@ pub enum Error {
     /// A file could not be read, written or listed.
     #[error(transparent)]
     Io(#[from] std::io::Error),
+    /// An output (a file, a folder) could not be made or written: what was
+    /// being done, the path and the system's reason, said once (the reason
+    /// is part of the message, not a second cause).
+    #[error("{doing} {}: {reason}", path.display())]
+    Output {
+        /// What was being done: `writing`, `creating`.
+        doing: &'static str,
+        /// The file or folder.
+        path: std::path::PathBuf,
+        /// The system's reason.
+        reason: std::io::Error,
+    },
     /// JSON could not be read or written.
     #[error(transparent)]
     Json(#[from] serde_json::Error),
@@ -90,6 +102,20 @@ impl Error {
         text
     }
 
+    /// Whether a run or a write failed (exit 1), rather than an input being
+    /// refused (exit 2): the innermost cause decides.
+    pub fn is_failure(&self) -> bool {
+        match self {
+            Error::Context { source, .. } => source.is_failure(),
+            Error::Output { .. }
+            | Error::Write(_)
+            | Error::Csv(_)
+            | Error::Plot(_)
+            | Error::Sqlite(_) => true,
+            _ => false,
+        }
+    }
+
     /// This error with `context` on top.
     pub fn context(self, context: impl Display) -> Self {
         Self::Context {
@@ -122,6 +148,17 @@ impl<T> Context<T> for Option<T> {
     }
     fn with_context<C: Display, F: FnOnce() -> C>(self, f: F) -> Result<T> {
         self.ok_or_else(|| Error::msg(f()))
+    }
+}
+
+/// The error of a failed `doing` (`writing`, `creating`) of `path`, for
+/// `map_err`.
+pub fn output(doing: &'static str, path: &std::path::Path) -> impl FnOnce(std::io::Error) -> Error {
+    let path = path.to_owned();
+    move |reason| Error::Output {
+        doing,
+        path,
+        reason,
     }
 }
 

@@ -2,10 +2,14 @@
 //! the GIL in `run()`, so parallel flights are processes, not threads): a
 //! [`Pool`] of so many processes at a time of a given `gtt` binary.
 
+use std::collections::HashMap;
+use std::io::Read as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::sync::mpsc;
+use std::sync::{Arc, Mutex, mpsc};
 use std::time::{Duration, Instant};
+
+use crate::signals::{self, Stops};
 
 /// A flight to run: its output folder and `gtt fly` arguments.
 pub struct Job {
@@ -88,55 +92,115 @@ impl Pool {
 
     /// Runs `jobs`, at most [`Pool::parallel`] at once; a slot freed by
     /// any job is refilled the moment it ends (each child is waited on by
-    /// its own thread, which reports on a channel: no polling, no waiting
-    /// in job order). Outcomes are in job order.
+    /// its own thread, which reports on a channel: no waiting in job
+    /// order). Outcomes are in job order.
     pub fn run(&self, jobs: &[Job]) -> Vec<Outcome> {
-        run_jobs(&self.exe, jobs, self.parallel)
+        run_jobs(&self.exe, jobs, self.parallel, None)
+    }
+
+    /// [`Pool::run`], stopped by `stops`: once a stop signal arrives no job
+    /// is started, the signal is passed on to every running one (each
+    /// `gtt fly` then stops as it would on its own: whole rows, its
+    /// summary, 128 + N), and every child is waited for and reaped before
+    /// this returns, so none outlives the batch. A child still running
+    /// [`STOP_GRACE`] after the signal is killed.
+    pub fn run_stoppable(&self, jobs: &[Job], stops: &Stops) -> Vec<Outcome> {
+        run_jobs(&self.exe, jobs, self.parallel, Some(stops))
     }
 }
 
-fn run_jobs(exe: &Path, jobs: &[Job], parallel: usize) -> Vec<Outcome> {
+/// How long a flight may take to stop after its batch passed a stop signal
+/// on: a flight checks its stop flag at every event, so this is a hung
+/// process's bound, not a slow one's.
+pub const STOP_GRACE: Duration = Duration::from_secs(30);
+
+/// The children running, by job index: their PIDs, each removed by its
+/// waiter after the child exited and before it is reaped (so a PID here is
+/// never another process's).
+type Running = Arc<Mutex<HashMap<usize, u32>>>;
+
+fn run_jobs(exe: &Path, jobs: &[Job], parallel: usize, stops: Option<&Stops>) -> Vec<Outcome> {
     let mut outcomes: Vec<Option<Outcome>> = (0..jobs.len()).map(|_| None).collect();
     let (done_tx, done_rx) = mpsc::channel::<(usize, Outcome)>();
+    let live: Running = Arc::default();
     let mut running = 0usize;
     let mut next = 0;
+    // When the stop signal was passed on, and whether the stragglers were
+    // killed.
+    let mut stopping: Option<(Instant, bool)> = None;
     while next < jobs.len() || running > 0 {
-        while running < parallel.max(1) && next < jobs.len() {
-            match spawn(exe, next, &jobs[next], done_tx.clone()) {
+        if stopping.is_none()
+            && let Some(sig) = stops.and_then(Stops::signal)
+        {
+            forward(&live, sig);
+            stopping = Some((Instant::now(), false));
+        }
+        while stopping.is_none() && running < parallel.max(1) && next < jobs.len() {
+            match spawn(exe, next, &jobs[next], done_tx.clone(), &live) {
                 Ok(()) => running += 1,
-                Err(e) => {
-                    outcomes[next] = Some(Outcome {
-                        result: Err(e),
-                        wall: Duration::ZERO,
-                        started: false,
-                    });
-                }
+                Err(e) => outcomes[next] = Some(not_started(e)),
             }
             next += 1;
+        }
+        if stopping.is_some() {
+            next = jobs.len();
         }
         if running == 0 {
             continue;
         }
-        match done_rx.recv() {
+        if let Some((since, killed @ false)) = &mut stopping
+            && since.elapsed() > STOP_GRACE
+        {
+            forward(&live, libc::SIGKILL);
+            *killed = true;
+        }
+        // A stop is looked for between reports (a signal handler can only
+        // raise a flag): a tenth of a second is its latency, not a slot's.
+        let wait = if stops.is_some() {
+            Duration::from_millis(100)
+        } else {
+            Duration::from_secs(3600)
+        };
+        match done_rx.recv_timeout(wait) {
             Ok((i, outcome)) => {
                 outcomes[i] = Some(outcome);
                 running -= 1;
             }
+            Err(mpsc::RecvTimeoutError::Timeout) => {}
             // Every waiter holds a sender and sends before it ends, and
             // this function holds one too: recv cannot fail while any run.
-            Err(_) => break,
+            Err(mpsc::RecvTimeoutError::Disconnected) => break,
         }
     }
+    let why = stops
+        .and_then(Stops::signal)
+        .map_or("not run".to_owned(), |s| {
+            format!("not started: the batch was stopped by {}", signals::name(s))
+        });
     outcomes
         .into_iter()
-        .map(|o| {
-            o.unwrap_or(Outcome {
-                result: Err("not run".into()),
-                wall: Duration::ZERO,
-                started: false,
-            })
-        })
+        .map(|o| o.unwrap_or_else(|| not_started(why.clone())))
         .collect()
+}
+
+fn not_started(why: String) -> Outcome {
+    Outcome {
+        result: Err(why),
+        wall: Duration::ZERO,
+        started: false,
+    }
+}
+
+/// Passes `sig` on to every child still running (one that ended meanwhile
+/// is not reaped yet, so its PID is still its own).
+fn forward(live: &Running, sig: i32) {
+    let live = live
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    for pid in live.values() {
+        // Only an exited child can refuse, and it needs no signal.
+        let _ = signals::send(*pid, sig);
+    }
 }
 
 /// The running binary's file.
@@ -149,27 +213,45 @@ fn own_binary() -> PathBuf {
 }
 
 /// Starts job `index` and a thread that waits for it (draining its stderr,
-/// so a chatty child never blocks on a full pipe) and reports its outcome.
+/// so a chatty child never blocks on a full pipe) and reports its outcome;
+/// its PID is in `live` from its start until it has exited.
 fn spawn(
     exe: &Path,
     index: usize,
     job: &Job,
     done: mpsc::Sender<(usize, Outcome)>,
+    live: &Running,
 ) -> Result<(), String> {
-    let child = Command::new(exe)
+    // Registered under the lock, so a stop passed on meanwhile reaches it.
+    let mut registry = live
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let mut child = Command::new(exe)
         .args(&job.args)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .map_err(|e| format!("cannot start {}: {e}", exe.display()))?;
+    let pid = child.id();
+    registry.insert(index, pid);
+    drop(registry);
+    let live = Arc::clone(live);
     let started = Instant::now();
     std::thread::spawn(move || {
-        let result = match child.wait_with_output() {
-            Ok(o) if o.status.success() => Ok(()),
-            Ok(o) => Err(format!(
-                "gtt fly exited with {}: {}",
-                o.status,
-                String::from_utf8_lossy(&o.stderr).trim()
+        let mut said = Vec::new();
+        if let Some(mut err) = child.stderr.take() {
+            let _ = err.read_to_end(&mut said);
+        }
+        // Exited, not yet reaped: out of the registry first, then reaped.
+        let exited = signals::wait_exited(pid);
+        live.lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .remove(&index);
+        let result = match exited.and_then(|()| child.wait()) {
+            Ok(status) if status.success() => Ok(()),
+            Ok(status) => Err(format!(
+                "gtt fly exited with {status}: {}",
+                String::from_utf8_lossy(&said).trim()
             )),
             Err(e) => Err(e.to_string()),
         };
@@ -238,6 +320,42 @@ mod tests {
                 .result
                 .as_ref()
                 .is_err_and(|e| e.contains("cannot start"))
+        );
+    }
+
+    /// A stop signal keeps jobs from starting, is passed on to each
+    /// running child, and every child has ended and been reaped when the
+    /// batch returns: no half-minute sleep outlives it.
+    #[test]
+    fn a_stop_reaches_every_child_and_none_outlives_the_batch() {
+        let stops = Stops::install();
+        let jobs: Vec<Job> = (0..4)
+            .map(|i| Job {
+                out: PathBuf::from(format!("j{i}")),
+                args: vec!["30".to_owned()],
+            })
+            .collect();
+        let raise = std::thread::spawn(|| {
+            std::thread::sleep(Duration::from_millis(300));
+            signal_hook::low_level::raise(signal_hook::consts::SIGHUP).unwrap();
+        });
+        let begun = Instant::now();
+        let o = Pool::new("sleep", 2).run_stoppable(&jobs, &stops);
+        raise.join().unwrap();
+        assert!(
+            begun.elapsed() < Duration::from_secs(10),
+            "waited for the sleeps"
+        );
+        assert_eq!(stops.signal(), Some(signal_hook::consts::SIGHUP));
+        assert!(o[0].started && o[1].started && !o[2].started && !o[3].started);
+        for r in &o[..2] {
+            let e = r.result.as_ref().unwrap_err();
+            assert!(e.contains("signal: 1 (SIGHUP)"), "{e}");
+        }
+        assert!(
+            o[3].result
+                .as_ref()
+                .is_err_and(|e| e.contains("stopped by SIGHUP"))
         );
     }
 }

@@ -7,7 +7,7 @@ use std::fs::{File, OpenOptions};
 use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
-use crate::error::{Context, Result, bail};
+use crate::error::{Context, Result, bail, output};
 
 /// The lock file's name in a run folder.
 pub const LOCK: &str = ".gtt.lock";
@@ -24,16 +24,52 @@ impl RunDir {
     /// folder is refused unless `force`, in which case exactly `outputs`
     /// are removed.
     pub fn open(dir: &Path, force: bool, outputs: &[&str]) -> Result<Self> {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("creating output folder {}", dir.display()))?;
-        let lock_path = dir.join(LOCK);
+        let held = Self::hold(dir, LOCK)?;
+        let others = std::fs::read_dir(dir)
+            .with_context(|| format!("reading output folder {}", dir.display()))?
+            .flatten()
+            .any(|e| {
+                let name = e.file_name().to_string_lossy().into_owned();
+                name != LOCK && !name.contains(".partial")
+            });
+        let dir = held.path();
+        if others && !force {
+            bail!(
+                "output folder {} is not empty; pass --force to overwrite its log, summary, figures and map, or choose another --out",
+                dir.display()
+            );
+        }
+        for f in outputs {
+            let p = dir.join(f);
+            if p.exists() {
+                std::fs::remove_file(&p).map_err(output("removing", &p))?;
+            }
+        }
+        // Temporary files of an earlier run that was killed.
+        for e in std::fs::read_dir(dir)?.flatten() {
+            if e.file_name().to_string_lossy().contains(".partial") {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+        Ok(held)
+    }
+
+    /// Creates `dir` if needed and locks its lock file `lock_name` (a
+    /// sweep's shards each hold their own, so that shards of one sweep
+    /// share its folder while the same shard twice is refused). A lock
+    /// held by another process is refused naming it (bad input: choose
+    /// another folder); a folder or lock file that cannot be made or
+    /// written is a failed write.
+    pub fn hold(dir: &Path, lock_name: &str) -> Result<Self> {
+        std::fs::create_dir_all(dir).map_err(output("creating output folder", dir))?;
+        let lock_path = dir.join(lock_name);
         let mut lock = OpenOptions::new()
             .read(true)
             .write(true)
             .create(true)
             .truncate(false)
             .open(&lock_path)
-            .with_context(|| format!("opening {}", lock_path.display()))?;
+            .map_err(output("creating", &lock_path))?;
         match lock.try_lock() {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => {
@@ -51,38 +87,13 @@ impl RunDir {
                 );
             }
             Err(std::fs::TryLockError::Error(e)) => {
-                return Err(e).with_context(|| format!("locking {}", lock_path.display()));
+                return Err(output("locking", &lock_path)(e));
             }
         }
         lock.set_len(0)
             .and_then(|()| lock.seek(SeekFrom::Start(0)).map(|_| ()))
             .and_then(|()| writeln!(lock, "{}", std::process::id()))
-            .with_context(|| format!("writing {}", lock_path.display()))?;
-        let others = std::fs::read_dir(dir)
-            .with_context(|| format!("reading output folder {}", dir.display()))?
-            .flatten()
-            .any(|e| {
-                let name = e.file_name().to_string_lossy().into_owned();
-                name != LOCK && !name.contains(".partial")
-            });
-        if others && !force {
-            bail!(
-                "output folder {} is not empty; pass --force to overwrite its log, summary, figures and map, or choose another --out",
-                dir.display()
-            );
-        }
-        for f in outputs {
-            let p = dir.join(f);
-            if p.exists() {
-                std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
-            }
-        }
-        // Temporary files of an earlier run that was killed.
-        for e in std::fs::read_dir(dir)?.flatten() {
-            if e.file_name().to_string_lossy().contains(".partial") {
-                let _ = std::fs::remove_file(e.path());
-            }
-        }
+            .map_err(output("writing", &lock_path))?;
         Ok(Self {
             dir: dir.to_owned(),
             _lock: lock,

@@ -10,12 +10,17 @@ use toml_edit::{DocumentMut, Value};
 
 use crate::error::{Context, Result};
 
-/// A value a script field is set to: a number, a name or a flag.
+/// A value a script field is set to: a number, a name or a flag. An
+/// integer stays an integer (`seed = 2`, `link.recovery_packets = 3`: the
+/// script's schema refuses `2.0` there), a number with a point stays one.
 #[derive(Debug, Clone, Deserialize, PartialEq, serde::Serialize)]
 #[serde(untagged)]
 pub enum PValue {
     /// `true` or `false`.
     Bool(bool),
+    /// An integer, as written (tried before [`PValue::Num`], so `2` reads
+    /// as one).
+    Int(i64),
     /// A number.
     Num(f64),
     /// A name.
@@ -28,8 +33,18 @@ impl PValue {
     pub fn cell(&self) -> String {
         match self {
             PValue::Bool(b) => b.to_string(),
+            PValue::Int(i) => i.to_string(),
             PValue::Num(x) => format!("{x}"),
             PValue::Text(t) => t.clone(),
+        }
+    }
+
+    /// The value as a number, if it is one.
+    pub fn as_f64(&self) -> Option<f64> {
+        match self {
+            PValue::Int(i) => Some(*i as f64),
+            PValue::Num(x) => Some(*x),
+            PValue::Bool(_) | PValue::Text(_) => None,
         }
     }
 }
@@ -76,10 +91,55 @@ pub fn derive_script(
     Ok(doc)
 }
 
+/// Whether script `text` (its paths relative to `path`) flies as `gtt fly
+/// SCRIPT [--plant P] [--duration D]` takes it: the same checks (the
+/// script's schema and ranges, the plant's name, the track and latency
+/// files, the law's parameters), so that a batch refuses what its flights
+/// would, before the first one starts. `Err` is what they say, each
+/// problem with its field, on one line.
+pub fn check_flyable(
+    text: &str,
+    path: &Path,
+    plant: Option<&str>,
+    duration_s: Option<f64>,
+) -> std::result::Result<(), String> {
+    let mut s = gtt_sim::scenario::parse_str(text, path).map_err(|e| said(&e))?;
+    if let Some(d) = duration_s {
+        s.duration_s = d;
+    }
+    crate::plants::chosen(plant, s.plant.as_deref()).map_err(|m| format!("field `plant`: {m}"))?;
+    gtt_sim::runner::preflight(&s).map_err(|e| e.to_string())
+}
+
+/// A script's problems on one line, each with its field; a float where the
+/// schema takes an integer says how to write one.
+fn said(e: &gtt_sim::scenario::LoadError) -> String {
+    let hint = |m: &str| {
+        let integer = ["expected u", "expected i"].iter().any(|x| m.contains(x));
+        if m.contains("floating point") && integer {
+            " (an integer field: write the value without a point, 2 not 2.0)"
+        } else {
+            ""
+        }
+    };
+    match e.errors() {
+        [] => e.to_string(),
+        errors => errors
+            .iter()
+            .map(|x| match x.field.as_str() {
+                "" => format!("{}{}", x.message, hint(&x.message)),
+                f => format!("field `{f}`: {}{}", x.message, hint(&x.message)),
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+    }
+}
+
 /// Sets `path` (`a.b[2].c`) in the document to `v`.
 fn set(doc: &mut DocumentMut, path: &str, v: &PValue) -> Result<()> {
     let value: Value = match v {
         PValue::Bool(b) => Value::from(*b),
+        PValue::Int(i) => Value::from(*i),
         PValue::Num(x) => Value::from(*x),
         PValue::Text(t) => Value::from(t.as_str()),
     };

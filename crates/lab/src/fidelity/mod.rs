@@ -5,9 +5,9 @@
 //!
 //! ```no_run
 //! # fn main() -> gtt_lab::Result<()> {
-//! use gtt_lab::{Pool, fidelity};
+//! use gtt_lab::{Pool, fidelity, signals::Stops};
 //! let options = fidelity::Options::new("tests/fidelity/smoke.toml", "runs/fidelity");
-//! let report = fidelity::plan(&options)?.run(&Pool::this_binary(2))?;
+//! let report = fidelity::plan(&options)?.run(&Pool::this_binary(2), &Stops::install())?;
 //! println!("{} checks, {} failed", report.checks.len(), report.failed());
 //! # Ok(())
 //! # }
@@ -24,9 +24,11 @@ use std::time::SystemTime;
 pub use suite::Suite;
 
 use crate::check::CheckOutcome;
-use crate::error::{Context, Result};
+use crate::error::{Error, Result};
 use crate::history::DEFAULT_NIGHTS;
 use crate::pool::{Job, Pool};
+use crate::rundir::RunDir;
+use crate::signals::Stops;
 use suite::Flown;
 
 /// What to run: the suite, where its outputs go, and the history to
@@ -63,19 +65,23 @@ pub struct Plan {
     suite: Suite,
     jobs: Vec<Job>,
     started: SystemTime,
+    _held: RunDir,
 }
 
-/// Reads and checks the suite of `options` and makes its output folder.
+/// Reads and checks the suite of `options`, and makes and holds its output
+/// folder (one suite at a time in it: a second is refused naming the
+/// first's PID).
 pub fn plan(options: &Options) -> Result<Plan> {
     let started = SystemTime::now();
     let suite = Suite::load(&options.suite)?;
     let out = &options.out;
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let held = RunDir::hold(out, crate::rundir::LOCK)?;
     Ok(Plan {
         jobs: suite.jobs(out),
         options: options.clone(),
         suite,
         started,
+        _held: held,
     })
 }
 
@@ -91,6 +97,11 @@ pub struct SuiteReport {
     pub junit: PathBuf,
     /// The self-contained HTML report.
     pub html: PathBuf,
+    /// The reports that could not be written, each naming its file.
+    pub unwritten: Vec<Error>,
+    /// The stop signal, if one cut the suite short (its flights were
+    /// stopped and reaped; the checks judge what they left).
+    pub signal: Option<i32>,
 }
 
 impl SuiteReport {
@@ -106,11 +117,12 @@ impl Plan {
         self.jobs.len()
     }
 
-    /// Flies the suite in `pool`, checks every flight, appends the run to
-    /// the history (if any) and writes report.md, report.html and
-    /// junit.xml into the output folder.
-    pub fn run(self, pool: &Pool) -> Result<SuiteReport> {
-        let results = pool.run(&self.jobs);
+    /// Flies the suite in `pool` (stopped by `stops`: the signal passed on
+    /// to every flight, each reaped), checks every flight, appends the run
+    /// to the history (if any) and writes report.md, report.html and
+    /// junit.xml into the output folder, as many of them as it can.
+    pub fn run(self, pool: &Pool, stops: &Stops) -> Result<SuiteReport> {
+        let results = pool.run_stoppable(&self.jobs, stops);
         let out = self.options.out.as_path();
         let flown = Flown {
             name: self
@@ -129,12 +141,14 @@ impl Plan {
             Some(db) => trend::record(db, self.options.nights, &flown, &checks)?,
             None => trend::Section::default(),
         };
-        report::write(&flown, &checks, &history)?;
+        let unwritten = report::write(&flown, &checks, &history);
         Ok(SuiteReport {
             checks,
             markdown: out.join("report.md"),
             junit: out.join("junit.xml"),
             html: out.join("report.html"),
+            unwritten,
+            signal: stops.signal(),
         })
     }
 }

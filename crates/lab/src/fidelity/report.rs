@@ -5,14 +5,16 @@ use std::fmt::Write as _;
 use super::suite::{BOUND_KINDS, Flown};
 use super::trend::Section;
 use crate::check::CheckOutcome;
-use crate::error::Result;
+use crate::error::Error;
 use crate::html::{CheckLine, suite_report};
 
-/// Writes report.md, report.html and junit.xml into the suite's folder.
-pub(super) fn write(f: &Flown<'_>, checks: &[CheckOutcome], history: &Section) -> Result<()> {
+/// Writes report.md, report.html and junit.xml into the suite's folder,
+/// each tried whatever became of the others (a full disk may still take
+/// the small junit.xml a CI dashboard reads); returns the writes that
+/// failed, each naming its file.
+pub(super) fn write(f: &Flown<'_>, checks: &[CheckOutcome], history: &Section) -> Vec<Error> {
     let mut md = markdown(f, checks);
     md.push_str(&history.md);
-    gtt_sim::files::write_atomic(&f.out.join("report.md"), md.as_bytes())?;
     let lines: Vec<CheckLine<'_>> = checks
         .iter()
         .map(|c| CheckLine {
@@ -30,10 +32,23 @@ pub(super) fn write(f: &Flown<'_>, checks: &[CheckOutcome], history: &Section) -
         .map(|e| (e.file_name().to_string_lossy().into_owned(), true))
         .collect();
     let html = suite_report(&f.name, &lines, &dirs, &history.html);
-    gtt_sim::files::write_atomic(&f.out.join("report.html"), html.as_bytes())?;
-    let junit = crate::junit::junit(&f.name, checks, f.started)?;
-    gtt_sim::files::write_atomic(&f.out.join("junit.xml"), junit.as_bytes())?;
-    Ok(())
+    let junit = crate::junit::junit(&f.name, checks, f.started);
+    [
+        ("report.md", Ok(md)),
+        ("report.html", Ok(html)),
+        ("junit.xml", junit),
+    ]
+    .into_iter()
+    .filter_map(|(name, text)| {
+        text.and_then(|t| {
+            Ok(gtt_sim::files::write_atomic(
+                &f.out.join(name),
+                t.as_bytes(),
+            )?)
+        })
+        .err()
+    })
+    .collect()
 }
 
 /// report.md without its history section: the counts, then a table per

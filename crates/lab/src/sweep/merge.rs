@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use gtt_sim::field_path::FieldPath;
 use gtt_sim::records::summary::Summary;
 
-use crate::error::{Context, Result, bail};
+use crate::error::{Context, Error, Result, bail};
 use crate::script::PValue;
 
 const METRICS: [(&str, &str); 6] = [
@@ -154,23 +154,42 @@ pub fn merge(dirs: &[PathBuf]) -> Result<Merged> {
     let plot_files = write_plots(&t, out)?;
     Ok(Merged {
         runs: t.rows.len(),
-        failed: t.rows.iter().filter(|r| r.3.is_some()).count(),
+        failed: t
+            .rows
+            .iter()
+            .filter(|r| status(r).starts_with("failed"))
+            .count(),
         table: merged,
         plot_files,
     })
 }
 
+/// A run's status, from its own outputs: a complete summary (which `gtt
+/// fly` writes after the whole log) is `ok` whatever else its folder
+/// holds, so an error.txt an earlier attempt left cannot fail a run that
+/// has since finished.
+fn status(r: &MergedRun) -> String {
+    match (&r.2, &r.3) {
+        (Some((_, true)), _) => "ok".into(),
+        (_, Some(e)) => format!("failed: {}", e.lines().next().unwrap_or("")),
+        (Some(_), None) => "incomplete".into(),
+        (None, None) => "not run".into(),
+    }
+}
+
 /// merged.csv: a row per run, its parameters, metrics and status.
 fn write_table(t: &Table, merged: &Path) -> Result<()> {
-    let mut w =
-        csv::Writer::from_path(merged).with_context(|| format!("creating {}", merged.display()))?;
+    // Made in memory and written whole: a failed write names the file once
+    // and leaves no half table.
+    let mut w = csv::Writer::from_writer(Vec::new());
     let header: Vec<&str> = std::iter::once("run")
         .chain(t.pnames.iter().map(String::as_str))
         .chain(t.metrics.iter().map(|m| m.0))
         .chain(std::iter::once("status"))
         .collect();
     w.write_record(&header)?;
-    for (id, params, summary, error) in &t.rows {
+    for row in &t.rows {
+        let (id, params, summary, _) = row;
         let mut rec = vec![id.clone()];
         for p in &t.pnames {
             rec.push(params.get(p).map(PValue::cell).unwrap_or_default());
@@ -178,16 +197,11 @@ fn write_table(t: &Table, merged: &Path) -> Result<()> {
         for k in 0..t.metrics.len() {
             rec.push(t.get(summary, k).map(|v| v.to_string()).unwrap_or_default());
         }
-        rec.push(match (summary, error) {
-            (_, Some(e)) => format!("failed: {}", e.lines().next().unwrap_or("")),
-            (Some((_, true)), _) => "ok".into(),
-            (Some(_), _) => "incomplete".into(),
-            (None, _) => "not run".into(),
-        });
+        rec.push(status(row));
         w.write_record(&rec)?;
     }
-    w.flush()
-        .with_context(|| format!("writing {}", merged.display()))?;
+    let bytes = w.into_inner().map_err(|e| Error::msg(e.to_string()))?;
+    gtt_sim::files::write_atomic(merged, &bytes)?;
     Ok(())
 }
 
@@ -206,13 +220,15 @@ fn write_plots(t: &Table, out: &Path) -> Result<usize> {
     let mut files = 0;
     for x in t.pnames.iter().filter(|p| {
         rows.iter()
-            .all(|r| matches!(r.1.get(*p), Some(PValue::Num(_))))
+            .all(|r| r.1.get(*p).and_then(PValue::as_f64).is_some())
     }) {
         let mut panels = Vec::new();
         for (k, (_, label)) in t.metrics.iter().enumerate() {
             let mut groups: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
             for (_, params, summary, _) in rows {
-                let (Some(PValue::Num(xv)), Some(yv)) = (params.get(x), t.get(summary, k)) else {
+                let (Some(xv), Some(yv)) =
+                    (params.get(x).and_then(PValue::as_f64), t.get(summary, k))
+                else {
                     continue;
                 };
                 let g = group_key
@@ -220,7 +236,7 @@ fn write_plots(t: &Table, out: &Path) -> Result<usize> {
                     .and_then(|k| params.get(k))
                     .map(PValue::cell)
                     .unwrap_or_else(|| "runs".into());
-                groups.entry(g).or_default().push((*xv, yv));
+                groups.entry(g).or_default().push((xv, yv));
             }
             for pts in groups.values_mut() {
                 pts.sort_by(|a, b| a.0.total_cmp(&b.0));

@@ -5,10 +5,11 @@
 //! ```no_run
 //! # fn main() -> gtt_lab::Result<()> {
 //! use std::path::Path;
-//! use gtt_lab::{Pool, sweep};
+//! use gtt_lab::{Pool, signals::Stops, sweep};
 //! let s = sweep::Sweep::load(Path::new("scripts/sweeps/speed_ratio.toml"))?;
+//! let stops = Stops::install();
 //! let batch = s.prepare(Path::new("runs/ratio"), sweep::Shard::WHOLE)?;
-//! let flown = batch.run(&Pool::this_binary(2))?;
+//! let flown = batch.run(&Pool::this_binary(2), &stops)?;
 //! let merged = sweep::merge(&[Path::new("runs/ratio").to_owned()])?;
 //! println!("{} failed; {}", flown.failed.len(), merged.table.display());
 //! # Ok(())
@@ -29,9 +30,13 @@ use serde::Deserialize;
 pub use merge::{Merged, merge};
 pub use shard::Shard;
 
-use crate::error::{Context, Result};
+use gtt_sim::files::write_atomic;
+
+use crate::error::{Context, Result, output};
 use crate::pool::{Job, Pool};
-use crate::script::{PValue, derive_script};
+use crate::rundir::RunDir;
+use crate::script::{PValue, check_flyable, derive_script};
+use crate::signals::Stops;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -89,17 +94,54 @@ impl Parameter {
     }
 }
 
-fn load(path: &Path) -> Result<(SweepFile, String)> {
+/// The most runs a sweep may have (a grid's combinations, or `samples`):
+/// each is a process and a folder, and the design is held in memory
+/// (100 000 kinematic flights are a day of a 2-core machine).
+pub const MAX_RUNS: usize = 100_000;
+
+fn load(path: &Path) -> Result<(SweepFile, String, String)> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("reading sweep {}", path.display()))?;
     let mut sweep: SweepFile = gtt_sim::scenario::parse_located(&text, path)?;
     let base_dir = path.parent().unwrap_or(Path::new("")).to_owned();
     sweep.base = base_dir.join(&sweep.base);
+    let mut issues = file_issues(&sweep);
+    let base_text = if sweep.base.is_file() {
+        std::fs::read_to_string(&sweep.base)
+            .with_context(|| format!("reading {}", sweep.base.display()))?
+    } else {
+        String::new()
+    };
+    if issues.is_empty() {
+        issues = value_issues(&sweep, &base_text);
+    }
+    if !issues.is_empty() {
+        return Err(gtt_sim::scenario::locate_issues(&text, path, issues).into());
+    }
+    Ok((sweep, text, base_text))
+}
+
+/// What is wrong with the sweep file itself: its base, plant, duration,
+/// design, size and parameters.
+fn file_issues(sweep: &SweepFile) -> Vec<(String, String)> {
     let mut issues = Vec::new();
     if !sweep.base.is_file() {
         issues.push((
             "base".into(),
             format!("file not found: {}", sweep.base.display()),
+        ));
+    }
+    if let Some(p) = &sweep.plant
+        && let Err(msg) = crate::plants::find(p)
+    {
+        issues.push(("plant".into(), msg));
+    }
+    if let Some(d) = sweep.duration_s
+        && (!d.is_finite() || d <= 0.0 || d > 86_400.0)
+    {
+        issues.push((
+            "duration_s".into(),
+            format!("= {d}: must be in (0, 86400] s, as `gtt fly --duration`"),
         ));
     }
     if !["grid", "lhs"].contains(&sweep.design.as_str()) {
@@ -114,10 +156,30 @@ fn load(path: &Path) -> Result<(SweepFile, String)> {
             "design = \"lhs\" needs samples > 0".into(),
         ));
     }
+    parameter_issues(sweep, &mut issues);
+    let runs = run_count(sweep);
+    if issues.is_empty() && runs > MAX_RUNS {
+        let at = if sweep.design == "lhs" {
+            "samples"
+        } else {
+            "parameter"
+        };
+        issues.push((
+            at.into(),
+            format!("the sweep has {runs} runs; at most {MAX_RUNS} (split it into several sweeps)"),
+        ));
+    }
+    issues
+}
+
+/// Each `[[parameter]]`'s shape and field paths.
+fn parameter_issues(sweep: &SweepFile, issues: &mut Vec<(String, String)>) {
     for (i, p) in sweep.parameter.iter().enumerate() {
         let ok = match (&p.values, &p.range, sweep.design.as_str()) {
             (Some(v), None, "grid") => !v.is_empty(),
-            (None, Some(r), "grid") => p.steps.is_some_and(|s| s >= 1) && r[0] <= r[1],
+            (None, Some(r), "grid") => {
+                p.steps.is_some_and(|s| (1..=MAX_RUNS).contains(&s)) && r[0] <= r[1]
+            }
             (None, Some(r), "lhs") => r[0] <= r[1],
             (Some(v), None, "lhs") => !v.is_empty(),
             _ => false,
@@ -125,8 +187,13 @@ fn load(path: &Path) -> Result<(SweepFile, String)> {
         if !ok {
             issues.push((
                 format!("parameter[{i}]"),
-                "needs `values = [...]` (non-empty), or `range = [min, max]` (with `steps` for a grid)".into(),
+                format!("needs `values = [...]` (non-empty), or `range = [min, max]` (with `steps` in 1..={MAX_RUNS} for a grid)"),
             ));
+        }
+        if p.range
+            .is_some_and(|r| !r[0].is_finite() || !r[1].is_finite())
+        {
+            issues.push((format!("parameter[{i}].range"), "both ends finite".into()));
         }
         for f in p.fields() {
             if let Err(e) = FieldPath::parse(&f) {
@@ -140,11 +207,57 @@ fn load(path: &Path) -> Result<(SweepFile, String)> {
             "a sweep needs at least one [[parameter]]".into(),
         ));
     }
-    if !issues.is_empty() {
-        return Err(gtt_sim::scenario::locate_issues(&text, path, issues).into());
+}
+
+/// The sweep's runs, counted without making them (saturating: a grid of
+/// many large axes is refused, not allocated).
+fn run_count(s: &SweepFile) -> usize {
+    if s.design == "lhs" {
+        return s.samples.unwrap_or(0);
     }
-    let base_text = std::fs::read_to_string(&sweep.base)?;
-    Ok((sweep, base_text))
+    s.parameter
+        .iter()
+        .map(|p| p.values.as_ref().map_or(p.steps.unwrap_or(1), Vec::len))
+        .fold(1usize, usize::saturating_mul)
+}
+
+/// Every value of every parameter set alone in the base script and checked
+/// as `gtt fly` would check it, each refusal located at the sweep file's
+/// value (a range at its ends).
+fn value_issues(s: &SweepFile, base_text: &str) -> Vec<(String, String)> {
+    let mut issues = Vec::new();
+    for (i, p) in s.parameter.iter().enumerate() {
+        let tried: Vec<(String, PValue)> = match (&p.values, p.range) {
+            (Some(v), _) => v
+                .iter()
+                .enumerate()
+                .map(|(j, v)| (format!("parameter[{i}].values[{j}]"), v.clone()))
+                .collect(),
+            (None, Some(r)) => r
+                .iter()
+                .map(|&x| (format!("parameter[{i}].range"), PValue::Num(x)))
+                .collect(),
+            _ => Vec::new(),
+        };
+        for (at, v) in tried {
+            let sets: Vec<(String, PValue)> =
+                p.fields().into_iter().map(|f| (f, v.clone())).collect();
+            if let Err(msg) = check_run(s, base_text, &sets) {
+                issues.push((at, format!("{} = {}: {msg}", p.name(), v.cell())));
+            }
+        }
+    }
+    issues
+}
+
+/// The base script with `sets` applied, checked as its flight will be.
+fn check_run(
+    s: &SweepFile,
+    base_text: &str,
+    sets: &[(String, PValue)],
+) -> std::result::Result<(), String> {
+    let doc = derive_script(base_text, &s.base, sets, "check").map_err(|e| e.chain())?;
+    check_flyable(&doc.to_string(), &s.base, s.plant.as_deref(), s.duration_s)
 }
 
 /// Every run's parameter values, in run order.
@@ -214,86 +327,169 @@ fn design(s: &SweepFile) -> Vec<Vec<PValue>> {
 /// A sweep file read and checked, with its base script's text.
 pub struct Sweep {
     file: SweepFile,
+    path: PathBuf,
+    text: String,
     base_text: String,
 }
 
-/// A shard's flights, their folders made and scripts written: ready to
-/// [`Batch::run`].
+/// A shard's flights, their folders made and scripts written, the sweep's
+/// folder held for the shard: ready to [`Batch::run`].
 pub struct Batch {
     jobs: Vec<Job>,
     /// Runs of the whole sweep.
     pub total: usize,
     /// This shard's runs already done (a complete summary), not flown again.
     pub skipped: usize,
+    _held: RunDir,
 }
 
 /// What a shard's flights did.
 #[derive(Debug)]
 pub struct Flown {
-    /// Flights flown.
+    /// Flights flown to their end.
     pub flown: usize,
     /// The failed ones: their folder (with error.txt) and what gtt said.
     pub failed: Vec<(PathBuf, String)>,
+    /// Flights a stop signal cut short or kept from starting: flown again
+    /// by the next run of the same command.
+    pub stopped: usize,
+    /// The stop signal, if one arrived.
+    pub signal: Option<i32>,
 }
+
+/// A run of the shard: its number, its values and its script, checked.
+type Planned = (usize, Vec<PValue>, toml_edit::DocumentMut);
 
 impl Sweep {
     /// Reads and checks the sweep file at `path`; its paths are relative to
     /// it.
     pub fn load(path: &Path) -> Result<Self> {
-        let (file, base_text) = load(path)?;
-        Ok(Self { file, base_text })
+        let (file, text, base_text) = load(path)?;
+        Ok(Self {
+            file,
+            path: path.to_owned(),
+            text,
+            base_text,
+        })
     }
 
     /// Runs of the whole sweep.
     pub fn runs(&self) -> usize {
-        design(&self.file).len()
+        run_count(&self.file)
     }
 
-    /// The runs of `shard` into `out/runs/rNNNN/`: each one's script and
+    /// The lock file a shard holds in the sweep's folder: shards of one
+    /// sweep run side by side in it (GNU parallel, a Slurm array), the
+    /// same shard twice does not.
+    pub fn lock_name(shard: Shard) -> String {
+        format!(".gtt-sweep-{}-of-{}.lock", shard.k, shard.n)
+    }
+
+    /// The runs of `shard` into `out/runs/rNNNN/`: every one's script
+    /// checked as `gtt fly` will check it (nothing is written if one is
+    /// refused), the folder held for the shard, then each run's script and
     /// params.json written, those already done skipped.
     pub fn prepare(&self, out: &Path, shard: Shard) -> Result<Batch> {
-        let s = &self.file;
-        let runs = design(s);
+        let planned = self.plan(out, shard)?;
+        let held = RunDir::hold(out, &Self::lock_name(shard))?;
         let mut jobs = Vec::new();
         let mut skipped = 0;
-        for (i, values) in runs.iter().enumerate() {
-            if !shard.holds(i) {
-                continue;
-            }
+        for (i, values, doc) in planned {
             let dir = out.join("runs").join(format!("r{i:04}"));
-            let done = Summary::read(&dir.join("summary.json")).is_ok_and(|s| s.complete);
-            if done {
+            if done(&dir) {
                 skipped += 1;
                 continue;
             }
-            jobs.push(self.write_run(i, values, dir)?);
+            jobs.push(self.write_run(&values, &doc, dir)?);
         }
         Ok(Batch {
             jobs,
-            total: runs.len(),
+            total: self.runs(),
             skipped,
+            _held: held,
         })
     }
 
-    /// Run `i` with `values` into `dir`: its script and params.json.
-    fn write_run(&self, i: usize, values: &[PValue], dir: PathBuf) -> Result<Job> {
+    /// The shard's runs not yet done, each script derived and checked; the
+    /// refusals located in the sweep file (the first few, and how many).
+    fn plan(&self, out: &Path, shard: Shard) -> Result<Vec<Planned>> {
         let s = &self.file;
-        std::fs::create_dir_all(&dir)?;
-        let mut params = BTreeMap::new();
-        let mut sets = Vec::new();
-        for (p, v) in s.parameter.iter().zip(values) {
-            sets.extend(p.fields().into_iter().map(|f| (f, v.clone())));
-            params.insert(p.name(), v.clone());
+        let mut planned = Vec::new();
+        let mut refused = Vec::new();
+        for (i, values) in design(s).into_iter().enumerate() {
+            if !shard.holds(i) || done(&out.join("runs").join(format!("r{i:04}"))) {
+                planned.push((i, values, toml_edit::DocumentMut::new()));
+                continue;
+            }
+            let sets = self.sets(&values);
+            let checked = derive_script(&self.base_text, &s.base, &sets, &format!("r{i:04}"))
+                .map_err(|e| e.chain())
+                .and_then(|doc| {
+                    check_flyable(&doc.to_string(), &s.base, s.plant.as_deref(), s.duration_s)
+                        .map(|()| doc)
+                });
+            match checked {
+                Ok(doc) => planned.push((i, values, doc)),
+                Err(msg) => refused.push(format!("run r{i:04} ({}): {msg}", describe(&sets))),
+            }
         }
-        let doc = derive_script(&self.base_text, &s.base, &sets, &format!("r{i:04}"))
-            .with_context(|| format!("run r{i:04}"))?;
+        if !refused.is_empty() {
+            let n = refused.len();
+            refused.truncate(5);
+            let more = if n > 5 {
+                format!("; and {} more", n - 5)
+            } else {
+                String::new()
+            };
+            let issue = (
+                "parameter".to_owned(),
+                format!("{}{more}", refused.join("; ")),
+            );
+            return Err(
+                gtt_sim::scenario::locate_issues(&self.text, &self.path, vec![issue]).into(),
+            );
+        }
+        planned.retain(|(i, ..)| shard.holds(*i));
+        Ok(planned)
+    }
+
+    /// Each field of the run's parameters with its value.
+    fn sets(&self, values: &[PValue]) -> Vec<(String, PValue)> {
+        self.file
+            .parameter
+            .iter()
+            .zip(values)
+            .flat_map(|(p, v)| p.fields().into_iter().map(move |f| (f, v.clone())))
+            .collect()
+    }
+
+    /// A run with `values` and its checked script `doc` into `dir`: its
+    /// script and params.json, whole or absent.
+    fn write_run(
+        &self,
+        values: &[PValue],
+        doc: &toml_edit::DocumentMut,
+        dir: PathBuf,
+    ) -> Result<Job> {
+        let s = &self.file;
+        std::fs::create_dir_all(&dir).map_err(output("creating", &dir))?;
+        let params: BTreeMap<String, PValue> = s
+            .parameter
+            .iter()
+            .zip(values)
+            .map(|(p, v)| (p.name(), v.clone()))
+            .collect();
         let script = dir.join("script.toml");
-        std::fs::write(&script, doc.to_string())?;
-        std::fs::write(
-            dir.join("params.json"),
-            serde_json::to_string_pretty(&params)?,
+        write_atomic(&script, doc.to_string().as_bytes())?;
+        write_atomic(
+            &dir.join("params.json"),
+            serde_json::to_string_pretty(&params)?.as_bytes(),
         )?;
-        let _ = std::fs::remove_file(dir.join("error.txt"));
+        // An earlier attempt's failure says nothing of this one.
+        let stale = dir.join("error.txt");
+        if stale.exists() {
+            std::fs::remove_file(&stale).map_err(output("removing", &stale))?;
+        }
         Ok(Job::fly(
             &script,
             dir,
@@ -304,26 +500,51 @@ impl Sweep {
     }
 }
 
+/// Whether the run in `dir` is done: its own outputs say so (a complete
+/// summary.json, which `gtt fly` writes only after the whole log), whatever
+/// else the folder holds.
+fn done(dir: &Path) -> bool {
+    Summary::read(&dir.join("summary.json")).is_ok_and(|s| s.complete)
+}
+
+/// `field = value, …` of a run.
+fn describe(sets: &[(String, PValue)]) -> String {
+    sets.iter()
+        .map(|(f, v)| format!("{f} = {}", v.cell()))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 impl Batch {
     /// Flights to fly.
     pub fn flights(&self) -> usize {
         self.jobs.len()
     }
 
-    /// Flies the batch in `pool`; a failed flight's message is left in its
-    /// folder's error.txt.
-    pub fn run(self, pool: &Pool) -> Result<Flown> {
-        let results = pool.run(&self.jobs);
+    /// Flies the batch in `pool` until done or stopped by `stops` (the
+    /// signal passed on to every flight, each reaped); a failed flight's
+    /// message is left in its folder's error.txt, a stopped one is left
+    /// to the next run.
+    pub fn run(self, pool: &Pool, stops: &Stops) -> Result<Flown> {
+        let results = pool.run_stoppable(&self.jobs, stops);
+        let signal = stops.signal();
         let mut failed = Vec::new();
+        let mut stopped = 0;
         for (j, r) in self.jobs.iter().zip(&results) {
-            if let Err(e) = &r.result {
-                std::fs::write(j.out.join("error.txt"), e)?;
-                failed.push((j.out.clone(), e.clone()));
+            let Err(e) = &r.result else { continue };
+            if signal.is_some() && !done(&j.out) {
+                stopped += 1;
+                continue;
             }
+            let file = j.out.join("error.txt");
+            write_atomic(&file, e.as_bytes())?;
+            failed.push((j.out.clone(), e.clone()));
         }
         Ok(Flown {
-            flown: self.jobs.len() - failed.len(),
+            flown: self.jobs.len() - failed.len() - stopped,
             failed,
+            stopped,
+            signal,
         })
     }
 }
@@ -399,7 +620,7 @@ mod tests {
                 .iter()
                 .map(|r| match r[k] {
                     PValue::Num(x) => ((x - lo) / (hi - lo) * 10.0) as usize,
-                    PValue::Text(_) | PValue::Bool(_) => usize::MAX,
+                    PValue::Int(_) | PValue::Text(_) | PValue::Bool(_) => usize::MAX,
                 })
                 .collect();
             strata.sort_unstable();

@@ -276,7 +276,8 @@ impl Tune {
     ) -> Result<String> {
         let mut sets: Vec<(String, PValue)> = Vec::new();
         if let Some(seed) = seed {
-            sets.push(("seed".into(), PValue::Num(seed as f64)));
+            // An integer: the script's `seed` is one (a float is refused).
+            sets.push(("seed".into(), PValue::Int(seed_value(seed)?)));
         }
         if let Some(r) = log_rate_hz {
             sets.push(("log_rate_hz".into(), PValue::Num(r)));
@@ -402,6 +403,12 @@ fn read_scripts(f: &TuneFile, dir: &Path, issues: &mut Issues) -> Vec<ScriptRef>
                 } else {
                     s.seeds.clone()
                 };
+                if let Some(big) = seeds.iter().find(|&&n| seed_value(n).is_err()) {
+                    issue(
+                        format!("script[{i}].seeds"),
+                        format!("{big}: a seed is at most {} (a TOML integer)", i64::MAX),
+                    );
+                }
                 let stem = p
                     .file_stem()
                     .map(|x| x.to_string_lossy().into_owned())
@@ -564,8 +571,15 @@ fn read_constraints(f: &TuneFile, issues: &mut Issues) -> Vec<Constraint> {
     constraints
 }
 
-/// Each parameter at both ends of its range, in each script: the script
-/// checker's word before anything flies.
+/// A seed as a TOML integer (at most `i64::MAX`, checked when the tune
+/// is read).
+fn seed_value(seed: u64) -> Result<i64> {
+    i64::try_from(seed).map_err(|_| crate::Error::msg(format!("seed {seed}: at most {}", i64::MAX)))
+}
+
+/// Each parameter at both ends of its range, in each script with its first
+/// seed, as its flights will have them: the script checker's word before
+/// anything flies.
 fn check_range_ends(params: &[Param], scripts: &[ScriptRef], issues: &mut Issues) {
     let mut issue = |field: String, message: String| issues.push((field, message));
     for (i, p) in params.iter().enumerate() {
@@ -577,6 +591,9 @@ fn check_range_ends(params: &[Param], scripts: &[ScriptRef], issues: &mut Issues
                     &p.fields
                         .iter()
                         .map(|f| (f.clone(), PValue::Num(end)))
+                        .chain(s.seeds.first().and_then(|&n| {
+                            Some(("seed".to_owned(), PValue::Int(seed_value(n).ok()?)))
+                        }))
                         .collect::<Vec<_>>(),
                     "check",
                 )

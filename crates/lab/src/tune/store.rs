@@ -117,10 +117,15 @@ impl Folder<'_> {
             all_jobs.extend(j);
             records.push(r);
         }
-        let outcomes = pool.run(&all_jobs);
+        // A stop signal is passed on to every flight (each reaped): the
+        // round ends at once, not when its flights would have.
+        let outcomes = pool.run_stoppable(&all_jobs, stops);
         // A flight that never started says nothing of its candidate: the
-        // tune stops, recording nothing of this round.
-        if let Some(o) = outcomes.iter().find(|o| !o.started) {
+        // tune stops, recording nothing of this round (a stop signal keeps
+        // flights from starting: that is the signal's, below).
+        if stops.signal().is_none()
+            && let Some(o) = outcomes.iter().find(|o| !o.started)
+        {
             return Err(SearchStop::Failed(format!(
                 "a flight could not be started: {}",
                 o.result.as_ref().err().map_or("", String::as_str)
