@@ -272,11 +272,11 @@ fn a_sweep_is_checked_whole_before_any_flight() {
         ),
         (
             format!("{speed}values = [0.0, 9.0, -5.0]\n"),
-            "field `parameter[0].values[2]`: speed_mps = -5: field `target.speed_mps`",
+            "field `parameter[0].values[2]`: target.speed_mps = -5: field `target.speed_mps`: = -5: must be in [0, 60]",
         ),
         (
             format!("{speed}range = [-5, 9]\nsteps = 3\n"),
-            "field `parameter[0].range`: speed_mps = -5: field `target.speed_mps`",
+            "field `parameter[0].range`: target.speed_mps = -5: field `target.speed_mps`",
         ),
     ];
     for (body, said) in cases {

@@ -498,7 +498,7 @@ fn seeds_fly_as_integers() {
     std::fs::write(
         &f,
         format!(
-            "budget = 2\nparticles = 2\nduration_s = 60\n[[script]]\npath = {:?}\nseeds = [1, 2]\n\n{G1_ONLY}",
+            "budget = 4\nparticles = 2\n[[script]]\npath = {:?}\nseeds = [1, 2]\n\n{G1_ONLY}",
             script.display().to_string()
         ),
     )

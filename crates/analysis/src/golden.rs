@@ -152,7 +152,7 @@ pub fn write(summary: &Summary, log: &RunLog, dir: &Path) -> Result<Vec<PathBuf>
     text.push('\n');
     gtt_sim::files::write_atomic(&fig_path, text.as_bytes()).map_err(|e| GoldenError::Io {
         file: e.path,
-        source: e.source,
+        source: e.reason,
     })?;
     let path = dir.join(PROFILE_FILE);
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -178,7 +178,7 @@ pub fn write(summary: &Summary, log: &RunLog, dir: &Path) -> Result<Vec<PathBuf>
     let bytes = w.into_inner().map_err(|e| io_error(&path, e))?;
     gtt_sim::files::write_atomic(&path, &bytes).map_err(|e| GoldenError::Io {
         file: e.path,
-        source: e.source,
+        source: e.reason,
     })?;
     Ok(vec![fig_path, path])
 }

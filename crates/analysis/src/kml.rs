@@ -43,7 +43,7 @@ pub fn write(log: &Path, summary: &Summary, path: &Path) -> Result<(), KmlError>
     let text = to_string(&rows.into_points(), &summary.frame, &summary.scenario);
     gtt_sim::files::write_atomic(path, text.as_bytes()).map_err(|e| KmlError::Io {
         file: path.to_owned(),
-        source: e.source,
+        source: e.reason,
     })
 }
 

@@ -34,6 +34,10 @@ failing run leaves error.txt and does not stop the sweep. --shard K/N runs every
 the K-th, so GNU parallel can spread shards over machines; --shard slurm takes K and N from the
 Slurm job array it runs in (`sbatch --array=0-7 …`, see the README); `gtt sweep
 merge DIR...` joins them into DIR/merged.csv and plots each metric against each parameter.
+Every run's script is checked as `gtt fly` checks it before the first flies (a refused value is
+located in the sweep file); values are set as written (2 an integer, 2.0 a float). Exit codes:
+0 done, 1 a run or a write failed, 2 bad input (the same shard already running in DIR too),
+128+N stopped by signal N (passed on to every flight; the same command again goes on).
 
 Examples:
   gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio --jobs 2

@@ -27,21 +27,23 @@ pub fn partial_path(path: &Path) -> PathBuf {
     path.with_file_name(name)
 }
 
-/// A file write that failed, naming the file.
+/// A file write that failed, naming the file. The system's reason is part
+/// of the message and not a second cause (a field named `source` would be
+/// one), so that an error chain prints it once.
 #[derive(Debug, thiserror::Error)]
-#[error("writing {}: {source}", path.display())]
+#[error("writing {}: {reason}", path.display())]
 pub struct WriteError {
     /// The final name of the file.
     pub path: PathBuf,
     /// What failed.
-    pub source: io::Error,
+    pub reason: io::Error,
 }
 
 impl WriteError {
-    fn new(path: &Path, source: io::Error) -> Self {
+    fn new(path: &Path, reason: io::Error) -> Self {
         Self {
             path: path.to_owned(),
-            source,
+            reason,
         }
     }
 }

@@ -31,7 +31,7 @@ fn finish(drawn: Result<(), String>, tmp: &Path, file: &Path) -> Result<(), Plot
     match drawn {
         Ok(()) if tmp.is_file() => gtt_sim::files::commit(tmp, file).map_err(|e| PlotError::Draw {
             file: file.to_owned(),
-            message: e.source.to_string(),
+            message: e.reason.to_string(),
         }),
         other => {
             let _ = std::fs::remove_file(tmp);
