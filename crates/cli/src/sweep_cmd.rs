@@ -4,6 +4,7 @@
 
 use std::path::PathBuf;
 
+use gtt_lab::signals::{self, Stops};
 use gtt_lab::sweep::{Shard, Sweep, merge};
 use gtt_lab::{Pool, Result};
 
@@ -33,6 +34,10 @@ failing run leaves error.txt and does not stop the sweep. --shard K/N runs every
 the K-th, so GNU parallel can spread shards over machines; --shard slurm takes K and N from the
 Slurm job array it runs in (`sbatch --array=0-7 …`, see the README); `gtt sweep
 merge DIR...` joins them into DIR/merged.csv and plots each metric against each parameter.
+Every run's script is checked as `gtt fly` checks it before the first flies (a refused value is
+located in the sweep file); values are set as written (2 an integer, 2.0 a float). Exit codes:
+0 done, 1 a run or a write failed, 2 bad input (the same shard already running in DIR too),
+128+N stopped by signal N (passed on to every flight; the same command again goes on).
 
 Examples:
   gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio --jobs 2
@@ -71,14 +76,15 @@ enum SweepCommand {
     },
 }
 
-/// `gtt sweep` and `gtt sweep merge`: 0 done, 1 a run failed, 2 bad input.
+/// `gtt sweep` and `gtt sweep merge`: 0 done, 1 a run or a write failed,
+/// 2 bad input, 128+N stopped by signal N.
 pub fn run(a: SweepArgs) -> u8 {
     let result = match (&a.merge, &a.file) {
         (Some(SweepCommand::Merge { dirs }), _) => merged(dirs),
         (None, Some(file)) => sweep(&a, file),
         (None, None) => Ok(exit::USAGE),
     };
-    result.unwrap_or_else(|e| exit::error(e, exit::USAGE))
+    result.unwrap_or_else(exit::lab_error)
 }
 
 /// The sweep file's runs of this shard flown.
@@ -86,6 +92,9 @@ fn sweep(a: &SweepArgs, file: &std::path::Path) -> Result<u8> {
     let s = Sweep::load(file)?;
     let shard = a.shard.as_deref().map(Shard::parse).transpose()?;
     let Shard { k, n } = shard.unwrap_or(Shard::WHOLE);
+    // Handlers before the first child: a signal from here on stops the
+    // sweep, passed on to every flight.
+    let stops = Stops::install();
     let batch = s.prepare(&a.out, Shard { k, n })?;
     eprintln!(
         "gtt sweep: {} runs in all; shard {k}/{n}: {} to fly, {} already done; {} at a time",
@@ -95,7 +104,7 @@ fn sweep(a: &SweepArgs, file: &std::path::Path) -> Result<u8> {
         a.jobs
     );
     let skipped = batch.skipped;
-    let flown = batch.run(&Pool::this_binary(a.jobs))?;
+    let flown = batch.run(&Pool::this_binary(a.jobs), &stops)?;
     for (dir, e) in &flown.failed {
         eprintln!(
             "  failed {}: {}",
@@ -104,11 +113,25 @@ fn sweep(a: &SweepArgs, file: &std::path::Path) -> Result<u8> {
         );
     }
     outln!(
-        "{} flown, {skipped} skipped (done before), {} failed; merge with `gtt sweep merge {}`",
+        "{} flown, {skipped} skipped (done before), {} failed{}; merge with `gtt sweep merge {}`",
         flown.flown,
         flown.failed.len(),
+        if flown.stopped > 0 {
+            format!(", {} stopped", flown.stopped)
+        } else {
+            String::new()
+        },
         a.out.display()
     );
+    if let Some(sig) = flown.signal {
+        eprintln!(
+            "gtt sweep: interrupted by {}; {} flights stopped (every one ended); the finished runs are kept in {}; run the same command again to go on",
+            signals::name(sig),
+            flown.stopped,
+            a.out.join("runs").display()
+        );
+        return Ok(exit::signal(sig));
+    }
     Ok(if flown.failed.is_empty() {
         exit::OK
     } else {
