@@ -176,7 +176,9 @@ fn an_environment_without_jsbsim_and_the_opt_out_give_the_command_to_run() {
         "{msg}"
     );
     assert!(
-        msg.contains("pip install -r") && msg.contains("requirements-jsbsim.txt"),
+        msg.contains("pip install --require-hashes --only-binary=:all:")
+            && msg.contains("-r ")
+            && msg.contains("requirements-jsbsim.txt"),
         "{msg}"
     );
     let _ = std::fs::remove_dir_all(&dir);
