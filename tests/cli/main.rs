@@ -19,6 +19,7 @@ mod geodesy;
 mod latency;
 mod law;
 mod logfile;
+mod model_cache;
 mod native;
 mod paper_flight;
 mod placement;

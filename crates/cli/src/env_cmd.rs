@@ -43,5 +43,14 @@ pub fn run() -> u8 {
             return exit::FAILED;
         }
     }
+    // The private cache composed models are flown from (made if missing,
+    // refused if another user could write it: gtt_jsbsim::cache).
+    match gtt_jsbsim::cache::root() {
+        Ok(d) => outln!("model cache         {}", d.display()),
+        Err(e) => {
+            eprintln!("error: {e}");
+            return exit::FAILED;
+        }
+    }
     exit::OK
 }

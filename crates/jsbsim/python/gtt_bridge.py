@@ -62,6 +62,9 @@ def make_fdm(root_dir, aircraft_path, engine_path, systems_path):
     fdm.set_aircraft_path(aircraft_path)
     fdm.set_engine_path(engine_path)
     fdm.set_systems_path(systems_path)
+    # Stops the rows of any output a caller adds later; it does not stop a
+    # model's <output> from creating its file at load, which is why gtt
+    # removes those from the model it composes (crates/jsbsim/src/model_io.rs).
     fdm.disable_output()
     return fdm
 

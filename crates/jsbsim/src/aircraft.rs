@@ -27,37 +27,25 @@ use std::path::{Path, PathBuf};
 
 use gtt_sim::aircraft::adaptor::{Adaptor, TrimKind, Vehicle};
 
+use crate::cache::Tree;
 use crate::error::BridgeError;
 use crate::fdm::{Fdm, FdmPaths, InitialConditions, Property, TrimMode};
 
-/// The paths of a model whose folder is `dir` (`…/<model>/`): JSBSim finds
-/// the model's engines and systems in its own `Engines/` and `Systems/`.
-pub fn model_paths(dir: &Path, model: &str) -> FdmPaths {
-    let root = dir.parent().unwrap_or(Path::new(".")).to_owned();
-    FdmPaths {
-        root_dir: root,
-        aircraft: ".".into(),
-        engine: Path::new(model).join("Engines"),
-        systems: Path::new(model).join("Systems"),
-    }
-}
-
-/// Where JSBSim finds `vehicle`'s model: its own folder, or (a package
-/// model, or a model with system files to attach) a composed copy.
+/// Where JSBSim finds `vehicle`'s model: always a composed copy in gtt's
+/// private cache ([`crate::cache`]), so that what JSBSim reads is what gtt
+/// checked: the model with its file outputs and sockets removed and the
+/// adaptor's attached systems added.
 pub fn vehicle_paths(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
-    let m = &vehicle.adaptor.model;
-    if m.jsbsim_package.is_none() && m.attach.is_empty() {
-        return Ok(model_paths(&vehicle.dir, &vehicle.model));
-    }
     compose(vehicle)
 }
 
-/// A JSBSim root holding the model with `<system file=…/>` lines for the
-/// adaptor's attached systems, and the model's engines and systems
-/// reachable from it, in `$TMPDIR/gtt-models/<model>-<digest>/`: the
-/// digest is of every input, so a composition is made once and a changed
-/// input makes a new one. The model's own files (the package's) are never
-/// edited. The root stays, so that a run's `replay.json` can point at it.
+/// A JSBSim root holding the model (its `<output>` and `<input>` elements
+/// removed, a `<system file=…/>` line for each attached system added),
+/// every file of its folder, and the engines and systems it finds outside
+/// it (a package model's), copied into the cache entry
+/// `<model>-<digest of every file>`: made once, and a changed input makes
+/// a new one. The model's own files (the package's) are never edited. The
+/// root stays, so that a run's `replay.json` can point at it.
 fn compose(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
     let model = &vehicle.model;
     let sources = Sources::of(vehicle)?;
@@ -68,28 +56,35 @@ fn compose(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
         log: Vec::new(),
     })?;
     let attached = read_attached(vehicle)?;
-    let root = std::env::temp_dir().join("gtt-models").join(format!(
-        "{model}-{:016x}",
-        digest(&xml, &attached, &sources)
-    ));
-    let paths = FdmPaths::standard(&root);
-    if paths.model_file(model).is_file() {
-        return Ok(paths);
+    for (a, text) in &attached {
+        crate::model_io::refuse_writers(text.as_bytes(), &vehicle.dir.join(a))?;
     }
     let composed = with_systems(&xml, &xml_path, &attached, vehicle)?;
-    write_root(&root, &paths, model, &sources, &composed, &attached).map_err(|e| {
-        BridgeError::Start(format!("composing {} in {}: {e}", model, root.display()))
-    })?;
-    Ok(paths)
+    let own = Path::new("aircraft").join(model);
+    let mut tree = Tree::default();
+    copy_into(&mut tree, &sources.model, &own)?;
+    tree.file(own.join(format!("{model}.xml")), composed.into_bytes());
+    for (a, text) in attached {
+        tree.file(own.join("Systems").join(a), text.into_bytes());
+    }
+    for (rel, from) in [("engine", &sources.engine), ("systems", &sources.systems)] {
+        match from {
+            Some(dir) => copy_into(&mut tree, dir, Path::new(rel))?,
+            None => tree.dir(Path::new(rel)),
+        }
+    }
+    let name = format!("{model}-{:016x}", tree.digest());
+    let root = crate::cache::install(&crate::cache::root()?, &name, &tree)?;
+    Ok(FdmPaths::standard(root))
 }
 
-/// Where a model's files come from: its own folder, or the jsbsim
-/// package's, with the engines and systems folders it uses.
-#[derive(Hash)]
+/// Where a model's files come from: its own folder (which holds its
+/// `Engines/` and `Systems/`), and for a package model the jsbsim
+/// package's engines and systems folders.
 struct Sources {
     model: PathBuf,
-    engine: PathBuf,
-    systems: PathBuf,
+    engine: Option<PathBuf>,
+    systems: Option<PathBuf>,
 }
 
 impl Sources {
@@ -99,20 +94,56 @@ impl Sources {
                 let root = crate::runtime::runtime()?.stock_root_dir()?;
                 Self {
                     model: root.join("aircraft").join(name),
-                    engine: root.join("engine"),
-                    systems: root.join("systems"),
+                    engine: Some(root.join("engine")),
+                    systems: Some(root.join("systems")),
                 }
             }
             None => Self {
                 model: vehicle.dir.clone(),
-                engine: vehicle.dir.join("Engines"),
-                systems: vehicle.dir.join("Systems"),
+                engine: None,
+                systems: None,
             },
         })
     }
 }
 
-/// The adaptor's attached systems: (file name, text).
+/// Adds every file under `from` (recursively) to `tree` under `to`. A
+/// symbolic link is refused: its target could be any file of the user's,
+/// and the entry must hold what the folder holds.
+fn copy_into(tree: &mut Tree, from: &Path, to: &Path) -> Result<(), BridgeError> {
+    let fail = |file: &Path, problem: String| BridgeError::Compose {
+        file: file.to_owned(),
+        problem,
+    };
+    tree.dir(to);
+    let entries = std::fs::read_dir(from).map_err(|e| fail(from, e.to_string()))?;
+    for e in entries {
+        let e = e.map_err(|e| fail(from, e.to_string()))?;
+        let path = e.path();
+        let kind = e.file_type().map_err(|e| fail(&path, e.to_string()))?;
+        let dest = to.join(e.file_name());
+        if kind.is_dir() {
+            copy_into(tree, &path, &dest)?;
+        } else if kind.is_file() {
+            let bytes =
+                crate::cache::read_no_follow(&path).map_err(|e| fail(&path, e.to_string()))?;
+            crate::model_io::refuse_writers(&bytes, &path)?;
+            tree.file(dest, bytes);
+        } else {
+            return Err(fail(
+                &path,
+                "is a symbolic link or a special file: gtt copies a model's folder into its \
+                 private cache and does not follow links; put the file itself there"
+                    .into(),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The adaptor's attached systems: (file name, text), each read without
+/// following a link (the adaptor's loading refuses one already, with the
+/// entry located; this closes the window after it).
 fn read_attached(vehicle: &Vehicle) -> Result<Vec<(String, String)>, BridgeError> {
     vehicle
         .adaptor
@@ -121,31 +152,22 @@ fn read_attached(vehicle: &Vehicle) -> Result<Vec<(String, String)>, BridgeError
         .iter()
         .map(|a| {
             let file = vehicle.dir.join(a);
-            std::fs::read_to_string(&file)
+            crate::cache::read_no_follow(&file)
+                .and_then(|b| {
+                    String::from_utf8(b)
+                        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))
+                })
                 .map(|t| (a.clone(), t))
-                .map_err(|e| BridgeError::Start(format!("reading {}: {e}", file.display())))
+                .map_err(|e| BridgeError::Compose {
+                    file: vehicle.adaptor_path.clone(),
+                    problem: format!("model.attach: {}: {e}", file.display()),
+                })
         })
         .collect()
 }
 
-/// The digest of every input of a composition.
-fn digest(xml: &str, attached: &[(String, String)], sources: &Sources) -> u64 {
-    use std::hash::{Hash, Hasher};
-    // Stable across runs of one build (SipHash with fixed keys): the
-    // folder is a cache, not a security boundary.
-    let mut h = std::collections::hash_map::DefaultHasher::new();
-    (
-        xml,
-        attached,
-        &sources.model,
-        &sources.engine,
-        &sources.systems,
-    )
-        .hash(&mut h);
-    h.finish()
-}
-
-/// The model's text with a `<system file=…/>` line for each attached
+/// The model's text without its file outputs and sockets
+/// ([`crate::model_io`]), with a `<system file=…/>` line for each attached
 /// system before its closing tag.
 fn with_systems(
     xml: &str,
@@ -153,12 +175,7 @@ fn with_systems(
     attached: &[(String, String)],
     vehicle: &Vehicle,
 ) -> Result<String, BridgeError> {
-    let Some(end) = xml.rfind("</fdm_config>") else {
-        return Err(BridgeError::Start(format!(
-            "{}: no </fdm_config>: not a JSBSim model file",
-            xml_path.display()
-        )));
-    };
+    let (text, end) = crate::model_io::without_io(xml, xml_path)?;
     let lines: String = attached
         .iter()
         .map(|(a, _)| {
@@ -169,46 +186,7 @@ fn with_systems(
             )
         })
         .collect();
-    Ok(format!("{}{lines}{}", &xml[..end], &xml[end..]))
-}
-
-/// Writes the composed root: built beside, then renamed, so that two runs
-/// composing at once both end with a whole folder.
-fn write_root(
-    root: &Path,
-    paths: &FdmPaths,
-    model: &str,
-    sources: &Sources,
-    composed: &str,
-    attached: &[(String, String)],
-) -> std::io::Result<()> {
-    let tmp = root.with_extension(format!("partial-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&tmp);
-    let dir = tmp.join("aircraft").join(model);
-    std::fs::create_dir_all(dir.join("Systems"))?;
-    for e in std::fs::read_dir(&sources.model)? {
-        let e = e?;
-        if e.file_type()?.is_file() {
-            std::fs::copy(e.path(), dir.join(e.file_name()))?;
-        }
-    }
-    std::fs::write(dir.join(format!("{model}.xml")), composed)?;
-    for (a, text) in attached {
-        std::fs::write(dir.join("Systems").join(a), text)?;
-    }
-    for (link, target) in [("engine", &sources.engine), ("systems", &sources.systems)] {
-        if target.is_dir() {
-            std::os::unix::fs::symlink(target, tmp.join(link))?;
-        } else {
-            std::fs::create_dir_all(tmp.join(link))?;
-        }
-    }
-    match std::fs::rename(&tmp, root) {
-        Ok(()) => Ok(()),
-        // Another run made it first: theirs is the same.
-        Err(_) if paths.model_file(model).is_file() => std::fs::remove_dir_all(&tmp),
-        Err(e) => Err(e),
-    }
+    Ok(format!("{}{lines}{}", &text[..end], &text[end..]))
 }
 
 /// The autopilot's reference properties (docs/design.md, 'The autopilot

@@ -83,6 +83,22 @@ pub enum BridgeError {
     /// A call made before a model was loaded.
     #[error("no JSBSim model is loaded: call load_model first")]
     NoModel,
+    /// gtt's private model cache (crate::cache) cannot be used safely.
+    #[error("gtt's model cache {}: {problem}", path.display())]
+    Cache {
+        /// The folder at fault.
+        path: PathBuf,
+        /// What is wrong with it, and what to do.
+        problem: String,
+    },
+    /// A model's files cannot be composed for flight (crate::aircraft).
+    #[error("{}: {problem}", file.display())]
+    Compose {
+        /// The file at fault.
+        file: PathBuf,
+        /// What is wrong with it.
+        problem: String,
+    },
     /// The aircraft could not be started as the script says.
     #[error("start: {0}")]
     Start(String),

@@ -13,7 +13,9 @@
 //! - [`wind`]: steady wind and Milspec turbulence.
 //! - [`plant`]: the 6-DOF plant behind gtt-sim's `Plant` trait.
 //! - [`aircraft`]: starting a model of the project's `aircraft/` folder
-//!   trimmed, with its autopilot engaged.
+//!   trimmed, with its autopilot engaged, from a composed copy in
+//!   [`cache`] (the user's private model cache) whose file outputs and
+//!   sockets [`model_io`] removed.
 //!
 //! ```no_run
 //! use gtt_jsbsim::fdm::{Fdm, FdmPaths, TrimMode};
@@ -34,9 +36,11 @@
 //! parallel runs use processes.
 
 pub mod aircraft;
+pub mod cache;
 pub mod env;
 pub mod error;
 pub mod fdm;
+pub mod model_io;
 pub mod plant;
 pub mod runtime;
 pub mod units;

@@ -69,6 +69,10 @@ fn input_at_fault(e: &BridgeError) -> Option<&'static str> {
         }
         BridgeError::UnknownProperty { .. } => Some("aircraft.model"),
         BridgeError::Start(_) => Some("wind"),
+        // A model file gtt will not fly (a `<child>`, a link in its
+        // folder): the model the script names. The cache is the machine's,
+        // not the script's.
+        BridgeError::Compose { .. } => Some("aircraft.model"),
         _ => None,
     }
 }
@@ -200,6 +204,7 @@ impl JsbsimPlant {
         wind_at_0: [f64; 3],
     ) -> Result<Self, BridgeError> {
         let fdm = started.fdm;
+        let fdm_paths = fdm.paths().clone();
         let wind = WindControl::new(&fdm)?;
         if let Some(t) = &s.wind.turbulence {
             wind.set_turbulence(Some(Turbulence {
@@ -244,7 +249,8 @@ impl JsbsimPlant {
             start_entries: 0,
             wind_writes: Vec::new(),
             model: s.vehicle().model.clone(),
-            paths: crate::aircraft::vehicle_paths(s.vehicle())?,
+            // The root the FDM was made with (composed once per start).
+            paths: fdm_paths,
             per_step: Vec::new(),
         };
         plant.read()?;

@@ -241,14 +241,8 @@ impl Adaptor {
         let mut issues = adaptor.issues();
         let dir = path.parent().unwrap_or(Path::new("."));
         for (i, a) in adaptor.model.attach.iter().enumerate() {
-            if !dir.join(a).is_file() {
-                issues.push((
-                    format!("model.attach[{i}]"),
-                    format!(
-                        "{a:?}: no such file beside the adaptor ({})",
-                        dir.join(a).display()
-                    ),
-                ));
+            if let Some(problem) = attach_problem(&dir.join(a)) {
+                issues.push((format!("model.attach[{i}]"), format!("{a:?}: {problem}")));
             }
         }
         if issues.is_empty() {
@@ -389,6 +383,27 @@ impl Adaptor {
                 );
             }
         }
+    }
+}
+
+/// What is wrong with an attached file at `path` (its name already a
+/// plain file name: no separator, so never `..` nor absolute), if
+/// anything: it must be a regular file itself, not a symbolic link, since
+/// gtt copies it into its private cache and a link could name any file of
+/// the user's (a private key, read and copied under another name).
+fn attach_problem(path: &Path) -> Option<String> {
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => Some(format!(
+            "{} is a symbolic link: an attached file must be the file itself, beside the \
+             adaptor (gtt copies it and does not follow links)",
+            path.display()
+        )),
+        Ok(m) if m.is_file() => None,
+        Ok(_) => Some(format!("{} is not a regular file", path.display())),
+        Err(_) => Some(format!(
+            "no such file beside the adaptor ({})",
+            path.display()
+        )),
     }
 }
 
