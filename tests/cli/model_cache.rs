@@ -176,6 +176,12 @@ fn a_planted_entry_is_not_used() {
     assert!(o.status.success(), "{}", stderr(&o));
     let entry = env.root_of("first");
     let model = entry.join("aircraft/c172x/c172x.xml");
+    // Private at every level gtt made: nothing another user can read.
+    let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+    for dir in [env.path("xdg/gtt"), env.cache(), entry.clone()] {
+        assert_eq!(mode(&dir), 0o700, "{}", dir.display());
+    }
+    assert_eq!(mode(&model), 0o600);
     let xml = std::fs::read_to_string(&model).unwrap();
     let end = xml.rfind("</fdm_config>").unwrap();
     // Edited in place.

@@ -231,10 +231,7 @@ pub fn install(root: &Path, name: &str, tree: &Tree) -> Result<PathBuf, BridgeEr
         Found::Other => set_aside(root, &entry).map_err(|e| fail(&entry, e))?,
         Found::Missing => {}
     }
-    let tmp = tempfile::Builder::new()
-        .prefix(".partial-")
-        .tempdir_in(root)
-        .map_err(|e| fail(root, e))?;
+    let tmp = private_tempdir(".partial-", root).map_err(|e| fail(root, e))?;
     tree.write(tmp.path()).map_err(|e| fail(tmp.path(), e))?;
     match std::fs::rename(tmp.path(), &entry) {
         Ok(()) => {
@@ -282,6 +279,16 @@ fn is_loop(e: &std::io::Error) -> bool {
     e.raw_os_error() == Some(rustix::io::Errno::LOOP.raw_os_error())
 }
 
+/// A folder of an unpredictable name in `root`, made 0700 (tempfile's
+/// default mode is the umask's).
+fn private_tempdir(prefix: &str, root: &Path) -> std::io::Result<tempfile::TempDir> {
+    use std::os::unix::fs::PermissionsExt;
+    tempfile::Builder::new()
+        .prefix(prefix)
+        .permissions(std::fs::Permissions::from_mode(0o700))
+        .tempdir_in(root)
+}
+
 /// Removes whatever is at `entry` (a link itself, never its target; a
 /// folder moved out of the way first, so that the name is free at once).
 fn set_aside(root: &Path, entry: &Path) -> std::io::Result<()> {
@@ -292,9 +299,7 @@ fn set_aside(root: &Path, entry: &Path) -> std::io::Result<()> {
     if !m.is_dir() {
         return std::fs::remove_file(entry);
     }
-    let stale = tempfile::Builder::new()
-        .prefix(".stale-")
-        .tempdir_in(root)?;
+    let stale = private_tempdir(".stale-", root)?;
     // A folder renamed onto an empty folder replaces it; `stale` then
     // removes it (std's remove_dir_all does not follow links).
     match std::fs::rename(entry, stale.path()) {

@@ -73,7 +73,9 @@ pub struct ModelSource {
     /// System files beside the adaptor (JSBSim `<system>` XML) to attach
     /// to the model: gtt flies a composed copy of the model with a
     /// `<system file=…/>` line for each (an inner loop for a model whose
-    /// own autopilot takes no bank reference).
+    /// own autopilot takes no bank reference). Each is a plain file name
+    /// (no separator, so nothing outside the adaptor's folder) of a
+    /// regular file, not a symbolic link.
     #[serde(default)]
     pub attach: Vec<String>,
 }
