@@ -350,3 +350,31 @@ fn a_model_setting_a_property_that_writes_is_refused() {
         "{e}"
     );
 }
+
+/// A model's socket output (to a port listening here) and its `<input>`
+/// socket are removed: the flight connects nowhere.
+#[test]
+fn model_sockets_connect_nowhere() {
+    let env = Env::new("cache-socket");
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = listener.local_addr().unwrap().port();
+    listener.set_nonblocking(true).unwrap();
+    let model = antex_with(
+        &env,
+        &format!(
+            "<input port=\"0\"/>\n<output name=\"127.0.0.1\" type=\"SOCKET\" protocol=\"TCP\" \
+             port=\"{port}\" rate=\"10\"><property> position/h-agl-ft </property></output>"
+        ),
+    );
+    let o = env.fly(&script_for(&env, "still_target.toml", &model), "run");
+    assert!(o.status.success(), "{}", stderr(&o));
+    // JSBSim connects when it loads the model; a connection made then
+    // waits in the listener's backlog.
+    let accepted = listener.accept();
+    assert!(
+        accepted
+            .as_ref()
+            .is_err_and(|e| e.kind() == std::io::ErrorKind::WouldBlock),
+        "the model connected to port {port}: {accepted:?}"
+    );
+}
