@@ -378,3 +378,33 @@ fn model_sockets_connect_nowhere() {
         "the model connected to port {port}: {accepted:?}"
     );
 }
+
+/// `gtt env` names the cache folder in use, and refuses one another user
+/// could write (exit 1, naming it).
+#[test]
+fn gtt_env_shows_the_cache() {
+    let env = Env::new("cache-env");
+    let run = || {
+        gtt()
+            .arg("env")
+            .env("HOME", env.path("home"))
+            .env("XDG_CACHE_HOME", env.path("xdg"))
+            .output()
+            .unwrap()
+    };
+    let o = run();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = crate::support::stdout(&o);
+    assert!(
+        out.contains(&format!("model cache         {}", env.cache().display())),
+        "{out}"
+    );
+    std::fs::set_permissions(env.cache(), std::fs::Permissions::from_mode(0o777)).unwrap();
+    let o = run();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&env.cache().display().to_string()),
+        "{}",
+        stderr(&o)
+    );
+}
