@@ -66,7 +66,7 @@ pub fn run(a: CompareArgs) -> u8 {
     match options.and_then(|o| compare_runs(&o, &mut std::io::stdout())) {
         Ok(true) => exit::OK,
         Ok(false) => exit::FAILED,
-        Err(e) => exit::error(e, exit::USAGE),
+        Err(e) => exit::lab_error(e),
     }
 }
 
@@ -79,6 +79,6 @@ pub fn golden(a: GoldenArgs) -> u8 {
             }
             exit::OK
         }
-        Err(e) => exit::error(e, exit::USAGE),
+        Err(e) => exit::lab_error(e),
     }
 }

@@ -81,7 +81,7 @@ pub struct TuneArgs {
 pub fn run(a: TuneArgs) -> u8 {
     let t = match load(&a.file) {
         Ok(t) => t,
-        Err(e) => return exit::error(e, exit::USAGE),
+        Err(e) => return exit::lab_error(e),
     };
     if a.check {
         outln!("{}", t.check_line());
@@ -95,6 +95,6 @@ pub fn run(a: TuneArgs) -> u8 {
         Ok(Status::Done) => exit::OK,
         Ok(Status::Failed) => exit::FAILED,
         Ok(Status::Interrupted(sig)) => exit::stopped(sig),
-        Err(e) => exit::error(e, exit::USAGE),
+        Err(e) => exit::lab_error(e),
     }
 }

@@ -8,7 +8,7 @@ use gtt_sim::field_path::FieldPath;
 use serde::Deserialize;
 
 use super::optim::Solver;
-use crate::script::{PValue, derive_script};
+use crate::script::{PValue, check_flyable, derive_script};
 
 /// The tune file as written.
 #[derive(Debug, Deserialize)]
@@ -580,7 +580,7 @@ fn seed_value(seed: u64) -> Result<i64> {
 /// Each parameter at both ends of its range, in each script with its first
 /// seed, as its flights will have them: the script checker's word before
 /// anything flies.
-fn check_range_ends(params: &[Param], scripts: &[ScriptRef], issues: &mut Issues) {
+fn check_range_ends(f: &TuneFile, params: &[Param], scripts: &[ScriptRef], issues: &mut Issues) {
     let mut issue = |field: String, message: String| issues.push((field, message));
     for (i, p) in params.iter().enumerate() {
         for s in scripts {
@@ -598,8 +598,10 @@ fn check_range_ends(params: &[Param], scripts: &[ScriptRef], issues: &mut Issues
                     "check",
                 )
                 .and_then(|doc| {
-                    gtt_sim::scenario::parse_str(&doc.to_string(), &s.path)
-                        .map_err(crate::Error::from)
+                    // As `gtt fly` will take it: the plant and the track
+                    // and law checks too, not the schema alone.
+                    check_flyable(&doc.to_string(), &s.path, f.plant.as_deref(), f.duration_s)
+                        .map_err(crate::Error::msg)
                 });
                 if let Err(e) = checked {
                     issue(
@@ -632,7 +634,7 @@ pub fn load(path: &Path) -> Result<Tune> {
     check_objective(&f, &mut issues);
     let constraints = read_constraints(&f, &mut issues);
     if issues.is_empty() {
-        check_range_ends(&params, &scripts, &mut issues);
+        check_range_ends(&f, &params, &scripts, &mut issues);
     }
     if !issues.is_empty() {
         return Err(gtt_sim::scenario::locate_issues(&text, path, issues).into());
