@@ -543,7 +543,7 @@ fn two_case_suite(dir: &Path, duration_s: u32) -> std::path::PathBuf {
 /// next suite into the folder runs (no stale lock).
 #[test]
 fn a_stopped_suite_stops_its_flights() {
-    use crate::sweep::{alive, flight_pid, kill, wait_flying};
+    use crate::sweep::{KillOnDrop, alive, flight_pid, kill, wait_flying};
     let dir = TempDir::new("fidsig");
     let out = dir.path().join("out");
     let suite = two_case_suite(dir.path(), 86_400);
@@ -564,10 +564,12 @@ fn a_stopped_suite_stops_its_flights() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
+    let mut guard = KillOnDrop(vec![first.id()]);
     let flights: Vec<u32> = wait_flying(&[out.join("a"), out.join("b")])
         .iter()
         .map(|d| flight_pid(d))
         .collect();
+    guard.0.extend(&flights);
     let a: Vec<String> = args(&suite);
     let second = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
     let e = stderr(&second);

@@ -367,6 +367,21 @@ pub(crate) fn alive(pid: u32) -> bool {
         .is_some_and(|zombie| !zombie)
 }
 
+/// Kills the processes still alive when dropped, so that a failed
+/// assertion leaves no day-long flight behind.
+#[derive(Default)]
+pub(crate) struct KillOnDrop(pub(crate) Vec<u32>);
+
+impl Drop for KillOnDrop {
+    fn drop(&mut self) {
+        for pid in self.0.iter().filter(|p| alive(**p)) {
+            let _ = std::process::Command::new("kill")
+                .args(["-KILL", &pid.to_string()])
+                .status();
+        }
+    }
+}
+
 /// Sends `sig` (`TERM`, `INT`, `HUP`) to `pid`.
 pub(crate) fn kill(pid: u32, sig: &str) {
     let ok = std::process::Command::new("kill")
@@ -413,9 +428,11 @@ fn a_stopped_sweep_stops_its_flights_and_goes_on() {
     let dir = TempDir::new("sweepsig");
     let out = dir.path().join("out");
     let (f, sweep) = long_sweep(dir.path(), &out);
+    let mut guard = KillOnDrop(vec![sweep.id()]);
     let runs = out.join("runs");
     let long = [runs.join("r0002"), runs.join("r0003")];
     let flights: Vec<u32> = wait_flying(&long).iter().map(|d| flight_pid(d)).collect();
+    guard.0.extend(&flights);
     let second = sweep_into(&f, &out, &[]);
     let e = stderr(&second);
     assert_eq!(second.status.code(), Some(2), "{e}");
@@ -449,7 +466,9 @@ fn a_stopped_sweep_stops_its_flights_and_goes_on() {
     }
     // Again: the two finished runs are skipped, the two stopped fly again.
     let (_, again) = long_sweep(dir.path(), &out);
+    guard.0.push(again.id());
     let flights: Vec<u32> = wait_flying(&long).iter().map(|d| flight_pid(d)).collect();
+    guard.0.extend(&flights);
     kill(again.id(), "INT");
     let o = again.wait_with_output().unwrap();
     let e = stderr(&o);

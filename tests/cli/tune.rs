@@ -419,7 +419,7 @@ fn the_shipped_tune_files_check_and_state_their_flights() {
 #[test]
 fn a_bad_tune_file_gets_located_errors() {
     let dir = TempDir::new("tune-bad");
-    let cases: [(&str, &str, &str); 7] = [
+    let cases: [(&str, &str, &str); 8] = [
         (
             "budget = 40\nparticle = 8\n",
             G1_ONLY,
@@ -446,6 +446,12 @@ fn a_bad_tune_file_gets_located_errors() {
             "budget = 5\n",
             G1_ONLY,
             "field `budget`: 5: the particle swarm needs at least 16 evaluations",
+        ),
+        // A stated limit, not a run that never ends.
+        (
+            "budget = 100000000000\nparticles = 100000000000\n",
+            G1_ONLY,
+            "field `budget`: 100000000000: at most 100000 evaluations",
         ),
         (
             "budget = 40\n",

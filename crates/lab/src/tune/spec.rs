@@ -323,6 +323,11 @@ impl Tune {
 /// A tune file's problems: (field, message), located when reported.
 type Issues = Vec<(String, String)>;
 
+/// The most evaluations a tune may ask for: each flies every script and
+/// seed, and the solver holds them all (the same bound as a sweep's runs,
+/// `crate::sweep::MAX_RUNS`).
+pub const MAX_EVALUATIONS: usize = crate::sweep::MAX_RUNS;
+
 /// The plant, duration, solver, swarm and budget; returns the swarm's size.
 fn check_search(f: &TuneFile, issues: &mut Issues) -> usize {
     let mut issue = |field: String, message: String| issues.push((field, message));
@@ -352,8 +357,23 @@ fn check_search(f: &TuneFile, issues: &mut Issues) -> usize {
                 .into(),
         );
     }
+    if f.budget > MAX_EVALUATIONS {
+        issue(
+            "budget".into(),
+            format!("{}: at most {MAX_EVALUATIONS} evaluations", f.budget),
+        );
+    }
+    if particles > MAX_EVALUATIONS / 2 {
+        issue(
+            "particles".into(),
+            format!(
+                "{particles}: at most {} (two rounds within the budget's limit)",
+                MAX_EVALUATIONS / 2
+            ),
+        );
+    }
     let least = match f.solver {
-        Solver::ParticleSwarm => 2 * particles,
+        Solver::ParticleSwarm => particles.saturating_mul(2),
         Solver::NelderMead => f.parameter.len() + 2,
     };
     if f.budget < least {
