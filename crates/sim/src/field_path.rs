@@ -133,7 +133,9 @@ pub struct EditError {
 impl FieldPath {
     /// Sets the value at this path in a TOML document, creating missing
     /// tables (not missing array elements). A number replacing an integer
-    /// stays an integer when it is whole.
+    /// stays an integer when it is whole; an integer replacing a float
+    /// becomes a float; a field the document does not set gets the value
+    /// as given.
     pub fn set_toml(
         &self,
         doc: &mut toml_edit::DocumentMut,
@@ -157,11 +159,18 @@ impl FieldPath {
             let last = i + 1 + usize::from(index.is_some()) == segs.len();
             match (index, last) {
                 (None, true) => {
-                    let was_int = table.get(key).and_then(|v| v.as_integer()).is_some();
-                    let value = match value.as_float() {
-                        Some(x) if was_int && x.fract() == 0.0 && x.abs() < 9e15 => {
+                    // The field's type where the document shows it: a whole
+                    // number replacing an integer stays an integer, an
+                    // integer replacing a float becomes one (`0` over
+                    // `9.0` writes `0.0`, as the script would).
+                    let was = table.get(key).and_then(toml_edit::Item::as_value);
+                    let was_int = was.is_some_and(toml_edit::Value::is_integer);
+                    let was_float = was.is_some_and(toml_edit::Value::is_float);
+                    let value = match (value.as_float(), value.as_integer()) {
+                        (Some(x), _) if was_int && x.fract() == 0.0 && x.abs() < 9e15 => {
                             toml_edit::Value::from(x as i64)
                         }
+                        (_, Some(i)) if was_float => toml_edit::Value::from(i as f64),
                         _ => value,
                     };
                     table.insert(key, toml_edit::Item::Value(value));
@@ -242,9 +251,15 @@ mod tests {
         set(&mut doc, "leg[1].s", 9.5.into()).unwrap();
         set(&mut doc, "seed", 7.0.into()).unwrap();
         set(&mut doc, "guidance.law", "lgvf".into()).unwrap();
+        set(&mut doc, "leg[0].s", 4.into()).unwrap();
+        set(&mut doc, "link.recovery_packets", 3.into()).unwrap();
         let t = doc.to_string();
         assert!(
             t.contains("s = 9.5") && t.contains("seed = 7\n") && t.contains("law = \"lgvf\""),
+            "{t}"
+        );
+        assert!(
+            t.contains("s = 4.0\n") && t.contains("recovery_packets = 3\n"),
             "{t}"
         );
         let e = set(&mut doc, "leg[5].s", 1.0.into()).unwrap_err();
