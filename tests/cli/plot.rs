@@ -209,3 +209,43 @@ fn the_map_is_valid_kml_with_timed_tracks() {
         "a broken copy passed"
     );
 }
+
+/// A log that cannot be drawn (a header without rows, or time running
+/// backwards) is bad input (exit 2) named with its file and row, not a
+/// panic or an empty figure.
+#[test]
+fn plot_of_an_empty_or_time_reversed_log_is_bad_input() {
+    let dir = TempDir::new("badlog");
+    let s = script("still_target.toml");
+    let d = dir.path().to_str().unwrap();
+    let o = run(&[
+        "fly",
+        s.to_str().unwrap(),
+        "--out",
+        d,
+        "--plant",
+        "ideal",
+        "--duration",
+        "5",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let log = dir.path().join("log.csv");
+    let text = std::fs::read_to_string(&log).unwrap();
+    let mut lines: Vec<&str> = text.lines().collect();
+    let header = lines.remove(0);
+
+    std::fs::write(&log, format!("{header}\n")).unwrap();
+    let o = run(&["plot", d]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("log.csv:1") && e.contains("no rows"), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
+
+    lines.reverse();
+    std::fs::write(&log, format!("{header}\n{}\n", lines.join("\n"))).unwrap();
+    let o = run(&["plot", d]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("log.csv:3") && e.contains("t_s"), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
+}

@@ -81,6 +81,53 @@ impl CsvError {
     }
 }
 
+/// The range a CSV column's values must lie in, as the script field of the
+/// same quantity has it: a trace's latency as `link.latency_s`, a track's
+/// position as `target.north_m`. A value outside is a slip (milliseconds
+/// written as seconds, a position in another frame), refused before it
+/// flies with a meaning nobody wrote.
+#[derive(Debug, Clone, Copy)]
+pub struct ColumnRange {
+    /// The column.
+    pub column: &'static str,
+    /// The smallest value allowed.
+    pub min: f64,
+    /// The largest value allowed.
+    pub max: f64,
+    /// The unit, as the column's name gives it.
+    pub unit: &'static str,
+    /// Why these limits (the script field they come from).
+    pub why: &'static str,
+}
+
+/// Times in a CSV: from the start of the flight to the longest flight a
+/// script may ask for (`duration_s` in (0, 86400] s).
+pub const TIME_S: ColumnRange = ColumnRange {
+    column: "t_s",
+    min: 0.0,
+    max: 86_400.0,
+    unit: "s",
+    why: "the flight's time, as duration_s",
+};
+
+impl ColumnRange {
+    /// `v`, read at `line` of `file`, if within the range; else the error
+    /// naming the file, the line, the column and the range.
+    pub fn check(&self, file: &Path, line: usize, v: f64) -> Result<f64, CsvError> {
+        if (self.min..=self.max).contains(&v) {
+            return Ok(v);
+        }
+        Err(CsvError::Format {
+            file: file.to_owned(),
+            line,
+            message: format!(
+                "column `{}`: {v} is outside [{}, {}] {} ({})",
+                self.column, self.min, self.max, self.unit, self.why
+            ),
+        })
+    }
+}
+
 /// A CSV reader of gtt's dialect: a header, commas, `#` comments, blank
 /// lines skipped, cells trimmed.
 pub fn reader<R: std::io::Read>(input: R) -> csv::Reader<R> {

@@ -4,7 +4,18 @@
 
 use std::path::Path;
 
-use crate::csvin::{CsvError, read_numeric};
+use crate::csvin::{ColumnRange, CsvError, TIME_S, read_numeric};
+
+/// A trace's latency: as the script's `link.latency_s`, [0, 30] s (a
+/// satellite hop is under a second and a congested 3G link a few: 30 s is
+/// no link, and 400 is milliseconds written as seconds).
+const LATENCY_S: ColumnRange = ColumnRange {
+    column: "latency_s",
+    min: 0.0,
+    max: 30.0,
+    unit: "s",
+    why: "as link.latency_s",
+};
 use crate::rng::Rng;
 use crate::scenario::{Link as LinkSpec, LossModel};
 
@@ -60,9 +71,8 @@ pub fn read_latency_trace(path: &Path) -> Result<Vec<(f64, f64)>, CsvError> {
             line,
             message,
         };
-        if v[1] < 0.0 {
-            return Err(bad(format!("column `latency_s`: {} is negative", v[1])));
-        }
+        TIME_S.check(path, line, v[0])?;
+        LATENCY_S.check(path, line, v[1])?;
         if let Some(&(prev, _)) = out.last()
             && v[0] <= prev
         {

@@ -34,11 +34,15 @@ pub(super) struct Case {
     pub(super) duration_s: Option<f64>,
     /// Bounds that state what the aircraft and the law can do (derived,
     /// with their derivation in the suite's comments).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "gtt_sim::located::exactly_map")]
     pub(super) physical: BTreeMap<String, [f64; 2]>,
     /// Bounds that guard against change (a measured figure plus a margin).
     /// `bounds` is the older name.
-    #[serde(default, alias = "bounds")]
+    #[serde(
+        default,
+        alias = "bounds",
+        deserialize_with = "gtt_sim::located::exactly_map"
+    )]
     pub(super) regression: BTreeMap<String, [f64; 2]>,
     #[serde(default)]
     pub(super) golden: Option<GoldenRef>,

@@ -71,7 +71,7 @@ struct Parameter {
     field: Fields,
     #[serde(default)]
     values: Option<Vec<PValue>>,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "gtt_sim::located::exactly_opt")]
     range: Option<[f64; 2]>,
     #[serde(default)]
     steps: Option<usize>,

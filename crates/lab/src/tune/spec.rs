@@ -67,6 +67,7 @@ pub enum Scale {
 #[serde(deny_unknown_fields)]
 struct ParamSpec {
     field: Fields,
+    #[serde(deserialize_with = "gtt_sim::located::exactly")]
     range: [f64; 2],
     #[serde(default)]
     scale: Scale,

@@ -103,10 +103,12 @@ pub struct Validation {
     /// The design maximum level speed, m/s: measured within ±10 %.
     pub max_level_mps: f64,
     /// The trim's angle of attack at cruise, deg, [min, max].
+    #[serde(deserialize_with = "crate::located::exactly")]
     pub trim_alpha_deg: [f64; 2],
     /// The largest trim elevator at cruise, |deg|.
     pub trim_elevator_deg: f64,
     /// The trim throttle at cruise, [min, max] in [0, 1].
+    #[serde(deserialize_with = "crate::located::exactly")]
     pub trim_throttle: [f64; 2],
 }
 

@@ -4,6 +4,7 @@
 //! [`parse_located`]; checks after parsing collect [`Issues`] and
 //! [`locate_issues`] places them.
 
+mod exact;
 mod fields;
 mod issues;
 mod locator;
@@ -12,6 +13,7 @@ pub mod suggest;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+pub use exact::{exactly, exactly_map, exactly_opt};
 pub use fields::fields_of;
 pub use issues::{End, Issues};
 use locator::Locator;
@@ -87,7 +89,17 @@ pub fn parse_located<T: serde::de::DeserializeOwned>(
     toml::from_str(text).map_err(|e| {
         let mut offset = e.span().map_or(0, |s| s.start);
         let mut message = e.message().trim().to_owned();
-        let mut field = locator.path_at(offset).unwrap_or_default();
+        // A field missing from the file's top level has an empty span at
+        // the file's start (or the whole file): the first key there is no
+        // enclosing table.
+        let whole_file = message.starts_with("missing field")
+            && e.span()
+                .is_some_and(|s| s.start == 0 && (s.end == 0 || s.end >= text.trim_end().len()));
+        let mut field = if whole_file {
+            String::new()
+        } else {
+            locator.path_at(offset).unwrap_or_default()
+        };
         let join = |field: &str, name: &str| {
             if field.is_empty() {
                 name.to_owned()

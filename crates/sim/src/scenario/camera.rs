@@ -87,7 +87,7 @@ pub struct Navigation {
     pub attitude_noise_deg: f64,
     /// Attitude bias (roll, pitch, yaw), deg, each in [−10, 10]; default
     /// none.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::exactly")]
     pub attitude_bias_deg: [f64; 3],
     /// GPS position noise, 1σ per axis, independent frame to frame, m, in
     /// [0, 50]; default 1.
@@ -95,7 +95,7 @@ pub struct Navigation {
     pub position_noise_m: f64,
     /// GPS position bias (north, east, down), m, each in [−100, 100];
     /// default none.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::exactly")]
     pub position_bias_m: [f64; 3],
 }
 

@@ -99,7 +99,6 @@ impl<'de> Deserialize<'de> for Guidance {
                 shared.insert((*key).to_owned(), v);
             }
         }
-        let s: Shared = from_table(shared)?;
         let name = match rest.remove("law") {
             None => LawSpec::default().name().to_owned(),
             Some(toml::Value::String(s)) => s,
@@ -115,6 +114,9 @@ impl<'de> Deserialize<'de> for Guidance {
         {
             return Err(unknown_field(key, &name, own));
         }
+        // After the unknown keys: `radius_mm = 200` is the typo to name,
+        // not the `radius_m` it leaves missing.
+        let s: Shared = from_table(shared)?;
         let law = LawSpec::from_table::<D::Error>(&name, rest)?;
         Ok(Self {
             radius_m: s.radius_m,

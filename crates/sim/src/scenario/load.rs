@@ -39,7 +39,8 @@ pub fn parse_str(text: &str, file: &Path) -> Result<Scenario, LoadError> {
             *p = base.join(&*p);
         }
     }
-    let issues = validate(&scenario);
+    let mut issues = validate(&scenario);
+    issues.extend(super::validate::given(&scenario, text));
     if !issues.is_empty() {
         return Err(locate_issues(text, file, issues));
     }
@@ -47,6 +48,17 @@ pub fn parse_str(text: &str, file: &Path) -> Result<Scenario, LoadError> {
         Vehicle::resolve_from(&scenario.aircraft.model, base).map_err(|e| {
             // The adaptor's own errors name its file; say which script asked.
             match e {
+                LoadError::Io {
+                    file: adaptor,
+                    source,
+                } if source.kind() != std::io::ErrorKind::NotFound => locate_issues(
+                    text,
+                    file,
+                    vec![(
+                        "aircraft.model".to_owned(),
+                        format!("cannot read its adaptor {}: {source}", adaptor.display()),
+                    )],
+                ),
                 LoadError::Io { file: adaptor, .. } => locate_issues(
                     text,
                     file,

@@ -1,7 +1,7 @@
 //! Range and consistency checks of a parsed script. Each problem is a field
 //! path and a message that says what is allowed.
 
-use super::{LossModel, Scenario, Target};
+use super::{EstimatorKind, LossModel, LostCommMode, Scenario, Target};
 pub use crate::located::{End, Issues};
 
 use End::{Closed, None as Unbounded, Open};
@@ -536,4 +536,129 @@ fn metrics(s: &Scenario, v: &mut Issues) {
         Closed(1000.0),
         "Hz (and dividing the plant's step rate)",
     );
+}
+
+/// Whether the file itself sets the dotted `path` (a default is not set).
+fn is_set(given: &toml::Table, path: &str) -> bool {
+    let mut keys = path.split('.');
+    let Some(first) = keys.next() else {
+        return false;
+    };
+    let mut at = given.get(first);
+    for k in keys {
+        at = at.and_then(|v| v.as_table()).and_then(|t| t.get(k));
+    }
+    at.is_some()
+}
+
+/// Fields the file sets that the mode it chose never reads, and settings
+/// that leave a statistic nothing to measure: each would fly with a
+/// meaning the user did not write (a `jitter_s` the trace overrides, a
+/// `horizon_s` the fixed-point loiter never reaches). Defaults are not
+/// the user's: only fields present in `text` are judged.
+pub(crate) fn given(s: &Scenario, text: &str) -> Vec<(String, String)> {
+    let given: toml::Table = toml::from_str(text).unwrap_or_default();
+    let mut v = Issues::default();
+    let mut unused = |fields: &[&str], table: &str, why: &str| {
+        for f in fields {
+            let path = format!("{table}.{f}");
+            if is_set(&given, &path) {
+                v.push(path, format!("is not used {why}: remove it"));
+            }
+        }
+    };
+    let camera = s.camera.is_some();
+    if s.link.latency_csv.is_some() && !camera {
+        unused(
+            &["latency_s", "jitter_s"],
+            "link",
+            "with latency_csv (the trace gives every packet's latency; without a [camera] \
+             nothing else reads them)",
+        );
+    }
+    target_unused(s, &mut unused);
+    if s.link.lost_comm.mode == LostCommMode::FixedPoint {
+        unused(
+            &["horizon_s"],
+            "link.lost_comm",
+            "by mode = \"fixed-point\" (the loiter circles its fixed point at once; \
+             horizon_s is how long mode = \"predicted-target\" follows the estimate)",
+        );
+    }
+    for (field, value, what) in [
+        (
+            "settle_s",
+            s.metrics.settle_s,
+            "`after_settling` statistics",
+        ),
+        ("converge_hold_s", s.metrics.converge_hold_s, "convergence"),
+    ] {
+        if is_set(&given, &format!("metrics.{field}")) && value >= s.duration_s {
+            v.push(
+                format!("metrics.{field}"),
+                format!(
+                    "= {value} s: must be below duration_s ({} s), or the flight leaves no \
+                     samples for its {what}",
+                    s.duration_s
+                ),
+            );
+        }
+    }
+    v.into_inner()
+}
+
+/// The target's fields its motion or estimator never reads.
+fn target_unused(s: &Scenario, unused: &mut impl FnMut(&[&str], &str, &str)) {
+    let t = &s.target;
+    if t.track_csv.is_some() {
+        unused(
+            &[
+                "north_m",
+                "east_m",
+                "course_deg",
+                "speed_mps",
+                "turn_rate_deg_s",
+                "accel_mps2",
+                "capture_radius_m",
+            ],
+            "target",
+            "with track_csv (the track gives every position)",
+        );
+    } else if !t.leg.is_empty() {
+        unused(
+            &["capture_radius_m"],
+            "target",
+            "by [[target.leg]] motion (it is a [[target.waypoint]]'s)",
+        );
+    }
+    let imm = [
+        "straight_accel_psd",
+        "manoeuvre_jerk_psd",
+        "straight_s",
+        "manoeuvre_s",
+    ];
+    let e = "target.estimator";
+    match t.estimator.kind {
+        EstimatorKind::Truth => unused(&imm, e, "by kind = \"truth\" (it knows the target)"),
+        EstimatorKind::Kalman => {
+            unused(&imm, e, "by kind = \"kalman\" (they are kind = \"imm\"'s)")
+        }
+        EstimatorKind::Imm => {}
+    }
+    // The camera's geolocation filter reads jerk_psd whatever the kind.
+    if s.camera.is_none() {
+        match t.estimator.kind {
+            EstimatorKind::Truth => unused(
+                &["jerk_psd"],
+                e,
+                "by kind = \"truth\" (it knows the target; jerk_psd is kind = \"kalman\"'s and a [camera]'s)",
+            ),
+            EstimatorKind::Imm => unused(
+                &["jerk_psd"],
+                e,
+                "by kind = \"imm\" (it has straight_accel_psd and manoeuvre_jerk_psd; jerk_psd is kind = \"kalman\"'s and a [camera]'s)",
+            ),
+            EstimatorKind::Kalman => {}
+        }
+    }
 }

@@ -7,12 +7,48 @@ use std::path::Path;
 use gtt_guidance::angle::wrap_pi;
 
 use super::{TargetError, TargetMotion, TargetState};
-use crate::csvin::{CsvError, read_numeric};
+use crate::csvin::{ColumnRange, CsvError, TIME_S, read_numeric};
+
+/// A track's position: as the script's `target.north_m` and `east_m`,
+/// within 1000 km of the origin (the flat-earth frame's reach; a fix
+/// farther is in another frame or unit).
+const POSITION_M: [ColumnRange; 2] = [
+    ColumnRange {
+        column: "north_m",
+        min: -1e6,
+        max: 1e6,
+        unit: "m",
+        why: "as target.north_m",
+    },
+    ColumnRange {
+        column: "east_m",
+        min: -1e6,
+        max: 1e6,
+        unit: "m",
+        why: "as target.east_m",
+    },
+];
 
 /// The fastest a replayed ground target may move between two rows, m/s
 /// (216 km/h: faster than any road vehicle a 10 kg UAV tracks, slower
 /// than any units slip such as degrees read as metres).
 pub const MAX_TRACK_SPEED_MPS: f64 = 60.0;
+
+/// A CSV error of the track file as the target's.
+fn track_error(e: CsvError) -> TargetError {
+    match e {
+        CsvError::Io { file, source } => TargetError::Io { file, source },
+        CsvError::Format {
+            file,
+            line,
+            message,
+        } => TargetError::Track {
+            file,
+            line,
+            message,
+        },
+    }
+}
 
 #[derive(Debug, Clone, Copy)]
 struct Row {
@@ -36,18 +72,7 @@ impl ReplayMotion {
     /// Reads a track file.
     pub fn from_csv(path: &Path) -> Result<Self, TargetError> {
         let table =
-            read_numeric(path, &["t_s", "north_m", "east_m"], &["leg"]).map_err(|e| match e {
-                CsvError::Io { file, source } => TargetError::Io { file, source },
-                CsvError::Format {
-                    file,
-                    line,
-                    message,
-                } => TargetError::Track {
-                    file,
-                    line,
-                    message,
-                },
-            })?;
+            read_numeric(path, &["t_s", "north_m", "east_m"], &["leg"]).map_err(track_error)?;
         let mut rows = Vec::with_capacity(table.rows.len());
         for (line, v) in &table.rows {
             let leg = if v[3].is_nan() { 0.0 } else { v[3] };
@@ -85,6 +110,11 @@ impl ReplayMotion {
                     });
                 }
             }
+            let in_range =
+                |range: &ColumnRange, v: f64| range.check(path, *line, v).map_err(track_error);
+            in_range(&TIME_S, v[0])?;
+            in_range(&POSITION_M[0], v[1])?;
+            in_range(&POSITION_M[1], v[2])?;
             rows.push(Row {
                 t: v[0],
                 n: v[1],
