@@ -246,6 +246,22 @@ fn column_index(
     for want in optional {
         index.push(names.iter().position(|n| n == want));
     }
+    let known = || required.iter().chain(optional).copied();
+    // As a script's unknown field: a misspelt optional column (`legs` for
+    // `leg`) would otherwise be skipped and its values never read, and a
+    // column given twice would have one of its values ignored.
+    for (i, n) in names.iter().enumerate() {
+        if !known().any(|k| k == *n) {
+            return Err(format!(
+                "unknown column `{n}`{} (the columns: {})",
+                crate::located::did_you_mean(n, known(), crate::located::Quote::Key),
+                known().collect::<Vec<_>>().join(", ")
+            ));
+        }
+        if names[..i].contains(n) {
+            return Err(format!("column `{n}` is given twice"));
+        }
+    }
     Ok(index)
 }
 
@@ -307,5 +323,12 @@ mod tests {
         assert!(e.contains("missing column `x`"), "{e}");
         let e = table("t_s,x\n").unwrap_err().to_string();
         assert!(e.contains("no data rows"), "{e}");
+        let e = table("t_s,x,legs\n0,1,0\n").unwrap_err().to_string();
+        assert!(
+            e.contains(":1:") && e.contains("did you mean `leg`?"),
+            "{e}"
+        );
+        let e = table("t_s,x,x\n0,1,2\n").unwrap_err().to_string();
+        assert!(e.contains(":1:") && e.contains("given twice"), "{e}");
     }
 }

@@ -261,3 +261,18 @@ fn a_non_utf8_adaptor_is_reported_as_such() {
     assert!(!e.contains("no model adaptor"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_table_is_not_read_from_an_array() {
+    let base = shipped("paper_flight_test.toml");
+    for (table, value) in [("wind", "[1]"), ("origin", "[38, -9]"), ("metrics", "[1]")] {
+        let mut doc: toml_edit::DocumentMut = base.parse().unwrap();
+        doc.remove(table);
+        doc.insert(
+            table,
+            toml_edit::value(value.parse::<toml_edit::Value>().unwrap()),
+        );
+        let e = refused(&doc.to_string());
+        assert_names(&e, &[&format!("field `{table}`"), "expected a table"]);
+    }
+}

@@ -54,6 +54,33 @@ where
         .map(|m| m.into_iter().map(|(k, e)| (k, e.0)).collect())
 }
 
+/// A table field (`[wind]`, `[target.gps]`) read only from a table. serde
+/// reads a struct from an array too, field by field in declaration order,
+/// so `wind = [1]` would fly as `speed_mps = 1` and `origin = [38, -9]`
+/// as a latitude and longitude: refused here, as any other wrong type.
+pub fn table<'de, D, T>(d: D) -> Result<T, D::Error>
+where
+    D: Deserializer<'de>,
+    T: serde::de::DeserializeOwned,
+{
+    match toml::Value::deserialize(d)? {
+        toml::Value::Table(t) => crate::scenario::from_table(t),
+        other => Err(de::Error::custom(format!(
+            "invalid type: {}, expected a table",
+            other.type_str()
+        ))),
+    }
+}
+
+/// An optional table field (with `#[serde(default)]`), as [`table`].
+pub fn table_opt<'de, D, T>(d: D) -> Result<Option<T>, D::Error>
+where
+    D: Deserializer<'de>,
+    T: serde::de::DeserializeOwned,
+{
+    table(d).map(Some)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -13,7 +13,7 @@ pub mod suggest;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-pub use exact::{exactly, exactly_map, exactly_opt};
+pub use exact::{exactly, exactly_map, exactly_opt, table, table_opt};
 pub use fields::fields_of;
 pub use issues::{End, Issues};
 use locator::Locator;
@@ -168,6 +168,46 @@ pub fn parse_located<T: serde::de::DeserializeOwned>(
     })
 }
 
+/// An error and its causes as one line, `what: why: cause`, each cause
+/// said once: many errors already print their cause in their own message
+/// (`cannot read x.toml: No such file or directory`) and also give it as
+/// their `source()`, which a plain walk of the chain (anyhow's `{:#}`)
+/// would print a second time.
+pub fn chain(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = e.to_string();
+    let mut cur = e.source();
+    while let Some(s) = cur {
+        let said = s.to_string();
+        if !text.contains(&said) {
+            text.push_str(": ");
+            text.push_str(&said);
+        }
+        cur = s.source();
+    }
+    text
+}
+
+/// The dotted path of the first field of `text` (TOML) whose value is the
+/// string `value`: where a file gave a name that turned out wrong later
+/// (a JSBSim property an adaptor names, refused when the model loads).
+pub fn field_with_value(text: &str, value: &str) -> Option<String> {
+    fn find(t: &toml::Table, prefix: &str, value: &str) -> Option<String> {
+        t.iter().find_map(|(k, v)| {
+            let path = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
+            match v {
+                toml::Value::String(s) if s == value => Some(path),
+                toml::Value::Table(t) => find(t, &path, value),
+                _ => None,
+            }
+        })
+    }
+    find(&toml::from_str(text).ok()?, "", value)
+}
+
 /// A located error for one field of a file already read (for checks made
 /// after loading, such as a log rate against the plant's step): reads the
 /// file again to find the field.
@@ -197,5 +237,34 @@ pub fn locate_issues(text: &str, file: &Path, issues: Vec<(String, String)>) -> 
     LoadError::Invalid {
         file: file.to_owned(),
         errors,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cause_its_error_already_says_is_said_once() {
+        let e = LoadError::Io {
+            file: PathBuf::from("x.toml"),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "gone (os error 2)"),
+        };
+        // A plain walk of the chain says the OS error twice.
+        let walked = format!("{:#}", anyhow_like(&e));
+        assert_eq!(walked.matches("os error 2").count(), 2, "{walked}");
+        let said = chain(&e);
+        assert_eq!(said, "cannot read script x.toml: gone (os error 2)");
+    }
+
+    /// What anyhow's `{:#}` prints: each error of the chain after `: `.
+    fn anyhow_like(e: &(dyn std::error::Error + 'static)) -> String {
+        let mut text = e.to_string();
+        let mut cur = e.source();
+        while let Some(s) = cur {
+            text.push_str(&format!(": {s}"));
+            cur = s.source();
+        }
+        text
     }
 }

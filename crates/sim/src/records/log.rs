@@ -327,6 +327,9 @@ pub fn read_rows(path: &Path) -> Result<RowReader, CsvError> {
         source,
     })?;
     let len = file.metadata().map(|m| m.len()).unwrap_or(0);
+    // Only a file without its final newline can end in a row cut short;
+    // a bad last row of a complete file is as bad as any other.
+    let unterminated = last_byte(path).is_some_and(|b| b != b'\n');
     let mut rdr = csv::ReaderBuilder::new()
         .flexible(true)
         .from_reader(io::BufReader::with_capacity(1 << 16, file));
@@ -347,8 +350,19 @@ pub fn read_rows(path: &Path) -> Result<RowReader, CsvError> {
         headers,
         record: csv::StringRecord::new(),
         len,
+        unterminated,
         done: false,
     })
+}
+
+/// The last byte of the file at `path`, if it has one.
+fn last_byte(path: &Path) -> Option<u8> {
+    use std::io::{Read, Seek, SeekFrom};
+    let mut f = std::fs::File::open(path).ok()?;
+    f.seek(SeekFrom::End(-1)).ok()?;
+    let mut b = [0u8; 1];
+    f.read_exact(&mut b).ok()?;
+    Some(b[0])
 }
 
 /// An iterator over a log's rows ([`read_rows`]).
@@ -358,6 +372,8 @@ pub struct RowReader {
     headers: csv::StringRecord,
     record: csv::StringRecord,
     len: u64,
+    /// Whether the file lacks its final newline.
+    unterminated: bool,
     done: bool,
 }
 
@@ -377,7 +393,7 @@ impl Iterator for RowReader {
                 let line = self.record.position().map_or(0, |p| p.line() as usize);
                 // The last line of a file without its final newline is a row
                 // cut short by a killed run.
-                let at_end = self.rdr.position().byte() >= self.len;
+                let at_end = self.unterminated && self.rdr.position().byte() >= self.len;
                 if self.record.len() != self.headers.len() {
                     self.done = true;
                     return if at_end {
@@ -455,6 +471,14 @@ mod tests {
         let mut cut: Vec<&str> = text.lines().collect();
         cut.insert(2, "0.15,1.0");
         std::fs::write(&p, cut.join("\n") + "\n").unwrap();
+        let err = read_rows(&p).unwrap().find_map(Result::err).unwrap();
+        assert!(err.to_string().contains("log.csv:3:"), "{err}");
+        // A bad last row of a complete file (its newline written) was not
+        // cut short: an error like any other.
+        let mut rows: Vec<String> = text.lines().map(str::to_owned).collect();
+        rows[2] = rows[2].replacen("0.0", "oops", 1);
+        let bad_last = rows.join("\n") + "\n";
+        std::fs::write(&p, &bad_last).unwrap();
         let err = read_rows(&p).unwrap().find_map(Result::err).unwrap();
         assert!(err.to_string().contains("log.csv:3:"), "{err}");
         let _ = std::fs::remove_dir_all(&dir);

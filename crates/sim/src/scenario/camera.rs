@@ -34,10 +34,10 @@ pub struct Camera {
     #[serde(default = "defaults::one")]
     pub detection_probability: f64,
     /// The gimbal.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::table")]
     pub gimbal: Gimbal,
     /// The navigation errors in the camera pose each detection carries.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::table")]
     pub navigation: Navigation,
 }
 

@@ -80,9 +80,22 @@ pub(crate) fn from_table<T: serde::de::DeserializeOwned, E: serde::de::Error>(
     table: toml::Table,
 ) -> Result<T, E> {
     serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
-        let path = e.path().to_string();
-        let inner = e.into_inner().message().to_owned();
-        if path.is_empty() || path == "." {
+        let mut path = e.path().to_string();
+        let mut inner = e.into_inner().message().to_owned();
+        if path == "." {
+            path.clear();
+        }
+        // A table inside a table read this way already names its field
+        // (`at `x`: …`): one path for both.
+        if let Some((p, rest)) = inner.strip_prefix("at `").and_then(|r| r.split_once("`: ")) {
+            path = if path.is_empty() {
+                p.to_owned()
+            } else {
+                format!("{path}.{p}")
+            };
+            inner = rest.to_owned();
+        }
+        if path.is_empty() {
             E::custom(inner)
         } else {
             E::custom(format!("at `{path}`: {inner}"))

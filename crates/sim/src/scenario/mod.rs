@@ -54,25 +54,27 @@ pub struct Scenario {
     #[serde(default)]
     pub plant: Option<String>,
     /// Geodetic origin of the local NED frame (the ground station).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::table")]
     pub origin: Origin,
     /// The UAV.
+    #[serde(deserialize_with = "crate::located::table")]
     pub aircraft: Aircraft,
     /// The air mass.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::table")]
     pub wind: Wind,
     /// The ground target, its GPS and the ground station's estimator.
+    #[serde(deserialize_with = "crate::located::table")]
     pub target: Target,
     /// Telemetry link and the onboard watchdog.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::table")]
     pub link: Link,
     /// The tracking law and its gains.
     pub guidance: Guidance,
     /// How the summary judges convergence.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::table")]
     pub metrics: Metrics,
     /// An onboard camera on a gimbal (none unless the section is there).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::table_opt")]
     pub camera: Option<Camera>,
     /// The aircraft model resolved from `aircraft.model`: its folder and
     /// its adaptor file (`aircraft/<model>/gtt.toml`). Filled by [`load`]
@@ -187,7 +189,7 @@ pub struct Wind {
     #[serde(default)]
     pub gust: Vec<Gust>,
     /// Milspec (Dryden) turbulence; the `jsbsim` plant only.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::table_opt")]
     pub turbulence: Option<TurbulenceSpec>,
 }
 
@@ -267,11 +269,11 @@ pub struct Target {
     #[serde(default)]
     pub track_csv: Option<PathBuf>,
     /// The target's GPS as the ground station receives it.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::table")]
     pub gps: Gps,
     /// How the ground station estimates the target's velocity, speed rate
     /// and course rate.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::table")]
     pub estimator: Estimator,
 }
 
@@ -452,7 +454,7 @@ pub struct Link {
     #[serde(default)]
     pub latency_csv: Option<PathBuf>,
     /// Packet loss, each direction.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::table")]
     pub loss: Loss,
     /// Windows in which every packet is lost, both directions.
     #[serde(default)]
@@ -466,7 +468,7 @@ pub struct Link {
     #[serde(default = "defaults::recovery_packets")]
     pub recovery_packets: u32,
     /// Onboard: where the lost-comm loiter flies.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::located::table")]
     pub lost_comm: LostComm,
 }
 
