@@ -276,3 +276,21 @@ fn a_table_is_not_read_from_an_array() {
         assert_names(&e, &[&format!("field `{table}`"), "expected a table"]);
     }
 }
+
+#[test]
+fn angles_and_event_times_have_ranges() {
+    let base = shipped("paper_flight_test.toml");
+    for (table, key, value, range) in [
+        ("aircraft", "heading_deg", "1e12", "[-360, 360] deg"),
+        ("wind", "from_deg", "-1e12", "[-360, 360] deg"),
+        ("target", "course_deg", "1e12", "[-360, 360] deg"),
+    ] {
+        let e = refused(&set(&base, table, key, value));
+        assert_names(&e, &[&format!("field `{table}.{key}`"), range]);
+    }
+    let mut doc: toml_edit::DocumentMut = base.parse().unwrap();
+    let legs = doc["target"]["leg"].as_array_of_tables_mut().unwrap();
+    legs.get_mut(0).unwrap()["duration_s"] = toml_edit::value(1e12);
+    let e = refused(&doc.to_string());
+    assert_names(&e, &["field `target.leg[0].duration_s`", "(0, 86400] s"]);
+}

@@ -83,6 +83,13 @@ impl Issues {
         }
     }
 
+    /// Checks a direction in degrees: within one turn either way. A larger
+    /// one is no direction anyone meant (1e12 degrees has lost every digit
+    /// below a turn to rounding).
+    pub fn angle(&mut self, path: impl Into<String>, v: f64) {
+        self.range(path, v, End::Closed(-360.0), End::Closed(360.0), "deg");
+    }
+
     /// Checks that `v` is finite.
     pub fn finite(&mut self, path: impl Into<String>, v: f64) {
         self.range(path, v, End::None, End::None, "");

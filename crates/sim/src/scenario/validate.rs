@@ -6,6 +6,11 @@ pub use crate::located::{End, Issues};
 
 use End::{Closed, None as Unbounded, Open};
 
+/// The latest time a script's event may start or last, s: the longest
+/// flight `duration_s` allows. A gust or outage later than that never
+/// happens, and a leg longer is the rest of any flight.
+const MAX_TIME_S: f64 = 86_400.0;
+
 /// `[camera]` and what needs it.
 fn camera(s: &Scenario, v: &mut Issues) {
     if let Some(c) = &s.camera {
@@ -116,7 +121,7 @@ fn aircraft(s: &Scenario, v: &mut Issues) {
         "m",
     );
     v.range("aircraft.east_m", a.east_m, Closed(-1e6), Closed(1e6), "m");
-    v.finite("aircraft.heading_deg", a.heading_deg);
+    v.angle("aircraft.heading_deg", a.heading_deg);
     v.range(
         "aircraft.bank_time_constant_s",
         a.bank_time_constant_s,
@@ -149,7 +154,7 @@ fn wind(s: &Scenario, v: &mut Issues) {
         Closed(40.0),
         "m/s",
     );
-    v.finite("wind.from_deg", s.wind.from_deg);
+    v.angle("wind.from_deg", s.wind.from_deg);
     if let Some(t) = &s.wind.turbulence {
         if t.severity > 7 {
             v.push(
@@ -174,11 +179,17 @@ fn wind(s: &Scenario, v: &mut Issues) {
             format!("{p}.start_s"),
             g.start_s,
             Closed(0.0),
-            Unbounded,
+            Closed(MAX_TIME_S),
             "s",
         );
         if let Some(d) = g.duration_s {
-            v.range(format!("{p}.duration_s"), d, Open(0.0), Unbounded, "s");
+            v.range(
+                format!("{p}.duration_s"),
+                d,
+                Open(0.0),
+                Closed(MAX_TIME_S),
+                "s",
+            );
         }
         v.range(
             format!("{p}.speed_mps"),
@@ -187,7 +198,7 @@ fn wind(s: &Scenario, v: &mut Issues) {
             Closed(40.0),
             "m/s",
         );
-        v.finite(format!("{p}.from_deg"), g.from_deg);
+        v.angle(format!("{p}.from_deg"), g.from_deg);
         v.range(
             format!("{p}.down_mps"),
             g.down_mps,
@@ -208,7 +219,7 @@ fn target(s: &Scenario, v: &mut Issues) {
 fn target_start(t: &Target, v: &mut Issues) {
     v.range("target.north_m", t.north_m, Closed(-1e6), Closed(1e6), "m");
     v.range("target.east_m", t.east_m, Closed(-1e6), Closed(1e6), "m");
-    v.finite("target.course_deg", t.course_deg);
+    v.angle("target.course_deg", t.course_deg);
     v.range(
         "target.speed_mps",
         t.speed_mps,
@@ -255,7 +266,7 @@ fn target_motion(t: &Target, v: &mut Issues) {
     }
     for (i, l) in t.leg.iter().enumerate() {
         let p = format!("target.leg[{i}]");
-        v.finite(format!("{p}.course_deg"), l.course_deg);
+        v.angle(format!("{p}.course_deg"), l.course_deg);
         v.range(
             format!("{p}.speed_mps"),
             l.speed_mps,
@@ -267,7 +278,7 @@ fn target_motion(t: &Target, v: &mut Issues) {
             format!("{p}.duration_s"),
             l.duration_s,
             Open(0.0),
-            Unbounded,
+            Closed(MAX_TIME_S),
             "s",
         );
     }
@@ -420,14 +431,14 @@ fn link(s: &Scenario, v: &mut Issues) {
             format!("link.outage[{i}].start_s"),
             o.start_s,
             Closed(0.0),
-            Unbounded,
+            Closed(MAX_TIME_S),
             "s",
         );
         v.range(
             format!("link.outage[{i}].duration_s"),
             o.duration_s,
             Open(0.0),
-            Unbounded,
+            Closed(MAX_TIME_S),
             "s",
         );
     }

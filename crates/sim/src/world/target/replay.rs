@@ -50,6 +50,10 @@ fn track_error(e: CsvError) -> TargetError {
     }
 }
 
+/// The largest leg number a track may give (a day's drive in legs of a
+/// minute or more).
+const MAX_LEG: f64 = 1000.0;
+
 #[derive(Debug, Clone, Copy)]
 struct Row {
     t: f64,
@@ -76,11 +80,13 @@ impl ReplayMotion {
         let mut rows = Vec::with_capacity(table.rows.len());
         for (line, v) in &table.rows {
             let leg = if v[3].is_nan() { 0.0 } else { v[3] };
-            if leg < 0.0 || leg.fract() != 0.0 {
+            // Legs number the track's parts for the summary's per-leg
+            // statistics: a few, not an index that would size a table.
+            if !(0.0..=MAX_LEG).contains(&leg) || leg.fract() != 0.0 {
                 return Err(TargetError::Track {
                     file: path.to_owned(),
                     line: *line,
-                    message: format!("column `leg`: {leg} is not a non-negative integer"),
+                    message: format!("column `leg`: {leg} is not an integer in [0, {MAX_LEG}]"),
                 });
             }
             if let Some(prev) = rows.last().map(|r: &Row| r.t)
