@@ -1,7 +1,7 @@
 //! `gtt aircraft check MODEL`: the validation flights of any model with an
 //! adaptor, through the binary.
 
-use crate::support::{TempDir, antex_with_gain, copy_dir, repo, run, stderr, stdout};
+use crate::support::{TempDir, antex_with_gain, copy_dir, repo, run, script, stderr, stdout};
 
 /// The shipped model passes, and the table and its files say so.
 #[test]
@@ -89,4 +89,49 @@ fn a_model_without_design_figures_is_refused() {
     let o = run(&["aircraft", "check", "no_such_model"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("no_such_model"), "{}", stderr(&o));
+}
+
+/// An autopilot property the model does not have is the adaptor's error:
+/// named at its line in gtt.toml, not at the script's `aircraft.model`.
+#[test]
+fn an_unknown_autopilot_property_is_blamed_on_the_adaptor() {
+    let dir = TempDir::new("badprop");
+    let model = dir.path().join("antex_x02");
+    copy_dir(&repo().join("aircraft/antex_x02"), &model);
+    let adaptor = model.join("gtt.toml");
+    let text = std::fs::read_to_string(&adaptor).unwrap();
+    let line = text
+        .lines()
+        .position(|l| l.trim_start().starts_with("bank_cmd"))
+        .unwrap()
+        + 1;
+    let wrong = text.replace("\"ap/bank-cmd-rad\"", "\"ap/bank-cmd-radx\"");
+    assert_ne!(wrong, text);
+    std::fs::write(&adaptor, wrong).unwrap();
+    let s = std::fs::read_to_string(script("still_target.toml"))
+        .unwrap()
+        .replacen(
+            "[aircraft]\n",
+            &format!("[aircraft]\nmodel = {:?}\n", model.display().to_string()),
+            1,
+        );
+    let p = dir.path().join("s.toml");
+    std::fs::write(&p, s).unwrap();
+    let out = dir.path().join("run");
+    let o = run(&[
+        "fly",
+        p.to_str().unwrap(),
+        "--plant",
+        "jsbsim",
+        "--duration",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains(&format!("gtt.toml:{line}:")) && e.contains("autopilot.bank_cmd"),
+        "{e}"
+    );
 }

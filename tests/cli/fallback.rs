@@ -64,6 +64,9 @@ fn poor_link_fallback_meets_its_y1_goal_without_turn_reversals() {
     let fallback = fly_6dof(dir.path(), "fallback", &text);
     let seed_text = text
         .replace("mode = \"predicted-target\"", "mode = \"fixed-point\"")
+        // The predicted mode's own horizon goes with it: the fixed-point
+        // loiter has none, and a script giving one is refused.
+        .replace("horizon_s = 60.0\n", "")
         .replace("recovery_packets = 3", "recovery_packets = 1")
         .replace(
             "latency_compensation = true",

@@ -63,6 +63,13 @@ fn plot_of_a_folder_without_a_run_is_a_clear_error() {
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
     assert!(e.contains("log.csv") && e.contains("cannot read"), "{e}");
+    // The OS error once: the message says it, and is not followed by its
+    // cause's own words again.
+    assert_eq!(e.matches("os error 2").count(), 1, "{e}");
+    let o = run(&["fly", dir.path().join("none.toml").to_str().unwrap()]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert_eq!(e.matches("os error 2").count(), 1, "{e}");
 }
 
 /// Figures need no system font (a CI container or a cluster node may have

@@ -67,7 +67,7 @@ fn check(model: &str, out: Option<&Path>) -> u8 {
     );
     outln!("{}", table(&report));
     if let Err(e) = write(&report, &vehicle, &out) {
-        eprintln!("error: {e:#}");
+        eprintln!("error: {}", gtt_sim::located::chain(e.as_ref()));
         return exit::FAILED;
     }
     let failed: Vec<_> = report.failed().collect();

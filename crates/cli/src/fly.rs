@@ -125,7 +125,7 @@ pub fn run(args: FlyArgs) -> u8 {
     match fly(args) {
         Ok(code) => code,
         Err(Fail { code, error }) => {
-            eprintln!("error: {error:#}");
+            eprintln!("error: {}", gtt_sim::located::chain(error.as_ref()));
             code
         }
     }
@@ -153,6 +153,19 @@ fn prepare(args: &FlyArgs) -> Result<(scenario::Scenario, &'static PlantEntry), 
     Ok((s, entry))
 }
 
+/// The adaptor field naming the property a model does not have, if that is
+/// why the start failed.
+fn adaptor_field(
+    s: &scenario::Scenario,
+    e: &(dyn std::error::Error + Send + Sync + 'static),
+) -> Option<String> {
+    let gtt_jsbsim::BridgeError::UnknownProperty { name, .. } = e.downcast_ref()? else {
+        return None;
+    };
+    let text = std::fs::read_to_string(&s.vehicle().adaptor_path).ok()?;
+    gtt_sim::located::field_with_value(&text, name)
+}
+
 /// Starts the plant; a start that fails because of an input field is that
 /// field's error (exit 2), any other is the installation's (exit 1).
 fn start(
@@ -162,8 +175,14 @@ fn start(
 ) -> Result<Box<dyn Plant>, Fail> {
     (entry.build)(s).map_err(|e| match &e {
         PlantError::Start {
-            field: Some(field), ..
-        } => bad(locate_field(&args.script, field, e.to_string())),
+            field: Some(field),
+            source,
+            ..
+        } => match adaptor_field(s, source.as_ref()) {
+            // A property the adaptor names: its line, not the script's.
+            Some(at) => bad(locate_field(&s.vehicle().adaptor_path, &at, e.to_string())),
+            None => bad(locate_field(&args.script, field, e.to_string())),
+        },
         _ => failed(anyhow::Error::new(e).context(format!(
             "{} ({} in {})",
             args.script.display(),

@@ -56,7 +56,8 @@ pub mod exit {
 
     /// Says `e` on stderr (its causes after it) and gives `code`.
     pub fn error(e: impl Into<anyhow::Error>, code: u8) -> u8 {
-        eprintln!("error: {:#}", e.into());
+        let e: anyhow::Error = e.into();
+        eprintln!("error: {}", gtt_sim::located::chain(e.as_ref()));
         code
     }
 }

@@ -42,6 +42,14 @@ pub struct PlotArgs {
 
 pub fn run(a: PlotArgs) -> u8 {
     let dir = a.run_dir.as_path();
+    // A log that is there but cannot be drawn (no rows, time out of order)
+    // is bad input, named by its line; one that cannot be read is left to
+    // `draw`, which says so.
+    if let Err(e @ gtt_analysis::runlog::RunLogError::Format { .. }) =
+        gtt_analysis::runlog::check_drawable(&dir.join("log.csv"))
+    {
+        return exit::error(e, exit::USAGE);
+    }
     match draw(dir) {
         Ok(files) => {
             outln!("wrote {} files in {}", files.len(), dir.display());

@@ -80,14 +80,7 @@ impl Error {
 
     /// The error and its causes on one line, `context: cause: cause`.
     pub fn chain(&self) -> String {
-        let mut text = self.to_string();
-        let mut cur: &dyn std::error::Error = self;
-        while let Some(s) = cur.source() {
-            text.push_str(": ");
-            text.push_str(&s.to_string());
-            cur = s;
-        }
-        text
+        gtt_sim::located::chain(self)
     }
 
     /// This error with `context` on top.
