@@ -119,7 +119,9 @@ fn a_malformed_sweep_names_file_line_and_field() {
 
 /// A slot freed by a short run is refilled at once, not when the oldest
 /// run ends: with two jobs, a day-long run first and two short ones after
-/// it, the third run finishes long before the first.
+/// it, the third run finishes long before the first. (The short ones fly
+/// past the base's `settle_s = 200`: a flight that ends before it would be
+/// refused, having nothing to settle.)
 #[test]
 fn a_freed_slot_is_refilled_at_once() {
     let dir = TempDir::new("pool");
@@ -128,7 +130,7 @@ fn a_freed_slot_is_refilled_at_once() {
     std::fs::write(
         &f,
         format!(
-            "base = \"{}\"\nplant = \"kinematic\"\n[[parameter]]\nfield = \"duration_s\"\nvalues = [86400, 60, 60]\n",
+            "base = \"{}\"\nplant = \"kinematic\"\n[[parameter]]\nfield = \"duration_s\"\nvalues = [86400, 300, 300]\n",
             base.display()
         ),
     )
