@@ -63,6 +63,13 @@ fn plot_of_a_folder_without_a_run_is_a_clear_error() {
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
     assert!(e.contains("log.csv") && e.contains("cannot read"), "{e}");
+    // The OS error once: the message says it, and is not followed by its
+    // cause's own words again.
+    assert_eq!(e.matches("os error 2").count(), 1, "{e}");
+    let o = run(&["fly", dir.path().join("none.toml").to_str().unwrap()]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert_eq!(e.matches("os error 2").count(), 1, "{e}");
 }
 
 /// Figures need no system font (a CI container or a cluster node may have
@@ -208,4 +215,44 @@ fn the_map_is_valid_kml_with_timed_tracks() {
         !check(&broken).is_some_and(|o| o.status.success()),
         "a broken copy passed"
     );
+}
+
+/// A log that cannot be drawn (a header without rows, or time running
+/// backwards) is bad input (exit 2) named with its file and row, not a
+/// panic or an empty figure.
+#[test]
+fn plot_of_an_empty_or_time_reversed_log_is_bad_input() {
+    let dir = TempDir::new("badlog");
+    let s = script("still_target.toml");
+    let d = dir.path().to_str().unwrap();
+    let o = run(&[
+        "fly",
+        s.to_str().unwrap(),
+        "--out",
+        d,
+        "--plant",
+        "ideal",
+        "--duration",
+        "5",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let log = dir.path().join("log.csv");
+    let text = std::fs::read_to_string(&log).unwrap();
+    let mut lines: Vec<&str> = text.lines().collect();
+    let header = lines.remove(0);
+
+    std::fs::write(&log, format!("{header}\n")).unwrap();
+    let o = run(&["plot", d]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("log.csv:1") && e.contains("no rows"), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
+
+    lines.reverse();
+    std::fs::write(&log, format!("{header}\n{}\n", lines.join("\n"))).unwrap();
+    let o = run(&["plot", d]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("log.csv:3") && e.contains("t_s"), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
 }

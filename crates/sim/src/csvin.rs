@@ -81,6 +81,53 @@ impl CsvError {
     }
 }
 
+/// The range a CSV column's values must lie in, as the script field of the
+/// same quantity has it: a trace's latency as `link.latency_s`, a track's
+/// position as `target.north_m`. A value outside is a slip (milliseconds
+/// written as seconds, a position in another frame), refused before it
+/// flies with a meaning nobody wrote.
+#[derive(Debug, Clone, Copy)]
+pub struct ColumnRange {
+    /// The column.
+    pub column: &'static str,
+    /// The smallest value allowed.
+    pub min: f64,
+    /// The largest value allowed.
+    pub max: f64,
+    /// The unit, as the column's name gives it.
+    pub unit: &'static str,
+    /// Why these limits (the script field they come from).
+    pub why: &'static str,
+}
+
+/// Times in a CSV: from the start of the flight to the longest flight a
+/// script may ask for (`duration_s` in (0, 86400] s).
+pub const TIME_S: ColumnRange = ColumnRange {
+    column: "t_s",
+    min: 0.0,
+    max: 86_400.0,
+    unit: "s",
+    why: "the flight's time, as duration_s",
+};
+
+impl ColumnRange {
+    /// `v`, read at `line` of `file`, if within the range; else the error
+    /// naming the file, the line, the column and the range.
+    pub fn check(&self, file: &Path, line: usize, v: f64) -> Result<f64, CsvError> {
+        if (self.min..=self.max).contains(&v) {
+            return Ok(v);
+        }
+        Err(CsvError::Format {
+            file: file.to_owned(),
+            line,
+            message: format!(
+                "column `{}`: {v} is outside [{}, {}] {} ({})",
+                self.column, self.min, self.max, self.unit, self.why
+            ),
+        })
+    }
+}
+
 /// A CSV reader of gtt's dialect: a header, commas, `#` comments, blank
 /// lines skipped, cells trimmed.
 pub fn reader<R: std::io::Read>(input: R) -> csv::Reader<R> {
@@ -199,6 +246,22 @@ fn column_index(
     for want in optional {
         index.push(names.iter().position(|n| n == want));
     }
+    let known = || required.iter().chain(optional).copied();
+    // As a script's unknown field: a misspelt optional column (`legs` for
+    // `leg`) would otherwise be skipped and its values never read, and a
+    // column given twice would have one of its values ignored.
+    for (i, n) in names.iter().enumerate() {
+        if !known().any(|k| k == *n) {
+            return Err(format!(
+                "unknown column `{n}`{} (the columns: {})",
+                crate::located::did_you_mean(n, known(), crate::located::Quote::Key),
+                known().collect::<Vec<_>>().join(", ")
+            ));
+        }
+        if names[..i].contains(n) {
+            return Err(format!("column `{n}` is given twice"));
+        }
+    }
     Ok(index)
 }
 
@@ -260,5 +323,12 @@ mod tests {
         assert!(e.contains("missing column `x`"), "{e}");
         let e = table("t_s,x\n").unwrap_err().to_string();
         assert!(e.contains("no data rows"), "{e}");
+        let e = table("t_s,x,legs\n0,1,0\n").unwrap_err().to_string();
+        assert!(
+            e.contains(":1:") && e.contains("did you mean `leg`?"),
+            "{e}"
+        );
+        let e = table("t_s,x,x\n0,1,2\n").unwrap_err().to_string();
+        assert!(e.contains(":1:") && e.contains("given twice"), "{e}");
     }
 }

@@ -80,9 +80,22 @@ pub(crate) fn from_table<T: serde::de::DeserializeOwned, E: serde::de::Error>(
     table: toml::Table,
 ) -> Result<T, E> {
     serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
-        let path = e.path().to_string();
-        let inner = e.into_inner().message().to_owned();
-        if path.is_empty() || path == "." {
+        let mut path = e.path().to_string();
+        let mut inner = e.into_inner().message().to_owned();
+        if path == "." {
+            path.clear();
+        }
+        // A table inside a table read this way already names its field
+        // (`at `x`: …`): one path for both.
+        if let Some((p, rest)) = inner.strip_prefix("at `").and_then(|r| r.split_once("`: ")) {
+            path = if path.is_empty() {
+                p.to_owned()
+            } else {
+                format!("{path}.{p}")
+            };
+            inner = rest.to_owned();
+        }
+        if path.is_empty() {
             E::custom(inner)
         } else {
             E::custom(format!("at `{path}`: {inner}"))
@@ -99,7 +112,6 @@ impl<'de> Deserialize<'de> for Guidance {
                 shared.insert((*key).to_owned(), v);
             }
         }
-        let s: Shared = from_table(shared)?;
         let name = match rest.remove("law") {
             None => LawSpec::default().name().to_owned(),
             Some(toml::Value::String(s)) => s,
@@ -115,6 +127,9 @@ impl<'de> Deserialize<'de> for Guidance {
         {
             return Err(unknown_field(key, &name, own));
         }
+        // After the unknown keys: `radius_mm = 200` is the typo to name,
+        // not the `radius_m` it leaves missing.
+        let s: Shared = from_table(shared)?;
         let law = LawSpec::from_table::<D::Error>(&name, rest)?;
         Ok(Self {
             radius_m: s.radius_m,

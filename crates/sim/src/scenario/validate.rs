@@ -1,10 +1,15 @@
 //! Range and consistency checks of a parsed script. Each problem is a field
 //! path and a message that says what is allowed.
 
-use super::{LossModel, Scenario, Target};
+use super::{EstimatorKind, LossModel, LostCommMode, Scenario, Target};
 pub use crate::located::{End, Issues};
 
 use End::{Closed, None as Unbounded, Open};
+
+/// The latest time a script's event may start or last, s: the longest
+/// flight `duration_s` allows. A gust or outage later than that never
+/// happens, and a leg longer is the rest of any flight.
+const MAX_TIME_S: f64 = 86_400.0;
 
 /// `[camera]` and what needs it.
 fn camera(s: &Scenario, v: &mut Issues) {
@@ -120,7 +125,7 @@ fn aircraft(s: &Scenario, v: &mut Issues) {
         "m",
     );
     v.range("aircraft.east_m", a.east_m, Closed(-1e6), Closed(1e6), "m");
-    v.finite("aircraft.heading_deg", a.heading_deg);
+    v.angle("aircraft.heading_deg", a.heading_deg);
     v.range(
         "aircraft.bank_time_constant_s",
         a.bank_time_constant_s,
@@ -153,7 +158,7 @@ fn wind(s: &Scenario, v: &mut Issues) {
         Closed(40.0),
         "m/s",
     );
-    v.finite("wind.from_deg", s.wind.from_deg);
+    v.angle("wind.from_deg", s.wind.from_deg);
     if let Some(t) = &s.wind.turbulence {
         if t.severity > 7 {
             v.push(
@@ -178,11 +183,17 @@ fn wind(s: &Scenario, v: &mut Issues) {
             format!("{p}.start_s"),
             g.start_s,
             Closed(0.0),
-            Unbounded,
+            Closed(MAX_TIME_S),
             "s",
         );
         if let Some(d) = g.duration_s {
-            v.range(format!("{p}.duration_s"), d, Open(0.0), Unbounded, "s");
+            v.range(
+                format!("{p}.duration_s"),
+                d,
+                Open(0.0),
+                Closed(MAX_TIME_S),
+                "s",
+            );
         }
         v.range(
             format!("{p}.speed_mps"),
@@ -191,7 +202,7 @@ fn wind(s: &Scenario, v: &mut Issues) {
             Closed(40.0),
             "m/s",
         );
-        v.finite(format!("{p}.from_deg"), g.from_deg);
+        v.angle(format!("{p}.from_deg"), g.from_deg);
         v.range(
             format!("{p}.down_mps"),
             g.down_mps,
@@ -212,7 +223,7 @@ fn target(s: &Scenario, v: &mut Issues) {
 fn target_start(t: &Target, v: &mut Issues) {
     v.range("target.north_m", t.north_m, Closed(-1e6), Closed(1e6), "m");
     v.range("target.east_m", t.east_m, Closed(-1e6), Closed(1e6), "m");
-    v.finite("target.course_deg", t.course_deg);
+    v.angle("target.course_deg", t.course_deg);
     v.range(
         "target.speed_mps",
         t.speed_mps,
@@ -259,7 +270,7 @@ fn target_motion(t: &Target, v: &mut Issues) {
     }
     for (i, l) in t.leg.iter().enumerate() {
         let p = format!("target.leg[{i}]");
-        v.finite(format!("{p}.course_deg"), l.course_deg);
+        v.angle(format!("{p}.course_deg"), l.course_deg);
         v.range(
             format!("{p}.speed_mps"),
             l.speed_mps,
@@ -271,7 +282,7 @@ fn target_motion(t: &Target, v: &mut Issues) {
             format!("{p}.duration_s"),
             l.duration_s,
             Open(0.0),
-            Unbounded,
+            Closed(MAX_TIME_S),
             "s",
         );
     }
@@ -424,14 +435,14 @@ fn link(s: &Scenario, v: &mut Issues) {
             format!("link.outage[{i}].start_s"),
             o.start_s,
             Closed(0.0),
-            Unbounded,
+            Closed(MAX_TIME_S),
             "s",
         );
         v.range(
             format!("link.outage[{i}].duration_s"),
             o.duration_s,
             Open(0.0),
-            Unbounded,
+            Closed(MAX_TIME_S),
             "s",
         );
     }
@@ -540,4 +551,129 @@ fn metrics(s: &Scenario, v: &mut Issues) {
         Closed(1000.0),
         "Hz (and dividing the plant's step rate)",
     );
+}
+
+/// Whether the file itself sets the dotted `path` (a default is not set).
+fn is_set(given: &toml::Table, path: &str) -> bool {
+    let mut keys = path.split('.');
+    let Some(first) = keys.next() else {
+        return false;
+    };
+    let mut at = given.get(first);
+    for k in keys {
+        at = at.and_then(|v| v.as_table()).and_then(|t| t.get(k));
+    }
+    at.is_some()
+}
+
+/// Fields the file sets that the mode it chose never reads, and settings
+/// that leave a statistic nothing to measure: each would fly with a
+/// meaning the user did not write (a `jitter_s` the trace overrides, a
+/// `horizon_s` the fixed-point loiter never reaches). Defaults are not
+/// the user's: only fields present in `text` are judged.
+pub(crate) fn given(s: &Scenario, text: &str) -> Vec<(String, String)> {
+    let given: toml::Table = toml::from_str(text).unwrap_or_default();
+    let mut v = Issues::default();
+    let mut unused = |fields: &[&str], table: &str, why: &str| {
+        for f in fields {
+            let path = format!("{table}.{f}");
+            if is_set(&given, &path) {
+                v.push(path, format!("is not used {why}: remove it"));
+            }
+        }
+    };
+    let camera = s.camera.is_some();
+    if s.link.latency_csv.is_some() && !camera {
+        unused(
+            &["latency_s", "jitter_s"],
+            "link",
+            "with latency_csv (the trace gives every packet's latency; without a [camera] \
+             nothing else reads them)",
+        );
+    }
+    target_unused(s, &mut unused);
+    if s.link.lost_comm.mode == LostCommMode::FixedPoint {
+        unused(
+            &["horizon_s"],
+            "link.lost_comm",
+            "by mode = \"fixed-point\" (the loiter circles its fixed point at once; \
+             horizon_s is how long mode = \"predicted-target\" follows the estimate)",
+        );
+    }
+    for (field, value, what) in [
+        (
+            "settle_s",
+            s.metrics.settle_s,
+            "`after_settling` statistics",
+        ),
+        ("converge_hold_s", s.metrics.converge_hold_s, "convergence"),
+    ] {
+        if is_set(&given, &format!("metrics.{field}")) && value >= s.duration_s {
+            v.push(
+                format!("metrics.{field}"),
+                format!(
+                    "= {value} s: must be below duration_s ({} s), or the flight leaves no \
+                     samples for its {what}",
+                    s.duration_s
+                ),
+            );
+        }
+    }
+    v.into_inner()
+}
+
+/// The target's fields its motion or estimator never reads.
+fn target_unused(s: &Scenario, unused: &mut impl FnMut(&[&str], &str, &str)) {
+    let t = &s.target;
+    if t.track_csv.is_some() {
+        unused(
+            &[
+                "north_m",
+                "east_m",
+                "course_deg",
+                "speed_mps",
+                "turn_rate_deg_s",
+                "accel_mps2",
+                "capture_radius_m",
+            ],
+            "target",
+            "with track_csv (the track gives every position)",
+        );
+    } else if !t.leg.is_empty() {
+        unused(
+            &["capture_radius_m"],
+            "target",
+            "by [[target.leg]] motion (it is a [[target.waypoint]]'s)",
+        );
+    }
+    let imm = [
+        "straight_accel_psd",
+        "manoeuvre_jerk_psd",
+        "straight_s",
+        "manoeuvre_s",
+    ];
+    let e = "target.estimator";
+    match t.estimator.kind {
+        EstimatorKind::Truth => unused(&imm, e, "by kind = \"truth\" (it knows the target)"),
+        EstimatorKind::Kalman => {
+            unused(&imm, e, "by kind = \"kalman\" (they are kind = \"imm\"'s)")
+        }
+        EstimatorKind::Imm => {}
+    }
+    // The camera's geolocation filter reads jerk_psd whatever the kind.
+    if s.camera.is_none() {
+        match t.estimator.kind {
+            EstimatorKind::Truth => unused(
+                &["jerk_psd"],
+                e,
+                "by kind = \"truth\" (it knows the target; jerk_psd is kind = \"kalman\"'s and a [camera]'s)",
+            ),
+            EstimatorKind::Imm => unused(
+                &["jerk_psd"],
+                e,
+                "by kind = \"imm\" (it has straight_accel_psd and manoeuvre_jerk_psd; jerk_psd is kind = \"kalman\"'s and a [camera]'s)",
+            ),
+            EstimatorKind::Kalman => {}
+        }
+    }
 }

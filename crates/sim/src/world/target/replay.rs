@@ -7,12 +7,52 @@ use std::path::Path;
 use gtt_guidance::angle::wrap_pi;
 
 use super::{TargetError, TargetMotion, TargetState};
-use crate::csvin::{CsvError, read_numeric};
+use crate::csvin::{ColumnRange, CsvError, TIME_S, read_numeric};
+
+/// A track's position: as the script's `target.north_m` and `east_m`,
+/// within 1000 km of the origin (the flat-earth frame's reach; a fix
+/// farther is in another frame or unit).
+const POSITION_M: [ColumnRange; 2] = [
+    ColumnRange {
+        column: "north_m",
+        min: -1e6,
+        max: 1e6,
+        unit: "m",
+        why: "as target.north_m",
+    },
+    ColumnRange {
+        column: "east_m",
+        min: -1e6,
+        max: 1e6,
+        unit: "m",
+        why: "as target.east_m",
+    },
+];
 
 /// The fastest a replayed ground target may move between two rows, m/s
 /// (216 km/h: faster than any road vehicle a 10 kg UAV tracks, slower
 /// than any units slip such as degrees read as metres).
 pub const MAX_TRACK_SPEED_MPS: f64 = 60.0;
+
+/// A CSV error of the track file as the target's.
+fn track_error(e: CsvError) -> TargetError {
+    match e {
+        CsvError::Io { file, source } => TargetError::Io { file, source },
+        CsvError::Format {
+            file,
+            line,
+            message,
+        } => TargetError::Track {
+            file,
+            line,
+            message,
+        },
+    }
+}
+
+/// The largest leg number a track may give (a day's drive in legs of a
+/// minute or more).
+const MAX_LEG: f64 = 1000.0;
 
 #[derive(Debug, Clone, Copy)]
 struct Row {
@@ -36,26 +76,17 @@ impl ReplayMotion {
     /// Reads a track file.
     pub fn from_csv(path: &Path) -> Result<Self, TargetError> {
         let table =
-            read_numeric(path, &["t_s", "north_m", "east_m"], &["leg"]).map_err(|e| match e {
-                CsvError::Io { file, source } => TargetError::Io { file, source },
-                CsvError::Format {
-                    file,
-                    line,
-                    message,
-                } => TargetError::Track {
-                    file,
-                    line,
-                    message,
-                },
-            })?;
+            read_numeric(path, &["t_s", "north_m", "east_m"], &["leg"]).map_err(track_error)?;
         let mut rows = Vec::with_capacity(table.rows.len());
         for (line, v) in &table.rows {
             let leg = if v[3].is_nan() { 0.0 } else { v[3] };
-            if leg < 0.0 || leg.fract() != 0.0 {
+            // Legs number the track's parts for the summary's per-leg
+            // statistics: a few, not an index that would size a table.
+            if !(0.0..=MAX_LEG).contains(&leg) || leg.fract() != 0.0 {
                 return Err(TargetError::Track {
                     file: path.to_owned(),
                     line: *line,
-                    message: format!("column `leg`: {leg} is not a non-negative integer"),
+                    message: format!("column `leg`: {leg} is not an integer in [0, {MAX_LEG}]"),
                 });
             }
             if let Some(prev) = rows.last().map(|r: &Row| r.t)
@@ -85,6 +116,11 @@ impl ReplayMotion {
                     });
                 }
             }
+            let in_range =
+                |range: &ColumnRange, v: f64| range.check(path, *line, v).map_err(track_error);
+            in_range(&TIME_S, v[0])?;
+            in_range(&POSITION_M[0], v[1])?;
+            in_range(&POSITION_M[1], v[2])?;
             rows.push(Row {
                 t: v[0],
                 n: v[1],
