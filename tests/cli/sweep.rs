@@ -394,15 +394,16 @@ pub(crate) fn kill(pid: u32, sig: &str) {
 }
 
 /// A sweep of day-long kinematic flights, two at a time, started into
-/// `out`: the first two runs are short and finish, the other two fly
-/// until stopped.
+/// `out`: the first two runs are short and finish (300 s, past the base's
+/// `settle_s` of 200 s, which a shorter flight may not end before), the
+/// other two fly until stopped.
 fn long_sweep(dir: &Path, out: &Path) -> (PathBuf, std::process::Child) {
     let base = repo().join("scripts/sweeps/ratio_base.toml");
     let f = sweep_file(
         dir,
         &base,
         "plant = \"kinematic\"\n[[parameter]]\nfield = [\"duration_s\", \"target.leg[0].duration_s\"]\n\
-         values = [20, 20, 86400, 86400]\n",
+         values = [300, 300, 86400, 86400]\n",
     );
     let child = crate::support::gtt()
         .args([
