@@ -113,3 +113,45 @@ fn fly_refuses_a_non_empty_output_folder_without_force() {
         "keep me"
     );
 }
+
+/// A flight shortened by `--duration` to end before the script's own
+/// `[metrics] settle_s` is refused at that field (its `after_settling`
+/// statistics would have nothing to measure), as the script with that
+/// `duration_s` written in it is; one that ends after it flies.
+#[test]
+fn a_duration_that_ends_before_the_scripts_settling_time_is_refused() {
+    let dir = TempDir::new("shortened");
+    let s = script("poor_link.toml");
+    let text = std::fs::read_to_string(&s).unwrap();
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("settle_s = 200"))
+        .expect("poor_link.toml judges after 200 s")
+        + 1;
+    let fly = |seconds: &str| {
+        run(&[
+            "fly",
+            s.to_str().unwrap(),
+            "--plant",
+            "kinematic",
+            "--no-figures",
+            "--force",
+            "--duration",
+            seconds,
+            "--out",
+            dir.path().to_str().unwrap(),
+        ])
+    };
+    let o = fly("20");
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains(&format!("poor_link.toml:{line}:"))
+            && e.contains("metrics.settle_s")
+            && e.contains("shortened to 20 s"),
+        "{e}"
+    );
+    assert!(!dir.path().join("log.csv").exists());
+    let o = fly("210");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}

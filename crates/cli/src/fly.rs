@@ -141,7 +141,7 @@ fn prepare(args: &FlyArgs) -> Result<(scenario::Scenario, &'static PlantEntry), 
         if !d.is_finite() || d <= 0.0 || d > 86_400.0 {
             return Err(bad(anyhow!("--duration {d}: must be in (0, 86400] s")));
         }
-        s.duration_s = d;
+        s = scenario::with_duration(s, &args.script, d).map_err(bad)?;
     }
     let entry = plants::chosen(args.plant.as_deref(), s.plant.as_deref())
         // A name from the script is located in it; one from --plant was

@@ -115,6 +115,26 @@ impl RunDir {
 mod tests {
     use super::*;
 
+    /// `RunDir::open(dir, true, outputs)`, retried for up to 2 s while the
+    /// lock is held by this very process: another test of this binary that
+    /// forks a child (the pool's, provenance's `git`) gives the child a copy
+    /// of every open descriptor until it execs (close-on-exec closes them
+    /// only then), and a copy keeps the lock's open file description, so
+    /// the lock just dropped here can outlive its drop for that moment.
+    fn open_once_released(dir: &Path, outputs: &[&str]) -> RunDir {
+        let own = format!("PID {}", std::process::id());
+        let start = std::time::Instant::now();
+        loop {
+            match RunDir::open(dir, true, outputs) {
+                Ok(d) => return d,
+                Err(e) if e.to_string().contains(&own) && start.elapsed().as_secs() < 2 => {
+                    std::thread::sleep(std::time::Duration::from_millis(10));
+                }
+                Err(e) => panic!("{e}"),
+            }
+        }
+    }
+
     /// A folder is held by one run at a time; a non-empty one is refused
     /// unless forced, and forcing removes exactly the outputs named.
     #[test]
@@ -135,7 +155,7 @@ mod tests {
             .unwrap()
             .to_string();
         assert!(e.contains("is not empty; pass --force"), "{e}");
-        let d = RunDir::open(&dir, true, &["log.csv"]).unwrap();
+        let d = open_once_released(&dir, &["log.csv"]);
         assert!(!d.join("log.csv").exists() && !d.join("x.partial").exists());
         assert!(d.join("notes.txt").exists());
         drop(d);

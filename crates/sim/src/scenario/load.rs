@@ -91,3 +91,31 @@ pub fn parse_str(text: &str, file: &Path) -> Result<Scenario, LoadError> {
     }
     Ok(scenario)
 }
+
+/// `s`, read from `file`, flown for `duration_s` instead of its own
+/// (`gtt fly --duration`, a suite case's `duration_s`): refused, located at
+/// the script's own field, when the file's `[metrics]` then asks for more
+/// than the shorter flight has (a `settle_s` at or past its end leaves the
+/// `after_settling` statistics nothing to measure), as the same script
+/// with that `duration_s` written in it would be.
+pub fn with_duration(mut s: Scenario, file: &Path, duration_s: f64) -> Result<Scenario, LoadError> {
+    let text = std::fs::read_to_string(file).map_err(|source| LoadError::Io {
+        file: file.to_owned(),
+        source,
+    })?;
+    s.duration_s = duration_s;
+    let issues: Vec<_> = super::validate::given(&s, &text)
+        .into_iter()
+        .map(|(field, msg)| {
+            (
+                field,
+                format!("{msg} (the flight is shortened to {duration_s} s)"),
+            )
+        })
+        .collect();
+    if issues.is_empty() {
+        Ok(s)
+    } else {
+        Err(locate_issues(&text, file, issues))
+    }
+}

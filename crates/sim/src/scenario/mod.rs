@@ -23,7 +23,7 @@ pub use crate::located::{
 pub use camera::{Camera, Gimbal as CameraGimbal, Navigation as CameraNavigation};
 pub(crate) use guidance::from_table;
 pub use guidance::{Guidance, Placement};
-pub use load::{load, parse_str};
+pub use load::{load, parse_str, with_duration};
 
 use crate::aircraft::adaptor::Vehicle;
 
