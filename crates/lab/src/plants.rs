@@ -29,11 +29,14 @@ pub fn find(name: &str) -> Result<&'static PlantEntry, String> {
 }
 
 /// The plant a script flies: `--plant`, else the script's `plant`, else the
-/// default.
+/// default. The script's own `plant` must name a plant even when `--plant`
+/// overrides it: a typo there would otherwise lie unseen until the script
+/// is flown without the flag.
 pub fn chosen(flag: Option<&str>, script: Option<&str>) -> Result<&'static PlantEntry, String> {
-    match flag.or(script) {
+    let from_script = script.map(find).transpose()?;
+    match flag {
         Some(n) => find(n),
-        None => Ok(&PLANTS[0]),
+        None => Ok(from_script.unwrap_or(&PLANTS[0])),
     }
 }
 
@@ -49,6 +52,20 @@ pub fn help() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `--plant` overrides the script's plant, but a script's plant that is
+    /// no plant is refused even then.
+    #[test]
+    fn the_flag_overrides_a_plant_but_not_a_typo() {
+        assert_eq!(
+            chosen(Some("ideal"), Some("kinematic")).unwrap().name,
+            "ideal"
+        );
+        assert_eq!(chosen(None, Some("kinematic")).unwrap().name, "kinematic");
+        assert_eq!(chosen(None, None).unwrap().name, "jsbsim");
+        let e = chosen(Some("kinematic"), Some("warp")).err().unwrap();
+        assert!(e.contains("\"warp\" is not a plant"), "{e}");
+    }
 
     #[test]
     fn a_plant_is_found_by_name_or_a_near_one_is_named() {
