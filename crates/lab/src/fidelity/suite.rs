@@ -176,6 +176,23 @@ fn check_case(
     if let Some(g) = &mut c.golden {
         g.dir = base.join(&g.dir);
         g.tolerance = base.join(&g.tolerance);
+        // Refused when the suite is read, not after the case has flown.
+        if !g.dir.join(gtt_analysis::golden::PROFILE_FILE).is_file() {
+            issues.push((
+                format!("case[{i}].golden.dir"),
+                format!(
+                    "{}: no golden profile there (a folder `gtt golden` wrote, with its {})",
+                    g.dir.display(),
+                    gtt_analysis::golden::PROFILE_FILE
+                ),
+            ));
+        }
+        if !g.tolerance.is_file() {
+            issues.push((
+                format!("case[{i}].golden.tolerance"),
+                format!("file not found: {}", g.tolerance.display()),
+            ));
+        }
     }
 }
 
@@ -295,6 +312,7 @@ mod tests {
         std::fs::write(
             &path,
             "[[case]]\nname = \"a\"\nscript = \"nope.toml\"\nduration_s = -1\n\
+             [case.golden]\ndir = \"no_golden\"\ntolerance = \"no_tolerance.toml\"\n\
              [[agreement]]\nname = \"a\"\nscript = \"nope.toml\"\nhorizon_s = 0\nmax_distance_m = 1\n",
         )
         .unwrap();
@@ -302,6 +320,8 @@ mod tests {
         for field in [
             "case[0].script",
             "case[0].duration_s",
+            "case[0].golden.dir",
+            "case[0].golden.tolerance",
             "agreement[0].name",
             "agreement[0].horizon_s",
         ] {
