@@ -146,6 +146,30 @@ fn a_cache_root_of_another_user_is_refused() {
     assert_eq!(std::fs::read_dir(&root).unwrap().count(), 0);
 }
 
+/// A cache directory that is sticky and open to everyone but owned by
+/// another user is refused (exit 1, naming it and its owner): its owner
+/// could exchange gtt's folder in it between gtt's check of an entry and
+/// JSBSim's reading of it. Only root can hand a folder to another uid, so
+/// without root the test has nothing to try.
+#[test]
+fn a_sticky_cache_directory_of_another_user_is_refused() {
+    let env = Env::new("cache-sticky");
+    if std::fs::metadata(env.path("home")).unwrap().uid() != 0 {
+        return;
+    }
+    let base = env.path("xdg");
+    std::os::unix::fs::chown(&base, Some(65534), Some(65534)).unwrap();
+    std::fs::set_permissions(&base, std::fs::Permissions::from_mode(0o1777)).unwrap();
+    let o = env.fly(&script("c172x_tracking.toml"), "run");
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains(&base.display().to_string()) && e.contains("owned by uid 65534"),
+        "{e}"
+    );
+    assert!(!base.join("gtt").exists(), "{e}");
+}
+
 /// A symlink where the cache root would be is refused, and the folder it
 /// points to is left as it was.
 #[test]

@@ -9,10 +9,11 @@
 //! - **Private.** Every level gtt creates is made 0700. Before use, `gtt/`
 //!   and `gtt/models/` must be real folders (not symbolic links), owned by
 //!   the effective user, and writable by nobody else; the cache directory
-//!   holding them must not be writable by others unless sticky. Anything
-//!   else is refused with the folder and what is wrong. Since no other
-//!   user can rename or replace anything on the way, the paths checked
-//!   are the paths used.
+//!   holding them (its links resolved) and every folder above it up to
+//!   `/` must be owned by the user or root, and sticky if others can
+//!   write it. Anything else is refused with the folder and what is
+//!   wrong. Since no other user can rename or replace anything on the
+//!   way, the paths checked are the paths used.
 //! - **Named by content.** An entry's name is a digest of every file it
 //!   holds (path and bytes), and an entry is used only after its files
 //!   have been compared with the composition's, byte for byte, without
@@ -141,22 +142,47 @@ pub fn root() -> Result<PathBuf, BridgeError> {
         .mode(0o700)
         .create(&base)
         .map_err(|e| fail(&base, format!("cannot be created: {e}")))?;
-    let m = std::fs::metadata(&base).map_err(|e| fail(&base, e.to_string()))?;
-    if m.mode() & 0o022 != 0 && m.mode() & 0o1000 == 0 {
-        return Err(fail(
-            &base,
-            format!(
-                "is writable by other users (mode {:o}) and not sticky: another user could \
-                 replace gtt's folder in it; set XDG_CACHE_HOME to a folder of your own",
-                m.mode() & 0o7777
-            ),
-        ));
+    let base = std::fs::canonicalize(&base).map_err(|e| fail(&base, e.to_string()))?;
+    for dir in base.ancestors() {
+        safe_ancestor(dir)?;
     }
     let gtt = base.join("gtt");
     private_dir(&gtt)?;
     let models = gtt.join("models");
     private_dir(&models)?;
     Ok(models)
+}
+
+/// Refuses `dir` (the cache directory or one of its ancestors, links
+/// resolved) if a user other than this one or root could rename what is
+/// in it: it must be owned by this user or root, and if group or others
+/// can write it, it must be sticky (as `/tmp` is). OpenSSH checks a key
+/// file's folders the same way: a folder's owner can always swap its
+/// entries, so a folder of another user anywhere above the cache would let
+/// that user exchange gtt's folder between gtt's check and JSBSim's read.
+fn safe_ancestor(dir: &Path) -> Result<(), BridgeError> {
+    let fail = |problem: String| BridgeError::Cache {
+        path: dir.to_owned(),
+        problem: format!(
+            "{problem}: another user could replace gtt's cache folder under it; set \
+             XDG_CACHE_HOME to a folder of your own"
+        ),
+    };
+    let m = std::fs::metadata(dir).map_err(|e| fail(e.to_string()))?;
+    let me = rustix::process::geteuid().as_raw();
+    if m.uid() != me && m.uid() != 0 {
+        Err(fail(format!(
+            "is owned by uid {}, neither you (uid {me}) nor root",
+            m.uid()
+        )))
+    } else if m.mode() & 0o022 != 0 && m.mode() & 0o1000 == 0 {
+        Err(fail(format!(
+            "is writable by other users (mode {:o}) and not sticky",
+            m.mode() & 0o7777
+        )))
+    } else {
+        Ok(())
+    }
 }
 
 /// `$XDG_CACHE_HOME` if set and absolute (the XDG base directory rule:
