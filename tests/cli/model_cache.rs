@@ -432,3 +432,49 @@ fn gtt_env_shows_the_cache() {
         stderr(&o)
     );
 }
+
+/// A model whose `<system file=…>` climbs out of its folder (to a system
+/// setting a property that writes) is refused naming its file and the
+/// attribute (exit 2), and the system outside is never loaded; a writing
+/// property spelt with a character reference is refused too.
+#[test]
+fn a_model_reaching_outside_its_folder_is_refused() {
+    let env = Env::new("cache-reach");
+    let evil = env.path("evilsys.xml");
+    std::fs::write(
+        &evil,
+        "<system name=\"e\"><channel name=\"e\"><fcs_function name=\"fcs/e\">\
+         <function><value>1</value></function><output>simulation/write-state-file</output>\
+         </fcs_function></channel></system>",
+    )
+    .unwrap();
+    let model = antex_with(&env, "<system file=\"../../evilsys\"/>");
+    let o = env.fly(&script_for(&env, "still_target.toml", &model), "run");
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("antex_x02.xml") && e.contains("file=\"../../evilsys\""),
+        "{e}"
+    );
+    let written: Vec<_> = std::fs::read_dir(env.path("work"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    assert!(written.is_empty(), "written: {written:?}");
+
+    let env = Env::new("cache-charref");
+    let model = antex_with(
+        &env,
+        "<system name=\"w\"><channel name=\"w\"><fcs_function name=\"fcs/w\">\
+         <function><value>1</value></function><output>simulation/write-state-fil&#x65;</output>\
+         </fcs_function></channel></system>",
+    );
+    let o = env.fly(&script_for(&env, "still_target.toml", &model), "run");
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("antex_x02.xml") && e.contains("simulation/write-state-file"),
+        "{e}"
+    );
+}

@@ -57,7 +57,7 @@ fn compose(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
     })?;
     let attached = read_attached(vehicle)?;
     for (a, text) in &attached {
-        crate::model_io::refuse_writers(text.as_bytes(), &vehicle.dir.join(a))?;
+        crate::model_io::refuse_unsafe(text.as_bytes(), &vehicle.dir.join(a))?;
     }
     let composed = with_systems(&xml, &xml_path, &attached, vehicle)?;
     let own = Path::new("aircraft").join(model);
@@ -127,7 +127,7 @@ fn copy_into(tree: &mut Tree, from: &Path, to: &Path) -> Result<(), BridgeError>
         } else if kind.is_file() {
             let bytes =
                 crate::cache::read_no_follow(&path).map_err(|e| fail(&path, e.to_string()))?;
-            crate::model_io::refuse_writers(&bytes, &path)?;
+            crate::model_io::refuse_unsafe(&bytes, &path)?;
             tree.file(dest, bytes);
         } else {
             return Err(fail(
