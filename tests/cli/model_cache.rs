@@ -146,6 +146,30 @@ fn a_cache_root_of_another_user_is_refused() {
     assert_eq!(std::fs::read_dir(&root).unwrap().count(), 0);
 }
 
+/// A cache directory that is sticky and open to everyone but owned by
+/// another user is refused (exit 1, naming it and its owner): its owner
+/// could exchange gtt's folder in it between gtt's check of an entry and
+/// JSBSim's reading of it. Only root can hand a folder to another uid, so
+/// without root the test has nothing to try.
+#[test]
+fn a_sticky_cache_directory_of_another_user_is_refused() {
+    let env = Env::new("cache-sticky");
+    if std::fs::metadata(env.path("home")).unwrap().uid() != 0 {
+        return;
+    }
+    let base = env.path("xdg");
+    std::os::unix::fs::chown(&base, Some(65534), Some(65534)).unwrap();
+    std::fs::set_permissions(&base, std::fs::Permissions::from_mode(0o1777)).unwrap();
+    let o = env.fly(&script("c172x_tracking.toml"), "run");
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains(&base.display().to_string()) && e.contains("owned by uid 65534"),
+        "{e}"
+    );
+    assert!(!base.join("gtt").exists(), "{e}");
+}
+
 /// A symlink where the cache root would be is refused, and the folder it
 /// points to is left as it was.
 #[test]
@@ -406,5 +430,51 @@ fn gtt_env_shows_the_cache() {
         stderr(&o).contains(&env.cache().display().to_string()),
         "{}",
         stderr(&o)
+    );
+}
+
+/// A model whose `<system file=…>` climbs out of its folder (to a system
+/// setting a property that writes) is refused naming its file and the
+/// attribute (exit 2), and the system outside is never loaded; a writing
+/// property spelt with a character reference is refused too.
+#[test]
+fn a_model_reaching_outside_its_folder_is_refused() {
+    let env = Env::new("cache-reach");
+    let evil = env.path("evilsys.xml");
+    std::fs::write(
+        &evil,
+        "<system name=\"e\"><channel name=\"e\"><fcs_function name=\"fcs/e\">\
+         <function><value>1</value></function><output>simulation/write-state-file</output>\
+         </fcs_function></channel></system>",
+    )
+    .unwrap();
+    let model = antex_with(&env, "<system file=\"../../evilsys\"/>");
+    let o = env.fly(&script_for(&env, "still_target.toml", &model), "run");
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("antex_x02.xml") && e.contains("file=\"../../evilsys\""),
+        "{e}"
+    );
+    let written: Vec<_> = std::fs::read_dir(env.path("work"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    assert!(written.is_empty(), "written: {written:?}");
+
+    let env = Env::new("cache-charref");
+    let model = antex_with(
+        &env,
+        "<system name=\"w\"><channel name=\"w\"><fcs_function name=\"fcs/w\">\
+         <function><value>1</value></function><output>simulation/write-state-fil&#x65;</output>\
+         </fcs_function></channel></system>",
+    );
+    let o = env.fly(&script_for(&env, "still_target.toml", &model), "run");
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("antex_x02.xml") && e.contains("simulation/write-state-file"),
+        "{e}"
     );
 }
