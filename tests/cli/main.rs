@@ -19,6 +19,7 @@ mod fly;
 mod geodesy;
 mod latency;
 mod law;
+mod links;
 mod logfile;
 mod model_cache;
 mod names;

@@ -231,8 +231,9 @@ fn side_by_side(runs: &[Run], o: &Options, w: &mut dyn Write) -> Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs/compare"));
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-    std::fs::write(out.join("compare.json"), serde_json::to_string_pretty(&c)?)?;
-    std::fs::write(out.join("compare.md"), md)?;
+    let json = serde_json::to_string_pretty(&c)?;
+    gtt_sim::files::write_atomic(&out.join("compare.json"), json.as_bytes())?;
+    gtt_sim::files::write_atomic(&out.join("compare.md"), md.as_bytes())?;
     let shifts: Vec<(&str, &RunLog, f64)> = runs
         .iter()
         .map(|r| {

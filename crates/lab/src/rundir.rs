@@ -2,9 +2,14 @@
 //! `DIR/.gtt.lock` (which also records the holder's PID) for as long as the
 //! run and its figures take. A second `gtt fly` into the same folder fails
 //! at once, naming the folder and the holder.
+//!
+//! The folder may be shared with other users, so the lock file is opened
+//! without following a link (`O_NOFOLLOW`): a link planted at its name
+//! would otherwise have the run write its PID into the link's target.
 
 use std::fs::{File, OpenOptions};
 use std::io::{Read, Seek, SeekFrom, Write};
+use std::os::unix::fs::OpenOptionsExt;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Context, Result, bail, output};
@@ -63,13 +68,7 @@ impl RunDir {
     pub fn hold(dir: &Path, lock_name: &str) -> Result<Self> {
         std::fs::create_dir_all(dir).map_err(output("creating output folder", dir))?;
         let lock_path = dir.join(lock_name);
-        let mut lock = OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&lock_path)
-            .map_err(output("creating", &lock_path))?;
+        let mut lock = open_lock(&lock_path)?;
         match lock.try_lock() {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => {
@@ -111,6 +110,30 @@ impl RunDir {
     }
 }
 
+/// Opens (creating it if needed) the lock file at `path`, refusing a link
+/// or anything else that is not a plain file, naming it.
+fn open_lock(path: &Path) -> Result<File> {
+    let refuse = |what: &str| -> Result<File> {
+        bail!(
+            "{} is {what}, not a lock file; gtt does not write through it (remove it, or choose another --out)",
+            path.display()
+        )
+    };
+    let lock = OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .custom_flags(libc::O_NOFOLLOW)
+        .open(path);
+    match lock {
+        Err(e) if e.raw_os_error() == Some(libc::ELOOP) => refuse("a symbolic link"),
+        Err(e) => Err(output("creating", path)(e)),
+        Ok(f) if !f.metadata().is_ok_and(|m| m.is_file()) => refuse("not a plain file"),
+        Ok(f) => Ok(f),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -139,6 +162,22 @@ mod tests {
         assert!(!d.join("log.csv").exists() && !d.join("x.partial").exists());
         assert!(d.join("notes.txt").exists());
         drop(d);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// A link planted at the lock's name is refused naming it, and its
+    /// target is left as it was.
+    #[test]
+    fn a_planted_lock_link_is_refused() {
+        let dir = std::env::temp_dir().join(format!("gtt-lab-rundir-link-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let victim = dir.join("plan.txt");
+        std::fs::write(&victim, "mine").unwrap();
+        std::os::unix::fs::symlink(&victim, dir.join(LOCK)).unwrap();
+        let e = RunDir::open(&dir, true, &[]).err().unwrap().to_string();
+        assert!(e.contains(LOCK) && e.contains("symbolic link"), "{e}");
+        assert_eq!(std::fs::read_to_string(&victim).unwrap(), "mine");
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

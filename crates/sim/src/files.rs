@@ -6,8 +6,12 @@
 //! A streamed file ([`RowFile`]) keeps track of where its last whole line
 //! ends, so that after a failed write it can be cut back to whole lines
 //! and still be kept (a failed or interrupted run keeps its log).
+//!
+//! An output folder may be shared (group- or world-writable), so another
+//! user may have planted a link at a temporary name: every temporary file
+//! is made by [`create_fresh`], which never writes through one.
 
-use std::fs::File;
+use std::fs::{File, OpenOptions};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
@@ -48,10 +52,23 @@ impl WriteError {
     }
 }
 
+/// Creates `path` new for writing. Whatever stale entry holds the name
+/// (a killed run's temporary file, or a link someone planted) is removed
+/// first: unlinking removes a link itself, never its target. The file is
+/// then made exclusively (`O_EXCL`), which never follows a link and fails
+/// rather than share a name another process made in the meantime.
+pub fn create_fresh(path: &Path) -> io::Result<File> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != io::ErrorKind::NotFound => return Err(e),
+        _ => {}
+    }
+    OpenOptions::new().write(true).create_new(true).open(path)
+}
+
 /// Writes `bytes` to `path` whole or not at all.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     let tmp = partial_path(path);
-    let result = File::create(&tmp)
+    let result = create_fresh(&tmp)
         .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_data()))
         .and_then(|()| std::fs::rename(&tmp, path));
     if let Err(e) = result {
@@ -87,7 +104,7 @@ impl RowFile {
     /// Creates `path`'s temporary file.
     pub fn create(path: &Path) -> Result<Self, WriteError> {
         let tmp = partial_path(path);
-        let file = File::create(&tmp).map_err(|e| WriteError::new(path, e))?;
+        let file = create_fresh(&tmp).map_err(|e| WriteError::new(path, e))?;
         Ok(Self {
             file,
             path: path.to_owned(),
@@ -166,6 +183,31 @@ mod tests {
         let (path, cut) = f.finish().unwrap();
         assert!(cut);
         assert_eq!(std::fs::read_to_string(path).unwrap(), "t,a\n1,2\n");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// A link planted at a temporary name is removed, not written
+    /// through: its target keeps its text and the real file is written.
+    #[test]
+    fn a_planted_link_at_a_temporary_name_is_not_followed() {
+        let dir = std::env::temp_dir().join(format!("gtt-files-link-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let victim = dir.join("victim.txt");
+        std::fs::write(&victim, "mine").unwrap();
+        let p = dir.join("params.json");
+        let log = dir.join("log.csv");
+        for f in [&p, &log] {
+            std::os::unix::fs::symlink(&victim, partial_path(f)).unwrap();
+        }
+        write_atomic(&p, b"{}\n").unwrap();
+        let mut f = RowFile::create(&log).unwrap();
+        f.write_all(b"t\n").unwrap();
+        f.finish().unwrap();
+        assert_eq!(std::fs::read_to_string(&victim).unwrap(), "mine");
+        assert_eq!(std::fs::read(&p).unwrap(), b"{}\n");
+        assert_eq!(std::fs::read(&log).unwrap(), b"t\n");
+        assert!(!p.is_symlink() && !log.is_symlink());
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

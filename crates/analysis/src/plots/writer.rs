@@ -1,9 +1,12 @@
-//! The writers: a figure as PNG and SVG, each drawn under a temporary
-//! name and renamed when whole ([`gtt_sim::files`]), so that a reader
-//! never sees half a figure.
+//! The writers: a figure as PNG and SVG, each drawn in memory and written
+//! whole under a temporary name that is renamed when complete
+//! ([`gtt_sim::files::write_atomic`]), so that a reader never sees half a
+//! figure and a link planted at the temporary name in a shared folder is
+//! never written through (the drawing library would open it by name).
 
 use std::path::{Path, PathBuf};
 
+use image::ImageEncoder;
 use plotters::prelude::*;
 
 use super::error::PlotError;
@@ -16,33 +19,39 @@ pub(super) fn render(
     size: (u32, u32),
 ) -> Result<Vec<PathBuf>, PlotError> {
     let png = stem.with_extension("png");
-    let tmp = gtt_sim::files::partial_path(&png);
-    let drawn = draw(&BitMapBackend::new(&tmp, size).into_drawing_area(), fig);
-    finish(drawn, &tmp, &png)?;
+    write(&png, png_bytes(fig, size))?;
     let svg = stem.with_extension("svg");
-    let tmp = gtt_sim::files::partial_path(&svg);
-    let drawn = draw(&SVGBackend::new(&tmp, size).into_drawing_area(), fig);
-    finish(drawn, &tmp, &svg)?;
+    let mut text = String::new();
+    let drawn = draw(
+        &SVGBackend::with_string(&mut text, size).into_drawing_area(),
+        fig,
+    );
+    write(&svg, drawn.map(|()| text.into_bytes()))?;
     Ok(vec![png, svg])
 }
 
-/// Renames a drawn figure to its name, or removes what was drawn of it.
-fn finish(drawn: Result<(), String>, tmp: &Path, file: &Path) -> Result<(), PlotError> {
-    match drawn {
-        Ok(()) if tmp.is_file() => gtt_sim::files::commit(tmp, file).map_err(|e| PlotError::Draw {
-            file: file.to_owned(),
-            message: e.reason.to_string(),
-        }),
-        other => {
-            let _ = std::fs::remove_file(tmp);
-            Err(PlotError::Draw {
-                file: file.to_owned(),
-                message: other
-                    .err()
-                    .unwrap_or_else(|| "nothing was written".to_owned()),
-            })
-        }
-    }
+/// `fig` drawn as the bytes of a PNG image.
+fn png_bytes(fig: &Figure, (w, h): (u32, u32)) -> Result<Vec<u8>, String> {
+    let mut pixels = vec![0u8; w as usize * h as usize * 3];
+    draw(
+        &BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area(),
+        fig,
+    )?;
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(&pixels, w, h, image::ColorType::Rgb8)
+        .map_err(|e| e.to_string())?;
+    Ok(png)
+}
+
+/// Writes a drawn figure whole to `file`.
+fn write(file: &Path, drawn: Result<Vec<u8>, String>) -> Result<(), PlotError> {
+    let fail = |message: String| PlotError::Draw {
+        file: file.to_owned(),
+        message,
+    };
+    let bytes = drawn.map_err(fail)?;
+    gtt_sim::files::write_atomic(file, &bytes).map_err(|e| fail(e.reason.to_string()))
 }
 
 #[cfg(test)]
