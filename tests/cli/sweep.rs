@@ -484,3 +484,27 @@ fn a_stopped_sweep_stops_its_flights_and_goes_on() {
         assert!(!alive(*pid), "flight {pid} outlived its sweep");
     }
 }
+
+/// SIGKILL to a sweep (no handler can pass it on) still ends its flights:
+/// each was told to die with its parent, so none flies on as an orphan
+/// holding its folder's lock, and the rerun finds nothing in use.
+#[test]
+fn a_killed_sweep_leaves_no_flight_behind() {
+    let dir = TempDir::new("sweepkill");
+    let out = dir.path().join("out");
+    let (_, mut sweep) = long_sweep(dir.path(), &out);
+    let mut guard = KillOnDrop(vec![sweep.id()]);
+    let runs = out.join("runs");
+    let long = [runs.join("r0002"), runs.join("r0003")];
+    let flights: Vec<u32> = wait_flying(&long).iter().map(|d| flight_pid(d)).collect();
+    guard.0.extend(&flights);
+    kill(sweep.id(), "KILL");
+    sweep.wait().unwrap();
+    let start = std::time::Instant::now();
+    while flights.iter().any(|p| alive(*p)) && start.elapsed().as_secs() < 10 {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    for pid in &flights {
+        assert!(!alive(*pid), "flight {pid} outlived its killed sweep");
+    }
+}

@@ -212,6 +212,42 @@ fn own_binary() -> PathBuf {
     }
 }
 
+/// Makes the child get SIGTERM when this process dies, however it dies: a
+/// batch killed by SIGKILL cannot pass a stop on, and an orphaned flight
+/// would fly on holding its folder's lock (the rerun would then refuse
+/// that run as in use). SIGTERM, not SIGKILL, so the flight still stops as
+/// it would on its own, keeping its rows and summary. The death signal
+/// follows the thread that forked, so children are spawned only from the
+/// thread that waits for the whole batch ([`run_jobs`]).
+#[cfg(target_os = "linux")]
+#[allow(unsafe_code)]
+fn die_with_parent(command: &mut Command) {
+    use std::os::unix::process::CommandExt as _;
+    // Taken before the fork: the child compares against it to see whether
+    // its parent died before the death signal was armed.
+    let parent = std::process::id();
+    // SAFETY: the closure runs in the forked child before exec and calls
+    // only async-signal-safe functions (prctl, getppid, _exit); it
+    // allocates nothing and takes no lock.
+    unsafe {
+        command.pre_exec(move || {
+            if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM) == -1 {
+                return Err(std::io::Error::last_os_error());
+            }
+            // Re-parented already: the parent died between fork and prctl,
+            // so no death signal will come.
+            if u32::try_from(libc::getppid()).ok() != Some(parent) {
+                libc::_exit(1);
+            }
+            Ok(())
+        });
+    }
+}
+
+/// Elsewhere a child of a killed batch is left to finish on its own.
+#[cfg(not(target_os = "linux"))]
+fn die_with_parent(_command: &mut Command) {}
+
 /// Starts job `index` and a thread that waits for it (draining its stderr,
 /// so a chatty child never blocks on a full pipe) and reports its outcome;
 /// its PID is in `live` from its start until it has exited.
@@ -226,10 +262,13 @@ fn spawn(
     let mut registry = live
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
-    let mut child = Command::new(exe)
+    let mut command = Command::new(exe);
+    command
         .args(&job.args)
         .stdout(Stdio::null())
-        .stderr(Stdio::piped())
+        .stderr(Stdio::piped());
+    die_with_parent(&mut command);
+    let mut child = command
         .spawn()
         .map_err(|e| format!("cannot start {}: {e}", exe.display()))?;
     let pid = child.id();
