@@ -419,7 +419,7 @@ fn the_shipped_tune_files_check_and_state_their_flights() {
 #[test]
 fn a_bad_tune_file_gets_located_errors() {
     let dir = TempDir::new("tune-bad");
-    let cases: [(&str, &str, &str); 8] = [
+    let cases: [(&str, &str, &str); 9] = [
         (
             "budget = 40\nparticle = 8\n",
             G1_ONLY,
@@ -462,6 +462,16 @@ fn a_bad_tune_file_gets_located_errors() {
             "budget = 40\n",
             &format!("{G1_ONLY}[[constraint]]\nmetric = \"whole_run.y1_p95_m\"\n"),
             "field `constraint[0]`: needs exactly one of `max = …`, `min = …` (finite), `max_vs_defaults = …` or `min_vs_defaults = …`",
+        ),
+        // An integer field: every value a continuous search tries there
+        // but the range's ends would fail.
+        (
+            "budget = 40\n",
+            &G1_ONLY
+                .replace("guidance.g1", "seed")
+                .replace("[0.02, 0.5]", "[1.0, 5.0]")
+                .replace("scale = \"log\"\n", ""),
+            "field `parameter[0].range`: seed is an integer field in",
         ),
     ];
     for (k, (head, body, expected)) in cases.iter().enumerate() {

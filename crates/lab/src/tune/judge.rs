@@ -30,6 +30,32 @@ pub(super) struct Score {
     pub(super) worst: Vec<f64>,
 }
 
+impl Score {
+    /// Whether a flight failed or a metric is missing (not merely a
+    /// constraint missed).
+    pub(super) fn failed(&self) -> bool {
+        self.cost >= FAILED
+    }
+}
+
+/// How many of `scores` there are and the first, if there are some and
+/// every one failed: a search whose every point failed has tuned nothing,
+/// whatever the defaults scored.
+pub(super) fn all_failed<'a>(
+    scores: impl IntoIterator<Item = &'a Score>,
+) -> Option<(usize, &'a Score)> {
+    let mut first = None;
+    let mut n = 0;
+    for s in scores {
+        if !s.failed() {
+            return None;
+        }
+        first.get_or_insert(s);
+        n += 1;
+    }
+    first.map(|f| (n, f))
+}
+
 /// A constraint with its bound on each flight (the same for all, or its
 /// factor times the defaults' value of that flight).
 pub(super) struct Judged {
@@ -424,4 +450,31 @@ pub(super) fn best(evals: &[Evaluation]) -> Option<&Evaluation> {
         .iter()
         .filter(|e| e.score.feasible)
         .min_by(|a, b| a.score.cost.total_cmp(&b.score.cost))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn score(cost: f64) -> Score {
+        Score {
+            cost,
+            feasible: false,
+            status: format!("cost {cost}"),
+            means: Vec::new(),
+            worst: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_search_failed_only_when_every_point_failed() {
+        let failed = [score(FAILED), score(FAILED)];
+        let (n, first) = all_failed(&failed).unwrap();
+        assert_eq!((n, first.status.as_str()), (2, "cost 1000000000000"));
+        // One flown point, even an infeasible one, is a search.
+        let one = [score(FAILED), score(INFEASIBLE + 0.5), score(FAILED)];
+        assert!(all_failed(&one).is_none());
+        // No point searched (a budget of the defaults alone): not failed.
+        assert!(all_failed(&[]).is_none());
+    }
 }

@@ -8,7 +8,7 @@ use std::path::Path;
 use crate::error::{Context as _, Result};
 
 use super::front::nondominated;
-use super::judge::{Evaluation, Judge, best};
+use super::judge::{Evaluation, Judge, all_failed, best};
 use super::optim::Ended;
 use super::spec::Tune;
 use super::store::first_line;
@@ -174,6 +174,15 @@ pub(super) fn finish(
         );
         return Ok(Status::Failed);
     };
+    // The defaults alone flew: whatever is chosen, nothing was searched.
+    if let Some((n, first)) = all_failed(res.evals.iter().skip(1).map(|e| &e.score)) {
+        let _ = writeln!(
+            w,
+            "gtt tune: every one of the {n} evaluations the search made failed, so nothing was tuned (the first: {}; evaluations.csv says why each failed)",
+            first.status
+        );
+        return Ok(Status::Failed);
+    }
     let mut panels = vec![front_of(res, out, "wear", j.wear, chosen)?];
     if let Some(e) = j.energy {
         panels.push(front_of(res, out, "energy", e, chosen)?);

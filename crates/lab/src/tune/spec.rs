@@ -622,44 +622,58 @@ fn seed_value(seed: u64) -> Result<i64> {
 
 /// Each parameter at both ends of its range, in each script with its first
 /// seed, as its flights will have them: the script checker's word before
-/// anything flies.
+/// anything flies. A field the schema takes only as an integer is refused
+/// as such: a tune searches a continuous range, so every value it tries
+/// there would fail.
 fn check_range_ends(f: &TuneFile, params: &[Param], scripts: &[ScriptRef], issues: &mut Issues) {
-    let mut issue = |field: String, message: String| issues.push((field, message));
     for (i, p) in params.iter().enumerate() {
         for s in scripts {
             for end in [p.lo, p.hi] {
-                let checked = derive_script(
-                    &s.text,
-                    &s.path,
-                    &p.fields
-                        .iter()
-                        .map(|f| (f.clone(), PValue::Num(end)))
-                        .chain(s.seeds.first().and_then(|&n| {
-                            Some(("seed".to_owned(), PValue::Int(seed_value(n).ok()?)))
-                        }))
-                        .collect::<Vec<_>>(),
-                    "check",
-                )
-                .and_then(|doc| {
-                    // As `gtt fly` will take it: the plant and the track
-                    // and law checks too, not the schema alone.
-                    check_flyable(&doc.to_string(), &s.path, f.plant.as_deref(), f.duration_s)
-                        .map_err(crate::Error::msg)
-                });
-                if let Err(e) = checked {
-                    issue(
-                        format!("parameter[{i}].range"),
-                        format!(
-                            "{} = {end} is refused in {}: {}",
-                            p.name,
-                            s.path.display(),
-                            e.chain().replace('\n', " ")
-                        ),
-                    );
+                let Err(e) = check_at(f, s, p, PValue::Num(end)) else {
+                    continue;
+                };
+                #[allow(clippy::cast_possible_truncation)]
+                let integer = end.fract() == 0.0
+                    && end.abs() < 9e15
+                    && check_at(f, s, p, PValue::Int(end as i64)).is_ok();
+                let message = if integer {
+                    format!(
+                        "{} is an integer field in {}: a tune searches a continuous range, \
+                         so an integer field cannot be tuned (sweep its values with `gtt sweep`)",
+                        p.name,
+                        s.path.display()
+                    )
+                } else {
+                    format!(
+                        "{} = {end} is refused in {}: {}",
+                        p.name,
+                        s.path.display(),
+                        e.chain().replace('\n', " ")
+                    )
+                };
+                issues.push((format!("parameter[{i}].range"), message));
+                if integer {
+                    break;
                 }
             }
         }
     }
+}
+
+/// Script `s` with its first seed and parameter `p` at `value`, set in the
+/// order its flights set them ([`Tune::script`]: the parameters last),
+/// checked as `gtt fly` will take it: the plant and the track and law
+/// checks too, not the schema alone.
+fn check_at(f: &TuneFile, s: &ScriptRef, p: &Param, value: PValue) -> Result<()> {
+    let seed = s.seeds.first().and_then(|&n| seed_value(n).ok());
+    let sets: Vec<(String, PValue)> = seed
+        .map(|n| ("seed".to_owned(), PValue::Int(n)))
+        .into_iter()
+        .chain(p.fields.iter().map(|f| (f.clone(), value.clone())))
+        .collect();
+    let doc = derive_script(&s.text, &s.path, &sets, "check")?;
+    check_flyable(&doc.to_string(), &s.path, f.plant.as_deref(), f.duration_s)
+        .map_err(crate::Error::msg)
 }
 
 /// Reads and checks a tune file: its scripts must load, every parameter
