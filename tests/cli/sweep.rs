@@ -508,3 +508,18 @@ fn a_killed_sweep_leaves_no_flight_behind() {
         assert!(!alive(*pid), "flight {pid} outlived its killed sweep");
     }
 }
+
+/// `--jobs 0` would start no flight and wait for ever: every batch
+/// command refuses it as bad input, saying what is allowed.
+#[test]
+fn no_jobs_at_a_time_is_refused() {
+    for cmd in ["sweep", "tune", "fidelity"] {
+        let o = run(&[cmd, "x.toml", "--jobs", "0"]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {e}");
+        assert!(
+            e.contains("--jobs") && e.contains("at least 1"),
+            "{cmd}: {e}"
+        );
+    }
+}

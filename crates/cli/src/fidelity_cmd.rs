@@ -51,7 +51,7 @@ pub struct FidelityArgs {
     out: PathBuf,
     /// Flights at a time (processes: JSBSim's Python binding holds the
     /// GIL).
-    #[arg(long, value_name = "J", default_value_t = 2)]
+    #[arg(long, value_name = "J", default_value_t = 2, value_parser = crate::jobs_arg)]
     jobs: usize,
     /// Append this run's checks and metrics to a SQLite history and
     /// report each metric's trend, flagging drift.

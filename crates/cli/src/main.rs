@@ -132,6 +132,18 @@ enum Command {
     Plot(plot_cmd::PlotArgs),
 }
 
+/// `--jobs J` of the batch commands: at least one flight at a time (none
+/// would start nothing and wait for ever).
+pub(crate) fn jobs_arg(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(0) => Err("must be at least 1 (flights at a time)".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(format!(
+            "{e}: a whole number of flights at a time, at least 1"
+        )),
+    }
+}
+
 fn main() -> ExitCode {
     ExitCode::from(match Cli::parse().command {
         Command::Fly(a) => fly::run(a),

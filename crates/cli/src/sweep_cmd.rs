@@ -57,7 +57,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "DIR", default_value = "runs/sweep")]
     out: PathBuf,
     /// Flights at a time.
-    #[arg(long, value_name = "J", default_value_t = 2)]
+    #[arg(long, value_name = "J", default_value_t = 2, value_parser = crate::jobs_arg)]
     jobs: usize,
     /// Run only shard K of N (every N-th run from the K-th); `slurm`
     /// takes K and N from the Slurm job array the command runs in

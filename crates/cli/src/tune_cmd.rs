@@ -66,7 +66,7 @@ pub struct TuneArgs {
     #[arg(long, value_name = "DIR", default_value = "runs/tune")]
     out: PathBuf,
     /// Flights at a time.
-    #[arg(long, value_name = "J", default_value_t = 2)]
+    #[arg(long, value_name = "J", default_value_t = 2, value_parser = crate::jobs_arg)]
     jobs: usize,
     /// Start over: remove the evaluations DIR holds.
     #[arg(long)]
