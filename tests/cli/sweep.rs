@@ -513,13 +513,13 @@ fn a_killed_sweep_leaves_no_flight_behind() {
 /// command refuses it as bad input, saying what is allowed.
 #[test]
 fn no_jobs_at_a_time_is_refused() {
-    for cmd in ["sweep", "tune", "fidelity"] {
-        let o = run(&[cmd, "x.toml", "--jobs", "0"]);
+    for cmd in [&["sweep", "x.toml"][..], &["tune", "x.toml"], &["fidelity"]] {
+        let o = run(&[cmd, &["--jobs", "0"]].concat());
         let e = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{cmd}: {e}");
+        assert_eq!(o.status.code(), Some(2), "{cmd:?}: {e}");
         assert!(
             e.contains("--jobs") && e.contains("at least 1"),
-            "{cmd}: {e}"
+            "{cmd:?}: {e}"
         );
     }
 }
