@@ -620,7 +620,7 @@ fn seed_value(seed: u64) -> Result<i64> {
     i64::try_from(seed).map_err(|_| crate::Error::msg(format!("seed {seed}: at most {}", i64::MAX)))
 }
 
-/// Each parameter at both ends of its range, in each script with its first
+/// Each parameter at both ends of its range and inside it, in each script with its first
 /// seed, as its flights will have them: the script checker's word before
 /// anything flies. A field the schema takes only as an integer is refused
 /// as such: a tune searches a continuous range, so every value it tries
@@ -628,14 +628,18 @@ fn seed_value(seed: u64) -> Result<i64> {
 fn check_range_ends(f: &TuneFile, params: &[Param], scripts: &[ScriptRef], issues: &mut Issues) {
     for (i, p) in params.iter().enumerate() {
         for s in scripts {
-            for end in [p.lo, p.hi] {
+            // The ends, and a point between them that is no whole number:
+            // a whole-number end set over an integer the script has stays
+            // an integer (`field_path`), so the ends alone pass an integer
+            // field that the search's first fractional value would fail.
+            let inside = p.lo + (p.hi - p.lo) * 0.381_966;
+            for end in [p.lo, p.hi, inside] {
                 let Err(e) = check_at(f, s, p, PValue::Num(end)) else {
                     continue;
                 };
                 #[allow(clippy::cast_possible_truncation)]
-                let integer = end.fract() == 0.0
-                    && end.abs() < 9e15
-                    && check_at(f, s, p, PValue::Int(end as i64)).is_ok();
+                let integer =
+                    end.abs() < 9e15 && check_at(f, s, p, PValue::Int(end.round() as i64)).is_ok();
                 let message = if integer {
                     format!(
                         "{} is an integer field in {}: a tune searches a continuous range, \
