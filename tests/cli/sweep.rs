@@ -122,6 +122,44 @@ fn a_malformed_sweep_names_file_line_and_field() {
     );
 }
 
+/// A parameter's fields: each swept by one parameter only (else one value
+/// would silently override the other), at least one, and never `name`
+/// (each run is named by the sweep, which would replace it).
+#[test]
+fn a_field_swept_twice_none_or_the_name_is_refused() {
+    let dir = TempDir::new("sweepfields");
+    let f = dir.path().join("fields.toml");
+    let base = repo().join("scripts/sweeps/ratio_base.toml");
+    std::fs::write(
+        &f,
+        format!(
+            "base = {:?}\nplant = \"kinematic\"\n\
+             [[parameter]]\nfield = \"seed\"\nvalues = [1]\n\
+             [[parameter]]\nfield = [\"guidance.g1\", \"seed\"]\nvalues = [2]\n\
+             [[parameter]]\nfield = []\nvalues = [3]\n\
+             [[parameter]]\nfield = \"name\"\nvalues = [\"x\"]\n",
+            base.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("o");
+    let o = run(&["sweep", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    for (field, says) in [
+        ("parameter[1].field", "`seed` is also set by parameter[0]"),
+        ("parameter[2].field", "names no field"),
+        ("parameter[3].field", "`name` cannot be swept"),
+    ] {
+        assert!(
+            e.lines()
+                .any(|l| l.contains("fields.toml:") && l.contains(field) && l.contains(says)),
+            "{field}: {says} in\n{e}"
+        );
+    }
+    assert!(!out.join("runs").exists());
+}
+
 /// A slot freed by a short run is refilled at once, not when the oldest
 /// run ends: with two jobs, a day-long run first and two short ones after
 /// it, the third run finishes long before the first. (The short ones fly
@@ -210,7 +248,8 @@ fn integer_fields_are_swept_as_integers() {
     let f = sweep_file(
         dir.path(),
         &base,
-        "plant = \"kinematic\"\nduration_s = 30\n[[parameter]]\nfield = \"seed\"\nvalues = [1, 2]\n\
+        // 300 s: past the base's settle_s of 200 s, which a flight may not end before.
+        "plant = \"kinematic\"\nduration_s = 300\n[[parameter]]\nfield = \"seed\"\nvalues = [1, 2]\n\
          [[parameter]]\nfield = \"link.recovery_packets\"\nvalues = [1, 3]\n",
     );
     let out = dir.path().join("out");

@@ -174,6 +174,7 @@ fn file_issues(sweep: &SweepFile) -> Vec<(String, String)> {
 
 /// Each `[[parameter]]`'s shape and field paths.
 fn parameter_issues(sweep: &SweepFile, issues: &mut Vec<(String, String)>) {
+    let mut seen = std::collections::BTreeMap::new();
     for (i, p) in sweep.parameter.iter().enumerate() {
         let ok = match (&p.values, &p.range, sweep.design.as_str()) {
             (Some(v), None, "grid") => !v.is_empty(),
@@ -195,17 +196,50 @@ fn parameter_issues(sweep: &SweepFile, issues: &mut Vec<(String, String)>) {
         {
             issues.push((format!("parameter[{i}].range"), "both ends finite".into()));
         }
-        for f in p.fields() {
-            if let Err(e) = FieldPath::parse(&f) {
-                issues.push((format!("parameter[{i}].field"), e.to_string()));
-            }
-        }
+        field_issues(i, &p.fields(), &mut seen, issues);
     }
     if sweep.parameter.is_empty() {
         issues.push((
             "parameter".into(),
             "a sweep needs at least one [[parameter]]".into(),
         ));
+    }
+}
+
+/// Parameter `i`'s fields: each a field path, at least one, none set by
+/// another parameter or twice by this one (`seen`: each field's first
+/// parameter), and never the script's `name` (each run is named by the
+/// sweep, `rNNNN`, so a swept name would be replaced without a word).
+fn field_issues(
+    i: usize,
+    fields: &[String],
+    seen: &mut std::collections::BTreeMap<String, usize>,
+    issues: &mut Vec<(String, String)>,
+) {
+    let at = format!("parameter[{i}].field");
+    if fields.is_empty() {
+        issues.push((
+            at.clone(),
+            "names no field: give a field path, or a list of them".into(),
+        ));
+    }
+    for f in fields {
+        if let Err(e) = FieldPath::parse(f) {
+            issues.push((at.clone(), e.to_string()));
+        } else if f == "name" {
+            issues.push((
+                at.clone(),
+                "`name` cannot be swept: each run is named by the sweep (runs/rNNNN)".into(),
+            ));
+        } else if let Some(first) = seen.insert(f.clone(), i) {
+            issues.push((
+                at.clone(),
+                format!(
+                    "`{f}` is also set by parameter[{first}]: each field is swept by one parameter \
+                     (one would silently override the other)"
+                ),
+            ));
+        }
     }
 }
 

@@ -325,13 +325,24 @@ impl Adaptor {
     /// The reference properties, surfaces and throttle.
     fn reference_issues(&self, v: &mut Issues) {
         let a = &self.autopilot;
-        for (name, p) in [
+        let refs = [
             ("bank_cmd", &a.bank_cmd),
             ("airspeed_cmd", &a.airspeed_cmd),
             ("altitude_cmd", &a.altitude_cmd),
             ("engage", &a.engage),
-        ] {
+        ];
+        for (i, (name, p)) in refs.iter().enumerate() {
             v.property(format!("autopilot.{name}"), p);
+            // Four references, four properties: one property for two would
+            // have gtt write both references into it, the later winning.
+            if let Some((first, _)) = refs[..i].iter().find(|(_, q)| q == p) {
+                v.push(
+                    format!("autopilot.{name}"),
+                    format!(
+                        "= {p:?} is also autopilot.{first}: each reference needs its own property"
+                    ),
+                );
+            }
         }
         for (name, s) in self.surfaces.named() {
             let p = format!("surfaces.{name}");
@@ -576,6 +587,18 @@ mod tests {
         );
         assert!(
             e.contains("model.attach[0]") && e.contains("no such file beside the adaptor"),
+            "{e}"
+        );
+        // One property for two references: refused at the second.
+        let twice = shipped.replace(
+            "altitude_cmd = \"ap/altitude-cmd-m\"",
+            "altitude_cmd = \"ap/bank-cmd-rad\"",
+        );
+        assert_ne!(twice, shipped);
+        std::fs::write(&p, twice).unwrap();
+        let e = Adaptor::load(&p).unwrap_err().to_string();
+        assert!(
+            e.contains("autopilot.altitude_cmd") && e.contains("is also autopilot.bank_cmd"),
             "{e}"
         );
         let _ = std::fs::remove_dir_all(&dir);
