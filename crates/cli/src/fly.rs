@@ -141,7 +141,9 @@ fn prepare(args: &FlyArgs) -> Result<(scenario::Scenario, &'static PlantEntry), 
         if !d.is_finite() || d <= 0.0 || d > 86_400.0 {
             return Err(bad(anyhow!("--duration {d}: must be in (0, 86400] s")));
         }
-        s = scenario::with_duration(s, &args.script, d).map_err(bad)?;
+        let text = std::fs::read_to_string(&args.script)
+            .map_err(|e| bad(anyhow!("reading {}: {e}", args.script.display())))?;
+        s = scenario::with_duration(s, &text, &args.script, d).map_err(bad)?;
     }
     let entry = plants::chosen(args.plant.as_deref(), s.plant.as_deref())
         // A name from the script is located in it; one from --plant was

@@ -105,7 +105,7 @@ pub fn check_flyable(
 ) -> std::result::Result<(), String> {
     let mut s = gtt_sim::scenario::parse_str(text, path).map_err(|e| said(&e))?;
     if let Some(d) = duration_s {
-        s.duration_s = d;
+        s = gtt_sim::scenario::with_duration(s, text, path, d).map_err(|e| said(&e))?;
     }
     crate::plants::chosen(plant, s.plant.as_deref()).map_err(|m| format!("field `plant`: {m}"))?;
     gtt_sim::runner::preflight(&s).map_err(|e| e.to_string())

@@ -92,19 +92,21 @@ pub fn parse_str(text: &str, file: &Path) -> Result<Scenario, LoadError> {
     Ok(scenario)
 }
 
-/// `s`, read from `file`, flown for `duration_s` instead of its own
-/// (`gtt fly --duration`, a suite case's `duration_s`): refused, located at
-/// the script's own field, when the file's `[metrics]` then asks for more
-/// than the shorter flight has (a `settle_s` at or past its end leaves the
-/// `after_settling` statistics nothing to measure), as the same script
-/// with that `duration_s` written in it would be.
-pub fn with_duration(mut s: Scenario, file: &Path, duration_s: f64) -> Result<Scenario, LoadError> {
-    let text = std::fs::read_to_string(file).map_err(|source| LoadError::Io {
-        file: file.to_owned(),
-        source,
-    })?;
+/// `s`, read from `text` (the script `file`), flown for `duration_s`
+/// instead of its own (`gtt fly --duration`, a suite case's or a sweep's
+/// `duration_s`): refused, located at the script's own field, when the
+/// file's `[metrics]` then asks for more than the shorter flight has (a
+/// `settle_s` at or past its end leaves the `after_settling` statistics
+/// nothing to measure), as the same script with that `duration_s` written
+/// in it would be.
+pub fn with_duration(
+    mut s: Scenario,
+    text: &str,
+    file: &Path,
+    duration_s: f64,
+) -> Result<Scenario, LoadError> {
     s.duration_s = duration_s;
-    let issues: Vec<_> = super::validate::given(&s, &text)
+    let issues: Vec<_> = super::validate::given(&s, text)
         .into_iter()
         .map(|(field, msg)| {
             (
@@ -116,6 +118,6 @@ pub fn with_duration(mut s: Scenario, file: &Path, duration_s: f64) -> Result<Sc
     if issues.is_empty() {
         Ok(s)
     } else {
-        Err(locate_issues(&text, file, issues))
+        Err(locate_issues(text, file, issues))
     }
 }
