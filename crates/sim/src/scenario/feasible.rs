@@ -50,11 +50,10 @@ impl Envelope {
     /// The envelope of `s`; `None` when its target's motion cannot be
     /// built (a track file that does not read: the flight reports that).
     pub fn of(s: &Scenario) -> Option<Self> {
-        let a = &s.aircraft;
-        let tas = tas_from_cas(a.airspeed_mps, s.origin.ground_elevation_m + a.altitude_m);
+        let tas = true_airspeed_mps(s);
         let bank = s.guidance.bank_limit_deg.to_radians();
         Some(Self {
-            airspeed_mps: a.airspeed_mps,
+            airspeed_mps: s.aircraft.airspeed_mps,
             true_airspeed_mps: tas,
             bank_limit_rad: bank,
             tightest_radius_m: turn_radius_m(tas, bank),
@@ -72,6 +71,17 @@ impl Envelope {
     }
 }
 
+/// The altitude `s` flies at above mean sea level, m.
+fn altitude_msl_m(s: &Scenario) -> f64 {
+    s.origin.ground_elevation_m + s.aircraft.altitude_m
+}
+
+/// The true airspeed the commanded airspeed of `s` gives at its altitude
+/// (ISA), m/s: what every plant flies.
+fn true_airspeed_mps(s: &Scenario) -> f64 {
+    tas_from_cas(s.aircraft.airspeed_mps, altitude_msl_m(s))
+}
+
 /// The radius of a level turn at speed `v_mps` and bank `bank_rad`, m.
 pub fn turn_radius_m(v_mps: f64, bank_rad: f64) -> f64 {
     v_mps * v_mps / (G0 * bank_rad.tan())
@@ -82,7 +92,7 @@ pub fn turn_radius_m(v_mps: f64, bank_rad: f64) -> f64 {
 pub fn infeasible(s: &Scenario) -> Vec<(String, String)> {
     let mut out = Vec::new();
     let a = &s.aircraft;
-    let tas = tas_from_cas(a.airspeed_mps, s.origin.ground_elevation_m + a.altitude_m);
+    let tas = true_airspeed_mps(s);
     let phi = s.guidance.bank_limit_deg;
     let tightest = turn_radius_m(tas, phi.to_radians());
     let circles = [
@@ -100,7 +110,7 @@ pub fn infeasible(s: &Scenario) -> Vec<(String, String)> {
                      guidance.bank_limit_deg or a lower airspeed, or set allow_infeasible = true \
                      to fly it anyway",
                     a.airspeed_mps,
-                    s.origin.ground_elevation_m + a.altitude_m,
+                    altitude_msl_m(s),
                     tightest.ceil()
                 ),
             ));
