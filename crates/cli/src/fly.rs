@@ -10,7 +10,8 @@ use gtt_sim::runner::{self, RunOptions, SetupError, Stop};
 use gtt_sim::scenario::{self, locate_field};
 
 use gtt_lab::plants;
-use gtt_lab::rundir::RunDir;
+// The files `fly` writes; `--force` replaces exactly these.
+use gtt_lab::rundir::{FLY_OUTPUTS as OUTPUTS, RunDir};
 use gtt_lab::signals::{self, Stops};
 
 use crate::exit;
@@ -52,33 +53,6 @@ pub struct FlyArgs {
     #[arg(long)]
     no_figures: bool,
 }
-
-/// Files `fly` writes; `--force` replaces exactly these.
-const OUTPUTS: [&str; 23] = [
-    "report.html",
-    "script-as-flown.toml",
-    "log.csv",
-    "summary.json",
-    "commands.csv",
-    "replay.json",
-    "tracks.kml",
-    "fig07_tracks.png",
-    "fig07_tracks.svg",
-    "fig08_surfaces.png",
-    "fig08_surfaces.svg",
-    "fig09_target_wind.png",
-    "fig09_target_wind.svg",
-    "fig10_errors.png",
-    "fig10_errors.svg",
-    "fig11_link.png",
-    "fig11_link.svg",
-    "fig12_airspeed_bank.png",
-    "fig12_airspeed_bank.svg",
-    "fig13_camera.png",
-    "fig13_camera.svg",
-    "fig14_geolocation.png",
-    "fig14_geolocation.svg",
-];
 
 /// A setup error, located in the file that holds the field at fault.
 fn located_setup_error(script: &Path, s: &scenario::Scenario, e: SetupError) -> anyhow::Error {

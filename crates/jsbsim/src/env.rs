@@ -43,6 +43,8 @@ pub enum EnvSource {
     VirtualEnv,
     /// The project-local environment.
     ProjectLocal,
+    /// The running Python that loaded gtt as a module (`crates/py`).
+    Host,
 }
 
 impl fmt::Display for EnvSource {
@@ -51,6 +53,7 @@ impl fmt::Display for EnvSource {
             EnvSource::Explicit => "GTT_PYTHON_ENV",
             EnvSource::VirtualEnv => "$VIRTUAL_ENV",
             EnvSource::ProjectLocal => "project-local",
+            EnvSource::Host => "the running Python",
         })
     }
 }
@@ -460,10 +463,12 @@ mod lock_tests {
 
     /// The repository's pip lock files: what provisioning installs, and the
     /// test tools.
-    const LOCKS: [&str; 3] = [
+    const LOCKS: [&str; 5] = [
         "requirements-jsbsim.txt",
         "requirements-test-tools.txt",
         "requirements-test-sources.txt",
+        "requirements-py.txt",
+        "requirements-py-test.txt",
     ];
 
     /// The requirements of a pip lock: each `name==version` with its
@@ -541,6 +546,24 @@ mod lock_tests {
             readme.contains(&format!("`{pinned}`")),
             "README quotes {pinned}"
         );
+    }
+
+    /// The Python package's locks install the jsbsim and numpy the bridge
+    /// is pinned to: the same files as `requirements-jsbsim.txt`.
+    #[test]
+    fn the_python_package_locks_pin_the_bridge_s_jsbsim_and_numpy() {
+        let bridge = requirements(&read("requirements-jsbsim.txt"));
+        for lock in ["requirements-py.txt", "requirements-py-test.txt"] {
+            let reqs = requirements(&read(lock));
+            for name in ["jsbsim==", "numpy=="] {
+                let want = bridge.iter().find(|(s, _)| s.starts_with(name));
+                let got = reqs.iter().find(|(s, _)| s.starts_with(name));
+                assert!(
+                    want.is_some() && got == want,
+                    "{lock}: {name} {got:?} vs {want:?}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -57,6 +57,14 @@ impl Refused {
 
 static STARTED: OnceLock<Result<(), Refused>> = OnceLock::new();
 
+/// Whether a Python interpreter runs that gtt did not start: gtt is then a
+/// module loaded by the user's own Python (`crates/py`), whose settings and
+/// `sys.path` hold.
+pub(crate) fn started_by_host() -> bool {
+    // SAFETY: Py_IsInitialized may be called at any time.
+    STARTED.get().is_none() && unsafe { ffi::Py_IsInitialized() } != 0
+}
+
 /// Starts the interpreter for `env`, isolated (see the module docs), unless
 /// it is already running. Callers serialise the first call.
 pub(crate) fn start_isolated(env: &PythonEnv) -> Result<(), BridgeError> {

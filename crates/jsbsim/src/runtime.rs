@@ -1,6 +1,12 @@
 //! The embedded interpreter: started once per process, isolated from the
 //! caller's Python settings and as the environment's own interpreter
 //! (`crate::interpreter`), with jsbsim imported and checked.
+//!
+//! Inside a Python process (the `gtt` extension module of `crates/py`) the
+//! interpreter is the user's own, already running: jsbsim is then imported
+//! from that interpreter's `sys.path`, as the user's `import jsbsim` would,
+//! and no environment is looked for, provisioned or added to `sys.path` (a
+//! second site-packages would put another numpy beside the user's).
 
 use std::ffi::CString;
 use std::sync::{Mutex, OnceLock};
@@ -39,10 +45,51 @@ pub fn runtime_with(opts: &EnvOptions) -> Result<&'static Runtime, BridgeError> 
     if let Some(rt) = RUNTIME.get() {
         return Ok(rt);
     }
-    let env = env::locate(opts)?;
-    crate::interpreter::start_isolated(&env)?;
-    let rt = Python::attach(|py| start(py, env))?;
+    let rt = if crate::interpreter::started_by_host() {
+        Python::attach(start_in_host)?
+    } else {
+        let env = env::locate(opts)?;
+        crate::interpreter::start_isolated(&env)?;
+        Python::attach(|py| start(py, env))?
+    };
     Ok(RUNTIME.get_or_init(|| rt))
+}
+
+/// The runtime of the running Python that loaded gtt (see the module docs):
+/// its `sys.prefix` is the environment, the folder jsbsim was imported
+/// from its site-packages.
+fn start_in_host(py: Python<'_>) -> Result<Runtime, BridgeError> {
+    let ctx = |what: &str| format!("using the running Python ({what})");
+    let sys = py
+        .import("sys")
+        .map_err(|e| from_pyerr(py, ctx("import sys"), &e))?;
+    let text = |name: &str| -> Result<String, BridgeError> {
+        sys.getattr(name)
+            .and_then(|v| v.extract::<String>())
+            .map_err(|e| from_pyerr(py, ctx(&format!("sys.{name}")), &e))
+    };
+    let (prefix, executable) = (text("prefix")?, text("executable")?);
+    let python_version = py.version_info();
+    let jsbsim = import_jsbsim(py, &ctx)?;
+    let file: String = jsbsim
+        .getattr("__file__")
+        .and_then(|v| v.extract())
+        .unwrap_or_default();
+    // `…/site-packages/jsbsim/__init__.py`: two folders up.
+    let site_packages = std::path::Path::new(&file)
+        .ancestors()
+        .nth(2)
+        .map(std::path::Path::to_path_buf)
+        .unwrap_or_default();
+    let env = PythonEnv {
+        root: prefix.into(),
+        executable: executable.into(),
+        site_packages,
+        python_version: format!("{}.{}", python_version.major, python_version.minor),
+        source: env::EnvSource::Host,
+        provisioned: false,
+    };
+    load_bridge(py, env, &ctx)
 }
 
 fn start(py: Python<'_>, env: PythonEnv) -> Result<Runtime, BridgeError> {
@@ -71,6 +118,15 @@ fn start(py: Python<'_>, env: PythonEnv) -> Result<Runtime, BridgeError> {
     debug_assert_eq!(running, EMBEDDED_PYTHON_VERSION);
     ensure_site_packages(py, &sys, &env)
         .map_err(|e| from_pyerr(py, ctx("adding site-packages"), &e))?;
+    import_jsbsim(py, &ctx)?;
+    load_bridge(py, env, &ctx)
+}
+
+/// Imports jsbsim and checks it is the pinned version.
+fn import_jsbsim<'py>(
+    py: Python<'py>,
+    ctx: &dyn Fn(&str) -> String,
+) -> Result<Bound<'py, PyModule>, BridgeError> {
     let jsbsim = py
         .import("jsbsim")
         .map_err(|e| from_pyerr(py, ctx("import jsbsim"), &e))?;
@@ -92,6 +148,15 @@ fn start(py: Python<'_>, env: PythonEnv) -> Result<Runtime, BridgeError> {
             traceback: String::new(),
         });
     }
+    Ok(jsbsim)
+}
+
+/// Loads the bridge module (jsbsim imported) into the runtime of `env`.
+fn load_bridge(
+    py: Python<'_>,
+    env: PythonEnv,
+    ctx: &dyn Fn(&str) -> String,
+) -> Result<Runtime, BridgeError> {
     let code =
         CString::new(include_str!("../python/gtt_bridge.py")).map_err(|e| BridgeError::Python {
             context: ctx("loading gtt_bridge.py"),

@@ -14,6 +14,34 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Context, Result, bail, output};
 
+/// The files a flight writes in its folder (`gtt fly`, and `gtt.fly` from
+/// Python): `force` replaces exactly these.
+pub const FLY_OUTPUTS: [&str; 23] = [
+    "report.html",
+    "script-as-flown.toml",
+    "log.csv",
+    "summary.json",
+    "commands.csv",
+    "replay.json",
+    "tracks.kml",
+    "fig07_tracks.png",
+    "fig07_tracks.svg",
+    "fig08_surfaces.png",
+    "fig08_surfaces.svg",
+    "fig09_target_wind.png",
+    "fig09_target_wind.svg",
+    "fig10_errors.png",
+    "fig10_errors.svg",
+    "fig11_link.png",
+    "fig11_link.svg",
+    "fig12_airspeed_bank.png",
+    "fig12_airspeed_bank.svg",
+    "fig13_camera.png",
+    "fig13_camera.svg",
+    "fig14_geolocation.png",
+    "fig14_geolocation.svg",
+];
+
 /// The lock file's name in a run folder.
 pub const LOCK: &str = ".gtt.lock";
 
