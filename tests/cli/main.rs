@@ -15,6 +15,7 @@ mod estimator;
 mod fallback;
 mod feasible;
 mod fidelity;
+mod flown_law;
 mod fly;
 mod geodesy;
 mod latency;

@@ -99,6 +99,9 @@ pub struct CommandPacket {
     pub target: Option<TargetKinematics>,
     /// The law's command (the last good one if this evaluation failed).
     pub cmd: TurnCommand,
+    /// The airspeed reference the law last asked for, m/s (only a law
+    /// that is not built in asks: [`super::law::LawCommand`]).
+    pub airspeed_mps: Option<f64>,
 }
 
 /// The books of one place the law is evaluated at (the ground station,

@@ -42,7 +42,8 @@ pub enum Stop {
         /// Simulation time when it stopped, s.
         t_s: f64,
     },
-    /// The plant failed or the log could not be written.
+    /// The plant failed, the log could not be written, or a law that is
+    /// not built in failed.
     Failed {
         /// Simulation time when it stopped, s.
         t_s: f64,
@@ -77,4 +78,8 @@ pub enum RunFailure {
     /// The plant's state left what an aircraft can do.
     #[error("{0}")]
     Envelope(String),
+    /// A law that is not built in failed, or commanded what cannot be
+    /// flown.
+    #[error(transparent)]
+    Law(#[from] super::law::LawFailure),
 }

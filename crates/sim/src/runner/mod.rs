@@ -18,6 +18,7 @@
 pub mod board;
 pub mod clock;
 pub mod failure;
+pub mod law;
 mod queue;
 pub mod stage;
 pub mod stages;
@@ -29,6 +30,7 @@ use std::sync::atomic::AtomicBool;
 use gtt_guidance::MovingPathLaw;
 
 pub use failure::{RunFailure, SetupError, Stop};
+pub use law::{FlownLaw, LawCommand, LawFailure};
 
 use crate::aircraft::plant::Plant;
 use crate::link::read_latency_trace;
@@ -67,6 +69,11 @@ pub struct RunOptions<'a> {
     /// figures in the summary's `sensors` (see [`stage::Observer`]). A
     /// flight with them flies exactly as without.
     pub sensors: Vec<Box<dyn stage::Observer + 'a>>,
+    /// A law flown in place of the script's (a Python law, say): at the
+    /// same instants, on the same inputs, on the ground or onboard as the
+    /// script's `placement` says. Its error, or a command that is not a
+    /// number in range, stops the run ([`LawFailure`]).
+    pub law: Option<Box<dyn FlownLaw + 'a>>,
 }
 
 /// Checks that `rate_hz` divides the plant's step rate.
@@ -138,7 +145,8 @@ pub fn run<'a>(
     let plant: &mut dyn Plant = plant;
     let mut log = Counted { sink: log, rows: 0 };
     let (stop, summary) = {
-        let mut schedule = Schedule::build(s, clock, plant, commands, &mut log, opts.sensors)?;
+        let mut schedule =
+            Schedule::build(s, clock, plant, commands, &mut log, opts.sensors, opts.law)?;
         let (stop, end) = schedule.fly(clock.tick_at(s.duration_s), opts.interrupt, opts.progress);
         let stop = match (stop, schedule.flush()) {
             (Stop::Completed, Err(e)) => Stop::Failed {

@@ -20,11 +20,14 @@
 //! onboard references in the wind — advance to the next tick at which
 //! anything is due.
 
+use std::cell::RefCell;
+use std::rc::Rc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::board::{Board, LinkOut};
 use super::clock::{Clock, Tick};
 use super::failure::{RunFailure, SetupError, Stop};
+use super::law::{FlownLaw, SharedLaw, StationLaw};
 use super::stage::{Continuous, Observer, Stage, step_if_due};
 use super::stages::camera::{CameraInput, CameraObserver, CameraStage};
 use super::stages::downlink::{Downlink, DownlinkInput};
@@ -61,9 +64,9 @@ pub(super) struct Schedule<'a> {
     sensing: TargetSensing,
     camera: Option<CameraStage>,
     downlink: Downlink,
-    ground: GroundStation,
+    ground: GroundStation<'a>,
     uplink: Uplink,
-    onboard: Onboard,
+    onboard: Onboard<'a>,
     target: TargetTruth,
     plant: PlantStage<'a>,
     /// In the order they sample and summarize.
@@ -72,7 +75,8 @@ pub(super) struct Schedule<'a> {
 
 impl<'a> Schedule<'a> {
     /// Every stage of the loop for `s`, each with its own state, and the
-    /// board as it stands before the first tick.
+    /// board as it stands before the first tick; `law`, when given, flies
+    /// in place of the script's law wherever the script evaluates it.
     pub(super) fn build(
         s: &Scenario,
         clock: Clock,
@@ -80,7 +84,9 @@ impl<'a> Schedule<'a> {
         commands: Option<&'a mut dyn CommandSink>,
         log: &'a mut dyn LogSink,
         sensors: Vec<Box<dyn Observer + 'a>>,
+        law: Option<Box<dyn FlownLaw + 'a>>,
     ) -> Result<Self, SetupError> {
+        let law: Option<SharedLaw<'a>> = law.map(|l| Rc::new(RefCell::new(l)));
         let trace = s
             .link
             .latency_csv
@@ -105,8 +111,8 @@ impl<'a> Schedule<'a> {
             aircraft: &aircraft,
             wind: &wind_now,
         };
-        let (onboard, onboard_out) = Onboard::for_scenario(s, clock, &start)?;
-        let (ground, ground_out) = ground_station(s)?;
+        let (onboard, onboard_out) = Onboard::for_scenario(s, clock, &start, law.clone())?;
+        let (ground, ground_out) = ground_station(s, law)?;
         let launch = [target_out.state.n_m, target_out.state.e_m];
         Ok(Self {
             clock,
@@ -326,13 +332,21 @@ impl<'a> Schedule<'a> {
     }
 }
 
-/// The ground station of `s`: its law (unless the law is onboard), its
-/// latency compensation and turn commitment, and its target estimators.
-fn ground_station(s: &Scenario) -> Result<(GroundStation, super::board::GroundOut), SetupError> {
+/// The ground station of `s`: its law (unless the law is onboard; `flown`
+/// in place of the script's when given), its latency compensation and
+/// turn commitment, and its target estimators.
+fn ground_station<'a>(
+    s: &Scenario,
+    flown: Option<SharedLaw<'a>>,
+) -> Result<(GroundStation<'a>, super::board::GroundOut), SetupError> {
     let g = &s.guidance;
-    let law = (g.placement == Placement::Ground)
-        .then(|| g.factory().build(g))
-        .transpose()?;
+    let law = if g.placement != Placement::Ground {
+        None
+    } else if let Some(f) = flown {
+        Some(StationLaw::Flown(f, g.bank_limit_deg.to_radians()))
+    } else {
+        Some(StationLaw::Builtin(g.factory().build(g)?))
+    };
     let predictor = g
         .latency_compensation
         .then(|| Predictor::new(STANDARD_GRAVITY_MPS2, s.aircraft.bank_time_constant_s));

@@ -12,41 +12,45 @@
 
 use std::collections::VecDeque;
 
-use gtt_guidance::{TrackingLaw, TurnCommand};
+use gtt_guidance::TurnCommand;
 
 use crate::aircraft::plant::PlantState;
-use crate::ground::commitment::{self, TurnCommitment};
+use crate::ground::commitment::TurnCommitment;
 use crate::ground::geolocation::Measurement;
 use crate::ground::sensing::Fix;
 use crate::runner::board::{CommandPacket, GroundOut, LawBook, Mailbox, TargetTrack, Telemetry};
 use crate::runner::clock::Tick;
 use crate::runner::failure::RunFailure;
+use crate::runner::law::StationLaw;
 use crate::runner::stage::Stage;
 use crate::scenario::EstimateSource;
 use crate::world::target::TargetState;
 
 /// The ground station.
-pub struct GroundStation {
+pub struct GroundStation<'a> {
     /// The law, unless it runs onboard (then only the target estimate is
     /// sent up).
-    law: Option<Box<dyn TrackingLaw>>,
+    law: Option<StationLaw<'a>>,
+    /// The airspeed the law last asked for (a law not built in may).
+    airspeed_mps: Option<f64>,
     seq: u64,
     predictor: Option<Predictor>,
     commitment: Option<TurnCommitment>,
 }
 
-impl GroundStation {
+impl<'a> GroundStation<'a> {
     /// Runs `law` (none: the law is onboard); with a predictor,
     /// latency-compensated; with a commitment, never reversing the turn at
     /// the wrap. Its first output: `track` with nothing measured yet.
-    pub fn new(
-        law: Option<Box<dyn TrackingLaw>>,
+    pub(crate) fn new(
+        law: Option<StationLaw<'a>>,
         predictor: Option<Predictor>,
         commitment: Option<TurnCommitment>,
         track: TargetTrack,
     ) -> (Self, GroundOut) {
         let station = Self {
             law,
+            airspeed_mps: None,
             seq: 0,
             predictor,
             commitment,
@@ -76,7 +80,8 @@ impl GroundStation {
         }
     }
 
-    /// One telemetry packet answered at `now`.
+    /// One telemetry packet answered at `now`; a law that is not built in
+    /// may stop the flight here.
     fn answer(
         &mut self,
         now_tick: Tick,
@@ -84,7 +89,7 @@ impl GroundStation {
         pkt: &Telemetry,
         truth: &TargetState,
         out: &mut GroundOut,
-    ) {
+    ) -> Result<(), RunFailure> {
         // Where the law is evaluated: now, on the telemetry as it is, or
         // when the command will take effect, on the aircraft predicted
         // there.
@@ -114,12 +119,13 @@ impl GroundStation {
             }
         {
             let input = state.tracking_input(pkt.wind_est_ne_mps, target);
-            // Inputs are finite by construction; an error keeps the last
-            // command (and is counted as a guard of its own).
-            out.law.count(
-                now,
-                commitment::command(law.as_ref(), self.commitment.as_mut(), &input),
-            );
+            // Inputs are finite by construction; a built-in law's error
+            // keeps the last command (and is counted as a guard of its own).
+            let result = law.command(now, self.commitment.as_mut(), &input)?;
+            if let Ok(c) = &result {
+                self.airspeed_mps = c.airspeed_mps.or(self.airspeed_mps);
+            }
+            out.law.count(now, result.map(|c| c.turn));
         }
         self.seq += 1;
         let cmd = out.law.latest.map_or(
@@ -141,9 +147,11 @@ impl GroundStation {
                 telemetry_sample_s: pkt.sample_s,
                 sent_s: now,
                 cmd,
+                airspeed_mps: self.airspeed_mps,
                 target: target_now,
             },
         );
+        Ok(())
     }
 }
 
@@ -260,7 +268,7 @@ impl Predictor {
     }
 }
 
-impl Stage for GroundStation {
+impl Stage for GroundStation<'_> {
     type Input<'a> = GroundInput<'a>;
     type Output = GroundOut;
 
@@ -276,7 +284,7 @@ impl Stage for GroundStation {
     ) -> Result<(), RunFailure> {
         Self::take_fixes(input.fixes, &mut out.track);
         for pkt in input.telemetry {
-            self.answer(now, input.t_s, pkt, input.truth, out);
+            self.answer(now, input.t_s, pkt, input.truth, out)?;
         }
         Ok(())
     }

@@ -8,21 +8,22 @@
 //! estimate from the ground dead-reckoned to the instant; the watchdog
 //! then judges the age of the target data.
 
-use gtt_guidance::{OrbitFollower, OrbitParams, TargetKinematics, TrackingLaw, TurnCommand};
+use gtt_guidance::{OrbitFollower, OrbitParams, TargetKinematics, TrackingLaw};
 
 use crate::aircraft::plant::{AutopilotCommand, PlantState};
 use crate::aircraft::watchdog::{Watchdog, WatchdogState};
-use crate::ground::commitment::{self, TurnCommitment};
+use crate::ground::commitment::TurnCommitment;
 use crate::runner::board::{CommandPacket, OnboardOut};
 use crate::runner::clock::{Clock, Tick, Timer};
 use crate::runner::failure::RunFailure;
+use crate::runner::law::{LawCommand, SharedLaw, StationLaw};
 use crate::runner::stage::Stage;
 use crate::scenario::{LostCommMode, Placement, Scenario, WindEstimatorKind};
 use crate::world::target::dead_reckon;
 use crate::world::wind::WindNed;
 
 /// The onboard computer.
-pub struct Onboard {
+pub struct Onboard<'a> {
     clock: Clock,
     tick: Timer,
     watchdog: Watchdog,
@@ -41,7 +42,7 @@ pub struct Onboard {
     last_run_s: f64,
     /// The law, when it runs onboard or flies the predicted-target
     /// fallback, with its turn-direction commitment.
-    law: Option<(Box<dyn TrackingLaw>, Option<TurnCommitment>)>,
+    law: Option<(StationLaw<'a>, Option<TurnCommitment>)>,
     /// Whether the law runs here (`placement = "onboard"`) rather than on
     /// the ground.
     law_onboard: bool,
@@ -60,7 +61,7 @@ pub struct OnboardInput<'a> {
     pub wind: &'a WindNed,
 }
 
-impl Onboard {
+impl<'a> Onboard<'a> {
     /// What the inner loop flies before the ground is heard, and without
     /// it: wings level at the script's airspeed and altitude.
     pub fn nominal(s: &Scenario) -> AutopilotCommand {
@@ -75,11 +76,13 @@ impl Onboard {
     /// estimator), with the script's watchdog and lost-comm loiter, and
     /// its first output: the script's nominal references, and the wind
     /// estimated from `start` (the aircraft's state at launch) so that the
-    /// first telemetry already carries it.
-    pub fn for_scenario(
+    /// first telemetry already carries it. `flown`, when given, is
+    /// evaluated in place of the script's law.
+    pub(crate) fn for_scenario(
         s: &Scenario,
         clock: Clock,
         start: &OnboardInput<'_>,
+        flown: Option<SharedLaw<'a>>,
     ) -> Result<(Self, OnboardOut), gtt_guidance::GuidanceError> {
         let adaptor = &s.vehicle().adaptor.onboard;
         let lc = &s.link.lost_comm;
@@ -96,7 +99,11 @@ impl Onboard {
                 .turn_commitment
                 .then(|| s.yardstick().map(TurnCommitment::new))
                 .transpose()?;
-            Some((s.guidance.factory().build(&s.guidance)?, commitment))
+            let law = match flown {
+                Some(f) => StationLaw::Flown(f, s.guidance.bank_limit_deg.to_radians()),
+                None => StationLaw::Builtin(s.guidance.factory().build(&s.guidance)?),
+            };
+            Some((law, commitment))
         } else {
             None
         };
@@ -140,6 +147,9 @@ impl Onboard {
                 }
                 if !self.law_onboard {
                     self.applied.bank_rad = pkt.cmd.bank_cmd_rad;
+                    if let Some(v) = pkt.airspeed_mps {
+                        self.applied.airspeed_mps = v;
+                    }
                     out.applied_saturated = pkt.cmd.bank_saturated;
                 }
             }
@@ -169,24 +179,25 @@ impl Onboard {
 
     /// The law here, on the aircraft's state now and the target
     /// dead-reckoned to now (none if the target is older than `horizon_s`
-    /// or there is none): its command, counted in the onboard books.
+    /// or there is none): its command, counted in the onboard books. A
+    /// law that is not built in may stop the flight here.
     fn law_command(
         &mut self,
         t: f64,
         horizon_s: f64,
         aircraft: &PlantState,
         out: &mut OnboardOut,
-    ) -> Option<TurnCommand> {
+    ) -> Result<Option<LawCommand>, RunFailure> {
         let (Some((law, commitment)), Some((t0, k))) = (&mut self.law, out.target_cue) else {
-            return None;
+            return Ok(None);
         };
         if t - t0 > horizon_s {
-            return None;
+            return Ok(None);
         }
         let input = aircraft.tracking_input(out.wind_est_ne_mps, dead_reckon(&k, t - t0));
-        let result = commitment::command(law.as_ref(), commitment.as_mut(), &input);
-        out.law.count(t, result);
-        result.ok()
+        let result = law.command(t, commitment.as_mut(), &input)?;
+        out.law.count(t, result.map(|c| c.turn));
+        Ok(result.ok())
     }
 
     fn loiter_bank(&self, aircraft: &PlantState, wind_est_ne_mps: [f64; 2]) -> Option<f64> {
@@ -210,33 +221,39 @@ impl Onboard {
 
     /// The periodic work: the wind estimate, then the law onboard while
     /// the ground is heard, or the lost-comm bank (the predicted target
-    /// while it is young enough, else the fixed point's loiter).
+    /// while it is young enough, else the fixed point's loiter, at the
+    /// script's airspeed).
     fn periodic(
         &mut self,
         t: f64,
         state: WatchdogState,
         input: &OnboardInput<'_>,
         out: &mut OnboardOut,
-    ) {
+    ) -> Result<(), RunFailure> {
         out.wind_est_ne_mps = self.estimate_wind(input);
         if state.follows_ground() {
             if self.law_onboard
-                && let Some(c) = self.law_command(t, f64::INFINITY, input.aircraft, out)
+                && let Some(c) = self.law_command(t, f64::INFINITY, input.aircraft, out)?
             {
-                self.applied.bank_rad = c.bank_cmd_rad;
-                out.applied_saturated = c.bank_saturated;
+                self.applied.bank_rad = c.turn.bank_cmd_rad;
+                if let Some(v) = c.airspeed_mps {
+                    self.applied.airspeed_mps = v;
+                }
+                out.applied_saturated = c.turn.bank_saturated;
             }
         } else {
-            let predicted = self
-                .fallback_horizon_s
-                .and_then(|h| self.law_command(t, h, input.aircraft, out))
-                .map(|c| c.bank_cmd_rad);
+            let predicted = match self.fallback_horizon_s {
+                Some(h) => self.law_command(t, h, input.aircraft, out)?,
+                None => None,
+            }
+            .map(|c| c.turn.bank_cmd_rad);
             if let Some(bank) =
                 predicted.or_else(|| self.loiter_bank(input.aircraft, out.wind_est_ne_mps))
             {
                 self.loiter_bank_rad = bank;
             }
         }
+        Ok(())
     }
 }
 
@@ -250,7 +267,7 @@ fn book_time(out: &mut OnboardOut, span_s: f64) {
     }
 }
 
-impl Stage for Onboard {
+impl Stage for Onboard<'_> {
     type Input<'a> = OnboardInput<'a>;
     type Output = OnboardOut;
 
@@ -269,7 +286,7 @@ impl Stage for Onboard {
         let state = self.judge_link(t, out);
         if self.tick.due(now) {
             self.tick.fire();
-            self.periodic(t, state, input, out);
+            self.periodic(t, state, input, out)?;
         }
         out.reference = if state.follows_ground() {
             self.applied
