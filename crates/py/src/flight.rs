@@ -12,13 +12,14 @@ use gtt_lab::rundir::{FLY_OUTPUTS, RunDir};
 use gtt_sim::aircraft::plant::{Plant, PlantEntry, PlantError};
 use gtt_sim::files::{RowFile, write_atomic};
 use gtt_sim::records::log::{CsvCommands, CsvLog};
-use gtt_sim::runner::{self, RunOptions, Stop};
+use gtt_sim::runner::{self, FlownLaw, RunFailure, RunOptions, Stop};
 use gtt_sim::scenario::Scenario;
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
 use crate::errors;
+use crate::pylaw::PyLaw;
 use crate::script::{Script, setup_error};
 
 /// The plant a flight uses: `plant` if given (a name that is no plant is
@@ -108,6 +109,13 @@ struct Flown {
     signal: Option<PyErr>,
 }
 
+/// The law of a flight: the script's, or one written in Python.
+struct Law<'py> {
+    flown: Option<Box<dyn FlownLaw + 'py>>,
+    /// What the Python law raised, if it stopped the flight.
+    raised: Option<std::rc::Rc<std::cell::RefCell<Option<PyErr>>>>,
+}
+
 /// Flies `s` on `plant` into `dir`; see the module docs.
 fn fly_into(
     py: Python<'_>,
@@ -115,6 +123,7 @@ fn fly_into(
     s: &Scenario,
     plant: &mut dyn Plant,
     dir: &RunDir,
+    law: Option<Box<dyn FlownLaw + '_>>,
 ) -> PyResult<Flown> {
     let failed = |e: &dyn std::fmt::Display| errors::flight_error(py, e.to_string());
     let mut log_file = RowFile::create(&dir.join("log.csv")).map_err(|e| failed(&e))?;
@@ -142,6 +151,7 @@ fn fly_into(
             interrupt: Some(&stop_flag),
             progress: Some(&mut on_tick),
             commands: Some(&mut commands),
+            law,
             ..RunOptions::default()
         },
     );
@@ -194,7 +204,7 @@ fn interrupt_name(py: Python<'_>, e: &PyErr) -> String {
 /// `gtt._gtt.fly`: the flight; `gtt.fly` (python/gtt/__init__.py) makes a
 /// `Run` of the dictionary and raises for a flight that did not complete.
 #[pyfunction]
-#[pyo3(signature = (script, plant=None, seed=None, out=None, force=false))]
+#[pyo3(signature = (script, plant=None, seed=None, out=None, force=false, law=None))]
 pub fn fly<'py>(
     py: Python<'py>,
     script: &Script,
@@ -202,12 +212,27 @@ pub fn fly<'py>(
     seed: Option<u64>,
     out: Option<PathBuf>,
     force: bool,
+    law: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut s = script.scenario.clone();
     if let Some(seed) = seed {
         s.seed = seed;
     }
     let entry = plant_entry(py, script, plant)?;
+    let law = match law {
+        Some(f) => {
+            let f = PyLaw::new(f, s.guidance.bank_limit_deg.to_radians())?;
+            let raised = std::rc::Rc::clone(&f.raised);
+            Law {
+                flown: Some(Box::new(f)),
+                raised: Some(raised),
+            }
+        }
+        None => Law {
+            flown: None,
+            raised: None,
+        },
+    };
     if !entry.turbulence && s.wind.turbulence.is_some() {
         let msg = format!(
             "wind.turbulence applies to the jsbsim plant only; the {} plant ignores it",
@@ -231,7 +256,7 @@ pub fn fly<'py>(
     };
     let dir = open_dir(py, script, &folder, force)?;
     let mut plant = start(py, script, &s, entry)?;
-    let flown = fly_into(py, script, &s, plant.as_mut(), &dir)?;
+    let flown = fly_into(py, script, &s, plant.as_mut(), &dir, law.flown)?;
     let d = PyDict::new(py);
     d.set_item("summary", flown.summary)?;
     d.set_item("log", PyBytes::new(py, &flown.log))?;
@@ -247,5 +272,18 @@ pub fn fly<'py>(
     d.set_item("t_s", t_s)?;
     d.set_item("message", message)?;
     d.set_item("signal", flown.signal.map(|e| e.into_value(py)))?;
+    // The Python law's own exception, for `raise FlightError(…) from it`.
+    let law_failed = matches!(
+        &flown.stop,
+        Stop::Failed {
+            error: RunFailure::Law(_),
+            ..
+        }
+    );
+    let raised = law.raised.and_then(|r| r.borrow_mut().take());
+    d.set_item(
+        "raised",
+        raised.filter(|_| law_failed).map(|e| e.into_value(py)),
+    )?;
     Ok(d)
 }

@@ -10,6 +10,7 @@
 mod errors;
 mod flight;
 mod laws;
+mod pylaw;
 mod script;
 
 use pyo3::prelude::*;
@@ -29,6 +30,7 @@ fn plant_names() -> Vec<&'static str> {
 #[pymodule]
 fn _gtt(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<script::Script>()?;
+    m.add_class::<pylaw::LawInput>()?;
     m.add_function(wrap_pyfunction!(script::load, m)?)?;
     m.add_function(wrap_pyfunction!(flight::fly, m)?)?;
     m.add_function(wrap_pyfunction!(laws::evaluate_law, m)?)?;

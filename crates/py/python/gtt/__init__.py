@@ -22,15 +22,17 @@ import io
 import json
 import os
 import pathlib
-from typing import Any
+from typing import Any, Callable, NamedTuple
 
 from gtt import _gtt, laws
 from gtt._errors import FlightError, Interrupted, ScriptError, ScriptIssue
-from gtt._gtt import Script
+from gtt._gtt import LawInput, Script
 
 __all__ = [
     "PROJECT_DIR",
     "PLANTS",
+    "Command",
+    "LawInput",
     "FlightError",
     "Interrupted",
     "Run",
@@ -73,6 +75,26 @@ def load(path: str | os.PathLike[str]) -> Script:
     gtt.ScriptError: ...paper_flight_test.toml:...: field `guidance.g1`: ... (set by with_: guidance.g1 = -1.0)
     """
     return _gtt.load(os.fspath(path))
+
+
+class Command(NamedTuple):
+    """What a law written in Python returns: the bank reference, and
+    optionally an airspeed reference and the course rate it stands for.
+
+    ``bank_cmd_rad`` must be finite and within the script's
+    ``guidance.bank_limit_deg``; ``airspeed_mps`` (calibrated, the one the
+    autopilot holds) in [5, 80] m/s, or ``None`` to keep the one in force;
+    ``psidot_cmd_rps`` is logged as the law's course-rate command
+    (``None``: the coordinated turn's, g·tan(bank)/V with V the airspeed
+    given); ``bank_saturated`` whether the law clipped the bank (``None``:
+    whether it is at the limit). A command outside these stops the flight,
+    naming the time and the value.
+    """
+
+    bank_cmd_rad: float
+    airspeed_mps: float | None = None
+    psidot_cmd_rps: float | None = None
+    bank_saturated: bool | None = None
 
 
 class Run:
@@ -128,7 +150,7 @@ def fly(
     plant: str | None = None,
     seed: int | None = None,
     out: str | os.PathLike[str] | None = None,
-    law: Any = None,
+    law: Callable[[LawInput], Command | tuple[float, float | None]] | None = None,
     *,
     force: bool = False,
 ) -> Run:
@@ -138,8 +160,17 @@ def fly(
     ``"jsbsim"``, as on the command line; :data:`PLANTS` lists them),
     ``seed`` its seed. With ``out`` the run folder is written as ``gtt fly
     --out`` writes it, less the figures (``gtt plot OUT`` draws them); a
-    folder that is not empty is refused unless ``force``. ``law`` is
-    reserved for a law written in Python.
+    folder that is not empty is refused unless ``force``.
+
+    ``law`` flies a law written in Python in place of the script's: a
+    callable of a :class:`LawInput` (the time and the state the built-in
+    laws receive, at the same instants, on the ground or onboard as the
+    script's ``guidance.placement`` says) returning a :class:`Command` (or
+    a ``(bank_cmd_rad, airspeed_mps)`` pair). Its exception stops the
+    flight and raises :class:`FlightError` with the Python traceback (the
+    exception is its ``__cause__``), the log and summary kept; a NaN, an
+    infinite or an out-of-range command is refused the same way, with the
+    time and the value.
 
     Ctrl-C (SIGINT, the notebook's interrupt) stops the flight at its next
     event, as on the command line, and raises :class:`Interrupted` with the
@@ -154,12 +185,22 @@ def fly(
     (7, 'kinematic', True)
     >>> list(run.commands.columns)
     ['t_s', 'bank_cmd_rad', 'airspeed_cmd_mps', 'altitude_cmd_m']
+
+    A law of your own, here a constant 10° bank:
+
+    >>> import math
+    >>> circle = gtt.fly(s.with_({"duration_s": 30.0}), plant="kinematic",
+    ...                  law=lambda state: gtt.Command(math.radians(10.0)))
+    >>> round(math.degrees(circle.log["bank_cmd_rad"].iloc[-1]), 6)
+    10.0
+    >>> gtt.fly(s.with_({"duration_s": 30.0}), plant="kinematic", law=lambda state: (math.nan, None))
+    Traceback (most recent call last):
+    ...
+    gtt.FlightError: the run failed at t = ... s: the law `<lambda>` failed at t = ... s: bank command NaN rad refused: ...
     """
     if not isinstance(script, Script):
         script = load(script)
-    if law is not None:
-        raise NotImplementedError("law: a law written in Python is not available in this build")
-    flown = _gtt.fly(script, plant, seed, None if out is None else os.fspath(out), force)
+    flown = _gtt.fly(script, plant, seed, None if out is None else os.fspath(out), force, law)
     run = Run(flown)
     kept = "the log and summary of what ran are kept" + (f" in {run.out}" if run.out else "")
     if flown["stop"] == "interrupted":
@@ -169,7 +210,8 @@ def fly(
             raise Interrupted(message, run) from signal
         raise FlightError(message, run) from signal
     if flown["stop"] == "failed":
-        raise FlightError(f"the run failed at t = {run.t_s:.2f} s: {flown['message']}; {kept}", run)
+        message = f"the run failed at t = {run.t_s:.2f} s: {flown['message']}; {kept}"
+        raise FlightError(message, run) from flown["raised"]
     if flown["cut"]:
         raise FlightError(f"a write failed during the run (see above); {kept}", run)
     return run

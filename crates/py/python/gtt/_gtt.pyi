@@ -38,6 +38,27 @@ class Script:
     def overrides(self) -> list[tuple[str, str]]:
         """Every field set by ``with_``, with its value as TOML writes it."""
 
+class LawInput:
+    """What a law written in Python receives at one evaluation: the
+    simulation time and the state the built-in laws read, named as
+    ``gtt.laws.STATE_FIELDS`` (SI units, radians)."""
+
+    t_s: float
+    x_m: float
+    y_m: float
+    course_rad: float
+    airspeed_mps: float
+    wind_n_mps: float
+    wind_e_mps: float
+    target_n_m: float
+    target_e_m: float
+    target_vn_mps: float
+    target_ve_mps: float
+    target_accel_mps2: float
+    target_course_rate_rps: float
+    def state(self) -> dict[str, float]:
+        """The state fields as a dict (``gtt.laws.evaluate``'s inputs)."""
+
 def load(path: str | os.PathLike[str]) -> Script: ...
 def fly(
     script: Script,
@@ -45,6 +66,7 @@ def fly(
     seed: int | None = None,
     out: str | None = None,
     force: bool = False,
+    law: Any = None,
 ) -> dict[str, Any]: ...
 def evaluate_law(name: str, inputs: dict[str, Any], params: dict[str, Any]) -> dict[str, Any]: ...
 def law_names() -> list[str]: ...
