@@ -17,27 +17,55 @@ from moving_path import MovingPath
 PORT = MovingPath(radius_m=200.0, direction="ccw", g1=0.25, g2=3.0e-5, bank_limit_deg=25.0)
 
 
-def flown_pair(script: gtt.Script, plant: str, tmp_path) -> tuple[bytes, bytes]:
-    gtt.fly(script, plant=plant, out=tmp_path / "builtin")
-    gtt.fly(script, plant=plant, out=tmp_path / "python", law=PORT)
-    return ((tmp_path / "builtin" / "log.csv").read_bytes(), (tmp_path / "python" / "log.csv").read_bytes())
+# The script's [guidance] fields, as gtt.laws.evaluate takes them.
+PARAMS = {"radius_m": 200.0, "direction": "ccw", "g1": 0.25, "g2": 3.0e-5, "bank_limit_deg": 25.0, "ground_speed": "seed"}
 
 
-@pytest.mark.parametrize("placement", ["ground", "onboard"])
-def test_the_python_port_flies_the_built_in_log_bit_for_bit_kinematic(tmp_path, placement):
-    script = gtt.load(PAPER).with_({"guidance.placement": placement})
-    builtin, python = flown_pair(script, "kinematic", tmp_path)
-    assert builtin.count(b"\n") == 8202
-    assert python == builtin
+def through_the_package(s: gtt.LawInput) -> gtt.Command:
+    """The built-in law's arithmetic (gtt.laws.evaluate), called from a
+    Python law: what the boundary adds is only the handing over."""
+    o = gtt.laws.evaluate("moving-path", s.state(), PARAMS)
+    return gtt.Command(o["bank_cmd_rad"], psidot_cmd_rps=o["psidot_cmd_rps"], bank_saturated=o["bank_saturated"])
 
 
-def test_the_python_port_flies_the_built_in_log_bit_for_bit_6dof(tmp_path):
-    # 120 s of the paper flight in 6-DOF (two flights of about ten seconds
-    # each here): past the capture of the circle and the first target leg.
-    script = gtt.load(PAPER).with_({"duration_s": 120.0})
-    builtin, python = flown_pair(script, "jsbsim", tmp_path)
-    assert builtin.count(b"\n") == 1202
-    assert python == builtin
+def flown(script: gtt.Script, plant: str, tmp_path, law=None):
+    name = "builtin" if law is None else law.__class__.__name__
+    run = gtt.fly(script, plant=plant, out=tmp_path / name, law=law)
+    return run, (tmp_path / name / "log.csv").read_bytes()
+
+
+CASES = [("kinematic", "ground", None), ("kinematic", "onboard", None), ("jsbsim", "ground", 300.0)]
+
+
+@pytest.mark.parametrize(("plant", "placement", "duration_s"), CASES)
+def test_the_law_through_the_package_flies_the_built_in_log_byte_for_byte(tmp_path, plant, placement, duration_s):
+    # Same inputs at the same instants, the same commands flown: log.csv
+    # equal to the byte (the 6-DOF flight shortened to 300 s, past the
+    # capture and the first two target legs).
+    script = gtt.load(PAPER).with_({"guidance.placement": placement, **({"duration_s": duration_s} if duration_s else {})})
+    builtin, want = flown(script, plant, tmp_path)
+    _, got = flown(script, plant, tmp_path, law=through_the_package)
+    assert builtin.stop == "completed" and want.count(b"\n") == len(builtin.log) + 1 > 3000
+    assert got == want
+
+
+@pytest.mark.parametrize(("plant", "placement", "duration_s"), CASES)
+def test_the_python_port_flies_the_built_in_log_within_1e_9_m(tmp_path, plant, placement, duration_s):
+    # Not byte for byte: Python's math module is the C library's (and
+    # CPython's own hypot), gtt-guidance's trigonometry the libm crate's;
+    # they differ in the last bit on some arguments (the first course-rate
+    # command that differs is at t = 1.2 s, by 2e-15 rad/s), and the loop
+    # carries that on at that size.
+    script = gtt.load(PAPER).with_({"guidance.placement": placement, **({"duration_s": duration_s} if duration_s else {})})
+    a, _ = flown(script, plant, tmp_path)
+    b, _ = flown(script, plant, tmp_path, law=PORT)
+    assert list(a.log.columns) == list(b.log.columns) and len(a.log) == len(b.log)
+    for c in ["uav_n_m", "uav_e_m", "alt_m", "y1_m", "target_est_n_m", "target_est_e_m"]:
+        assert (a.log[c] - b.log[c]).abs().max() <= 1e-9, c
+    for c in ["course_rad", "bank_rad", "bank_cmd_rad", "psi_tilde_rad"]:
+        assert (a.log[c] - b.log[c]).abs().max() <= 1e-12, c
+    for c in ["t_s", "link_up", "watchdog_state", "bank_saturated", "target_leg"]:
+        assert a.log[c].equals(b.log[c]), c
 
 
 def test_a_law_that_raises_stops_the_flight_with_its_traceback_keeping_the_log(tmp_path):
@@ -83,7 +111,8 @@ def test_a_command_that_cannot_be_flown_is_refused_with_the_time_and_the_value(c
     assert "the law `test_a_command_that_cannot_be_flown_is_refused_with_the_time_and_the_value.<locals>.broken` failed at t = 5" in str(e.value)
     assert refused in str(e.value), str(e.value)
     assert e.value.__cause__ is None
-    assert e.value.run.log["t_s"].iloc[-1] <= 5.1
+    # Logged up to the failure, not beyond its next log tick.
+    assert 5.0 <= e.value.run.log["t_s"].iloc[-1] < 5.2
 
 
 def test_a_law_gets_the_state_and_may_command_the_airspeed():

@@ -85,9 +85,15 @@ def test_bad_paths_and_values_are_refused():
     assert e.value.field == "seed"
 
 
-def test_a_law_name_is_checked_with_the_registry():
+def test_a_law_name_is_checked_with_the_registry_and_its_fields_with_the_law():
     s = gtt.load(PAPER)
-    assert s.with_({"guidance.law": "orbit"}).law == "orbit"
     with pytest.raises(gtt.ScriptError) as e:
         s.with_({"guidance.law": "orbitt"})
     assert "unknown law `orbitt`" in str(e.value)
+    # Another law does not take the moving-path gains the file sets: the
+    # file's own g1 line is named.
+    with pytest.raises(gtt.ScriptError) as e:
+        s.with_({"guidance.law": "orbit"})
+    g1 = next(i for i in e.value.issues if i.field == "guidance.g1")
+    assert g1.line == _line_of(PAPER.read_text(), "g1 =") and "law = \"orbit\" takes" in g1.message
+    assert s.with_({"guidance.law": "moving-path"}).law == "moving-path"

@@ -135,7 +135,12 @@ impl<'py> PyLaw<'py> {
     fn traceback(&self, e: &PyErr) -> String {
         let py = self.law.py();
         py.import("traceback")
-            .and_then(|tb| tb.call_method1("format_exception", (e.value(py),)))
+            .and_then(|tb| {
+                tb.call_method1(
+                    "format_exception",
+                    (e.get_type(py), e.value(py), e.traceback(py)),
+                )
+            })
             .and_then(|lines| lines.extract::<Vec<String>>())
             .map(|lines| lines.concat().trim_end().to_owned())
             .unwrap_or_else(|_| e.to_string())

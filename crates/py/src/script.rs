@@ -122,6 +122,18 @@ fn holds(text: &str, path: &str) -> bool {
     true
 }
 
+/// The value at `path` in `doc`, as TOML writes it.
+fn value_at(doc: &toml_edit::DocumentMut, path: &FieldPath) -> Option<String> {
+    let mut item = doc.as_item();
+    for seg in path.segments() {
+        item = match seg {
+            Segment::Key(k) => item.get(k.as_str())?,
+            Segment::Index(i) => item.get(*i)?,
+        };
+    }
+    item.as_value().map(ToString::to_string)
+}
+
 impl Script {
     /// A problem of the script as flown, located in its file: at the field
     /// where the file holds it, with the value `with_` set named (the file
@@ -183,8 +195,11 @@ impl Script {
             let path = FieldPath::parse(&field).map_err(|e| unset(e.message))?;
             path.set_toml(&mut doc, value.clone())
                 .map_err(|e| unset(e.message))?;
+            // As the document now holds it (a whole number over a float
+            // field is written as a float).
+            let written = value_at(&doc, &path).unwrap_or_else(|| value.to_string());
             set.retain(|(f, _)| *f != field);
-            set.push((field, value.to_string().trim().to_owned()));
+            set.push((field, written.trim().to_owned()));
         }
         Ok((doc.to_string(), set))
     }
