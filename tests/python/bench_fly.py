@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import pathlib
+import resource
 import statistics
 import subprocess
 import sys
@@ -32,10 +33,14 @@ gtt.fly({paper!r}, out=sys.argv[2], force=True, law=law)
 """
 
 
-def wall(cmd: list[str]) -> float:
+def timed(cmd: list[str]) -> tuple[float, float]:
+    """Wall time and CPU time (user + system) of one run of `cmd`."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    return time.perf_counter() - start
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def main() -> None:
@@ -50,14 +55,16 @@ def main() -> None:
         "gtt.fly": [sys.executable, "-c", child, "builtin", str(out / "py")],
         "gtt.fly, Python law": [sys.executable, "-c", child, "python", str(out / "law")],
     }
-    times: dict[str, list[float]] = {k: [] for k in variants}
+    runs: dict[str, list[tuple[float, float]]] = {k: [] for k in variants}
     for _ in range(a.reps):
         for k, cmd in variants.items():
-            times[k].append(wall(cmd))
-    for k, t in times.items():
-        print(f"{k:>22}: median {statistics.median(t):.2f} s of {', '.join(f'{x:.2f}' for x in t)}")
-    cli, py, law = (statistics.median(times[k]) for k in variants)
-    print(f"gtt.fly vs CLI: {100 * (py / cli - 1):+.1f} %; Python law vs gtt.fly: {100 * (law / py - 1):+.1f} %")
+            runs[k].append(timed(cmd))
+    for i, what in enumerate(["wall", "CPU"]):
+        med = {k: statistics.median(r[i] for r in v) for k, v in runs.items()}
+        for k, v in runs.items():
+            print(f"{what:>4} {k:>20}: median {med[k]:.2f} s of {', '.join(f'{r[i]:.2f}' for r in v)}")
+        cli, py, law = med.values()
+        print(f"{what:>4}: gtt.fly vs CLI {100 * (py / cli - 1):+.1f} %; Python law vs gtt.fly {100 * (law / py - 1):+.1f} %")
 
 
 if __name__ == "__main__":
