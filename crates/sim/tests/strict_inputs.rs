@@ -294,3 +294,59 @@ fn angles_and_event_times_have_ranges() {
     let e = refused(&doc.to_string());
     assert_names(&e, &["field `target.leg[0].duration_s`", "(0, 86400] s"]);
 }
+
+/// The `car` estimator's fields: each out of its range is refused by name
+/// with the range allowed; each set for another kind is refused as unused;
+/// the road is refused where there is none (legs) or nothing flies on it
+/// (the camera's estimate, the truth).
+#[test]
+fn the_car_estimator_and_the_road_are_checked() {
+    let base = shipped("stop_and_go.toml");
+    parse(&base).expect("the shipped script");
+    let fields = [
+        ("accel_psd", "(0, 100] m²/s⁵"),
+        ("accel_tau_s", "(0, 60] s"),
+        ("turn_rate_psd", "(0, 1] rad²/s³"),
+        ("turn_s", "(0, 600] s"),
+        ("accel_limit_mps2", "(0, 20] m/s²"),
+        ("brake_limit_mps2", "(0, 20] m/s²"),
+        ("lateral_limit_mps2", "(0, 20] m/s²"),
+        ("min_turn_radius_m", "(0, 100] m"),
+    ];
+    for (key, range) in fields {
+        parse(&set(&base, "target.estimator", key, "1.0")).expect(key);
+        for bad in ["0.0", "-1.0", "1e3"] {
+            let e = refused(&set(&base, "target.estimator", key, bad));
+            assert_names(&e, &[&format!("target.estimator.{key}"), range]);
+        }
+        for other in ["\"imm\"", "\"kalman\"", "\"truth\""] {
+            let kind = set(&base, "target.estimator", "kind", other);
+            let e = refused(&set(&kind, "target.estimator", key, "1.0"));
+            assert_names(&e, &[&format!("field `target.estimator.{key}`"), other]);
+        }
+    }
+    let e = refused(&set(&base, "target.estimator", "manoeuvre_jerk_psd", "0.5"));
+    assert_names(
+        &e,
+        &["field `target.estimator.manoeuvre_jerk_psd`", "\"car\""],
+    );
+    let e = refused(&set(&base, "target.estimator", "road", "1"));
+    assert_names(&e, &["target.estimator.road"]);
+    let road = set(&base, "target.estimator", "road", "true");
+    parse(&road).expect("a road on a track");
+    let e = refused(&set(&road, "target.estimator", "kind", "\"truth\""));
+    assert_names(&e, &["target.estimator.road", "\"truth\""]);
+    let paper = shipped("paper_flight_test.toml");
+    let e = refused(&set(&paper, "target.estimator", "road", "true"));
+    assert_names(&e, &["target.estimator.road", "[[target.leg]]"]);
+    let waypoints = set(
+        &shipped("waypoints.toml"),
+        "target.estimator",
+        "road",
+        "true",
+    );
+    parse(&waypoints).expect("a road through waypoints");
+    let camera = shipped("paper_camera_flown.toml");
+    let e = refused(&set(&camera, "target.estimator", "kind", "\"car\""));
+    assert_names(&e, &["target.estimator.kind", "\"car\""]);
+}

@@ -515,7 +515,11 @@ pub fn for_scenario(s: &crate::scenario::Scenario) -> Option<Geolocation> {
             EstimatorKind::Imm => {
                 GeoModel::Imm(crate::ground::sensing::imm_settings(&s.target.estimator))
             }
-            EstimatorKind::Kalman | EstimatorKind::Truth => GeoModel::ConstantAcceleration,
+            // `car` is refused with a camera source; with `gps` the
+            // camera's own figures come from the single filter on jerk_psd.
+            EstimatorKind::Kalman | EstimatorKind::Truth | EstimatorKind::Car => {
+                GeoModel::ConstantAcceleration
+            }
         },
     }))
 }

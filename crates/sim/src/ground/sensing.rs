@@ -6,6 +6,7 @@ use std::collections::VecDeque;
 
 use gtt_guidance::TargetKinematics;
 
+use crate::ground::car::{Car, CarSettings, VehicleLimits};
 use crate::ground::estimators::{AxisFilter, Imm, ImmSettings, Motion};
 
 use crate::rng::Rng;
@@ -132,6 +133,27 @@ pub(crate) fn imm_settings(e: &crate::scenario::Estimator) -> ImmSettings {
     }
 }
 
+/// The car's models and limits as the script's `[target.estimator]` sets
+/// them (its cruise and speed change last as the IMM's straight and
+/// manoeuvre models).
+pub(crate) fn car_settings(e: &crate::scenario::Estimator) -> CarSettings {
+    CarSettings {
+        cruise_psd: e.straight_accel_psd,
+        accel_psd: e.accel_psd,
+        accel_tau_s: e.accel_tau_s,
+        turn_rate_psd: e.turn_rate_psd,
+        cruise_s: e.straight_s,
+        speed_change_s: e.manoeuvre_s,
+        turn_s: e.turn_s,
+        limits: VehicleLimits {
+            accel_mps2: e.accel_limit_mps2,
+            brake_mps2: e.brake_limit_mps2,
+            lateral_mps2: e.lateral_limit_mps2,
+            min_turn_radius_m: e.min_turn_radius_m,
+        },
+    }
+}
+
 /// The ground station's target estimator.
 #[derive(Debug, Clone)]
 pub enum TargetEstimator {
@@ -145,6 +167,15 @@ pub enum TargetEstimator {
         r: f64,
         /// Its state, once a fix arrived.
         state: Option<Box<Imm>>,
+    },
+    /// The road vehicle's three-model IMM ([`crate::ground::car`]).
+    Car {
+        /// Its models and limits.
+        settings: CarSettings,
+        /// Measurement variance, m².
+        r: f64,
+        /// Its state, once a fix arrived.
+        state: Option<Box<Car>>,
     },
     /// Constant-acceleration Kalman filters on north and east, updated at
     /// fix times (the estimator before the IMM).
@@ -184,6 +215,11 @@ impl TargetEstimator {
                 r,
                 state: None,
             },
+            EstimatorKind::Car => TargetEstimator::Car {
+                settings: car_settings(e),
+                r,
+                state: None,
+            },
             EstimatorKind::Kalman => TargetEstimator::Kalman {
                 q: e.jerk_psd,
                 r,
@@ -192,8 +228,15 @@ impl TargetEstimator {
         }
     }
 
-    /// Feeds one fix (in time order).
+    /// Feeds one fix (in time order), at the time it was taken: the
+    /// estimate is predicted from there to whenever it is asked for.
     pub fn update(&mut self, fix: &Fix) {
+        if let TargetEstimator::Car { settings, r, state } = self {
+            match state {
+                None => *state = Some(Box::new(Car::new(*settings, *r, fix.t_s, fix.n_m, fix.e_m))),
+                Some(car) => car.update(fix.t_s, fix.n_m, fix.e_m),
+            }
+        }
         if let TargetEstimator::Imm { settings, r, state } = self {
             match state {
                 None => *state = Some(Box::new(Imm::new(*settings, *r, fix.t_s, fix.n_m, fix.e_m))),
@@ -251,6 +294,10 @@ impl TargetEstimator {
             TargetEstimator::Imm { state, .. } => state.as_ref().map(|imm| {
                 let (n, e) = imm.predicted(t_s);
                 kinematics(n[0], e[0], n[1], e[1], n[2], e[2])
+            }),
+            TargetEstimator::Car { state, .. } => state.as_ref().map(|car| {
+                let x = car.predicted(t_s);
+                kinematics(x[0], x[1], x[2], x[3], x[4], x[5])
             }),
             TargetEstimator::Kalman { state, .. } => state.as_ref().map(|(t, f)| {
                 let dt = (t_s - t).max(0.0);

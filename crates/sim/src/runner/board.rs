@@ -22,6 +22,7 @@ use crate::aircraft::camera::geometry::{GimbalAngles, View};
 use crate::aircraft::plant::{AutopilotCommand, PlantState};
 use crate::aircraft::watchdog::WatchdogState;
 use crate::ground::geolocation::{Detection, GeoCounts, Geolocation};
+use crate::ground::road::Road;
 use crate::ground::sensing::{Fix, TargetEstimator};
 use crate::link::ChannelStats;
 use crate::scenario::EstimateSource;
@@ -176,6 +177,8 @@ pub struct TargetTrack {
     pub geolocation: Option<Geolocation>,
     /// Which of the two the law flies on.
     pub source: EstimateSource,
+    /// The road the GPS estimate is put on (`[target.estimator] road`).
+    pub road: Option<Road>,
 }
 
 impl TargetTrack {
@@ -183,7 +186,10 @@ impl TargetTrack {
     /// is, for the `truth` estimator).
     pub fn law_target(&self, t_s: f64, truth: &TargetState) -> Option<TargetKinematics> {
         match self.source {
-            EstimateSource::Gps => self.estimator.estimate(t_s, truth),
+            EstimateSource::Gps => {
+                let k = self.estimator.estimate(t_s, truth)?;
+                Some(self.road.as_ref().map_or(k, |r| r.project(k)))
+            }
             EstimateSource::Camera | EstimateSource::Fused => self.located(t_s),
         }
     }

@@ -41,6 +41,7 @@ use super::yardstick::Yardstick;
 use crate::aircraft::plant::Plant;
 use crate::ground::commitment::TurnCommitment;
 use crate::ground::geolocation;
+use crate::ground::road::Road;
 use crate::ground::sensing::{TargetEstimator, TargetGps};
 use crate::link::{Channel, read_latency_trace};
 use crate::records::frame::Frame;
@@ -344,6 +345,7 @@ fn ground_station(s: &Scenario) -> Result<(GroundStation, super::board::GroundOu
         estimator: TargetEstimator::new(&s.target),
         geolocation: geolocation::for_scenario(s),
         source: s.target.estimator.source,
+        road: Road::for_target(&s.target)?,
     };
     Ok(GroundStation::new(law, predictor, commitment, track))
 }

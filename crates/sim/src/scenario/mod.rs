@@ -366,6 +366,11 @@ pub enum EstimatorKind {
     /// the evaluation time: the estimator before the IMM (the figures
     /// published before it were flown with it).
     Kalman,
+    /// The interacting multiple model of a road vehicle: cruising,
+    /// changing speed (a Singer acceleration) and turning (the turn rate a
+    /// state), every estimate held within a car's acceleration, braking
+    /// and lateral limits ([`crate::ground::car`]).
+    Car,
 }
 
 /// What the ground station locates the target with.
@@ -387,7 +392,7 @@ pub enum EstimateSource {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Estimator {
-    /// `imm` (default), `kalman` or `truth`.
+    /// `imm` (default), `kalman`, `car` or `truth`.
     #[serde(default)]
     pub kind: EstimatorKind,
     /// `gps` (default), `camera` or `fused`: what the law's estimate is
@@ -425,6 +430,63 @@ pub struct Estimator {
     /// 90° turn at 6°/s takes 15 s, a 4 m/s speed change at 0.5 m/s² 8 s).
     #[serde(default = "defaults::manoeuvre_s")]
     pub manoeuvre_s: f64,
+    /// `car`, the speed-change model: PSD of the white noise driving its
+    /// Singer acceleration, m²/s⁵, in (0, 100]; default 2: a steady
+    /// spread of √(PSD·τ/2) = 1.2 m/s² at τ = 1.5 s, so a 2–3 m/s²
+    /// pull-away is a 2σ event, not a surprise.
+    #[serde(default = "defaults::accel_psd")]
+    pub accel_psd: f64,
+    /// `car`, the speed-change model: the acceleration's correlation
+    /// time, s, in (0, 60]; default 1.5: how long the acceleration it
+    /// sees is expected to last beyond the last fix. A pull-away to
+    /// 14 m/s at 2.5 m/s² lasts 5.6 s, but predicted across a 1 s GPS
+    /// delay and a 1 Hz link a held acceleration overshoots the speed
+    /// reached; 1.5 s kept the overshoot within 10 % where 2 s gave 9–11 %
+    /// (`crates/sim/src/ground/car.rs`, the tests against the truth).
+    #[serde(default = "defaults::accel_tau_s")]
+    pub accel_tau_s: f64,
+    /// `car`, the turning model: white turn-acceleration PSD, rad²/s³, in
+    /// (0, 1]; default 0.005: a turn rate of 0.1 rad/s (6°/s) taken up
+    /// within 2 s (0.1²/2).
+    #[serde(default = "defaults::turn_rate_psd")]
+    pub turn_rate_psd: f64,
+    /// `car`, the turning model: mean length of a turn, s, in (0, 600];
+    /// default 30: longer than a 90° bend at 6°/s (15 s), so that the
+    /// turning model, once believed, holds through one (10 s lost a third
+    /// of a steady turn's rate to the switching: `crates/sim/src/ground/car.rs`,
+    /// the tests against the truth). Its speed change lasts `manoeuvre_s`.
+    #[serde(default = "defaults::turn_s")]
+    pub turn_s: f64,
+    /// `car`: the largest forward acceleration, m/s², in (0, 20]; default
+    /// 3: a family car's 0–100 km/h in 9–10 s is 2.8–3.1 m/s² on average,
+    /// and traffic pulls away at 1.5–3 m/s² (Bokare and Maurya,
+    /// "Acceleration-deceleration behaviour of various vehicle types",
+    /// Transportation Research Procedia 25, 2017).
+    #[serde(default = "defaults::accel_limit_mps2")]
+    pub accel_limit_mps2: f64,
+    /// `car`: the largest braking deceleration, m/s², in (0, 20]; default
+    /// 8: an emergency stop on dry asphalt, 0.8 g (AASHTO's design
+    /// deceleration, 3.4 m/s², is what most drivers choose, not the
+    /// limit).
+    #[serde(default = "defaults::brake_limit_mps2")]
+    pub brake_limit_mps2: f64,
+    /// `car`: the largest lateral acceleration, m/s², in (0, 20]; default
+    /// 4: about 0.4 g, above the side friction AASHTO's Green Book
+    /// designs a low-speed curve for (0.3 g at 30 km/h) and below a
+    /// tyre's grip (0.8–0.9 g).
+    #[serde(default = "defaults::lateral_limit_mps2")]
+    pub lateral_limit_mps2: f64,
+    /// `car`: the smallest turning radius, m, in (0, 100]; default 5 (a
+    /// car's 10–11 m turning circle): bounds the turn rate at low speed.
+    #[serde(default = "defaults::min_turn_radius_m")]
+    pub min_turn_radius_m: f64,
+    /// Whether the target keeps to a road: the estimate's position is put
+    /// on the nearest point of the road and its velocity along it. The
+    /// road is the target's `track_csv` or its waypoints (from its start);
+    /// refused with `[[target.leg]]`s (they have no road) and with
+    /// `source = "camera"` or `"fused"`. Default false.
+    #[serde(default)]
+    pub road: bool,
 }
 
 impl Default for Estimator {
@@ -437,6 +499,15 @@ impl Default for Estimator {
             manoeuvre_jerk_psd: defaults::manoeuvre_jerk_psd(),
             straight_s: defaults::straight_s(),
             manoeuvre_s: defaults::manoeuvre_s(),
+            accel_psd: defaults::accel_psd(),
+            accel_tau_s: defaults::accel_tau_s(),
+            turn_rate_psd: defaults::turn_rate_psd(),
+            turn_s: defaults::turn_s(),
+            accel_limit_mps2: defaults::accel_limit_mps2(),
+            brake_limit_mps2: defaults::brake_limit_mps2(),
+            lateral_limit_mps2: defaults::lateral_limit_mps2(),
+            min_turn_radius_m: defaults::min_turn_radius_m(),
+            road: false,
         }
     }
 }
@@ -750,6 +821,30 @@ pub(crate) mod defaults {
     }
     pub fn manoeuvre_s() -> f64 {
         10.0
+    }
+    pub fn accel_psd() -> f64 {
+        2.0
+    }
+    pub fn accel_tau_s() -> f64 {
+        1.5
+    }
+    pub fn turn_rate_psd() -> f64 {
+        0.005
+    }
+    pub fn turn_s() -> f64 {
+        30.0
+    }
+    pub fn accel_limit_mps2() -> f64 {
+        3.0
+    }
+    pub fn brake_limit_mps2() -> f64 {
+        8.0
+    }
+    pub fn lateral_limit_mps2() -> f64 {
+        4.0
+    }
+    pub fn min_turn_radius_m() -> f64 {
+        5.0
     }
     pub fn latency_s() -> f64 {
         0.2

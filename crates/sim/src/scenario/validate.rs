@@ -26,6 +26,18 @@ fn camera(s: &Scenario, v: &mut Issues) {
             "locates the target from the camera's pixels: add a [camera] section, or set source = \"gps\"",
         );
     }
+    if e.road {
+        v.push(
+            "target.estimator.road",
+            "puts the GPS estimate on the road, which source = \"camera\" or \"fused\" does not fly on: set road = false, or source = \"gps\"",
+        );
+    }
+    if e.kind == super::EstimatorKind::Car {
+        v.push(
+            "target.estimator.kind",
+            "= \"car\" estimates from the GPS fixes; the geolocation filter of source = \"camera\" or \"fused\" has the models kind = \"imm\" or \"kalman\"",
+        );
+    }
     if e.kind == super::EstimatorKind::Truth {
         v.push(
             "target.estimator.kind",
@@ -379,6 +391,42 @@ fn target_sensing(s: &Scenario, v: &mut Issues) {
         Closed(600.0),
         "s",
     );
+    car_estimator(t, v);
+}
+
+/// The `car` estimator's models and limits, and the road.
+fn car_estimator(t: &Target, v: &mut Issues) {
+    let e = &t.estimator;
+    for (field, value, hi, unit) in [
+        ("accel_psd", e.accel_psd, 100.0, "m²/s⁵"),
+        ("accel_tau_s", e.accel_tau_s, 60.0, "s"),
+        ("turn_rate_psd", e.turn_rate_psd, 1.0, "rad²/s³"),
+        ("turn_s", e.turn_s, 600.0, "s"),
+        ("accel_limit_mps2", e.accel_limit_mps2, 20.0, "m/s²"),
+        ("brake_limit_mps2", e.brake_limit_mps2, 20.0, "m/s²"),
+        ("lateral_limit_mps2", e.lateral_limit_mps2, 20.0, "m/s²"),
+        ("min_turn_radius_m", e.min_turn_radius_m, 100.0, "m"),
+    ] {
+        v.range(
+            format!("target.estimator.{field}"),
+            value,
+            Open(0.0),
+            Closed(hi),
+            unit,
+        );
+    }
+    if e.road && !t.leg.is_empty() {
+        v.push(
+            "target.estimator.road",
+            "needs a road, the target's track_csv or its [[target.waypoint]]s; [[target.leg]]s give only courses: set road = false",
+        );
+    }
+    if e.road && e.kind == EstimatorKind::Truth {
+        v.push(
+            "target.estimator.road",
+            "is not used by kind = \"truth\" (the true target is on its road already): remove it",
+        );
+    }
 }
 
 /// The link, its loss and outages, and the lost-comm loiter.
@@ -652,13 +700,32 @@ fn target_unused(s: &Scenario, unused: &mut impl FnMut(&[&str], &str, &str)) {
         "straight_s",
         "manoeuvre_s",
     ];
+    let car = [
+        "accel_psd",
+        "accel_tau_s",
+        "turn_rate_psd",
+        "turn_s",
+        "accel_limit_mps2",
+        "brake_limit_mps2",
+        "lateral_limit_mps2",
+        "min_turn_radius_m",
+    ];
     let e = "target.estimator";
     match t.estimator.kind {
-        EstimatorKind::Truth => unused(&imm, e, "by kind = \"truth\" (it knows the target)"),
-        EstimatorKind::Kalman => {
-            unused(&imm, e, "by kind = \"kalman\" (they are kind = \"imm\"'s)")
+        EstimatorKind::Truth => {
+            unused(&imm, e, "by kind = \"truth\" (it knows the target)");
+            unused(&car, e, "by kind = \"truth\" (it knows the target)");
         }
-        EstimatorKind::Imm => {}
+        EstimatorKind::Kalman => {
+            unused(&imm, e, "by kind = \"kalman\" (they are kind = \"imm\"'s)");
+            unused(&car, e, "by kind = \"kalman\" (they are kind = \"car\"'s)");
+        }
+        EstimatorKind::Imm => unused(&car, e, "by kind = \"imm\" (they are kind = \"car\"'s)"),
+        EstimatorKind::Car => unused(
+            &["manoeuvre_jerk_psd"],
+            e,
+            "by kind = \"car\" (its speed change has accel_psd and accel_tau_s; manoeuvre_jerk_psd is kind = \"imm\"'s)",
+        ),
     }
     // The camera's geolocation filter reads jerk_psd whatever the kind.
     if s.camera.is_none() {
@@ -667,6 +734,11 @@ fn target_unused(s: &Scenario, unused: &mut impl FnMut(&[&str], &str, &str)) {
                 &["jerk_psd"],
                 e,
                 "by kind = \"truth\" (it knows the target; jerk_psd is kind = \"kalman\"'s and a [camera]'s)",
+            ),
+            EstimatorKind::Car => unused(
+                &["jerk_psd"],
+                e,
+                "by kind = \"car\" (jerk_psd is kind = \"kalman\"'s and a [camera]'s)",
             ),
             EstimatorKind::Imm => unused(
                 &["jerk_psd"],

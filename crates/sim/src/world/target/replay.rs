@@ -142,6 +142,11 @@ impl ReplayMotion {
         })
     }
 
+    /// The track's positions (north, east), m, in order: its road.
+    pub fn points(&self) -> Vec<[f64; 2]> {
+        self.rows.iter().map(|r| [r.n, r.e]).collect()
+    }
+
     /// Velocity (north, east) of segment k (rows k → k+1), or zero outside.
     fn seg_velocity(&self, k: usize) -> (f64, f64) {
         match (self.rows.get(k), self.rows.get(k + 1)) {
