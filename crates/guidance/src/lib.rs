@@ -10,6 +10,8 @@
 //! - [`path`]: the 3-D moving-path error space (Eq. 1–23) for lines,
 //!   circles and helices that translate with a ground velocity.
 //! - [`orbit`]: orbit following about a (moving) centre.
+//! - [`npfg`], [`l1`]: PX4's NPFG and ArduPlane's L1 loiter, about the
+//!   target or in its frame ([`frame`]).
 //! - [`law`]: the [`TrackingLaw`] trait and its input and output types.
 //!
 //! ```
@@ -35,14 +37,20 @@
 pub mod angle;
 pub mod domain;
 pub mod error;
+pub mod frame;
+pub mod l1;
 pub mod law;
 pub mod lgvf;
 pub mod moving_path;
+pub mod npfg;
 pub mod orbit;
 pub mod path;
 pub mod steer;
+pub mod vec2;
 
 pub use error::GuidanceError;
+pub use frame::CircleFrame;
+pub use l1::{L1Law, L1Params};
 pub use law::{
     Direction, Guard, Guards, TargetKinematics, TrackingInput, TrackingLaw, TurnCommand,
 };
@@ -50,4 +58,5 @@ pub use lgvf::{LgvfLaw, LgvfParams};
 pub use moving_path::{
     GroundSpeedModel, MovingPathLaw, MovingPathParams, MovingPathTerms, TurnConversion,
 };
+pub use npfg::{NpfgLaw, NpfgParams};
 pub use orbit::{OrbitFollower, OrbitParams};

@@ -14,8 +14,8 @@ use std::cell::Cell;
 
 use gtt_guidance::path::{FlightVelocity, MovingPath, PathShape};
 use gtt_guidance::{
-    Direction, MovingPathLaw, MovingPathParams, OrbitFollower, OrbitParams, TargetKinematics,
-    TrackingInput, TrackingLaw,
+    CircleFrame, Direction, L1Law, L1Params, LgvfLaw, LgvfParams, MovingPathLaw, MovingPathParams,
+    NpfgLaw, NpfgParams, OrbitFollower, OrbitParams, TargetKinematics, TrackingInput, TrackingLaw,
 };
 
 struct Counting;
@@ -53,6 +53,15 @@ static GLOBAL: Counting = Counting;
 fn law_and_error_space_do_not_allocate() {
     let law = MovingPathLaw::new(MovingPathParams::paper(Direction::Ccw)).unwrap();
     let orbit = OrbitFollower::new(OrbitParams::new(150.0, Direction::Cw)).unwrap();
+    // The rivals, every form: evaluated through the trait, as the runner
+    // does (a `dyn` call allocates nothing either).
+    let rivals: [&dyn TrackingLaw; 5] = [
+        &LgvfLaw::new(LgvfParams::new(150.0, Direction::Cw)).unwrap(),
+        &NpfgLaw::new(NpfgParams::new(150.0, Direction::Ccw, CircleFrame::Loiter)).unwrap(),
+        &NpfgLaw::new(NpfgParams::new(150.0, Direction::Cw, CircleFrame::Moving)).unwrap(),
+        &L1Law::new(L1Params::new(150.0, Direction::Ccw, CircleFrame::Loiter)).unwrap(),
+        &L1Law::new(L1Params::new(150.0, Direction::Cw, CircleFrame::Moving)).unwrap(),
+    ];
     let path = MovingPath::new(
         PathShape::Helix {
             radius_m: 120.0,
@@ -86,6 +95,9 @@ fn law_and_error_space_do_not_allocate() {
         input.course_rad = f64::from(k) * 1e-3;
         acc += law.evaluate(&input).unwrap().bank_cmd_rad;
         acc += orbit.command(&input).unwrap().bank_cmd_rad;
+        for law in rivals {
+            acc += law.command(&input).unwrap().bank_cmd_rad;
+        }
         let e = path
             .errors(nalgebra::Vector3::new(100.0, f64::from(k) * 0.01, 2.0), 1.0)
             .unwrap();

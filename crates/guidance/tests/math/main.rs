@@ -8,5 +8,6 @@ mod closed_loop;
 mod domain;
 mod error_space;
 mod law_bounds;
+mod loiter_laws;
 mod rivals;
 mod support;
