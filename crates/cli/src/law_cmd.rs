@@ -28,10 +28,13 @@ Example:
   echo '{\"x_m\":-500,\"y_m\":0,\"course_rad\":0,\"airspeed_mps\":18,\"wind_n_mps\":0,\"wind_e_mps\":0,\"target_n_m\":0,\"target_e_m\":0,\"target_vn_mps\":0,\"target_ve_mps\":0,\"target_accel_mps2\":0,\"target_course_rate_rps\":0,\"radius_m\":200,\"direction\":\"cw\",\"g1\":0.25,\"g2\":3e-5,\"bank_limit_rad\":0.4363}' | gtt law
 
 With --law NAME: the law a script names law = NAME under [guidance] (one of
-moving-path, lgvf, orbit). Input: the state fields above, beside the fields the
-script's [guidance] table would hold: radius_m (required), direction
-(default \"cw\"), bank_limit_deg (default 25) and the law's own (moving-path:
-g1 g2 ground_speed turn; lgvf: k_course_rps; orbit: k_course_rps k_orbit),
+moving-path, lgvf, orbit, npfg, npfg-moving, l1, l1-moving). Input: the state
+fields above, beside the fields the script's [guidance] table would hold:
+radius_m (required), direction (default \"cw\"), bank_limit_deg (default 25)
+and the law's own (moving-path: g1 g2 ground_speed turn; lgvf: k_course_rps;
+orbit: k_course_rps k_orbit; npfg, npfg-moving: npfg_period npfg_damping
+npfg_lb_period npfg_ub_period npfg_roll_tc npfg_period_sf; l1, l1-moving:
+navl1_period navl1_damping),
 read and range-checked as a script's are, with the same messages.
 Output: one JSON object per good line:
   line psidot_cmd_rps bank_cmd_rad bank_saturated guard
@@ -42,7 +45,8 @@ Example:
 /// `gtt law` options.
 #[derive(clap::Args)]
 pub struct LawArgs {
-    /// Evaluate this registered law (moving-path, lgvf, orbit) from its
+    /// Evaluate this registered law (moving-path, lgvf, orbit, npfg,
+    /// npfg-moving, l1, l1-moving) from its
     /// script fields instead of the moving-path law's every term.
     #[arg(long, value_name = "NAME")]
     pub law: Option<String>,

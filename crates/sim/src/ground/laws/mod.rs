@@ -22,12 +22,16 @@
 //! name and the fields its `[guidance]` table would hold, read and checked
 //! as the script's would be.
 
+mod l1;
 mod lgvf;
 mod moving_path;
+mod npfg;
 mod orbit;
 
+pub use l1::L1Spec;
 pub use lgvf::LgvfSpec;
 pub use moving_path::MovingPathSpec;
+pub use npfg::NpfgSpec;
 pub use orbit::OrbitSpec;
 
 use gtt_guidance::{GroundSpeedModel, GuidanceError, TrackingLaw};
@@ -111,6 +115,10 @@ register_laws! {
     "moving-path" => MovingPath(MovingPathSpec),
     "lgvf" => Lgvf(LgvfSpec),
     "orbit" => Orbit(OrbitSpec),
+    "npfg" => Npfg(NpfgSpec<false>),
+    "npfg-moving" => NpfgMoving(NpfgSpec<true>),
+    "l1" => L1(L1Spec<false>),
+    "l1-moving" => L1Moving(L1Spec<true>),
 }
 
 /// The bound every course-steering law's course-error gain is held to:

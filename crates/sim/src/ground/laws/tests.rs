@@ -26,7 +26,7 @@ fn an_unknown_law_is_refused_with_the_nearest_name() {
         refusal("orbt", "radius_m = 200.0"),
         one(
             "law",
-            "unknown law `orbt` (did you mean \"orbit\"?); the laws are moving-path, lgvf, orbit"
+            "unknown law `orbt` (did you mean \"orbit\"?); the laws are moving-path, lgvf, orbit, npfg, npfg-moving, l1, l1-moving"
         )
     );
 }
@@ -108,5 +108,67 @@ fn every_law_builds_and_commands_a_finite_bank_within_its_limit() {
                 c.bank_cmd_rad
             );
         }
+    }
+}
+
+#[test]
+fn the_autopilots_parameters_are_refused_outside_their_sources_ranges() {
+    assert_eq!(
+        refusal(
+            "npfg",
+            "radius_m = 200.0\nnpfg_period = 0.5\nnpfg_damping = 1.5\nnpfg_roll_tc = 3.0\nnpfg_period_sf = 0.5"
+        ),
+        vec![
+            (
+                "npfg_period".to_owned(),
+                "= 0.5: must be in [1, 100] s".to_owned()
+            ),
+            (
+                "npfg_damping".to_owned(),
+                "= 1.5: must be in [0.1, 1]".to_owned()
+            ),
+            (
+                "npfg_roll_tc".to_owned(),
+                "= 3: must be in [0, 2] s".to_owned()
+            ),
+            (
+                "npfg_period_sf".to_owned(),
+                "= 0.5: must be in [1, 10]".to_owned()
+            ),
+        ]
+    );
+    assert_eq!(
+        refusal(
+            "l1-moving",
+            "radius_m = 200.0\nnavl1_period = 0.0\nnavl1_damping = 0.5"
+        ),
+        vec![
+            (
+                "navl1_period".to_owned(),
+                "= 0: must be in [1, 60] s".to_owned()
+            ),
+            (
+                "navl1_damping".to_owned(),
+                "= 0.5: must be in [0.6, 1]".to_owned()
+            ),
+        ]
+    );
+    // A parameter of the other autopilot is named as unknown, with the
+    // law's own list.
+    let e = build_named("l1", table("radius_m = 200.0\nnpfg_period = 10.0"))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("unknown field `npfg_period`")
+            && e.contains("law = \"l1\" takes navl1_period, navl1_damping;"),
+        "{e}"
+    );
+    // The sources' defaults build, in both frames.
+    for name in ["npfg", "npfg-moving", "l1", "l1-moving"] {
+        assert_eq!(
+            build_named(name, table("radius_m = 200.0")).unwrap().name(),
+            name
+        );
     }
 }
