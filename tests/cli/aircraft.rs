@@ -33,6 +33,14 @@ fn aircraft_check_passes_antex_x02_and_writes_its_table() {
             && md.contains("| stall speed (m/s) | 10.8–13.2 |"),
         "{md}"
     );
+    // Read as GitHub reads it: every row with every column, the bound in
+    // its cell.
+    let rows = &crate::support::markdown_tables(&md)[0];
+    assert!(
+        rows.iter()
+            .any(|r| r[..2] == ["stall speed (m/s)", "10.8–13.2"]),
+        "{md}"
+    );
 }
 
 /// A model whose bank loop's proportional gain is 8× too low (a copy of

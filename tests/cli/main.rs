@@ -21,6 +21,7 @@ mod latency;
 mod law;
 mod links;
 mod logfile;
+mod markdown;
 mod model_cache;
 mod names;
 mod native;

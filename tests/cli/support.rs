@@ -215,3 +215,72 @@ pub fn fly_6dof(dir: &Path, name: &str, text: &str) -> serde_json::Value {
     assert!(o.status.success(), "{name}: {}", stderr(&o));
     serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
 }
+
+/// The tables of the Markdown `md`, read by a real GitHub-flavoured
+/// Markdown parser (pulldown-cmark with tables), each as its rows of cell
+/// texts, the head first. Every row of the source must have as many cells
+/// as the head: GitHub drops a row's extra cells (an unescaped `|` in a
+/// cell pushes the numbers after it out of the table), so the row's
+/// source cells are counted too, split at the pipes the parser splits at.
+pub fn markdown_tables(md: &str) -> Vec<Vec<Vec<String>>> {
+    use pulldown_cmark::{Event, Options, Parser, Tag, TagEnd};
+    let mut tables: Vec<Vec<Vec<String>>> = Vec::new();
+    let parser = Parser::new_ext(md, Options::ENABLE_TABLES).into_offset_iter();
+    for (e, range) in parser {
+        match e {
+            Event::Start(Tag::Table(_)) => tables.push(Vec::new()),
+            Event::Start(Tag::TableHead | Tag::TableRow) => {
+                let t = tables.last_mut().unwrap();
+                t.push(Vec::new());
+                let line = md[range].lines().next().unwrap_or_default();
+                let source = line.trim().trim_start_matches('|');
+                let cells = source_cells(source);
+                let head = t.first().map_or(cells, Vec::len);
+                assert_eq!(
+                    cells, head,
+                    "a row of {cells} cells under {head}: {source}\n{md}"
+                );
+            }
+            Event::Start(Tag::TableCell) => {
+                tables
+                    .last_mut()
+                    .unwrap()
+                    .last_mut()
+                    .unwrap()
+                    .push(String::new());
+            }
+            Event::Text(t) | Event::Code(t) => {
+                if let Some(cell) = tables
+                    .last_mut()
+                    .and_then(|t| t.last_mut())
+                    .and_then(|r| r.last_mut())
+                {
+                    cell.push_str(&t);
+                }
+            }
+            Event::End(TagEnd::Table) => {
+                let t = tables.last().unwrap();
+                let n = t[0].len();
+                assert!(t.iter().all(|r| r.len() == n), "{t:?}");
+            }
+            _ => {}
+        }
+    }
+    tables
+}
+
+/// The cells of a table row's source (its leading pipe removed): split at
+/// each pipe not escaped by a backslash (GitHub splits at one inside a
+/// code span too).
+fn source_cells(row: &str) -> usize {
+    let (mut cells, mut escaped, mut closed) = (0, false, false);
+    for c in row.chars() {
+        closed = c == '|' && !escaped;
+        match c {
+            '\\' if !escaped => escaped = true,
+            '|' if !escaped => cells += 1,
+            _ => escaped = false,
+        }
+    }
+    cells + usize::from(!closed)
+}

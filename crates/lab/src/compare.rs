@@ -10,7 +10,7 @@ use gtt_analysis::compare::{
     Align, ChannelFigures, Comparison, RunInput, SurfaceChannel, compare, leg_start,
 };
 use gtt_analysis::golden;
-use gtt_sim::records::summary::Summary;
+use gtt_sim::records::summary::{ErrorStats, Summary};
 
 use crate::error::{Context, Result, bail};
 use crate::escape::markdown;
@@ -45,10 +45,51 @@ fn load(dir: &Path) -> Result<Run> {
     Ok(Run { name, log, summary })
 }
 
-/// The side-by-side table and its Markdown twin.
-fn tables(c: &Comparison) -> (String, String) {
+/// One row of the side-by-side tables: a group (a channel, or
+/// `tracking`), the metric with its unit, and each run's value.
+struct Row {
+    group: String,
+    metric: String,
+    values: Vec<Option<f64>>,
+}
+
+impl Row {
+    /// The cells after the metric: each run's value, then each later
+    /// run's difference from the first and that difference in percent of
+    /// the first (`n/a` where a value is missing, or the first is zero).
+    fn cells(&self) -> Vec<String> {
+        let shown = |v: Option<f64>| v.map_or_else(|| "n/a".to_owned(), |x| format!("{x:.3}"));
+        let mut out: Vec<String> = self.values.iter().map(|v| shown(*v)).collect();
+        let first = self.values.first().copied().flatten();
+        for v in self.values.iter().skip(1) {
+            let d = first.zip(*v).map(|(a, b)| b - a);
+            out.push(shown(d));
+            let pct = first
+                .filter(|a| *a != 0.0)
+                .zip(d)
+                .map(|(a, d)| 100.0 * d / a.abs());
+            out.push(pct.map_or_else(|| "n/a".to_owned(), |p| format!("{p:+.1} %")));
+        }
+        out
+    }
+}
+
+/// The column heads after the metric: each run, then each later run's
+/// difference from the first and its percentage.
+fn heads(names: &[&str]) -> Vec<String> {
+    let mut h: Vec<String> = names.iter().map(|n| (*n).to_owned()).collect();
+    for n in names.iter().skip(1) {
+        h.push(format!("{n} - {}", names[0]));
+        h.push(format!("{n} vs {} (%)", names[0]));
+    }
+    h
+}
+
+/// The side-by-side table and its Markdown twin: the surface figures of
+/// `c`, then the tracking figures of `runs` over the same span.
+fn tables(c: &Comparison, runs: &[&Summary]) -> (String, String) {
     let names: Vec<&str> = c.runs.iter().map(|r| r.name.as_str()).collect();
-    let w = names.iter().map(|n| n.len() + 2).max().unwrap_or(0).max(12);
+    let heads = heads(&names);
     let spans = c
         .runs
         .iter()
@@ -69,24 +110,49 @@ fn tables(c: &Comparison) -> (String, String) {
             c.over
         ))
     );
+    let mut rows = surface_rows(c);
+    rows.extend(tracking_rows(&c.over, runs));
+    let w = heads.iter().map(|n| n.len() + 2).max().unwrap_or(0).max(12);
     let _ = writeln!(
         term,
-        "{:<10} {:<24} {}",
+        "{:<10} {:<28} {}",
         "channel",
         "metric",
-        names.iter().map(|n| format!("{n:>w$}")).collect::<String>()
+        heads.iter().map(|n| format!("{n:>w$}")).collect::<String>()
     );
+    // Every cell escaped: a metric's label has pipes (`max |d|`), which
+    // unescaped end the cell and push the numbers out of the table.
     let _ = writeln!(
         md,
         "| channel | metric | {} |\n|---|---|{}",
-        names
+        heads
             .iter()
             .map(|n| markdown::cell(n))
             .collect::<Vec<_>>()
             .join(" | "),
-        "---|".repeat(names.len())
+        "---:|".repeat(heads.len())
     );
-    metric_rows(c, w, &mut term, &mut md);
+    for r in &rows {
+        let cells = r.cells();
+        let _ = writeln!(
+            term,
+            "{:<10} {:<28} {}",
+            r.group,
+            r.metric,
+            cells.iter().map(|c| format!("{c:>w$}")).collect::<String>()
+        );
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} |",
+            markdown::cell(&r.group),
+            markdown::cell(&r.metric),
+            cells
+                .iter()
+                .map(|c| markdown::cell(c))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+    }
     for n in &c.notes {
         let _ = writeln!(term, "note: {n}");
         let _ = writeln!(md, "\nNote: {}", markdown::text(n));
@@ -94,62 +160,109 @@ fn tables(c: &Comparison) -> (String, String) {
     (term, md)
 }
 
-/// A row per channel and metric, to the terminal table and the Markdown
-/// one; `w` is the terminal's column width.
-fn metric_rows(c: &Comparison, w: usize, term: &mut String, md: &mut String) {
-    // Labels: {u} is the channel's unit (deg, or nothing for throttle).
+/// A row per channel and figure the summaries have (rows no run has a
+/// value for are left out).
+fn surface_rows(c: &Comparison) -> Vec<Row> {
+    // Labels: {u} is the channel's unit (deg, or norm for throttle).
     type Metric = fn(&ChannelFigures) -> Option<f64>;
-    let rows: [(&str, Metric); 8] = [
+    let metrics: [(&str, Metric); 13] = [
         ("max |d| ({u})", |m| Some(m.max_abs)),
-        ("RMS ({u})", |m| Some(m.rms)),
         ("p95 |d| ({u})", |m| Some(m.p95_abs)),
+        ("RMS ({u})", |m| Some(m.rms)),
         ("rate RMS ({u}/s)", |m| Some(m.rate_rms)),
         ("TV per min ({u})", |m| Some(m.tv_per_min)),
-        ("beyond linear (%)", |m| {
+        ("beyond linear (% of time)", |m| {
             m.beyond_linear_fraction.map(|f| 100.0 * f)
         }),
-        ("at limit (s)", |m| m.at_limit_s),
+        ("at travel limit (% of time)", |m| {
+            m.at_limit_fraction.map(|f| 100.0 * f)
+        }),
+        ("at travel limit (s)", |m| m.at_limit_s),
+        ("at rate limit (% of time)", |m| {
+            m.at_rate_limit_fraction.map(|f| 100.0 * f)
+        }),
+        ("at rate limit (s)", |m| {
+            m.at_rate_limit_fraction.map(|f| f * m.duration_s)
+        }),
         ("integral ({u}·s)", |m| Some(m.integral)),
+        ("duration (s)", |m| Some(m.duration_s)),
+        ("samples", |m| Some(m.samples as f64)),
     ];
+    let mut rows = Vec::new();
     for ch in SurfaceChannel::ALL {
-        for (label, f) in rows {
-            // Throttle has no linear range or travel limit; its level and
-            // integral say what its use does.
-            if ch == SurfaceChannel::Throttle
-                && (label.contains('%')
-                    || label.contains("limit")
-                    || label.contains("p95")
-                    || label.contains("TV"))
-            {
-                continue;
-            }
-            let cells: Vec<String> = c
+        let unit = if ch.unit().is_empty() {
+            "norm"
+        } else {
+            ch.unit()
+        };
+        for (label, f) in metrics {
+            let values: Vec<Option<f64>> = c
                 .runs
                 .iter()
-                .map(|r| {
-                    r.channels
-                        .get(ch)
-                        .and_then(f)
-                        .map(|v| format!("{v:.3}"))
-                        .unwrap_or_else(|| "n/a".into())
-                })
+                .map(|r| r.channels.get(ch).and_then(f))
                 .collect();
-            let unit = if ch.unit().is_empty() {
-                "norm"
-            } else {
-                ch.unit()
-            };
-            let metric = label.replace("{u}", unit);
-            let _ = writeln!(
-                term,
-                "{:<10} {:<24} {}",
-                ch.name(),
-                metric,
-                cells.iter().map(|c| format!("{c:>w$}")).collect::<String>()
-            );
-            let _ = writeln!(md, "| {} | {} | {} |", ch.name(), metric, cells.join(" | "));
+            if values.iter().any(Option::is_some) {
+                rows.push(Row {
+                    group: ch.name().to_owned(),
+                    metric: label.replace("{u}", unit),
+                    values,
+                });
+            }
         }
     }
+    rows
+}
+
+/// The tracking figures of each run over the compared span (`over`:
+/// `whole run`, or `leg N`), after convergence, and when it converged.
+fn tracking_rows(over: &str, runs: &[&Summary]) -> Vec<Row> {
+    let stats = |s: &Summary| match over
+        .strip_prefix("leg ")
+        .and_then(|k| k.parse::<usize>().ok())
+    {
+        Some(k) => s
+            .legs
+            .iter()
+            .find(|l| l.leg == k)
+            .and_then(|l| l.after_convergence),
+        None => s.after_convergence,
+    };
+    type Metric = fn(&ErrorStats) -> f64;
+    let metrics: [(&str, Metric); 8] = [
+        ("y1 RMS (m)", |e| e.y1_rms_m),
+        ("y1 p95 (m)", |e| e.y1_p95_m),
+        ("y1 max (m)", |e| e.y1_max_m),
+        ("psi~ RMS (deg)", |e| e.psi_tilde_rms_rad.to_degrees()),
+        ("psi~ max (deg)", |e| e.psi_tilde_max_rad.to_degrees()),
+        ("bank at limit (% of time)", |e| {
+            100.0 * e.bank_saturation_fraction
+        }),
+        ("altitude error RMS (m)", |e| e.altitude_error_rms_m),
+        ("altitude error max (m)", |e| e.altitude_error_max_m),
+    ];
+    let mut rows = vec![
+        Row {
+            group: "tracking".into(),
+            metric: "converged at (s)".into(),
+            values: runs.iter().map(|s| s.convergence.time_s).collect(),
+        },
+        Row {
+            group: "tracking".into(),
+            metric: "outside after it (% of time)".into(),
+            values: runs
+                .iter()
+                .map(|s| s.convergence.outside_after_fraction.map(|f| 100.0 * f))
+                .collect(),
+        },
+    ];
+    for (label, f) in metrics {
+        rows.push(Row {
+            group: "tracking".into(),
+            metric: format!("{label}, after convergence"),
+            values: runs.iter().map(|s| stats(s).map(|e| f(&e))).collect(),
+        });
+    }
+    rows
 }
 
 /// What to compare: run folders, how to align them, where the outputs go,
@@ -224,7 +337,8 @@ fn side_by_side(runs: &[Run], o: &Options, w: &mut dyn Write) -> Result<()> {
         })
         .collect();
     let c = compare(&inputs, o.align)?;
-    let (term, md) = tables(&c);
+    let summaries: Vec<&Summary> = runs.iter().map(|r| &r.summary).collect();
+    let (term, md) = tables(&c, &summaries);
     let _ = write!(w, "{term}");
     let out = o
         .out
@@ -284,6 +398,65 @@ mod tests {
         assert_eq!(
             e,
             "--align \"leg:x\": expected `time` or `leg:N` (N a target leg index)"
+        );
+    }
+
+    /// Two runs: each figure, the second's difference and percentage;
+    /// the time at the rate limit and the tracking figures have rows, and
+    /// the Markdown's pipes in labels are escaped.
+    #[test]
+    fn the_tables_have_differences_and_every_figure() {
+        let a = Summary::example();
+        let mut b = Summary::example();
+        let ail = b.surfaces.whole_run.aileron.as_mut().unwrap();
+        ail.max_abs = 2.0;
+        ail.duration_s = 100.0;
+        ail.at_rate_limit_fraction = Some(0.05);
+        b.after_convergence.as_mut().unwrap().y1_rms_m = 3.0;
+        let mut a2 = a.clone();
+        a2.surfaces.whole_run.aileron.as_mut().unwrap().max_abs = 1.0;
+        a2.after_convergence.as_mut().unwrap().y1_rms_m = 4.0;
+        let inputs = [
+            RunInput {
+                name: "a",
+                summary: &a2,
+            },
+            RunInput {
+                name: "b",
+                summary: &b,
+            },
+        ];
+        let c = compare(&inputs, Align::Time).unwrap();
+        let (term, md) = tables(&c, &[&a2, &b]);
+        let line = |text: &str, head: &str| {
+            text.lines()
+                .find(|l| l.contains(head))
+                .unwrap_or_else(|| panic!("{head} in\n{text}"))
+                .split_whitespace()
+                .map(str::to_owned)
+                .collect::<Vec<_>>()
+        };
+        let max = line(&term, "aileron    max |d|");
+        assert_eq!(
+            max[max.len() - 5..],
+            ["1.000", "2.000", "1.000", "+100.0", "%"],
+            "{term}"
+        );
+        let rate = line(&term, "aileron    at rate limit (s)");
+        assert_eq!(
+            rate[rate.len() - 4..],
+            ["0.000", "5.000", "5.000", "n/a"],
+            "{term}"
+        );
+        let y1 = line(&term, "y1 RMS (m), after convergence");
+        assert_eq!(
+            y1[y1.len() - 5..],
+            ["4.000", "3.000", "-1.000", "-25.0", "%"],
+            "{term}"
+        );
+        assert!(
+            md.contains("| aileron | max \\|d\\| (deg) | 1.000 | 2.000 | 1.000 | +100.0 % |"),
+            "{md}"
         );
     }
 

@@ -170,6 +170,78 @@ fn regime_section(r: &gtt_sim::scenario::feasible::Regime) -> String {
     b
 }
 
+/// A row per physical bound: the figure, what was measured, the bound,
+/// the verdict and where the bound comes from.
+fn bounds_section(judged: &[crate::verdict::Judged<'_>]) -> String {
+    if judged.is_empty() {
+        return String::new();
+    }
+    let met = judged.iter().filter(|j| j.passed()).count();
+    let mut s = format!(
+        "<h2>Verdicts</h2><p>{met} of {} physical bounds of this scenario met: each derived \
+         from the script's radius, speeds, wind, gains and GPS noise and the model's limits \
+         (<code>physical</code> in summary.json; the derivation the fidelity suites' \
+         <code>[case.physical]</code> bounds come from).</p><table><tr><th>figure</th>\
+         <th>measured</th><th>bound</th><th>verdict</th><th>why this bound</th></tr>",
+        judged.len()
+    );
+    for j in judged {
+        let _ = write!(
+            s,
+            "<tr><td>{}</td><td>{}</td><td>{}</td>{}<td>{}</td></tr>",
+            esc(&j.label()),
+            esc(&j.shown()),
+            esc(&j.bound_shown()),
+            verdict_cell(j),
+            esc(&j.bound.why)
+        );
+    }
+    s.push_str("</table>\n");
+    s
+}
+
+fn verdict_cell(j: &crate::verdict::Judged<'_>) -> String {
+    format!(
+        "<td class=\"{}\">{}</td>",
+        if j.passed() { "pass" } else { "fail" },
+        esc(j.verdict())
+    )
+}
+
+/// The verdicts of what figure `stem` draws, for its caption.
+fn figure_verdicts(stem: &str, judged: &[crate::verdict::Judged<'_>]) -> String {
+    let mine = crate::verdict::of_figure(stem, judged);
+    if mine.is_empty() {
+        return String::new();
+    }
+    let mut s = String::from(
+        "<table><tr><th>figure</th><th>measured</th><th>bound</th><th>verdict</th></tr>",
+    );
+    for j in mine {
+        let _ = write!(
+            s,
+            "<tr><td>{}</td><td>{}</td><td>{}</td>{}</tr>",
+            esc(&j.label()),
+            esc(&j.shown()),
+            esc(&j.bound_shown()),
+            verdict_cell(j)
+        );
+    }
+    s.push_str("</table>");
+    s
+}
+
+/// The guards and the link in words.
+fn words_section(s: &Summary) -> String {
+    let [lost, held] = crate::verdict::link(&s.link);
+    format!(
+        "<p>Guards: {}.</p><p>Link: {}.<br>{}.</p>\n",
+        esc(&crate::verdict::guards(s)),
+        esc(&lost),
+        esc(&held)
+    )
+}
+
 /// The report of the run in `dir`, with `summary`.
 pub fn run_report(dir: &Path, summary: &Summary) -> String {
     let mut b = provenance_table();
@@ -186,11 +258,14 @@ pub fn run_report(dir: &Path, summary: &Summary) -> String {
             .stop_reason
             .as_deref()
             .map_or(String::new(), |r| format!(" ({})", esc(r))),
-        match summary.convergence.time_s {
-            Some(t) => format!("converged at {t:.1} s"),
-            None => "never converged".into(),
-        }
+        esc(&format!(
+            "converged {}",
+            crate::verdict::convergence(&summary.convergence)
+        ))
     );
+    b.push_str(&words_section(summary));
+    let judged = crate::verdict::judge(summary);
+    b.push_str(&bounds_section(&judged));
     b.push_str(&regime_section(&summary.regime));
     b.push_str(
         "<h2>Tracking</h2><table><tr><th>span</th><th>y1 RMS (m)</th><th>y1 p95 (m)</th>\
@@ -239,8 +314,9 @@ pub fn run_report(dir: &Path, summary: &Summary) -> String {
                 .unwrap_or_default();
             let _ = writeln!(
                 b,
-                "<figure>{svg}<figcaption>{}</figcaption></figure>",
-                esc(&name)
+                "<figure>{svg}<figcaption>{}{}</figcaption></figure>",
+                esc(&name),
+                figure_verdicts(&name, &judged)
             );
         }
     }

@@ -39,6 +39,7 @@ pub mod script;
 pub mod signals;
 pub mod sweep;
 pub mod tune;
+pub mod verdict;
 
 pub use error::{Error, Result};
 pub use pool::{Job, Outcome, Pool};

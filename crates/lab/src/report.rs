@@ -62,54 +62,20 @@ pub fn table(s: &Summary) -> String {
             .map(|r| format!(" ({r})"))
             .unwrap_or_default()
     );
-    match s.convergence.time_s {
-        Some(t) => {
-            let _ = writeln!(o, "converged  at {t:.1} s");
-        }
-        None => {
-            let _ = writeln!(
-                o,
-                "converged  never (|y1| <= {} m and |psi~| <= {:.1} deg for {} s)",
-                s.convergence.y1_bound_m,
-                s.convergence.psi_tilde_bound_rad.to_degrees(),
-                s.convergence.hold_s
-            );
-        }
-    }
+    let _ = writeln!(
+        o,
+        "converged  {}",
+        crate::verdict::convergence(&s.convergence)
+    );
     if let Some(a) = &s.after_convergence {
-        let _ = writeln!(o, "after      {}", stats_line(a));
+        let _ = writeln!(o, "after convergence  {}", stats_line(a));
     }
     if let Some(w) = &s.whole_run {
-        let _ = writeln!(o, "whole run  {}", stats_line(w));
+        let _ = writeln!(o, "whole run          {}", stats_line(w));
     }
-    let acted: Vec<String> = s
-        .guards
-        .iter()
-        .filter(|(_, v)| **v > 0)
-        .map(|(k, v)| format!("{k} {v}"))
-        .collect();
-    let guards = if acted.is_empty() {
-        "none".to_owned()
-    } else {
-        acted.join(", ")
-    };
-    let _ = writeln!(
-        o,
-        "guards     {guards} (of {} law evaluations)",
-        s.law_evaluations
-    );
-    let l = &s.link;
-    let _ = writeln!(
-        o,
-        "link       down {}/{} lost, up {}/{} lost | hold {:.1} s, lost-comm {:.1} s ({} entries)",
-        l.downlink.lost,
-        l.downlink.sent,
-        l.uplink.lost,
-        l.uplink.sent,
-        l.hold_s,
-        l.lost_comm_s,
-        l.lost_comm_entries
-    );
+    let _ = writeln!(o, "guards     {}", crate::verdict::guards(s));
+    let [lost, held] = crate::verdict::link(&s.link);
+    let _ = writeln!(o, "link       {lost}\n           {held}");
     if let Some(c) = &s.camera {
         let _ = writeln!(o, "camera     {}", camera_line(c));
     }
@@ -125,7 +91,35 @@ pub fn table(s: &Summary) -> String {
     if s.legs.len() > 1 {
         legs_table(s, &mut o);
     }
+    bounds_table(s, &mut o);
     o
+}
+
+/// Each physical bound of the run's scenario with its figure and verdict,
+/// and how many were met.
+fn bounds_table(s: &Summary, o: &mut String) {
+    let judged = crate::verdict::judge(s);
+    if judged.is_empty() {
+        return;
+    }
+    let met = judged.iter().filter(|j| j.passed()).count();
+    let _ = writeln!(
+        o,
+        "bounds     {met} of {} physical bounds of this scenario met (summary.json `physical`: \
+         derived from its radius, speeds, wind, gains, GPS noise and the model's limits)",
+        judged.len()
+    );
+    let w = judged.iter().map(|j| j.label().len()).max().unwrap_or(0);
+    for j in &judged {
+        let _ = writeln!(
+            o,
+            "  {:<22} {:<w$} {:>10} {:>12}",
+            j.verdict(),
+            j.label(),
+            j.shown(),
+            j.bound_shown()
+        );
+    }
 }
 
 /// A row per target leg: its span and its errors after convergence.
@@ -173,6 +167,38 @@ mod tests {
         for head in ["scenario ", "simulated ", "converged ", "guards ", "link "] {
             assert!(t.lines().any(|l| l.starts_with(head)), "{head} in\n{t}");
         }
+        // Words, not bare figures: the criterion, the link's directions.
+        assert!(t.contains("held for"), "{t}");
+        assert!(t.contains("downlink (aircraft -> ground)"), "{t}");
+        assert!(
+            !t.lines().any(|l| l.starts_with("after ")),
+            "a bare `after`:\n{t}"
+        );
         assert_eq!(shown(s.whole_run.as_ref().unwrap()).len(), 6);
+    }
+
+    /// A scenario's bounds are listed with each figure and verdict.
+    #[test]
+    fn the_table_judges_each_bound() {
+        let mut s = Summary::example();
+        s.after_convergence.as_mut().unwrap().y1_rms_m = 30.0;
+        s.physical = vec![gtt_sim::scenario::bounds::PhysicalBound {
+            path: "after_convergence.y1_rms_m".into(),
+            max: 18.7,
+            why: String::new(),
+        }];
+        let t = table(&s);
+        let line = t
+            .lines()
+            .find(|l| l.contains("y1 RMS after convergence"))
+            .unwrap();
+        assert!(
+            line.contains("FAIL") && line.contains("30.00 m") && line.contains("<= 18.70 m"),
+            "{t}"
+        );
+        assert!(
+            t.contains("0 of 1 physical bounds of this scenario met"),
+            "{t}"
+        );
     }
 }

@@ -5,7 +5,6 @@ use std::time::Instant;
 
 use gtt_analysis::RunLog;
 use gtt_analysis::golden;
-use gtt_sim::field_path::FieldPath;
 use gtt_sim::records::summary::Summary;
 
 use super::suite::{Agreement, BOUND_KINDS, Case, Flown};
@@ -114,10 +113,7 @@ fn bound_check(
     lo: f64,
     hi: f64,
 ) -> (Option<Failure>, String) {
-    let v = FieldPath::parse(path)
-        .ok()
-        .and_then(|p| p.get_json(value).and_then(|v| v.as_f64()));
-    match v {
+    match crate::verdict::figure(value, path) {
         Some(x) if (lo..=hi).contains(&x) => (None, format!("{x:.4} in [{lo}, {hi}]")),
         Some(x) => (
             Failure::failed(kind, format!("{path} = {x:.4}, outside [{lo}, {hi}]")),

@@ -96,6 +96,8 @@ pub struct TrackingStats {
     window_start: Option<f64>,
     window: Vec<Sample>,
     converged_at: Option<f64>,
+    /// Samples after convergence outside the bounds.
+    outside_after: usize,
 }
 
 impl TrackingStats {
@@ -111,6 +113,7 @@ impl TrackingStats {
             window_start: None,
             window: Vec::new(),
             converged_at: None,
+            outside_after: 0,
         }
     }
 
@@ -129,7 +132,14 @@ impl TrackingStats {
         &mut self.legs[i]
     }
 
+    /// Whether `s` is within the convergence bounds.
+    fn within(&self, s: &Sample) -> bool {
+        let m = &self.criteria;
+        s.y1_m.abs() <= m.converge_y1_m && s.psi_tilde_rad.abs() <= m.converge_psi_deg.to_radians()
+    }
+
     fn push_after(&mut self, s: &Sample) {
+        self.outside_after += usize::from(!self.within(s));
         self.after.push(s);
         self.leg(s).after.push(s);
     }
@@ -148,17 +158,14 @@ impl TrackingStats {
             self.push_after(&s);
             return;
         }
-        let m = &self.criteria;
-        let within = s.y1_m.abs() <= m.converge_y1_m
-            && s.psi_tilde_rad.abs() <= m.converge_psi_deg.to_radians();
-        if !within {
+        if !self.within(&s) {
             self.window_start = None;
             self.window.clear();
             return;
         }
         let t0 = *self.window_start.get_or_insert(s.t_s);
         self.window.push(s);
-        if s.t_s - t0 >= m.converge_hold_s {
+        if s.t_s - t0 >= self.criteria.converge_hold_s {
             self.converged_at = Some(t0);
             let window = std::mem::take(&mut self.window);
             for w in &window {
@@ -172,6 +179,9 @@ impl TrackingStats {
         Convergence {
             converged: self.converged_at.is_some(),
             time_s: self.converged_at,
+            outside_after_fraction: self
+                .after_convergence()
+                .map(|a| self.outside_after as f64 / a.samples as f64),
             ..Convergence::pending(&self.criteria)
         }
     }
@@ -262,6 +272,10 @@ mod tests {
         // After convergence: samples 4..=8.
         assert_eq!(st.after_convergence().unwrap().samples, 5);
         assert_eq!(st.whole_run().unwrap().samples, 9);
+        // Of those five, the last (60 m) is outside the 5 m bound.
+        assert_eq!(st.convergence().outside_after_fraction, Some(0.2));
+        let pending = TrackingStats::new(&criteria(3.0));
+        assert_eq!(pending.convergence().outside_after_fraction, None);
     }
 
     /// Against the exact nearest-rank percentile of the same values: equal

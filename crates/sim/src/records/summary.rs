@@ -54,6 +54,11 @@ pub struct Convergence {
     pub psi_tilde_bound_rad: f64,
     /// Required window, s.
     pub hold_s: f64,
+    /// Fraction of the samples after convergence outside the bounds
+    /// above (convergence is the first window held within them, not a
+    /// promise that the errors stay there); none before convergence.
+    #[serde(default)]
+    pub outside_after_fraction: Option<f64>,
 }
 
 /// Per-leg figures.
@@ -149,6 +154,11 @@ pub struct Summary {
     pub sensors: BTreeMap<String, BTreeMap<String, f64>>,
     /// The run's frame (for plots and maps).
     pub frame: Frame,
+    /// The physical bounds of the run's scenario, derived from its script
+    /// and model ([`crate::scenario::bounds`]): what the report judges the
+    /// figures above by (absent in summaries written before them).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub physical: Vec<crate::scenario::bounds::PhysicalBound>,
 }
 
 /// The surface name [`Summary::example`] uses.
@@ -184,6 +194,7 @@ impl Convergence {
             y1_bound_m: criteria.converge_y1_m,
             psi_tilde_bound_rad: criteria.converge_psi_deg.to_radians(),
             hold_s: criteria.converge_hold_s,
+            outside_after_fraction: None,
         }
     }
 }
@@ -228,6 +239,7 @@ impl Summary {
             camera: None,
             sensors: BTreeMap::new(),
             frame: Frame::of(s),
+            physical: crate::scenario::bounds::physical(s),
         }
     }
 
@@ -254,6 +266,7 @@ impl Summary {
                 y1_bound_m: 0.0,
                 psi_tilde_bound_rad: 0.0,
                 hold_s: 0.0,
+                outside_after_fraction: Some(0.0),
             },
             after_convergence: Some(stats),
             whole_run: Some(stats),
@@ -281,6 +294,7 @@ impl Summary {
             // before a run.
             sensors: BTreeMap::new(),
             frame: example_frame(),
+            physical: Vec::new(),
         }
     }
 

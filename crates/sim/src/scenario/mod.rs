@@ -6,6 +6,7 @@
 //! rejected, and every error names the file, line, column, field and the
 //! accepted range ([`load`]).
 
+pub mod bounds;
 mod camera;
 pub mod feasible;
 mod guidance;

@@ -180,7 +180,7 @@ impl TargetMotion for ReplayMotion {
         // Rates from the neighbouring segment the target is heading into
         // (second half) or coming from (first half).
         let other = if f >= 0.5 { k + 1 } else { k.wrapping_sub(1) };
-        let (speed_rate, course_rate) = if other + 1 < self.rows.len() && other != usize::MAX {
+        let (speed_rate, course_rate) = if other != usize::MAX && other + 1 < self.rows.len() {
             let (on, oe) = self.seg_velocity(other);
             let dt = self.seg_mid(other) - self.seg_mid(k);
             let ospeed = on.hypot(oe);
