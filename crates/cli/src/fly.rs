@@ -54,11 +54,12 @@ pub struct FlyArgs {
 }
 
 /// Files `fly` writes; `--force` replaces exactly these.
-const OUTPUTS: [&str; 23] = [
+const OUTPUTS: [&str; 24] = [
     "report.html",
     "script-as-flown.toml",
     "log.csv",
     "summary.json",
+    gtt_sim::records::envelope::FILE,
     "commands.csv",
     "replay.json",
     "tracks.kml",
@@ -262,6 +263,9 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
     bar.finish();
 
     let (mut summary, stop) = (report.summary, report.stop);
+    // The surfaces at every plant step, for their figure; none for a plant
+    // without surfaces.
+    let envelope = report.envelope.to_csv();
     if let (Stop::Interrupted { t_s }, Some(sig)) = (&stop, stops.signal()) {
         summary.stop_reason = Some(format!(
             "interrupted by {} at t = {t_s:.2} s",
@@ -274,9 +278,11 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
         summary: dir.join("summary.json"),
         rows,
     };
+    let envelope = envelope.map(|text| (gtt_sim::records::envelope::FILE, text.into_bytes()));
     plant
         .files()
         .into_iter()
+        .chain(envelope)
         .try_for_each(|(name, bytes)| write_atomic(&dir.join(name), &bytes))
         .and_then(|()| write_atomic(&written.summary, summary.to_json().as_bytes()))
         .map_err(|e| failed(anyhow!("{e}\nthe log is kept: {}", written.log.display())))?;

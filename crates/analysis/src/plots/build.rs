@@ -3,13 +3,16 @@
 
 use gtt_sim::records::camera::CameraSummary;
 use gtt_sim::records::summary::{Frame, Summary};
+use gtt_sim::records::surfaces::limits_of;
 
 use super::camera::CameraFigure;
+use super::colors::{GREEN, GREY, RED};
+use super::columns::Column;
 use super::figure::Figure;
 use super::legs::LegSpan;
 use super::run_data::RunData;
-use super::series::{Panel, Series};
-use super::spec::{FigureSpec, Kind, LineSpec, Needs, PanelSpec, Style};
+use super::series::{Panel, Rule, Series};
+use super::spec::{ErrorBound, FigureSpec, Kind, LineSpec, Needs, PanelSpec, Rules, Style};
 use super::stack::Stack;
 use super::title::fill;
 use super::tracks::Tracks;
@@ -38,7 +41,7 @@ pub(super) fn figure(
         Kind::Stack { x_label, panels } => Figure::Stack(Stack {
             title,
             x_label: x_label.into(),
-            panels: panels.iter().map(|p| panel(p, data)).collect(),
+            panels: panels.iter().map(|p| panel(p, data, summary)).collect(),
             legs: legs.to_vec(),
         }),
         Kind::Tracks {
@@ -59,14 +62,78 @@ pub(super) fn figure(
     })
 }
 
-/// A panel of the spec's lines that the run has.
-fn panel(spec: &PanelSpec, data: &RunData) -> Panel {
-    Panel::of(spec.y_label, spec.lines.iter().map(|l| line(l, data)))
+/// A panel of the spec's lines that the run has, with its reference
+/// lines.
+fn panel(spec: &PanelSpec, data: &RunData, summary: &Summary) -> Panel {
+    let mut p = Panel::of(spec.y_label, spec.lines.iter().map(|l| line(l, data)));
+    p.rules = rules(spec.rules, summary);
+    p.y_range = spec.y_range;
+    p
 }
 
-/// A line of the spec, in its style, if the run has its column.
+/// The reference lines `rules` stands for in the run of `summary`.
+fn rules(rules: Rules, summary: &Summary) -> Vec<Rule> {
+    let both = |v: f64| vec![-v, v];
+    match rules {
+        Rules::None => Vec::new(),
+        Rules::SurfaceLimits(ch) => {
+            let l = limits_of(&summary.frame)[ch as usize];
+            let travel = l.travel.map(|t| Rule {
+                label: format!("travel limit ±{t}°"),
+                color: RED,
+                at: both(t),
+                vertical: false,
+            });
+            let linear = l.linear.map(|t| Rule {
+                label: format!("end of linear range ±{t}°"),
+                color: GREY,
+                at: both(t),
+                vertical: false,
+            });
+            travel.into_iter().chain(linear).collect()
+        }
+        Rules::Convergence(bound) => {
+            let c = &summary.convergence;
+            let (v, unit) = match bound {
+                ErrorBound::Y1 => (c.y1_bound_m, "m"),
+                ErrorBound::PsiTilde => (c.psi_tilde_bound_rad.to_degrees(), "°"),
+            };
+            let at = c.time_s.map(|t| Rule {
+                label: format!("converged at {t:.1} s"),
+                color: GREEN,
+                at: vec![t],
+                vertical: true,
+            });
+            let band = Rule {
+                label: format!(
+                    "bound ±{} {unit} (both errors, {} s)",
+                    round(v),
+                    round(c.hold_s)
+                ),
+                color: GREY,
+                at: both(v),
+                vertical: false,
+            };
+            at.into_iter().chain([band]).collect()
+        }
+    }
+}
+
+/// `v` to at most two decimals, as a label shows it.
+fn round(v: f64) -> f64 {
+    (v * 100.0).round() / 100.0
+}
+
+/// A line of the spec, in its style, if the run has its column; a
+/// surface's label says which samples it is drawn from.
 fn line(spec: &LineSpec, data: &RunData) -> Option<Series> {
     let mut s = data.line(spec.column, spec.label, spec.color)?;
+    if matches!(
+        spec.column,
+        Column::Aileron | Column::Elevator | Column::Rudder
+    ) {
+        s.label = format!("{} ({})", spec.label, data.surfaces_from);
+    }
     match spec.style {
         Style::Line => {}
         Style::Dots => s.dots = true,

@@ -13,6 +13,9 @@ pub enum PlotError {
     /// The log could not be read.
     #[error(transparent)]
     Log(#[from] RunLogError),
+    /// The surfaces' envelope (`surfaces.csv`) could not be read.
+    #[error(transparent)]
+    Envelope(#[from] gtt_sim::records::envelope::EnvelopeError),
     /// Drawing or writing a file failed.
     #[error("drawing {}: {message}", file.display())]
     Draw {

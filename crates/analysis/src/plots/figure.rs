@@ -6,6 +6,7 @@ use plotters::prelude::*;
 
 use super::camera::{CameraFigure, draw_camera};
 use super::front::{Fronts, draw_fronts};
+use super::geometry::Layout;
 use super::stack::{Stack, draw_stack};
 use super::tracks::{Tracks, draw_tracks};
 
@@ -34,21 +35,24 @@ impl Figure {
     }
 }
 
-/// Draws `fig` on `root`, a white page.
+/// Draws `fig` on `root`, a white page; returns where it put things.
 pub(super) fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     fig: &Figure,
-) -> Result<(), String>
+) -> Result<Layout, String>
 where
     DB::ErrorType: 'static,
 {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
     root.fill(&WHITE).map_err(e)?;
+    let mut layout = Layout::default();
+    let l = &mut layout;
     match fig {
-        Figure::Stack(s) => draw_stack(root, s)?,
-        Figure::Tracks(t) => draw_tracks(root, t)?,
-        Figure::Fronts(f) => draw_fronts(root, f)?,
-        Figure::Camera(c) => draw_camera(root, c)?,
+        Figure::Stack(s) => draw_stack(root, s, l)?,
+        Figure::Tracks(t) => draw_tracks(root, t, l)?,
+        Figure::Fronts(f) => draw_fronts(root, f, l)?,
+        Figure::Camera(c) => draw_camera(root, c, l)?,
     }
-    root.present().map_err(e)
+    root.present().map_err(e)?;
+    Ok(layout)
 }

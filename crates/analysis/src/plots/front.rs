@@ -6,7 +6,9 @@ use plotters::prelude::*;
 
 use super::axes::bounds;
 use super::colors::{BLUE, GREEN, GREY, ORANGE, RED};
-use super::legend::legend;
+use super::geometry::Layout;
+use super::joins::draw_line;
+use super::legend::{Entry, Glyph, legend_above};
 
 /// One trade-off panel of `write_fronts`: every
 /// evaluation, those that broke a constraint, the front, and marked points
@@ -37,29 +39,54 @@ pub(super) struct Fronts {
 pub(super) fn draw_fronts<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     fronts: &Fronts,
+    layout: &mut Layout,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
-    let root = root.titled(&fronts.title, ("sans-serif", 22)).map_err(e)?;
-    let areas = root.split_evenly((1, fronts.panels.len().max(1)));
+    let rest = root.titled(&fronts.title, ("sans-serif", 22)).map_err(e)?;
+    layout.title(root, &rest);
+    let areas = rest.split_evenly((1, fronts.panels.len().max(1)));
     for (area, panel) in areas.iter().zip(&fronts.panels) {
-        draw_front(area, panel)?;
+        draw_front(area, panel, layout)?;
     }
     Ok(())
 }
 
+/// The colour of the `k`-th mark.
+fn mark_color(k: usize) -> RGBColor {
+    [RED, GREEN, ORANGE][k % 3]
+}
+
+/// A front panel's legend entries: the kinds of point it has, then each
+/// mark.
+fn entries(p: &FrontPanel) -> Vec<Entry> {
+    let mut out = Vec::new();
+    if !p.infeasible.is_empty() {
+        out.push(Entry::new("broke a constraint", Glyph::Ring(GREY)));
+    }
+    out.push(Entry::new("evaluations", Glyph::Dot(BLUE)));
+    out.push(Entry::new("front", Glyph::Line(BLACK, 2)));
+    for (k, (label, _)) in p.marks.iter().enumerate() {
+        out.push(Entry::new(label.as_str(), Glyph::Dot(mark_color(k))));
+    }
+    out
+}
+
 /// One trade-off panel: the evaluations as dots (hollow where a
-/// constraint was broken), the front as a line, the marks as large dots.
+/// constraint was broken), the front as a line, the marks as large dots;
+/// the legend above it.
 fn draw_front<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &FrontPanel,
+    layout: &mut Layout,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
+    let area = legend_above(area, &entries(p), 13, layout)?;
     let all = || {
         p.feasible
             .iter()
@@ -68,7 +95,7 @@ where
             .copied()
     };
     let ((x0, x1), (y0, y1)) = bounds(all());
-    let mut chart = ChartBuilder::on(area)
+    let mut chart = ChartBuilder::on(&area)
         .margin(10)
         .x_label_area_size(36)
         .y_label_area_size(70)
@@ -81,41 +108,27 @@ where
         .label_style(("sans-serif", 13))
         .draw()
         .map_err(e)?;
-    if !p.infeasible.is_empty() {
-        chart
-            .draw_series(
-                p.infeasible
-                    .iter()
-                    .map(|q| Circle::new(*q, 3, GREY.stroke_width(1))),
-            )
-            .map_err(e)?
-            .label("broke a constraint")
-            .legend(|(x, y)| Circle::new((x + 10, y), 3, GREY.stroke_width(1)));
-    }
+    layout.chart(&chart, &area);
+    chart
+        .draw_series(
+            p.infeasible
+                .iter()
+                .map(|q| Circle::new(*q, 3, GREY.stroke_width(1))),
+        )
+        .map_err(e)?;
     chart
         .draw_series(
             p.feasible
                 .iter()
                 .map(|q| Circle::new(*q, 3, BLUE.mix(0.6).filled())),
         )
-        .map_err(e)?
-        .label("evaluations")
-        .legend(|(x, y)| Circle::new((x + 10, y), 3, BLUE.filled()));
-    chart
-        .draw_series(LineSeries::new(
-            p.front.iter().copied(),
-            BLACK.stroke_width(2),
-        ))
-        .map_err(e)?
-        .label("front")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-    for (k, (label, q)) in p.marks.iter().enumerate() {
-        let color = [RED, GREEN, ORANGE][k % 3];
+        .map_err(e)?;
+    draw_line(&mut chart, &p.front, BLACK.stroke_width(2))?;
+    for (k, (_, q)) in p.marks.iter().enumerate() {
         chart
-            .draw_series([Circle::new(*q, 7, color.filled())])
-            .map_err(e)?
-            .label(label.as_str())
-            .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
+            .draw_series([Circle::new(*q, 7, mark_color(k).filled())])
+            .map_err(e)?;
     }
-    legend(&mut chart, all(), ((x0, x1), (y0, y1)), 13)
+    layout.points(&chart, all());
+    Ok(())
 }

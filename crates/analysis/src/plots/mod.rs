@@ -39,10 +39,14 @@ mod error;
 mod figure;
 mod font;
 mod front;
+mod geometry;
+mod joins;
 mod legend;
 mod legs;
 mod overlay;
 mod panel;
+#[cfg(test)]
+mod picture_tests;
 mod run_data;
 mod series;
 mod spec;
@@ -91,9 +95,10 @@ pub fn write_all(log: &Path, summary: &Summary, dir: &Path) -> Result<Vec<PathBu
     Ok(written)
 }
 
-/// Overlays of several runs' surfaces and bank (time series, and
-/// histograms of the deflections), as `compare_timeseries` and
-/// `compare_histograms` in PNG and SVG. `shift` aligns each run's time.
+/// Overlays of several runs' surfaces and bank (time series, the first
+/// run's legs shaded, and histograms of the deflections), as
+/// `compare_timeseries` and `compare_histograms` in PNG and SVG. `shift`
+/// aligns each run's time.
 pub fn write_overlays(
     runs: &[(&str, &RunLog, f64)],
     dir: &Path,
@@ -101,25 +106,29 @@ pub fn write_overlays(
     ensure_font()?;
     let spec = &catalogue::OVERLAYS;
     let (time_panels, hist_panels) = overlay::overlay_panels(runs, spec);
+    let legs = runs
+        .first()
+        .map(|(_, log, shift)| overlay::log_legs(log, *shift))
+        .unwrap_or_default();
     let mut written = Vec::new();
-    for (s, panels) in [
-        (&spec.timeseries, time_panels),
-        (&spec.histograms, hist_panels),
+    for (s, panels, legs) in [
+        (&spec.timeseries, time_panels, legs),
+        (&spec.histograms, hist_panels, Vec::new()),
     ] {
-        let fig = stack(s.title.into(), s.x_label.into(), panels);
+        let fig = stack(s.title.into(), s.x_label.into(), panels, legs);
         let size = spec.size.pixels(fig.panels());
         written.extend(render(&fig, &dir.join(s.stem), size)?);
     }
     Ok(written)
 }
 
-/// Stacked `panels` under `title`, no legs shaded.
-fn stack(title: String, x_label: String, panels: Vec<Panel>) -> Figure {
+/// Stacked `panels` under `title`, `legs` shaded.
+fn stack(title: String, x_label: String, panels: Vec<Panel>, legs: Vec<legs::LegSpan>) -> Figure {
     Figure::Stack(Stack {
         title,
         x_label,
         panels,
-        legs: Vec::new(),
+        legs,
     })
 }
 
@@ -137,16 +146,16 @@ pub fn write_xy(
     ensure_font()?;
     let panels: Vec<Panel> = panels
         .into_iter()
-        .map(|(y_label, groups)| Panel {
-            y_label,
-            series: groups
+        .map(|(y_label, groups)| {
+            let series = groups
                 .into_iter()
                 .enumerate()
                 .map(|(k, (label, points))| Series::new(label, nth(k), points))
-                .collect(),
+                .collect();
+            Panel::new(y_label, series)
         })
         .collect();
-    let fig = stack(title.to_owned(), x_label.to_owned(), panels);
+    let fig = stack(title.to_owned(), x_label.to_owned(), panels, Vec::new());
     render(&fig, stem, catalogue::XY.pixels(fig.panels()))
 }
 

@@ -5,6 +5,7 @@
 
 use std::path::Path;
 
+use gtt_sim::records::envelope;
 use gtt_sim::records::log::read_rows;
 use gtt_sim::records::summary::Summary;
 use plotters::style::RGBColor;
@@ -31,12 +32,15 @@ pub(super) struct RunData {
     /// The target's pixel and leg, in the frames it was in front of the
     /// camera.
     pub(super) pixels: Vec<(usize, f64, f64)>,
+    /// Where the surfaces' lines come from, for their legend: every plant
+    /// step (the run's envelope file), or the log's rows.
+    pub(super) surfaces_from: String,
 }
 
 impl RunData {
     /// Reads the run whose log is `log` and summary `summary`.
     pub(super) fn read(log: &Path, summary: &Summary) -> Result<Self, PlotError> {
-        let end = summary.simulated_s.max(summary.duration_s.min(1.0));
+        let end = span(summary);
         let mut series: Vec<MinMax> = Column::ALL
             .iter()
             .map(|_| MinMax::new(0.0, end, BINS))
@@ -58,21 +62,64 @@ impl RunData {
                 pixels.push((r.target_leg, u, v));
             }
         }
-        Ok(Self {
+        let surfaces_from = format!("the {} Hz log", summary.log_rate_hz);
+        let mut data = Self {
             series,
             uav: uav.into_points(),
             target: target.into_points(),
             pixels: pixels.into_points(),
-        })
+            surfaces_from,
+        };
+        let file = log.with_file_name(envelope::FILE);
+        if file.exists() {
+            data.use_envelope(&envelope::read(&file)?, summary);
+        }
+        Ok(data)
     }
-
     /// Whether the log has any of `column`.
     pub(super) fn has(&self, column: Column) -> bool {
         !self.series[column.index()].points().is_empty()
+    }
+
+    /// Replaces the surfaces' lines with those of `buckets`, the
+    /// envelope of every plant step of the run of `summary`.
+    pub(super) fn use_envelope(&mut self, buckets: &[envelope::Bucket], summary: &Summary) {
+        let end = span(summary);
+        for (k, c) in [Column::Aileron, Column::Elevator, Column::Rudder]
+            .into_iter()
+            .enumerate()
+        {
+            self.series[c.index()] = envelope_series(buckets, k, end);
+        }
+        self.surfaces_from = format!(
+            "every {} Hz plant step, least to greatest per {:.2} s",
+            summary.surfaces.sample_rate_hz.round(),
+            summary.duration_s / envelope::BUCKETS as f64
+        );
     }
 
     /// `column` as a line, or `None` where the log has none of it.
     pub(super) fn line(&self, column: Column, label: &str, color: RGBColor) -> Option<Series> {
         Series::line(label, color, self.series[column.index()].points())
     }
+}
+
+/// The time the figures of the run of `summary` span, s.
+fn span(summary: &Summary) -> f64 {
+    summary.simulated_s.max(summary.duration_s.min(1.0))
+}
+
+/// Channel `k` of the envelope's buckets, each bucket's least and greatest
+/// at its middle, decimated as the log's columns are (a bin keeps the
+/// least and the greatest of what falls in it, so every extreme stays).
+fn envelope_series(buckets: &[envelope::Bucket], k: usize, end: f64) -> MinMax {
+    let mut d = MinMax::new(0.0, end, BINS);
+    for b in buckets {
+        if let Some((lo, hi)) = b.range_deg[k] {
+            let t = 0.5 * (b.start_s + b.end_s);
+            d.push(t, lo);
+            d.push(t, hi);
+        }
+    }
+    d
 }

@@ -4,6 +4,8 @@
 
 use plotters::style::RGBColor;
 
+use gtt_sim::records::surfaces::SurfaceChannel;
+
 use super::columns::Column;
 
 /// A figure's size in pixels.
@@ -83,12 +85,62 @@ impl LineSpec {
     }
 }
 
-/// One stacked panel: its y label and its lines (those of columns the log
-/// lacks drop out).
+/// Reference lines a panel draws, from the run's summary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Rules {
+    /// None.
+    None,
+    /// The surface's travel limit and the end of its linear range, both
+    /// signs, from the summary's frame (the model's adaptor file).
+    SurfaceLimits(SurfaceChannel),
+    /// The instant the run converged, and the convergence bound of this
+    /// error (y₁ or ψ̃), both signs, from the summary's convergence.
+    Convergence(ErrorBound),
+}
+
+/// Which of the convergence criterion's bounds a panel shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum ErrorBound {
+    /// |y₁|, m.
+    Y1,
+    /// |ψ̃|, deg.
+    PsiTilde,
+}
+
+/// One stacked panel: its y label, its lines (those of columns the log
+/// lacks drop out), its reference lines, and a fixed y range for a
+/// close-up.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct PanelSpec {
     pub(super) y_label: &'static str,
     pub(super) lines: &'static [LineSpec],
+    pub(super) rules: Rules,
+    pub(super) y_range: Option<(f64, f64)>,
+}
+
+impl PanelSpec {
+    /// A panel of `lines` on the data's range, without reference lines.
+    pub(super) const fn new(y_label: &'static str, lines: &'static [LineSpec]) -> Self {
+        Self {
+            y_label,
+            lines,
+            rules: Rules::None,
+            y_range: None,
+        }
+    }
+
+    /// The same panel with `rules`.
+    pub(super) const fn ruled(self, rules: Rules) -> Self {
+        Self { rules, ..self }
+    }
+
+    /// The same panel on the fixed y range `[lo, hi]`.
+    pub(super) const fn close_up(self, lo: f64, hi: f64) -> Self {
+        Self {
+            y_range: Some((lo, hi)),
+            ..self
+        }
+    }
 }
 
 /// What a run must have for a figure to be drawn.
@@ -148,13 +200,6 @@ pub(super) struct StackSpec {
     pub(super) x_label: &'static str,
 }
 
-/// Histogram bins one unit wide, from `low` up.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Bins {
-    pub(super) low: f64,
-    pub(super) count: usize,
-}
-
 /// Several runs overlaid (`gtt compare`): each channel a panel of time
 /// series, one line per run, and a panel of its histogram.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -167,7 +212,8 @@ pub(super) struct OverlaySpec {
     /// `hist_y_prefix`.
     pub(super) histograms: StackSpec,
     pub(super) hist_y_prefix: &'static str,
-    /// The histograms' bins; values beyond them count in the end bins.
-    pub(super) bins: Bins,
+    /// About how many bins each histogram has, of a round width over the
+    /// runs' range of the channel.
+    pub(super) bins: usize,
     pub(super) size: Size,
 }

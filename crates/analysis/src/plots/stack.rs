@@ -4,6 +4,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::geometry::Layout;
 use super::legs::LegSpan;
 use super::panel::draw_panel;
 use super::series::Panel;
@@ -22,15 +23,18 @@ pub(super) struct Stack {
 pub(super) fn draw_stack<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     stack: &Stack,
+    layout: &mut Layout,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
-    let root = root.titled(&stack.title, ("sans-serif", 22)).map_err(e)?;
+    let rest = root.titled(&stack.title, ("sans-serif", 22)).map_err(e)?;
+    layout.title(root, &rest);
+    let root = rest;
     let areas = root.split_evenly((stack.panels.len().max(1), 1));
     for (k, (area, panel)) in areas.iter().zip(&stack.panels).enumerate() {
-        draw_panel(area, panel, &stack.x_label, &stack.legs, k == 0)?;
+        draw_panel(area, panel, &stack.x_label, &stack.legs, k == 0, layout)?;
     }
     Ok(())
 }

@@ -6,7 +6,9 @@ use plotters::prelude::*;
 
 use super::axes::{Point, Ranges, bounds};
 use super::colors::{BLUE, GREY, RED};
-use super::legend::legend;
+use super::geometry::Layout;
+use super::joins::draw_line;
+use super::legend::{Entry, Glyph, legend_above};
 
 /// What [`draw_tracks`] draws.
 pub(super) struct Tracks {
@@ -37,24 +39,33 @@ fn equal_scales(points: impl Iterator<Item = Point>, (w, h): (u32, u32)) -> Rang
 }
 
 /// The tracks, east to the right and north up, at equal scales; each
-/// track's start a dot.
+/// track's start a dot; the legend above the chart.
 pub(super) fn draw_tracks<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     t: &Tracks,
+    layout: &mut Layout,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
     let (uav, target) = (&t.uav, &t.target);
+    let rest = root.titled(&t.title, ("sans-serif", 22)).map_err(e)?;
+    layout.title(root, &rest);
+    let entries = [
+        Entry::new("circle about the target", Glyph::Line(GREY, 1)),
+        Entry::new("target", Glyph::Line(RED, 3)),
+        Entry::new("UAV", Glyph::Line(BLUE, 2)),
+        Entry::new("start", Glyph::Dot(BLACK)),
+    ];
+    let area = legend_above(&rest, &entries, 14, layout)?;
     let all = uav.iter().chain(target.iter());
     let ranges = equal_scales(
         all.chain(t.circles.iter().flatten()).copied(),
-        root.dim_in_pixel(),
+        area.dim_in_pixel(),
     );
     let ((x0, x1), (y0, y1)) = ranges;
-    let mut chart = ChartBuilder::on(root)
-        .caption(&t.title, ("sans-serif", 22))
+    let mut chart = ChartBuilder::on(&area)
         .margin(10)
         .x_label_area_size(36)
         .y_label_area_size(70)
@@ -67,39 +78,23 @@ where
         .label_style(("sans-serif", 13))
         .draw()
         .map_err(e)?;
-    for (k, c) in t.circles.iter().enumerate() {
-        let s = chart
+    layout.chart(&chart, &area);
+    for c in &t.circles {
+        chart
             .draw_series(LineSeries::new(c.iter().copied(), GREY.stroke_width(1)))
             .map_err(e)?;
-        if k == 0 {
-            s.label("circle about the target")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREY));
-        }
     }
-    chart
-        .draw_series(LineSeries::new(target.iter().copied(), RED.stroke_width(3)))
-        .map_err(e)?
-        .label("target")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(3)));
-    chart
-        .draw_series(LineSeries::new(uav.iter().copied(), BLUE.stroke_width(1)))
-        .map_err(e)?
-        .label("UAV")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
+    for (track, style) in [(target, RED.stroke_width(3)), (uav, BLUE.stroke_width(1))] {
+        draw_line(&mut chart, track, style)?;
+        layout.points(&chart, track.iter().copied());
+    }
     if let (Some(u), Some(t)) = (uav.first(), target.first()) {
         chart
             .draw_series([
                 Circle::new(*u, 5, BLUE.filled()),
                 Circle::new(*t, 5, RED.filled()),
             ])
-            .map_err(e)?
-            .label("start")
-            .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
+            .map_err(e)?;
     }
-    legend(
-        &mut chart,
-        uav.iter().chain(target.iter()).copied(),
-        ranges,
-        14,
-    )
+    Ok(())
 }

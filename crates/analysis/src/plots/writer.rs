@@ -11,6 +11,7 @@ use plotters::prelude::*;
 
 use super::error::PlotError;
 use super::figure::{Figure, draw};
+use super::geometry::Layout;
 
 /// Renders `fig` as `stem`.png and `stem`.svg of `size` pixels.
 pub(super) fn render(
@@ -26,17 +27,23 @@ pub(super) fn render(
         &SVGBackend::with_string(&mut text, size).into_drawing_area(),
         fig,
     );
-    write(&svg, drawn.map(|()| text.into_bytes()))?;
+    write(&svg, drawn.map(|_| text.into_bytes()))?;
     Ok(vec![png, svg])
+}
+
+/// `fig` drawn as RGB pixels, row by row, and where it put things.
+pub(super) fn pixels(fig: &Figure, (w, h): (u32, u32)) -> Result<(Vec<u8>, Layout), String> {
+    let mut pixels = vec![0u8; w as usize * h as usize * 3];
+    let layout = draw(
+        &BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area(),
+        fig,
+    )?;
+    Ok((pixels, layout))
 }
 
 /// `fig` drawn as the bytes of a PNG image.
 fn png_bytes(fig: &Figure, (w, h): (u32, u32)) -> Result<Vec<u8>, String> {
-    let mut pixels = vec![0u8; w as usize * h as usize * 3];
-    draw(
-        &BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area(),
-        fig,
-    )?;
+    let (pixels, _) = pixels(fig, (w, h))?;
     let mut png = Vec::new();
     image::codecs::png::PngEncoder::new(&mut png)
         .write_image(&pixels, w, h, image::ColorType::Rgb8)
@@ -78,16 +85,13 @@ mod tests {
         let fig = Figure::Stack(Stack {
             title: "t".into(),
             x_label: "t (s)".into(),
-            panels: vec![Panel {
-                y_label: "psi~ (deg)".into(),
-                series: vec![Series {
-                    label: "psi~".into(),
-                    color,
-                    points,
-                    dots: false,
+            panels: vec![Panel::new(
+                "psi~ (deg)",
+                vec![Series {
                     wrap: Some(360.0),
+                    ..Series::new("psi~".into(), color, points)
                 }],
-            }],
+            )],
             legs: vec![
                 LegSpan {
                     leg: 0,

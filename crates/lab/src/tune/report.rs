@@ -7,7 +7,7 @@ use std::path::Path;
 
 use crate::error::{Context as _, Result};
 
-use super::front::nondominated;
+use super::front::{metric_words, nondominated};
 use super::judge::{Evaluation, Judge, all_failed, best};
 use super::optim::Ended;
 use super::spec::Tune;
@@ -138,8 +138,8 @@ fn front_of(
     gtt_sim::files::write_atomic(&out.join(format!("front_{name}.csv")), &bytes)?;
     let at = |e: &Evaluation| (e.score.means[x], e.score.means[y]);
     Ok(gtt_analysis::plots::FrontPanel {
-        x_label: format!("{} (mean)", j.metrics[x]),
-        y_label: format!("{} (mean)", j.metrics[y]),
+        x_label: format!("mean {}", metric_words(&j.metrics[x])),
+        y_label: format!("mean {}", metric_words(&j.metrics[y])),
         feasible: pts.clone(),
         infeasible: res
             .evals

@@ -49,6 +49,9 @@ pub struct RunReport {
     pub stop: Stop,
     /// Log rows written.
     pub rows: usize,
+    /// The surfaces' envelope at every plant step, for the surfaces
+    /// figure (`surfaces.csv`; empty for a plant without surfaces).
+    pub envelope: crate::records::envelope::SurfaceEnvelope,
 }
 
 /// Options of a run.
@@ -137,7 +140,7 @@ pub fn run<'a>(
         .map(|c| -> &mut dyn crate::records::log::CommandSink { c });
     let plant: &mut dyn Plant = plant;
     let mut log = Counted { sink: log, rows: 0 };
-    let (stop, summary) = {
+    let (stop, summary, envelope) = {
         let mut schedule = Schedule::build(s, clock, plant, commands, &mut log, opts.sensors)?;
         let (stop, end) = schedule.fly(clock.tick_at(s.duration_s), opts.interrupt, opts.progress);
         let stop = match (stop, schedule.flush()) {
@@ -148,12 +151,13 @@ pub fn run<'a>(
             (stop, _) => stop,
         };
         let summary = schedule.summary(s, clock.time(end), &stop);
-        (stop, summary)
+        (stop, summary, schedule.envelope())
     };
     Ok(RunReport {
         summary,
         stop,
         rows: log.rows,
+        envelope,
     })
 }
 

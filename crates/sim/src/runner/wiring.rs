@@ -96,6 +96,7 @@ impl<'a> Schedule<'a> {
             plant,
             commands,
             limits,
+            s.duration_s,
             target_out.state.leg,
             &Onboard::nominal(s),
         )
@@ -296,6 +297,11 @@ impl<'a> Schedule<'a> {
             o.flush()?;
         }
         self.plant.flush()
+    }
+
+    /// The surfaces' envelope at every plant step (`surfaces.csv`).
+    pub(super) fn envelope(&self) -> crate::records::envelope::SurfaceEnvelope {
+        self.plant.envelope().clone()
     }
 
     /// The summary of what was simulated: the run's own figures, the

@@ -1,9 +1,9 @@
 //! `gtt compare`'s overlays: several runs' surfaces and bank, as time
-//! series and as histograms of the deflections (1° bins over ±30°, as a
-//! fraction of samples).
+//! series and as histograms of the deflections (about 60 bins of a round
+//! width over the runs' range, as a fraction of samples).
 
 use crate::plots::columns::Column::{Aileron, Bank, Elevator, Rudder};
-use crate::plots::spec::{Bins, OverlaySpec, Size, StackSpec};
+use crate::plots::spec::{OverlaySpec, Size, StackSpec};
 
 pub(super) const SPEC: OverlaySpec = OverlaySpec {
     channels: &[
@@ -19,14 +19,11 @@ pub(super) const SPEC: OverlaySpec = OverlaySpec {
     },
     histograms: StackSpec {
         stem: "compare_histograms",
-        title: "deflection histograms (1 deg bins)",
-        x_label: "deflection (deg)",
+        title: "deflection histograms (bins fitted to the runs' range)",
+        x_label: "deflection or bank (deg)",
     },
     hist_y_prefix: "fraction, ",
-    bins: Bins {
-        low: -30.0,
-        count: 60,
-    },
+    bins: 60,
     size: Size::Stacked {
         width: 1200,
         panel: 260,

@@ -1,10 +1,13 @@
 //! Fig. 8 of the seed: the control surfaces, for a plant that has them
-//! (not the kinematic one).
+//! (not the kinematic one), drawn from every plant step (the run's
+//! `surfaces.csv`, the steps the summary's figures are measured on), with
+//! each surface's travel limit and the end of its linear range.
 
 use super::layout::{TIME, TIME_SERIES};
 use crate::plots::colors::{BLUE, GREEN, ORANGE};
 use crate::plots::columns::Column::{Aileron, Elevator, Rudder};
-use crate::plots::spec::{FigureSpec, Kind, LineSpec as Line, Needs, PanelSpec as Panel};
+use crate::plots::spec::{FigureSpec, Kind, LineSpec as Line, Needs, PanelSpec as Panel, Rules};
+use gtt_sim::records::surfaces::SurfaceChannel;
 
 pub(super) const SPEC: FigureSpec = FigureSpec {
     stem: "fig08_surfaces",
@@ -13,18 +16,12 @@ pub(super) const SPEC: FigureSpec = FigureSpec {
     kind: Kind::Stack {
         x_label: TIME,
         panels: &[
-            Panel {
-                y_label: "aileron (deg)",
-                lines: &[Line::new(Aileron, "aileron (deg)", BLUE)],
-            },
-            Panel {
-                y_label: "elevator (deg)",
-                lines: &[Line::new(Elevator, "elevator (deg)", ORANGE)],
-            },
-            Panel {
-                y_label: "rudder (deg)",
-                lines: &[Line::new(Rudder, "rudder (deg)", GREEN)],
-            },
+            Panel::new("aileron (deg)", &[Line::new(Aileron, "aileron", BLUE)])
+                .ruled(Rules::SurfaceLimits(SurfaceChannel::Aileron)),
+            Panel::new("elevator (deg)", &[Line::new(Elevator, "elevator", ORANGE)])
+                .ruled(Rules::SurfaceLimits(SurfaceChannel::Elevator)),
+            Panel::new("rudder (deg)", &[Line::new(Rudder, "rudder", GREEN)])
+                .ruled(Rules::SurfaceLimits(SurfaceChannel::Rudder)),
         ],
     },
     size: TIME_SERIES,

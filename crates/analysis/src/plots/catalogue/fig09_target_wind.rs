@@ -13,20 +13,20 @@ pub(super) const SPEC: FigureSpec = FigureSpec {
     kind: Kind::Stack {
         x_label: TIME,
         panels: &[
-            Panel {
-                y_label: "target speed (m/s)",
-                lines: &[
+            Panel::new(
+                "target speed (m/s)",
+                &[
                     Line::new(TargetSpeed, "truth", BLUE),
                     Line::new(TargetEstSpeed, "estimate", ORANGE),
                 ],
-            },
-            Panel {
-                y_label: "wind speed (m/s)",
-                lines: &[
+            ),
+            Panel::new(
+                "wind speed (m/s)",
+                &[
                     Line::new(Wind, "truth", BLUE),
                     Line::new(WindEst, "onboard estimate", ORANGE),
                 ],
-            },
+            ),
         ],
     },
     size: TIME_SERIES,

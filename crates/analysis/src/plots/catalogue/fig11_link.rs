@@ -12,14 +12,14 @@ pub(super) const SPEC: FigureSpec = FigureSpec {
     kind: Kind::Stack {
         x_label: TIME,
         panels: &[
-            Panel {
-                y_label: "latency (s)",
-                lines: &[Line::new(Latency, "telemetry-to-command latency", BLUE)],
-            },
-            Panel {
-                y_label: "link up",
-                lines: &[Line::new(LinkUp, "link up (1) / down (0)", RED).drawn(Style::Dots)],
-            },
+            Panel::new(
+                "latency (s)",
+                &[Line::new(Latency, "telemetry-to-command latency", BLUE)],
+            ),
+            Panel::new(
+                "link: up 1, down 0",
+                &[Line::new(LinkUp, "link up (1) / down (0)", RED).drawn(Style::Dots)],
+            ),
         ],
     },
     size: TIME_SERIES,

@@ -12,21 +12,21 @@ pub(super) const SPEC: FigureSpec = FigureSpec {
     kind: Kind::Stack {
         x_label: TIME,
         panels: &[
-            Panel {
-                y_label: "airspeed (m/s)",
-                lines: &[
+            Panel::new(
+                "airspeed (m/s)",
+                &[
                     Line::new(AirspeedCmd, "reference (calibrated)", ORANGE),
                     Line::new(Airspeed, "calibrated", BLUE),
                     Line::new(AirspeedTas, "true", GREEN),
                 ],
-            },
-            Panel {
-                y_label: "bank (deg)",
-                lines: &[
+            ),
+            Panel::new(
+                "bank (deg)",
+                &[
                     Line::new(BankCmd, "reference", ORANGE),
                     Line::new(Bank, "actual", BLUE),
                 ],
-            },
+            ),
         ],
     },
     size: TIME_SERIES,

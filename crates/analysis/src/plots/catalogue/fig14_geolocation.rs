@@ -13,18 +13,18 @@ pub(super) const SPEC: FigureSpec = FigureSpec {
     kind: Kind::Stack {
         x_label: TIME,
         panels: &[
-            Panel {
-                y_label: "geolocation error (m)",
-                lines: &[Line::new(GeoError, "at the ground station", BLUE)],
-            },
-            Panel {
-                y_label: "slant range (m)",
-                lines: &[Line::new(CamRange, "camera to target", ORANGE)],
-            },
-            Panel {
-                y_label: "target in view",
-                lines: &[Line::new(CamInView, "in view (1) / not (0)", RED).drawn(Style::Dots)],
-            },
+            Panel::new(
+                "geolocation error (m)",
+                &[Line::new(GeoError, "at the ground station", BLUE)],
+            ),
+            Panel::new(
+                "slant range (m)",
+                &[Line::new(CamRange, "camera to target", ORANGE)],
+            ),
+            Panel::new(
+                "in view: yes 1, no 0",
+                &[Line::new(CamInView, "in view (1) / not (0)", RED).drawn(Style::Dots)],
+            ),
         ],
     },
     size: TIME_SERIES,

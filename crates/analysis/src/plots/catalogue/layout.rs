@@ -3,7 +3,7 @@
 use crate::plots::spec::Size;
 
 /// The x label of a run's time series.
-pub(super) const TIME: &str = "t (s)";
+pub(super) const TIME: &str = "time (s)";
 
 /// A run's time series: 1200 px wide, 260 px per panel.
 pub(super) const TIME_SERIES: Size = Size::Stacked {

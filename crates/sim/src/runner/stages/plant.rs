@@ -3,6 +3,7 @@
 //! checked against what an aircraft can do.
 
 use crate::aircraft::plant::{AutopilotCommand, Environment, Plant, PlantState, StepSample};
+use crate::records::envelope::SurfaceEnvelope;
 use crate::records::log::{CommandRow, CommandSink};
 use crate::records::surfaces::{SurfaceMeter, SurfaceSummary};
 use crate::runner::clock::Tick;
@@ -41,6 +42,7 @@ pub struct PlantStage<'a> {
     dt_s: f64,
     trace: Vec<StepSample>,
     meter: SurfaceMeter,
+    envelope: SurfaceEnvelope,
     measured_start: bool,
     start_leg: usize,
 }
@@ -48,12 +50,14 @@ pub struct PlantStage<'a> {
 impl<'a> PlantStage<'a> {
     /// Wraps `plant`, recording into `commands` every change of the
     /// references it is given and measuring its surfaces against
-    /// `limits`, the target starting in leg `start_leg`; gives the plant
-    /// its first references, and returns the plant's initial state.
+    /// `limits` (and their envelope over `span_s`, the flight's length),
+    /// the target starting in leg `start_leg`; gives the plant its first
+    /// references, and returns the plant's initial state.
     pub fn new(
         plant: &'a mut dyn Plant,
         commands: Option<&'a mut dyn CommandSink>,
         limits: crate::records::surfaces::Limits,
+        span_s: f64,
         start_leg: usize,
         reference: &AutopilotCommand,
     ) -> Result<(Self, PlantState), RunFailure> {
@@ -65,6 +69,7 @@ impl<'a> PlantStage<'a> {
             dt_s,
             trace: Vec::new(),
             meter: SurfaceMeter::new(limits, dt_s),
+            envelope: SurfaceEnvelope::new(span_s),
             measured_start: false,
             start_leg,
         };
@@ -108,12 +113,18 @@ impl<'a> PlantStage<'a> {
         for (i, (sample, leg)) in self.trace.iter().zip(legs).enumerate() {
             let t_s = (from + 1 + i as u64) as f64 * self.dt_s;
             self.meter.push(t_s, *leg, sample);
+            self.envelope.push(t_s, sample);
         }
     }
 
     /// The surface figures so far, measured at every plant step.
     pub fn surfaces(&self) -> SurfaceSummary {
         self.meter.summary()
+    }
+
+    /// The surfaces' envelope so far, over the same steps.
+    pub fn envelope(&self) -> &SurfaceEnvelope {
+        &self.envelope
     }
 }
 
@@ -149,8 +160,9 @@ impl Continuous for PlantStage<'_> {
                 bank_rad: aircraft.bank_rad,
                 surfaces: aircraft.surfaces,
             };
-            self.meter
-                .push(now as f64 * self.dt_s, self.start_leg, &first);
+            let t_s = now as f64 * self.dt_s;
+            self.meter.push(t_s, self.start_leg, &first);
+            self.envelope.push(t_s, &first);
         }
         self.trace.clear();
         self.plant.advance(steps, &env, &mut self.trace)?;
