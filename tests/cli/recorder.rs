@@ -19,10 +19,18 @@ use gtt_sim::scenario::{Scenario, load};
 use crate::support::{MemLog, TempDir, run as gtt, script, stderr};
 
 fn fly(s: &Scenario, plant: &mut dyn Plant) -> (Vec<LogRow>, Summary) {
+    let (rows, summary, _) = fly_with_envelope(s, plant);
+    (rows, summary)
+}
+
+/// [`fly`], with the surfaces' envelope (`surfaces.csv`) as a run writes
+/// it.
+fn fly_with_envelope(s: &Scenario, plant: &mut dyn Plant) -> (Vec<LogRow>, Summary, String) {
     let mut log = MemLog::default();
     let report = run(s, plant, &mut log, RunOptions::default()).unwrap();
     assert!(matches!(report.stop, Stop::Completed), "{:?}", report.stop);
-    (log.0, report.summary)
+    let envelope = report.envelope.to_csv().unwrap_or_default();
+    (log.0, report.summary, envelope)
 }
 
 /// Flies `s` at each log rate and checks every log against the first at
@@ -96,19 +104,24 @@ fn six_dof_log_rate_changes_nothing() {
 /// figures to the bit; measured from the 120 Hz log (every plant step) by
 /// `gtt compare`'s meter they are the summary's exactly, and from the
 /// 10 Hz log they understate the aileron's wear (why the summary measures
-/// at every step).
+/// at every step). The surfaces' envelope, which the surfaces figure
+/// draws, is the same at every log rate, peaks at the summary's maximum,
+/// and its buckets hold the 120 Hz log's extremes.
 #[test]
 fn surface_figures_do_not_depend_on_the_log_rate() {
     let mut s = load(&script("paper_flight_test.toml")).unwrap();
     s.duration_s = 160.0;
-    let runs: Vec<(Vec<LogRow>, Summary)> = [5.0, 10.0, 120.0]
+    let (runs, envelopes): (Vec<(Vec<LogRow>, Summary)>, Vec<String>) = [5.0, 10.0, 120.0]
         .into_iter()
         .map(|rate| {
             let mut s = s.clone();
             s.log_rate_hz = rate;
-            fly(&s, &mut JsbsimPlant::new(&s).unwrap())
+            let (rows, summary, envelope) =
+                fly_with_envelope(&s, &mut JsbsimPlant::new(&s).unwrap());
+            ((rows, summary), envelope)
         })
-        .collect();
+        .unzip();
+    check_envelope(&envelopes, &runs[2]);
     let base = &runs[0].1.surfaces;
     assert!(
         (base.sample_rate_hz - 120.0).abs() < 1e-9,
@@ -147,6 +160,47 @@ fn surface_figures_do_not_depend_on_the_log_rate() {
         coarse.rate_rms,
         aileron.rate_rms
     );
+}
+
+/// The envelopes flown at several log rates are one, and that of `run`
+/// (logged at every plant step) peaks at its summary's aileron maximum,
+/// each bucket's extremes those of the log's rows in it.
+fn check_envelope(envelopes: &[String], (rows, summary): &(Vec<LogRow>, Summary)) {
+    assert!(
+        envelopes.iter().all(|e| e == &envelopes[0]),
+        "the envelope changed with the log rate"
+    );
+    let dir = TempDir::new("envelope");
+    let path = dir.path().join(gtt_sim::records::envelope::FILE);
+    std::fs::write(&path, &envelopes[0]).unwrap();
+    let buckets = gtt_sim::records::envelope::read(&path).unwrap();
+    let deg = |r: f64| r.to_degrees();
+    let peak = buckets
+        .iter()
+        .filter_map(|b| b.range_deg[0])
+        .map(|(lo, hi)| lo.abs().max(hi.abs()))
+        .fold(0.0, f64::max);
+    let max = summary.surfaces.whole_run.aileron.unwrap().max_abs;
+    assert_eq!(
+        peak, max,
+        "the envelope's aileron peak against the summary's"
+    );
+    for b in &buckets {
+        let (lo, hi) = rows
+            .iter()
+            .filter(|r| (b.start_s..=b.end_s).contains(&r.t_s))
+            .filter_map(|r| r.aileron_rad.map(deg))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+                (l.min(v), h.max(v))
+            });
+        let (want_lo, want_hi) = b.range_deg[0].unwrap();
+        assert!(
+            (lo - want_lo).abs() < 1e-9 && (hi - want_hi).abs() < 1e-9,
+            "bucket {}..{} s: log {lo}..{hi}, envelope {want_lo}..{want_hi}",
+            b.start_s,
+            b.end_s
+        );
+    }
 }
 
 /// 20 Hz on the kinematic plant's 50 Hz and 50 Hz on the 6-DOF plant's

@@ -19,13 +19,14 @@ use gtt_sim::runner::{RunOptions, run};
 
 use super::build;
 use super::catalogue::RUN_FIGURES;
+use super::colors::PALETTE;
 use super::figure::Figure;
 use super::font::ensure_font;
 use super::geometry::Layout;
 use super::legs;
 use super::run_data::RunData;
 use super::series::Panel;
-use super::writer::pixels;
+use super::writer::{pixels, svg_text};
 
 /// The plant's rate of the synthetic surfaces, Hz.
 const RATE_HZ: f64 = 120.0;
@@ -140,6 +141,72 @@ fn nothing_is_drawn_outside_the_plot_areas() {
             "{stem}: {} stray pixels, the first {:?}",
             strays.len(),
             &strays[..strays.len().min(5)]
+        );
+    }
+}
+
+/// The value of the attribute `name` in an SVG element's text.
+fn attr<'a>(element: &'a str, name: &str) -> Option<&'a str> {
+    let start = element.find(&format!(" {name}=\""))? + name.len() + 3;
+    let len = element[start..].find('"')?;
+    Some(&element[start..start + len])
+}
+
+/// The points of the SVG's lines and dots drawn in a data colour.
+fn svg_data_points(svg: &str) -> Vec<(i32, i32)> {
+    let data: Vec<String> = PALETTE
+        .iter()
+        .map(|c| format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2))
+        .collect();
+    let mut out = Vec::new();
+    for element in svg.split('<').filter(|e| !e.starts_with("text")) {
+        let painted = ["stroke", "fill"]
+            .iter()
+            .filter_map(|a| attr(element, a))
+            .any(|p| data.iter().any(|d| d == p));
+        if !painted {
+            continue;
+        }
+        let num = |v: &str| v.trim().parse::<f64>().ok().map(|v| v.round() as i32);
+        if let Some(points) = attr(element, "points") {
+            out.extend(points.split_whitespace().filter_map(|xy| {
+                let (x, y) = xy.split_once(',')?;
+                Some((num(x)?, num(y)?))
+            }));
+        } else if let (Some(x), Some(y)) = (attr(element, "cx"), attr(element, "cy")) {
+            out.extend(num(x).zip(num(y)));
+        }
+    }
+    out
+}
+
+/// The SVGs too: every line and dot in a data colour lies in a plot area
+/// or a legend.
+#[test]
+fn no_svg_line_or_dot_leaves_the_plot_areas() {
+    for (stem, fig, size) in figures() {
+        let (svg, layout) = svg_text(&fig, size).unwrap();
+        let points = svg_data_points(&svg);
+        assert!(
+            points.len() > 10,
+            "{stem}: {} data points found",
+            points.len()
+        );
+        let outside: Vec<_> = points
+            .iter()
+            .filter(|p| {
+                !layout
+                    .plots
+                    .iter()
+                    .chain(&layout.legends)
+                    .any(|r| r.contains(**p))
+            })
+            .collect();
+        assert!(
+            outside.is_empty(),
+            "{stem}: {} points outside, the first {:?}",
+            outside.len(),
+            &outside[..outside.len().min(5)]
         );
     }
 }

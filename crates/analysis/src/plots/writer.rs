@@ -22,13 +22,18 @@ pub(super) fn render(
     let png = stem.with_extension("png");
     write(&png, png_bytes(fig, size))?;
     let svg = stem.with_extension("svg");
+    write(&svg, svg_text(fig, size).map(|(text, _)| text.into_bytes()))?;
+    Ok(vec![png, svg])
+}
+
+/// `fig` drawn as SVG text, and where it put things.
+pub(super) fn svg_text(fig: &Figure, size: (u32, u32)) -> Result<(String, Layout), String> {
     let mut text = String::new();
-    let drawn = draw(
+    let layout = draw(
         &SVGBackend::with_string(&mut text, size).into_drawing_area(),
         fig,
-    );
-    write(&svg, drawn.map(|_| text.into_bytes()))?;
-    Ok(vec![png, svg])
+    )?;
+    Ok((text, layout))
 }
 
 /// `fig` drawn as RGB pixels, row by row, and where it put things.
