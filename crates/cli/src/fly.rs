@@ -236,6 +236,9 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
     bar.finish();
 
     let (mut summary, stop) = (report.summary, report.stop);
+    // The surfaces at every plant step, for their figure; none for a plant
+    // without surfaces.
+    let envelope = report.envelope.to_csv();
     if let (Stop::Interrupted { t_s }, Some(sig)) = (&stop, stops.signal()) {
         summary.stop_reason = Some(format!(
             "interrupted by {} at t = {t_s:.2} s",
@@ -248,9 +251,11 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
         summary: dir.join("summary.json"),
         rows,
     };
+    let envelope = envelope.map(|text| (gtt_sim::records::envelope::FILE, text.into_bytes()));
     plant
         .files()
         .into_iter()
+        .chain(envelope)
         .try_for_each(|(name, bytes)| write_atomic(&dir.join(name), &bytes))
         .and_then(|()| write_atomic(&written.summary, summary.to_json().as_bytes()))
         .map_err(|e| failed(anyhow!("{e}\nthe log is kept: {}", written.log.display())))?;

@@ -16,11 +16,12 @@ use crate::error::{Context, Result, bail, output};
 
 /// The files a flight writes in its folder (`gtt fly`, and `gtt.fly` from
 /// Python): `force` replaces exactly these.
-pub const FLY_OUTPUTS: [&str; 23] = [
+pub const FLY_OUTPUTS: [&str; 24] = [
     "report.html",
     "script-as-flown.toml",
     "log.csv",
     "summary.json",
+    gtt_sim::records::envelope::FILE,
     "commands.csv",
     "replay.json",
     "tracks.kml",

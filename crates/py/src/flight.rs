@@ -168,9 +168,16 @@ fn fly_into(
         ));
     }
     let summary_json = summary.to_json();
+    // The surfaces at every plant step, for the surfaces figure, as
+    // `gtt fly` writes them (crates/cli/src/fly.rs).
+    let envelope = report
+        .envelope
+        .to_csv()
+        .map(|text| (gtt_sim::records::envelope::FILE, text.into_bytes()));
     plant
         .files()
         .into_iter()
+        .chain(envelope)
         .try_for_each(|(name, bytes)| write_atomic(&dir.join(name), &bytes))
         .and_then(|()| write_atomic(&dir.join("summary.json"), summary_json.as_bytes()))
         .map_err(|e| failed(&format!("{e}\nthe log is kept: {}", log_path.display())))?;
