@@ -27,9 +27,6 @@ jobs:
 
       - uses: dtolnay/rust-toolchain@stable
 
-      - name: System packages (the figures' font)
-        run: sudo apt-get update -qq && sudo apt-get install -y -qq fonts-dejavu-core
-
       - name: The pinned jsbsim, where gtt looks for it
         run: |
           python3.11 -m venv .venv-jsbsim

@@ -16,7 +16,7 @@ gtt-nightly:
   variables:
     GTT_NO_PROVISION: "1"
   before_script:
-    - apt-get update -qq && apt-get install -y -qq python3 python3-venv fonts-dejavu-core
+    - apt-get update -qq && apt-get install -y -qq python3 python3-venv
     - python3 -m venv .venv-jsbsim
     - .venv-jsbsim/bin/python -m pip install -r requirements-jsbsim.txt
   script:

@@ -58,6 +58,13 @@ fn the_nightly_job_definitions_are_valid_and_run_the_suite() {
             readme.contains(&format!("ci-examples/{file}")),
             "the README does not point to {file}"
         );
+        // The figures' font is built into gtt (tests/cli/plot.rs draws them
+        // with every system font hidden): a job installing one says it is
+        // needed.
+        assert!(
+            !text.contains("fonts-"),
+            "{file} installs a font package the figures do not need"
+        );
     }
     let Some(bin) = checker() else { return };
     let dir = TempDir::new("ci-examples");

@@ -46,6 +46,7 @@ impl Env {
             .args(["--duration", "1", "--force", "--out"])
             .arg(self.path(out))
             .env("HOME", self.path("home"))
+            .env("XDG_DATA_HOME", data_home())
             .env("XDG_CACHE_HOME", self.path("xdg"))
             .env("TMPDIR", self.path("tmp"))
             .current_dir(self.path("work"))
@@ -66,6 +67,16 @@ impl Env {
         walk(self.dir.path(), &mut v);
         v
     }
+}
+
+/// The caller's data directory, where gtt keeps the Python environment it
+/// provisions: a flight here gets its own home and cache, but the same
+/// environment as every other test (not one provisioned per home).
+fn data_home() -> PathBuf {
+    std::env::var_os("XDG_DATA_HOME")
+        .map(PathBuf::from)
+        .filter(|p| p.is_absolute())
+        .unwrap_or_else(|| PathBuf::from(std::env::var_os("HOME").unwrap()).join(".local/share"))
 }
 
 fn walk(dir: &Path, into: &mut Vec<PathBuf>) {
@@ -412,6 +423,7 @@ fn gtt_env_shows_the_cache() {
         gtt()
             .arg("env")
             .env("HOME", env.path("home"))
+            .env("XDG_DATA_HOME", data_home())
             .env("XDG_CACHE_HOME", env.path("xdg"))
             .output()
             .unwrap()

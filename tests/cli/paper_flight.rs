@@ -183,4 +183,8 @@ fn seed_turn_conversion_leaves_its_derived_oscillation_and_heading_rate_removes_
         fixed3.y1_rms_m,
         seed3.y1_rms_m
     );
+    // README.md quotes both ('Options the seed's law gets here').
+    let loiter = "it cuts y₁ RMS on the long loiter from";
+    crate::readme_figures::assert_quoted(loiter, 0, seed3.y1_rms_m);
+    crate::readme_figures::assert_quoted(loiter, 1, fixed3.y1_rms_m);
 }

@@ -1,11 +1,14 @@
 //! `gtt aircraft check MODEL`: a model's validation flights, for any
-//! JSBSim model with an adaptor ([`gtt_jsbsim::validation`]).
+//! JSBSim model with an adaptor ([`gtt_jsbsim::validation`]); `gtt
+//! aircraft list`: the models found by name, and where
+//! ([`gtt_sim::aircraft::catalog`]).
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use gtt_jsbsim::validation::{Condition, Report, check as validate};
-use gtt_sim::aircraft::adaptor::Vehicle;
+use gtt_sim::aircraft::adaptor::{Vehicle, is_model_path};
+use gtt_sim::aircraft::catalog;
 
 use crate::exit;
 
@@ -18,9 +21,24 @@ from the [validation] section of the model's gtt.toml; the others are the check'
 aircraft/README.md). Exit codes: 0 every bound met, 1 a bound missed (each named), 2 bad input
 (no such model, no [validation] section, a flight that cannot start).
 
+MODEL is a name (`gtt aircraft list` shows them) or a model folder's path, as
+`./my_models/my_uav` (with its gtt.toml).
+
+Example:
+  gtt aircraft check antex_x02 --out runs/antex_x02-check";
+
+pub const LIST_HELP: &str = "A model named in a script (model = \"NAME\") is looked for, in order:
+in a folder NAME beside the script; in each folder of GTT_AIRCRAFT_PATH (absolute folders
+separated by ':'), as ENTRY/NAME; among the models built into gtt. The first found is flown.
+A folder another user could change (not yours or root's, or writable by others, or under a
+folder others can write that is not sticky) is refused, naming it. Lists every model found,
+in that order, with where it comes from and its folder; a name found twice is flown from the
+first, and the later ones are marked shadowed. Exit codes: 0 listed, 2 a folder refused or a
+relative GTT_AIRCRAFT_PATH entry.
+
 Examples:
-  gtt aircraft check antex_x02
-  gtt aircraft check ./my_models/my_uav --out runs/my_uav-check";
+  gtt aircraft list
+  gtt aircraft list scripts/paper_flight_test.toml";
 
 #[derive(clap::Subcommand)]
 pub enum AircraftCommand {
@@ -29,25 +47,74 @@ pub enum AircraftCommand {
     /// bound missed.
     #[command(after_help = HELP)]
     Check {
-        /// A model: a folder name in aircraft/, or a model folder's path
-        /// (with its gtt.toml).
+        /// A model: a name (`gtt aircraft list` shows them), or a model
+        /// folder's path (with its gtt.toml).
         model: String,
         /// Output folder (default runs/aircraft-check-MODEL).
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
+    /// List the models gtt finds by name, and where: beside SCRIPT (if
+    /// given), in GTT_AIRCRAFT_PATH, built in.
+    #[command(after_help = LIST_HELP)]
+    List {
+        /// A script: its folder is searched first, as when it is flown.
+        script: Option<PathBuf>,
+    },
 }
 
 /// Runs the subcommand; returns the exit code.
 pub fn run(c: AircraftCommand) -> u8 {
-    let AircraftCommand::Check { model, out } = c;
-    check(&model, out.as_deref())
+    match c {
+        AircraftCommand::Check { model, out } => check(&model, out.as_deref()),
+        AircraftCommand::List { script } => list(script.as_deref()),
+    }
+}
+
+/// Prints every model found (name, origin, folder); refused folders on
+/// stderr, exit 2.
+fn list(script: Option<&Path>) -> u8 {
+    let dir = script.map(|s| s.parent().unwrap_or(Path::new("")));
+    let found = match catalog::list(dir) {
+        Ok(f) => f,
+        Err(e) => return exit::error(e, exit::USAGE),
+    };
+    let mut seen = std::collections::BTreeSet::new();
+    let mut refused = 0;
+    outln!("{:<24}  {:<18}  folder", "model", "origin");
+    for f in found {
+        match f {
+            Ok(f) => {
+                let shadowed = if seen.insert(f.name.clone()) {
+                    ""
+                } else {
+                    "  (shadowed: an earlier one is flown)"
+                };
+                outln!(
+                    "{:<24}  {:<18}  {}{shadowed}",
+                    f.name,
+                    f.origin.to_string(),
+                    f.dir.display()
+                );
+            }
+            Err(e) => {
+                refused += 1;
+                eprintln!("refused: {e}");
+            }
+        }
+    }
+    if refused == 0 { exit::OK } else { exit::USAGE }
 }
 
 /// Runs the check and reports; returns the exit code.
 fn check(model: &str, out: Option<&Path>) -> u8 {
     let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-    let vehicle = match Vehicle::resolve_from(model, &cwd) {
+    let resolved = if is_model_path(model) {
+        Vehicle::resolve_from(model, &cwd)
+    } else {
+        Vehicle::resolve(model)
+    };
+    let vehicle = match resolved {
         Ok(v) => v,
         Err(e) => {
             eprintln!("error: model {model:?}: {e}");

@@ -6,15 +6,17 @@ use gtt_jsbsim::runtime::runtime;
 use crate::exit;
 
 pub const HELP: &str =
-    "Finds the Python environment with jsbsim==1.3.3 that gtt embeds: GTT_PYTHON_ENV,
-then $VIRTUAL_ENV, then the project-local .venv-jsbsim/. When none has it, gtt
-provisions .venv-jsbsim/ from requirements-jsbsim.txt (once); GTT_NO_PROVISION=1
-turns that into an error that prints the commands to run.
+    "Finds the Python environment with jsbsim==1.3.3 that gtt embeds: GTT_PYTHON_ENV, then
+$VIRTUAL_ENV, then .venv-jsbsim/ in the checkout gtt was built from (while it is there), then
+the user's own, venv-jsbsim-1.3.3/ in gtt's data folder ($XDG_DATA_HOME/gtt, else
+~/.local/share/gtt; made 0700, refused if another user could change it). When none has it,
+gtt provisions the user's (once) from the lock built into it; GTT_NO_PROVISION=1 turns that
+into an error that prints the commands to run. Also shows the jsbsim package's models and
+gtt's model cache.
 
 Examples:
   gtt env
-  GTT_NO_PROVISION=1 gtt env
-  GTT_PYTHON_ENV=/opt/venvs/jsbsim gtt env";
+  GTT_NO_PROVISION=1 gtt env";
 
 pub fn run() -> u8 {
     let rt = match runtime() {

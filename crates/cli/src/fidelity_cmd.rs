@@ -17,17 +17,22 @@ pub const HELP: &str = "A suite file (TOML) lists cases and agreements; paths ar
   script = \"../../scripts/paper_flight_test.toml\"
   plant = \"jsbsim\"            # optional: the script's plant otherwise
   duration_s = 300            # optional: fly only this long
-  [case.physical]             # summary.json paths, [min, max]: what the aircraft and
-  \"legs[0].after_convergence.y1_rms_m\" = [0, 19]              # the law can do, derived
+  # summary.json paths, [min, max]: what the aircraft and the law can do,
+  # derived
+  [case.physical]
+  \"legs[0].after_convergence.y1_rms_m\" = [0, 19]
   \"surfaces.whole_run.aileron.beyond_linear_fraction\" = [0, 0.01]
-  [case.regression]           # the same, guarding against change (measured + margin)
+  # the same, guarding against change (measured + margin)
+  [case.regression]
   \"convergence.time_s\" = [0, 150]
   [case.golden]               # optional
-  dir = \"../golden/paper_flight_300s\"
+  dir = \"../golden/paper_flight_test\"
   tolerance = \"../golden/tolerance.toml\"
 
-  [[agreement]]               # the kinematic plant's UAV track within a distance
-  name = \"paper_kinematic_vs_6dof\"   # of the 6-DOF one over a horizon
+  # the kinematic plant's UAV track within a distance of the 6-DOF one
+  # over a horizon
+  [[agreement]]
+  name = \"paper_kinematic_vs_6dof\"
   script = \"../../scripts/paper_flight_test.toml\"
   horizon_s = 60
   max_distance_m = 100

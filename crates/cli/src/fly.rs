@@ -88,15 +88,26 @@ fn located_setup_error(script: &Path, s: &scenario::Scenario, e: SetupError) -> 
             rate_hz,
             message,
         } => {
-            let file = if field.starts_with("onboard.") {
-                s.vehicle().adaptor_path.as_path()
+            let message = format!("= {rate_hz} Hz: {message}");
+            if field.starts_with("onboard.") {
+                in_adaptor(s, field, message).into()
             } else {
-                script
-            };
-            locate_field(file, field, format!("= {rate_hz} Hz: {message}")).into()
+                locate_field(script, field, message).into()
+            }
         }
         _ => anyhow::Error::new(e).context(format!("setting up {}", script.display())),
     }
+}
+
+/// An error of the model's adaptor file at `field` (the text built into gtt
+/// for a bundled model).
+fn in_adaptor(s: &scenario::Scenario, field: &str, message: String) -> scenario::LoadError {
+    let v = s.vehicle();
+    gtt_sim::located::locate_issues(
+        &v.adaptor_text().unwrap_or_default(),
+        &v.adaptor_path,
+        vec![(field.to_owned(), message)],
+    )
 }
 
 /// Why `fly` stopped short, with its exit code: 2 when an input is at fault
@@ -164,7 +175,7 @@ fn adaptor_field(
     let gtt_jsbsim::BridgeError::UnknownProperty { name, .. } = e.downcast_ref()? else {
         return None;
     };
-    let text = std::fs::read_to_string(&s.vehicle().adaptor_path).ok()?;
+    let text = s.vehicle().adaptor_text()?;
     gtt_sim::located::field_with_value(&text, name)
 }
 
@@ -182,7 +193,7 @@ fn start(
             ..
         } => match adaptor_field(s, source.as_ref()) {
             // A property the adaptor names: its line, not the script's.
-            Some(at) => bad(locate_field(&s.vehicle().adaptor_path, &at, e.to_string())),
+            Some(at) => bad(in_adaptor(s, &at, e.to_string())),
             None => bad(locate_field(&args.script, field, e.to_string())),
         },
         _ => failed(anyhow::Error::new(e).context(format!(

@@ -79,7 +79,8 @@ pub mod exit {
     after_help = "Examples:\n  \
         gtt fly scripts/paper_flight_test.toml\n  \
         gtt fly scripts/strong_crosswind.toml --plant ideal --out runs/xwind --seed 7\n  \
-        echo '{\"x_m\":-500,\"y_m\":0,...}' | gtt law"
+        gtt aircraft list\n  \
+        gtt law --help"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -121,9 +122,10 @@ enum Command {
     /// and energy over several scripts, with the trade-off drawn.
     #[command(after_help = tune_cmd::HELP)]
     Tune(tune_cmd::TuneArgs),
-    /// Check an aircraft model: its validation flights (trim, stall and
-    /// maximum speed, bank step, orbit, airspeed step; calm, in wind and
-    /// in turbulence) judged by its adaptor's design figures.
+    /// Aircraft models: list those found by name and where (`list`), or
+    /// check one (`check`): its validation flights (trim, stall and maximum
+    /// speed, bank step, orbit, airspeed step; calm, in wind and in
+    /// turbulence) judged by its adaptor's design figures.
     #[command(subcommand)]
     Aircraft(aircraft_cmd::AircraftCommand),
     /// Redraw a run's figures (the seed's Fig. 7-12, PNG and SVG) and its

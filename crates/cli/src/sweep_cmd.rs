@@ -20,13 +20,15 @@ pub const HELP: &str = "A sweep file (TOML; paths relative to it):
   seed = 1                              # lhs: sampling seed
 
   [[parameter]]
-  field = [\"target.speed_mps\", \"target.leg[0].speed_mps\"]   # one field or several set together
-  values = [0, 3.6, 7.2, 10.8, 14.4, 18]                        # grid values, or:
-  # range = [0, 18]                     # lhs: uniform in range; grid: with steps
+  # one field, or several set together
+  field = [\"target.speed_mps\", \"target.leg[0].speed_mps\"]
+  values = [0, 3.6, 7.2, 10.8, 14.4, 18]   # grid values, or:
+  # range = [0, 18]     # lhs: uniform in range; grid: with steps
   # steps = 6
   [[parameter]]
   field = \"guidance.law\"
-  values = [\"moving-path\", \"lgvf\", \"orbit\"]   # values: numbers, names or true/false
+  # values: numbers, names or true/false
+  values = [\"moving-path\", \"lgvf\", \"orbit\"]
 
 Each run goes to DIR/runs/rNNNN/ (its script, params.json, log, summary, figures). A run whose
 summary is complete is skipped, so an interrupted sweep restarted goes on where it stopped; a

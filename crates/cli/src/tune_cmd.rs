@@ -12,35 +12,41 @@ use crate::exit;
 
 pub const HELP: &str = "A tune file (TOML; paths relative to it):
 
-  plant = \"jsbsim\"              # optional: overrides each script's plant
-  duration_s = 500              # optional: shortens every flight
-  budget = 48                   # evaluations (each flies every script x seed), defaults not counted
-  solver = \"particle-swarm\"     # or \"nelder-mead\" (refines from the scripts' own values)
-  particles = 8                 # swarm size (default max(8, 4 + 2 x parameters))
-  seed = 1                      # the swarm's seed: the same search every time
+  plant = \"jsbsim\"         # optional: overrides each script's plant
+  duration_s = 500         # optional: shortens every flight
+  # evaluations, each flying every script x seed (defaults not counted)
+  budget = 48
+  # or \"nelder-mead\" (refines from the scripts' own values)
+  solver = \"particle-swarm\"
+  particles = 8            # swarm size (default max(8, 4 + 2 x parameters))
+  seed = 1                 # the swarm's seed: the same search every time
 
-  [[script]]                    # several, so the gains are not fitted to one case
+  [[script]]               # several, so the gains are not fitted to one case
   path = \"../paper_flight_test.toml\"
-  seeds = [1, 2]                # default: the script's own seed
+  seeds = [1, 2]           # default: the script's own seed
 
   [[parameter]]
-  field = \"guidance.g1\"         # any numeric script field, or a list set together
+  field = \"guidance.g1\"    # any numeric script field, or a list set together
   range = [0.05, 0.6]
-  scale = \"log\"                 # or \"linear\" (default)
+  scale = \"log\"            # or \"linear\" (default)
 
-  [[objective]]                 # cost = sum of weight x (mean over flights) / scale
+  # cost = sum of weight x (mean over flights) / scale
+  [[objective]]
   metric = \"after_settling.y1_rms_m\"   # any number in summary.json, by path
   weight = 1.0
-  # scale = 15.0                # default: the defaults' mean (the defaults then cost the sum of weights)
+  # scale = 15.0
+  # (default: the defaults' mean; the defaults then cost the sum of weights)
 
-  [[constraint]]                # met by every flight, or the candidate is infeasible
+  [[constraint]]           # every flight must meet it (else infeasible)
   metric = \"after_settling.y1_p95_m\"
-  max = 40.0                    # or min = ...
+  max = 40.0               # or min = ...
 
-  [front]                       # the trade-offs drawn (defaults shown)
+  [front]                  # the trade-offs drawn (defaults shown)
   tracking = \"after_settling.y1_rms_m\"
-  wear = \"surfaces.whole_run.aileron.tv_per_min\"     # bank's on a plant without surfaces
-  energy = \"surfaces.whole_run.throttle.integral\"    # left out where the plant has no throttle
+  # the bank's on a plant without surfaces
+  wear = \"surfaces.whole_run.aileron.tv_per_min\"
+  # left out where the plant has no throttle
+  energy = \"surfaces.whole_run.throttle.integral\"
 
 The scripts as they are (the defaults) are flown first. DIR gets evaluations.csv (every
 evaluation: parameters, cost, feasibility, metrics), best.json, front_wear.csv and

@@ -26,6 +26,7 @@
 use std::path::{Path, PathBuf};
 
 use gtt_sim::aircraft::adaptor::{Adaptor, TrimKind, Vehicle};
+use gtt_sim::aircraft::catalog::Bundle;
 
 use crate::cache::Tree;
 use crate::error::BridgeError;
@@ -49,12 +50,18 @@ pub fn vehicle_paths(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
 fn compose(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
     let model = &vehicle.model;
     let sources = Sources::of(vehicle)?;
-    let xml_path = sources.model.join(format!("{model}.xml"));
-    let xml = std::fs::read_to_string(&xml_path).map_err(|_| BridgeError::ModelNotFound {
+    let xml_name = format!("{model}.xml");
+    let xml_path = sources.model.join(&xml_name);
+    let not_found = || BridgeError::ModelNotFound {
         model: model.clone(),
         tried: vec![xml_path.clone()],
         log: Vec::new(),
-    })?;
+    };
+    let xml = match sources.bundle {
+        Some(b) => String::from_utf8(b.file(&xml_name).ok_or_else(not_found)?.to_vec())
+            .map_err(|_| not_found())?,
+        None => std::fs::read_to_string(&xml_path).map_err(|_| not_found())?,
+    };
     let attached = read_attached(vehicle)?;
     for (a, text) in &attached {
         crate::model_io::refuse_unsafe(text.as_bytes(), &vehicle.dir.join(a))?;
@@ -62,8 +69,11 @@ fn compose(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
     let composed = with_systems(&xml, &xml_path, &attached, vehicle)?;
     let own = Path::new("aircraft").join(model);
     let mut tree = Tree::default();
-    copy_into(&mut tree, &sources.model, &own)?;
-    tree.file(own.join(format!("{model}.xml")), composed.into_bytes());
+    match sources.bundle {
+        Some(b) => copy_bundle(&mut tree, b, &sources.model, &own)?,
+        None => copy_into(&mut tree, &sources.model, &own)?,
+    }
+    tree.file(own.join(xml_name), composed.into_bytes());
     for (a, text) in attached {
         tree.file(own.join("Systems").join(a), text.into_bytes());
     }
@@ -79,10 +89,12 @@ fn compose(vehicle: &Vehicle) -> Result<FdmPaths, BridgeError> {
 }
 
 /// Where a model's files come from: its own folder (which holds its
-/// `Engines/` and `Systems/`), and for a package model the jsbsim
-/// package's engines and systems folders.
+/// `Engines/` and `Systems/`) or, for a model built into gtt, its bundle;
+/// for a package model the jsbsim package's aircraft, engines and systems
+/// folders.
 struct Sources {
     model: PathBuf,
+    bundle: Option<&'static Bundle>,
     engine: Option<PathBuf>,
     systems: Option<PathBuf>,
 }
@@ -94,17 +106,31 @@ impl Sources {
                 let root = crate::runtime::runtime()?.stock_root_dir()?;
                 Self {
                     model: root.join("aircraft").join(name),
+                    bundle: None,
                     engine: Some(root.join("engine")),
                     systems: Some(root.join("systems")),
                 }
             }
             None => Self {
                 model: vehicle.dir.clone(),
+                bundle: vehicle.bundle,
                 engine: None,
                 systems: None,
             },
         })
     }
+}
+
+/// Adds every file of a model built into gtt to `tree` under `to`, each
+/// checked as [`copy_into`] checks a folder's (`label` names the model in
+/// errors).
+fn copy_bundle(tree: &mut Tree, b: &Bundle, label: &Path, to: &Path) -> Result<(), BridgeError> {
+    tree.dir(to);
+    for (rel, bytes) in b.files {
+        crate::model_io::refuse_unsafe(bytes, &label.join(rel))?;
+        tree.file(to.join(rel), bytes.to_vec());
+    }
+    Ok(())
 }
 
 /// Adds every file under `from` (recursively) to `tree` under `to`. A
@@ -152,16 +178,21 @@ fn read_attached(vehicle: &Vehicle) -> Result<Vec<(String, String)>, BridgeError
         .iter()
         .map(|a| {
             let file = vehicle.dir.join(a);
-            crate::cache::read_no_follow(&file)
-                .and_then(|b| {
-                    String::from_utf8(b)
-                        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))
-                })
-                .map(|t| (a.clone(), t))
-                .map_err(|e| BridgeError::Compose {
-                    file: vehicle.adaptor_path.clone(),
-                    problem: format!("model.attach: {}: {e}", file.display()),
-                })
+            match vehicle.bundle {
+                Some(b) => b.file(a).map(<[u8]>::to_vec).ok_or_else(|| {
+                    std::io::Error::new(std::io::ErrorKind::NotFound, "not built into gtt")
+                }),
+                None => crate::cache::read_no_follow(&file),
+            }
+            .and_then(|b| {
+                String::from_utf8(b)
+                    .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))
+            })
+            .map(|t| (a.clone(), t))
+            .map_err(|e| BridgeError::Compose {
+                file: vehicle.adaptor_path.clone(),
+                problem: format!("model.attach: {}: {e}", file.display()),
+            })
         })
         .collect()
 }

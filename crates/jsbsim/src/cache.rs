@@ -1,6 +1,7 @@
 //! gtt's private cache of composed models, under the user's cache
 //! directory: `$XDG_CACHE_HOME/gtt/models` (when set and absolute), else
-//! `$HOME/.cache/gtt/models`.
+//! `$HOME/.cache/gtt/models`; and gtt's data folder, kept by the same
+//! rules ([`data_root`]).
 //!
 //! A composed model is flown from here (see [`crate::aircraft`]), so what
 //! JSBSim reads must be what gtt wrote. The cache is made safe on a
@@ -132,111 +133,127 @@ pub fn read_no_follow(path: &Path) -> std::io::Result<Vec<u8>> {
 /// The cache's root (`…/gtt/models`) for the current environment, made
 /// if missing and checked as the module docs say.
 pub fn root() -> Result<PathBuf, BridgeError> {
-    let base = base_dir()?;
-    let fail = |path: &Path, problem: String| BridgeError::Cache {
-        path: path.to_owned(),
-        problem,
-    };
+    private_tree(&CACHE, &["gtt", "models"])
+        .map_err(|(path, problem)| BridgeError::Cache { path, problem })
+}
+
+/// The user's data directory (`$XDG_DATA_HOME`, else `~/.local/share`),
+/// where gtt keeps its data folder `gtt/` ([`private_tree_at`] makes it).
+pub fn data_home() -> Result<PathBuf, (PathBuf, String)> {
+    DATA.base()
+}
+
+/// The variable that names the user's data directory.
+pub const DATA_HOME_VAR: &str = "XDG_DATA_HOME";
+
+/// A base directory of the XDG specification: its variable, and where it
+/// is under `$HOME` when the variable is not set.
+struct Base {
+    var: &'static str,
+    under_home: &'static str,
+}
+
+const CACHE: Base = Base {
+    var: "XDG_CACHE_HOME",
+    under_home: ".cache",
+};
+
+const DATA: Base = Base {
+    var: DATA_HOME_VAR,
+    under_home: ".local/share",
+};
+
+impl Base {
+    /// `$VAR` if set and absolute (the XDG base directory rule: a relative
+    /// one is ignored), else `$HOME/<under_home>`.
+    fn base(&self) -> Result<PathBuf, (PathBuf, String)> {
+        if let Some(x) = std::env::var_os(self.var).map(PathBuf::from)
+            && x.is_absolute()
+        {
+            return Ok(x);
+        }
+        match std::env::var_os("HOME").map(PathBuf::from) {
+            Some(h) if h.is_absolute() => Ok(h.join(self.under_home)),
+            _ => Err((
+                PathBuf::from(format!("$HOME/{}/gtt", self.under_home)),
+                format!(
+                    "neither {} nor HOME is an absolute path: set one of them to say where gtt \
+                     keeps its files",
+                    self.var
+                ),
+            )),
+        }
+    }
+}
+
+/// `base`'s directory with `subs` below it, each made 0700 if missing:
+/// the directory (links resolved) and every folder above it must be safe
+/// ancestors, each of `subs` a private folder (module docs).
+fn private_tree(base: &Base, subs: &[&str]) -> Result<PathBuf, (PathBuf, String)> {
+    private_tree_at(&base.base()?, subs, base.var)
+}
+
+/// `dir` (a base directory, named by the variable `var`) with `subs` below
+/// it, each made 0700 if missing: `dir` (links resolved) and every folder
+/// above it must be safe ancestors, each of `subs` a private folder (module
+/// docs). `Err` is the folder at fault and what is wrong.
+pub fn private_tree_at(dir: &Path, subs: &[&str], var: &str) -> Result<PathBuf, (PathBuf, String)> {
+    let dir = dir.to_owned();
     std::fs::DirBuilder::new()
         .recursive(true)
         .mode(0o700)
-        .create(&base)
-        .map_err(|e| fail(&base, format!("cannot be created: {e}")))?;
-    let base = std::fs::canonicalize(&base).map_err(|e| fail(&base, e.to_string()))?;
-    for dir in base.ancestors() {
-        safe_ancestor(dir)?;
+        .create(&dir)
+        .map_err(|e| (dir.clone(), format!("cannot be created: {e}")))?;
+    let dir = std::fs::canonicalize(&dir).map_err(|e| (dir.clone(), e.to_string()))?;
+    for a in dir.ancestors() {
+        if let Some(problem) = gtt_sim::trust::ancestor_problem(a) {
+            return Err((
+                a.to_owned(),
+                format!(
+                    "{problem}: another user could replace gtt's folder under it; set {var} to a \
+                     folder of your own"
+                ),
+            ));
+        }
     }
-    let gtt = base.join("gtt");
-    private_dir(&gtt)?;
-    let models = gtt.join("models");
-    private_dir(&models)?;
-    Ok(models)
-}
-
-/// Refuses `dir` (the cache directory or one of its ancestors, links
-/// resolved) if a user other than this one or root could rename what is
-/// in it: it must be owned by this user or root, and if group or others
-/// can write it, it must be sticky (as `/tmp` is). OpenSSH checks a key
-/// file's folders the same way: a folder's owner can always swap its
-/// entries, so a folder of another user anywhere above the cache would let
-/// that user exchange gtt's folder between gtt's check and JSBSim's read.
-fn safe_ancestor(dir: &Path) -> Result<(), BridgeError> {
-    let fail = |problem: String| BridgeError::Cache {
-        path: dir.to_owned(),
-        problem: format!(
-            "{problem}: another user could replace gtt's cache folder under it; set \
-             XDG_CACHE_HOME to a folder of your own"
-        ),
-    };
-    let m = std::fs::metadata(dir).map_err(|e| fail(e.to_string()))?;
-    let me = rustix::process::geteuid().as_raw();
-    if m.uid() != me && m.uid() != 0 {
-        Err(fail(format!(
-            "is owned by uid {}, neither you (uid {me}) nor root",
-            m.uid()
-        )))
-    } else if m.mode() & 0o022 != 0 && m.mode() & 0o1000 == 0 {
-        Err(fail(format!(
-            "is writable by other users (mode {:o}) and not sticky",
-            m.mode() & 0o7777
-        )))
-    } else {
-        Ok(())
+    let mut at = dir;
+    for sub in subs {
+        at = at.join(sub);
+        private_dir(&at, var)?;
     }
-}
-
-/// `$XDG_CACHE_HOME` if set and absolute (the XDG base directory rule:
-/// a relative one is ignored), else `$HOME/.cache`.
-fn base_dir() -> Result<PathBuf, BridgeError> {
-    if let Some(x) = std::env::var_os("XDG_CACHE_HOME").map(PathBuf::from)
-        && x.is_absolute()
-    {
-        return Ok(x);
-    }
-    match std::env::var_os("HOME").map(PathBuf::from) {
-        Some(h) if h.is_absolute() => Ok(h.join(".cache")),
-        _ => Err(BridgeError::Cache {
-            path: PathBuf::from("$HOME/.cache/gtt/models"),
-            problem: "neither XDG_CACHE_HOME nor HOME is an absolute path: set one of them \
-                      to say where gtt keeps its composed models"
-                .into(),
-        }),
-    }
+    Ok(at)
 }
 
 /// Makes `dir` (0700) if missing, then checks that it is a real folder
 /// of this user that nobody else can write.
-fn private_dir(dir: &Path) -> Result<(), BridgeError> {
-    let fail = |problem: String| BridgeError::Cache {
-        path: dir.to_owned(),
-        problem,
-    };
+fn private_dir(dir: &Path, var: &str) -> Result<(), (PathBuf, String)> {
+    let fail = |problem: String| Err((dir.to_owned(), problem));
     match std::fs::DirBuilder::new().mode(0o700).create(dir) {
         Ok(()) => {}
         Err(e) if e.kind() == ErrorKind::AlreadyExists => {}
-        Err(e) => return Err(fail(format!("cannot be created: {e}"))),
+        Err(e) => return fail(format!("cannot be created: {e}")),
     }
-    let m = std::fs::symlink_metadata(dir).map_err(|e| fail(e.to_string()))?;
+    let m = std::fs::symlink_metadata(dir).map_err(|e| (dir.to_owned(), e.to_string()))?;
     let me = rustix::process::geteuid().as_raw();
     if m.file_type().is_symlink() {
-        Err(fail(
-            "is a symbolic link: gtt keeps its models in a folder of its own and does not \
+        fail(
+            "is a symbolic link: gtt keeps its files in a folder of its own and does not \
              follow links there; remove the link"
                 .into(),
-        ))
+        )
     } else if !m.is_dir() {
-        Err(fail("is not a folder; remove it".into()))
+        fail("is not a folder; remove it".into())
     } else if m.uid() != me {
-        Err(fail(format!(
+        fail(format!(
             "is owned by uid {}, not by you (uid {me}): another user made it; remove it, \
-             or set XDG_CACHE_HOME to a folder of your own",
+             or set {var} to a folder of your own",
             m.uid()
-        )))
+        ))
     } else if m.mode() & 0o022 != 0 {
-        Err(fail(format!(
+        fail(format!(
             "is writable by other users (mode {:o}); make it private (chmod 700)",
             m.mode() & 0o7777
-        )))
+        ))
     } else {
         Ok(())
     }

@@ -1,12 +1,18 @@
 //! Finding — or making — a Python environment with the pinned `jsbsim`.
 //!
 //! Candidates, in order: the environment named by `GTT_PYTHON_ENV` (or the
-//! caller), the active `$VIRTUAL_ENV`, and the project-local
-//! `.venv-jsbsim/`. The first that has `jsbsim==1.3.3` for the embedded
-//! interpreter's Python version is used. When none has it, the project-local
-//! environment is provisioned from `requirements-jsbsim.txt` (once; later
-//! runs reuse it), unless `GTT_NO_PROVISION=1`, in which case the error
-//! prints the exact commands to run.
+//! caller), the active `$VIRTUAL_ENV`, the `.venv-jsbsim/` of the checkout
+//! gtt was built from (a development environment, used while it is there;
+//! `GTT_PROJECT_DIR` names another checkout), and the user's own,
+//! `venv-jsbsim-1.3.3/` in gtt's data folder (`$XDG_DATA_HOME/gtt`, else
+//! `~/.local/share/gtt`: an installed gtt needs no checkout). The first
+//! that has `jsbsim==1.3.3` for the embedded interpreter's Python version
+//! is used. When none has it, the user's is provisioned from the lock
+//! built into gtt (`requirements-jsbsim.txt`, written beside it; once,
+//! later runs reuse it), unless `GTT_NO_PROVISION=1`, in which case the
+//! error prints the exact commands to run. The data folder is made 0700
+//! and checked as the model cache is (`crate::cache`): an environment
+//! another user could change would run their code as the user's.
 //!
 //! `requirements-jsbsim.txt` is a lock: jsbsim and every package pip installs
 //! with it, each pinned `==` with the sha256 of every file PyPI has for that
@@ -41,8 +47,10 @@ pub enum EnvSource {
     Explicit,
     /// The active `$VIRTUAL_ENV`.
     VirtualEnv,
-    /// The project-local environment.
+    /// The development environment of the checkout gtt was built from.
     ProjectLocal,
+    /// The user's own, in gtt's data folder.
+    UserData,
 }
 
 impl fmt::Display for EnvSource {
@@ -50,7 +58,8 @@ impl fmt::Display for EnvSource {
         f.write_str(match self {
             EnvSource::Explicit => "GTT_PYTHON_ENV",
             EnvSource::VirtualEnv => "$VIRTUAL_ENV",
-            EnvSource::ProjectLocal => "project-local",
+            EnvSource::ProjectLocal => "the checkout's",
+            EnvSource::UserData => "gtt's data folder",
         })
     }
 }
@@ -129,16 +138,19 @@ pub struct EnvOptions {
     pub explicit: Option<PathBuf>,
     /// The active virtual environment (`$VIRTUAL_ENV`).
     pub virtual_env: Option<PathBuf>,
-    /// The project folder: holds `requirements-jsbsim.txt` and the
-    /// project-local `.venv-jsbsim/`.
+    /// The checkout gtt was built from: its development `.venv-jsbsim/`.
     pub project_dir: PathBuf,
+    /// The user's data directory (`$XDG_DATA_HOME`, else
+    /// `~/.local/share`), holding gtt's data folder `gtt/` with the user's
+    /// environment; `Err` says why there is none.
+    pub data_home: Result<PathBuf, String>,
     /// Whether a missing environment may be provisioned.
     pub provision: bool,
     /// The Python used to create a new environment.
     pub python: PathBuf,
 }
 
-/// The project folder: `GTT_PROJECT_DIR`, or the repository this binary was
+/// The checkout: `GTT_PROJECT_DIR`, or the repository this binary was
 /// built from.
 pub fn default_project_dir() -> PathBuf {
     gtt_sim::paths::project_dir()
@@ -146,8 +158,8 @@ pub fn default_project_dir() -> PathBuf {
 
 impl EnvOptions {
     /// From the process environment: `GTT_PYTHON_ENV`, `VIRTUAL_ENV`,
-    /// `GTT_PROJECT_DIR`, `GTT_NO_PROVISION` (`1` or `true` turns
-    /// provisioning off).
+    /// `GTT_PROJECT_DIR`, `XDG_DATA_HOME` and `HOME`, `GTT_NO_PROVISION`
+    /// (`1` or `true` turns provisioning off).
     pub fn from_env() -> Self {
         let var = |k: &str| {
             std::env::var_os(k)
@@ -167,33 +179,71 @@ impl EnvOptions {
             explicit: var("GTT_PYTHON_ENV"),
             virtual_env: var("VIRTUAL_ENV"),
             project_dir: default_project_dir(),
+            data_home: crate::cache::data_home()
+                .map_err(|(p, why)| format!("{}: {why}", p.display())),
             provision: !no_provision,
             python,
         }
     }
 
-    /// The project-local environment's folder.
+    /// The checkout's development environment.
     pub fn project_env(&self) -> PathBuf {
         self.project_dir.join(".venv-jsbsim")
     }
 
-    fn requirements(&self) -> PathBuf {
-        self.project_dir.join("requirements-jsbsim.txt")
+    /// gtt's data folder, if the user has a data directory.
+    fn data_dir(&self) -> Option<PathBuf> {
+        self.data_home.as_ref().ok().map(|h| h.join("gtt"))
     }
 
-    /// The commands that provision the project-local environment.
+    /// The user's environment, in gtt's data folder: what is provisioned.
+    pub fn user_env(&self) -> Option<PathBuf> {
+        self.data_dir()
+            .map(|d| d.join(format!("venv-jsbsim-{JSBSIM_VERSION}")))
+    }
+
+    /// Where the lock built into gtt is written for pip to read.
+    fn requirements(&self) -> Option<PathBuf> {
+        self.data_dir().map(|d| d.join("requirements-jsbsim.txt"))
+    }
+
+    /// The commands that provision the user's environment.
     pub fn provision_command(&self) -> String {
-        let env = self.project_env();
+        let (Some(env), Some(lock)) = (self.user_env(), self.requirements()) else {
+            return format!(
+                "(no data folder: {}) set XDG_DATA_HOME or HOME, or GTT_PYTHON_ENV to an \
+                 environment with jsbsim=={JSBSIM_VERSION}",
+                self.data_home.as_ref().err().map_or("", String::as_str)
+            );
+        };
         format!(
             "{} -I -m venv {} && {}/bin/python -I -m pip install {} -r {}",
             self.python.display(),
             env.display(),
             env.display(),
             PIP_INSTALL_FLAGS.join(" "),
-            self.requirements().display()
+            lock.display()
         )
     }
+
+    /// gtt's data folder, made 0700 and checked ([`crate::cache`]), with
+    /// the lock written in it; `Err` says why it cannot be used.
+    fn prepare_data_dir(&self) -> Result<PathBuf, String> {
+        let home = self.data_home.clone()?;
+        let dir = crate::cache::private_tree_at(&home, &["gtt"], crate::cache::DATA_HOME_VAR)
+            .map_err(|(p, why)| format!("gtt's data folder {}: {why}", p.display()))?;
+        let lock = dir.join("requirements-jsbsim.txt");
+        if std::fs::read(&lock).ok().as_deref() != Some(LOCK.as_bytes()) {
+            gtt_sim::files::write_atomic(&lock, LOCK.as_bytes())
+                .map_err(|e| format!("writing {}: {e}", lock.display()))?;
+        }
+        Ok(dir)
+    }
 }
+
+/// The lock provisioning installs (`requirements-jsbsim.txt`), built in so
+/// that an installed gtt provisions without its checkout.
+pub const LOCK: &str = include_str!("../../../requirements-jsbsim.txt");
 
 /// Inspects one environment: its site-packages and Python version, and
 /// whether it has the pinned jsbsim. `Err` says why it does not qualify.
@@ -292,14 +342,25 @@ pub fn locate(opts: &EnvOptions) -> Result<PythonEnv, EnvError> {
         });
     }
     let mut checked = Vec::new();
-    let candidates = opts
+    let mut candidates: Vec<(PathBuf, EnvSource)> = opts
         .virtual_env
         .iter()
         .map(|p| (p.clone(), EnvSource::VirtualEnv))
-        .chain(std::iter::once((
-            opts.project_env(),
-            EnvSource::ProjectLocal,
-        )));
+        .collect();
+    candidates.push((opts.project_env(), EnvSource::ProjectLocal));
+    match (opts.user_env(), opts.data_dir()) {
+        // Used only from a data folder no other user could change.
+        (Some(env), Some(dir)) => match gtt_sim::trust::untrusted(&dir) {
+            Some((at, why)) if dir.exists() => {
+                checked.push(format!("gtt's data folder {}: {why}", at.display()))
+            }
+            _ => candidates.push((env, EnvSource::UserData)),
+        },
+        _ => checked.push(format!(
+            "no data folder: {}",
+            opts.data_home.as_ref().err().map_or("", String::as_str)
+        )),
+    }
     for (root, source) in candidates {
         match inspect(&root, source) {
             Ok(env) => return Ok(env),
@@ -307,6 +368,8 @@ pub fn locate(opts: &EnvOptions) -> Result<PythonEnv, EnvError> {
         }
     }
     if !opts.provision {
+        // The command names the lock: write it, so that it can be run.
+        let _ = opts.prepare_data_dir();
         return Err(EnvError::NotProvisioned {
             checked,
             command: opts.provision_command(),
@@ -316,15 +379,22 @@ pub fn locate(opts: &EnvOptions) -> Result<PythonEnv, EnvError> {
 }
 
 fn provision(opts: &EnvOptions, checked: &[String]) -> Result<PythonEnv, EnvError> {
-    let root = opts.project_env();
-    let log_path = opts.project_dir.join(".venv-jsbsim.log");
+    let unusable = |reason: String| EnvError::ProvisionFailed {
+        root: opts.user_env().unwrap_or_default(),
+        reason,
+        log: PathBuf::new(),
+    };
+    let dir = opts.prepare_data_dir().map_err(unusable)?;
+    let root = opts.user_env().unwrap_or_default();
+    let lock_file = opts.requirements().unwrap_or_default();
+    let log_path = dir.join("venv-jsbsim.log");
     let fail = |reason: String| EnvError::ProvisionFailed {
         root: root.clone(),
         reason,
         log: log_path.clone(),
     };
     // One process provisions; the others wait on the lock, then find it.
-    let lock_path = opts.project_dir.join(".venv-jsbsim.lock");
+    let lock_path = dir.join("venv-jsbsim.lock");
     let lock = std::fs::OpenOptions::new()
         .create(true)
         .truncate(false)
@@ -333,7 +403,7 @@ fn provision(opts: &EnvOptions, checked: &[String]) -> Result<PythonEnv, EnvErro
         .map_err(|e| fail(format!("cannot open the lock {}: {e}", lock_path.display())))?;
     lock.lock()
         .map_err(|e| fail(format!("cannot lock {}: {e}", lock_path.display())))?;
-    if let Ok(env) = inspect(&root, EnvSource::ProjectLocal) {
+    if let Ok(env) = inspect(&root, EnvSource::UserData) {
         return Ok(env);
     }
     eprintln!(
@@ -376,9 +446,9 @@ fn provision(opts: &EnvOptions, checked: &[String]) -> Result<PythonEnv, EnvErro
             .args(["-I", "-m", "pip", "install"])
             .args(PIP_INSTALL_FLAGS)
             .arg("-r")
-            .arg(opts.requirements()),
+            .arg(&lock_file),
     )?;
-    let mut env = inspect(&root, EnvSource::ProjectLocal).map_err(|r| fail(r.text(&root)))?;
+    let mut env = inspect(&root, EnvSource::UserData).map_err(|r| fail(r.text(&root)))?;
     env.provisioned = true;
     eprintln!("gtt: provisioned {}", root.display());
     Ok(env)
@@ -393,6 +463,7 @@ mod tests {
             explicit: None,
             virtual_env: None,
             project_dir: dir.to_owned(),
+            data_home: Ok(dir.join("data")),
             provision: false,
             python: PathBuf::from("python3"),
         }
@@ -428,7 +499,41 @@ mod tests {
             err.contains("-m venv") && err.contains("requirements-jsbsim.txt"),
             "{err}"
         );
-        // The project-local one qualifies.
+        assert!(
+            err.contains("venv-jsbsim-1.3.3 has no lib/ folder")
+                && err.contains(&format!(
+                    "-m venv {}",
+                    dir.join("data/gtt/venv-jsbsim-1.3.3").display()
+                ))
+                && err.contains(
+                    &dir.join("data/gtt/requirements-jsbsim.txt")
+                        .display()
+                        .to_string()
+                ),
+            "the user's environment is the last candidate and the one to provision: {err}"
+        );
+        // The lock the command names is there, the built-in one.
+        assert_eq!(
+            std::fs::read_to_string(dir.join("data/gtt/requirements-jsbsim.txt")).unwrap(),
+            LOCK
+        );
+        // The user's one qualifies; from a data folder others can write,
+        // it is not used.
+        fake_env(
+            &o.user_env().unwrap(),
+            EMBEDDED_PYTHON_VERSION,
+            Some(JSBSIM_VERSION),
+        );
+        assert_eq!(locate(&o).unwrap().source, EnvSource::UserData);
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let data = dir.join("data/gtt");
+            std::fs::set_permissions(&data, std::fs::Permissions::from_mode(0o777)).unwrap();
+            let err = locate(&o).unwrap_err().to_string();
+            assert!(err.contains("writable by other users"), "{err}");
+            std::fs::set_permissions(&data, std::fs::Permissions::from_mode(0o700)).unwrap();
+        }
+        // The checkout's comes before it.
         fake_env(
             &o.project_env(),
             EMBEDDED_PYTHON_VERSION,

@@ -164,6 +164,7 @@ fn an_environment_without_jsbsim_and_the_opt_out_give_the_command_to_run() {
     opts.explicit = None;
     opts.virtual_env = Some(venv.clone());
     opts.project_dir = dir.clone();
+    opts.data_home = Ok(dir.join("data"));
     opts.provision = false;
     let msg = locate(&opts).unwrap_err().to_string();
     assert!(
@@ -172,7 +173,10 @@ fn an_environment_without_jsbsim_and_the_opt_out_give_the_command_to_run() {
     );
     assert!(msg.contains("GTT_NO_PROVISION"), "{msg}");
     assert!(
-        msg.contains(&format!("-m venv {}", dir.join(".venv-jsbsim").display())),
+        msg.contains(&format!(
+            "-m venv {}",
+            dir.join("data/gtt/venv-jsbsim-1.3.3").display()
+        )),
         "{msg}"
     );
     assert!(

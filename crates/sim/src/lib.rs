@@ -16,8 +16,8 @@
 //! and the plumbing every part uses: [`located`] (TOML inputs read with
 //! every problem located), [`files`] (whole-or-absent output files),
 //! [`csvin`] (the CSV inputs), [`field_path`] (dotted field
-//! names), [`paths`] (where the data lives) and [`rng`] (deterministic
-//! random streams).
+//! names), [`paths`] (where the data lives), [`trust`] (which folders
+//! another user could change) and [`rng`] (deterministic random streams).
 
 pub mod aircraft;
 pub mod csvin;
@@ -31,4 +31,5 @@ pub mod records;
 pub mod rng;
 pub mod runner;
 pub mod scenario;
+pub mod trust;
 pub mod world;

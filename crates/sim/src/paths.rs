@@ -1,10 +1,13 @@
-//! Where the project's data lives (the folder holding `aircraft/`), and
-//! the one rule for a user-given name that becomes a path.
+//! Where the checkout gtt was built from is (for its git commit and its
+//! development Python environment), and the one rule for a user-given
+//! name that becomes a path.
 
 use std::path::{Path, PathBuf};
 
 /// The project folder: `GTT_PROJECT_DIR` if set, else the repository this
-/// build came from (the folder holding `aircraft/` and `scripts/`).
+/// build came from. An installed gtt does not need it to be there: its
+/// models are built in (`aircraft::catalog`) and its Python environment
+/// is found in the user's data folder.
 pub fn project_dir() -> PathBuf {
     std::env::var_os("GTT_PROJECT_DIR")
         .filter(|v| !v.is_empty())
@@ -13,11 +16,6 @@ pub fn project_dir() -> PathBuf {
             let built = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
             built.canonicalize().unwrap_or(built)
         })
-}
-
-/// The project's aircraft folder (`<project>/aircraft`).
-pub fn aircraft_dir() -> PathBuf {
-    project_dir().join("aircraft")
 }
 
 /// The longest name [`name_issue`] allows, in bytes (all ASCII): far below

@@ -34,6 +34,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::catalog::{Bundle, FindError, Found, Origin};
 use crate::located::{End, Issues, LoadError, locate_issues, parse_located};
 
 /// The file name of an adaptor, in the model's folder.
@@ -241,18 +242,29 @@ impl Adaptor {
             file: path.to_owned(),
             source,
         })?;
-        let adaptor: Adaptor = parse_located(&text, path)?;
-        let mut issues = adaptor.issues();
         let dir = path.parent().unwrap_or(Path::new("."));
+        Self::parse(&text, path, |a| attach_problem(&dir.join(a)))
+    }
+
+    /// Validates the adaptor `text` (named `path` in errors), every error
+    /// located; `attach_problem` says what is wrong with an attached file's
+    /// name, if anything (beside the adaptor on disk, or in a bundle).
+    pub fn parse(
+        text: &str,
+        path: &Path,
+        attach_problem: impl Fn(&str) -> Option<String>,
+    ) -> Result<Self, LoadError> {
+        let adaptor: Adaptor = parse_located(text, path)?;
+        let mut issues = adaptor.issues();
         for (i, a) in adaptor.model.attach.iter().enumerate() {
-            if let Some(problem) = attach_problem(&dir.join(a)) {
+            if let Some(problem) = attach_problem(a) {
                 issues.push((format!("model.attach[{i}]"), format!("{a:?}: {problem}")));
             }
         }
         if issues.is_empty() {
             Ok(adaptor)
         } else {
-            Err(locate_issues(&text, path, issues))
+            Err(locate_issues(text, path, issues))
         }
     }
 
@@ -490,55 +502,102 @@ pub struct Vehicle {
     /// The model's name (its folder's and its XML file's stem).
     pub model: String,
     /// The folder holding `<model>.xml`, `gtt.toml`, `Engines/`,
-    /// `Systems/`.
+    /// `Systems/` (for a bundled model, [`Bundle::label`]: no folder).
     pub dir: PathBuf,
     /// The adaptor file's path.
     pub adaptor_path: PathBuf,
     /// The adaptor.
     pub adaptor: Adaptor,
+    /// Where the model was found.
+    pub origin: Origin,
+    /// The model's files, for one built into gtt (else they are in `dir`).
+    pub bundle: Option<&'static Bundle>,
+}
+
+/// Why a model cannot be resolved: not found (or found where another user
+/// could change it), or its adaptor is wrong.
+#[derive(Debug, thiserror::Error)]
+pub enum ResolveError {
+    /// The name was not found, or a place on the way was refused.
+    #[error(transparent)]
+    Find(#[from] FindError),
+    /// The adaptor could not be read or is invalid (its errors located).
+    #[error(transparent)]
+    Load(#[from] LoadError),
 }
 
 /// Whether `model` names a model folder by path (it has a path separator
-/// or is `.`-relative) rather than by name in the project's `aircraft/`.
+/// or is `.`-relative) rather than by name ([`super::catalog`]).
 pub fn is_model_path(model: &str) -> bool {
     model.contains('/') || model.contains(std::path::MAIN_SEPARATOR) || model.starts_with('.')
 }
 
 impl Vehicle {
-    /// Resolves `model` in the project's `aircraft/` folder and reads its
-    /// adaptor.
-    pub fn resolve(model: &str) -> Result<Self, LoadError> {
-        Self::at(crate::paths::aircraft_dir().join(model))
+    /// Resolves the model named `model` with no script: in
+    /// `GTT_AIRCRAFT_PATH`, then among the models built into gtt.
+    pub fn resolve(model: &str) -> Result<Self, ResolveError> {
+        Self::found(super::catalog::find(model, None)?)
     }
 
-    /// Resolves `model` as a script at `base` names it: a folder path
-    /// (absolute, or relative to `base`) if it is one
-    /// ([`is_model_path`]), else a name in the project's `aircraft/`.
-    pub fn resolve_from(model: &str, base: &Path) -> Result<Self, LoadError> {
+    /// Resolves `model` as a script in folder `base` names it: a folder
+    /// path (absolute, or relative to `base`) if it is one
+    /// ([`is_model_path`]), else a name looked up beside the script, in
+    /// `GTT_AIRCRAFT_PATH`, then among the models built into gtt
+    /// ([`super::catalog`]).
+    pub fn resolve_from(model: &str, base: &Path) -> Result<Self, ResolveError> {
         if is_model_path(model) {
             let dir = base.join(model);
-            Self::at(dir.canonicalize().unwrap_or(dir))
+            let dir = dir.canonicalize().unwrap_or(dir);
+            let name = dir
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            Self::found(Found {
+                name,
+                origin: Origin::Path,
+                dir,
+                bundle: None,
+            })
         } else {
-            Self::resolve(model)
+            Self::found(super::catalog::find(model, Some(base))?)
         }
     }
 
-    /// The model in folder `dir` (`…/<model>/<model>.xml` with its
-    /// `gtt.toml`), or the package model its adaptor names.
-    fn at(dir: PathBuf) -> Result<Self, LoadError> {
-        let adaptor_path = dir.join(FILE_NAME);
-        let adaptor = Adaptor::load(&adaptor_path)?;
-        let model = adaptor.model.jsbsim_package.clone().unwrap_or_else(|| {
-            dir.file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default()
-        });
+    /// The model found (`…/<model>/<model>.xml` with its `gtt.toml`, or
+    /// the package model its adaptor names).
+    fn found(f: Found) -> Result<Self, ResolveError> {
+        let adaptor_path = f.dir.join(FILE_NAME);
+        let adaptor = match f.bundle {
+            Some(b) => {
+                let text = String::from_utf8_lossy(b.file(FILE_NAME).unwrap_or_default());
+                Adaptor::parse(&text, &adaptor_path, |a| {
+                    b.file(a)
+                        .is_none()
+                        .then(|| "no such file beside the adaptor built into gtt".to_owned())
+                })?
+            }
+            None => Adaptor::load(&adaptor_path)?,
+        };
+        let model = adaptor.model.jsbsim_package.clone().unwrap_or(f.name);
         Ok(Self {
             model,
-            dir,
+            dir: f.dir,
             adaptor_path,
             adaptor,
+            origin: f.origin,
+            bundle: f.bundle,
         })
+    }
+
+    /// The adaptor file's text (from the bundle for a model built into
+    /// gtt), for locating an error in it.
+    pub fn adaptor_text(&self) -> Option<String> {
+        match self.bundle {
+            Some(b) => b
+                .file(FILE_NAME)
+                .map(|t| String::from_utf8_lossy(t).into_owned()),
+            None => std::fs::read_to_string(&self.adaptor_path).ok(),
+        }
     }
 }
 
@@ -551,16 +610,18 @@ mod tests {
         let v = Vehicle::resolve("antex_x02").unwrap();
         assert_eq!(v.adaptor.autopilot.bank_cmd, "ap/bank-cmd-rad");
         assert!(v.adaptor.surfaces.elevator.travel_deg > v.adaptor.surfaces.aileron.linear_deg);
-        assert!(v.dir.join("antex_x02.xml").is_file());
+        assert_eq!(v.origin, Origin::Bundled);
+        assert!(v.bundle.unwrap().file("antex_x02.xml").is_some());
     }
 
     #[test]
     fn bad_adaptors_get_located_errors() {
         let dir = std::env::temp_dir().join(format!("gtt-adaptor-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let shipped =
-            std::fs::read_to_string(crate::paths::aircraft_dir().join("antex_x02/gtt.toml"))
-                .unwrap();
+        let shipped = Vehicle::resolve("antex_x02")
+            .unwrap()
+            .adaptor_text()
+            .unwrap();
         let p = dir.join(FILE_NAME);
         std::fs::write(&p, shipped.replace("rate_hz = 10", "rate_hz = -1")).unwrap();
         let e = Adaptor::load(&p).unwrap_err().to_string();

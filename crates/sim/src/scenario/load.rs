@@ -5,7 +5,7 @@ use std::path::Path;
 
 use super::Scenario;
 use super::validate::validate;
-use crate::aircraft::adaptor::Vehicle;
+use crate::aircraft::adaptor::{ResolveError, Vehicle};
 use crate::located::{LoadError, locate_issues, parse_located};
 
 /// Reads and validates a script. Paths inside it (`track_csv`,
@@ -51,37 +51,8 @@ pub fn parse_str(text: &str, file: &Path) -> Result<Scenario, LoadError> {
         return Err(locate_issues(text, file, issues));
     }
     scenario.vehicle = Some(
-        Vehicle::resolve_from(&scenario.aircraft.model, base).map_err(|e| {
-            // The adaptor's own errors name its file; say which script asked.
-            match e {
-                LoadError::Io {
-                    file: adaptor,
-                    source,
-                } if source.kind() != std::io::ErrorKind::NotFound => locate_issues(
-                    text,
-                    file,
-                    vec![(
-                        "aircraft.model".to_owned(),
-                        format!("cannot read its adaptor {}: {source}", adaptor.display()),
-                    )],
-                ),
-                LoadError::Io { file: adaptor, .. } => locate_issues(
-                    text,
-                    file,
-                    vec![(
-                        "aircraft.model".to_owned(),
-                        format!(
-                            "{:?}: no model adaptor {} (a model folder under {}, or a model \
-                         folder's path relative to the script, with its gtt.toml)",
-                            scenario.aircraft.model,
-                            adaptor.display(),
-                            crate::paths::aircraft_dir().display()
-                        ),
-                    )],
-                ),
-                other => other,
-            }
-        })?,
+        Vehicle::resolve_from(&scenario.aircraft.model, base)
+            .map_err(|e| model_error(e, &scenario.aircraft.model, text, file))?,
     );
     if !scenario.allow_infeasible {
         let infeasible = super::feasible::infeasible(&scenario);
@@ -90,6 +61,29 @@ pub fn parse_str(text: &str, file: &Path) -> Result<Scenario, LoadError> {
         }
     }
     Ok(scenario)
+}
+
+/// A model that cannot be resolved, as an error of the script's
+/// `aircraft.model` (the adaptor's own errors name its file and stay so).
+fn model_error(e: ResolveError, model: &str, text: &str, file: &Path) -> LoadError {
+    let at_model =
+        |why: String| locate_issues(text, file, vec![("aircraft.model".to_owned(), why)]);
+    match e {
+        ResolveError::Find(f) => at_model(f.to_string()),
+        ResolveError::Load(LoadError::Io {
+            file: adaptor,
+            source,
+        }) if source.kind() != std::io::ErrorKind::NotFound => at_model(format!(
+            "cannot read its adaptor {}: {source}",
+            adaptor.display()
+        )),
+        ResolveError::Load(LoadError::Io { file: adaptor, .. }) => at_model(format!(
+            "{model:?}: no model adaptor {} (a model folder's path, relative to the script, \
+             with its gtt.toml; or a model's name: `gtt aircraft list` shows them)",
+            adaptor.display()
+        )),
+        ResolveError::Load(other) => other,
+    }
 }
 
 /// `s`, read from `text` (the script `file`), flown for `duration_s`
