@@ -177,12 +177,16 @@ enum Expect {
     Started,
 }
 
-/// The examples too long for the default test run, by a word of their
-/// command line, and how long they run before the stop.
-const LONG: [(&str, &str); 3] = [
+/// The examples too long for the default test run, by a part of their
+/// command line, and why.
+const LONG: [(&str, &str); 4] = [
     (
         "fidelity --suite tests/fidelity/nightly.toml",
         "every script in 6-DOF, in full",
+    ),
+    (
+        "fidelity --suite tests/fidelity/smoke.toml",
+        "run in full by tests/cli/fidelity.rs",
     ),
     (
         "tune scripts/tune/paper_gains.toml --out",

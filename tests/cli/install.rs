@@ -141,6 +141,49 @@ fn an_installed_gtt_flies_and_lists_its_models_away_from_the_checkout() {
     );
 }
 
+/// Its Python environment is the user's, in the data folder: with nothing
+/// to use and provisioning off, `gtt env` names the environment it would
+/// make there and the lock (built into gtt) it would install, written in a
+/// folder only the user can enter.
+#[test]
+fn an_installed_gtt_keeps_its_python_environment_in_the_data_folder() {
+    let g = Installed::new("installed-env");
+    let o = g.run(&["env"], &[("GTT_NO_PROVISION", Path::new("1"))]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    let data = g.path("home/.local/share/gtt");
+    assert!(
+        e.contains(&format!(
+            "-m venv {}",
+            data.join("venv-jsbsim-1.3.3").display()
+        )) && e.contains(&format!(
+            "-r {}",
+            data.join("requirements-jsbsim.txt").display()
+        )),
+        "{e}"
+    );
+    let lock = std::fs::read_to_string(data.join("requirements-jsbsim.txt")).unwrap();
+    assert_eq!(
+        lock,
+        std::fs::read_to_string(repo().join("requirements-jsbsim.txt")).unwrap()
+    );
+    assert_eq!(std::fs::metadata(&data).unwrap().mode() & 0o777, 0o700);
+    // XDG_DATA_HOME, when set, is where it goes.
+    let xdg = g.path("xdg-data");
+    let o = g.run(
+        &["env"],
+        &[
+            ("GTT_NO_PROVISION", Path::new("1")),
+            ("XDG_DATA_HOME", &xdg),
+        ],
+    );
+    assert!(
+        stderr(&o).contains(&xdg.join("gtt/venv-jsbsim-1.3.3").display().to_string()),
+        "{}",
+        stderr(&o)
+    );
+}
+
 /// A copy of antex_x02 in `into` whose aileron travel is 21° instead of
 /// 20°, which a kinematic flight's summary records.
 fn antex_21(into: &Path) -> PathBuf {

@@ -93,8 +93,8 @@ pub struct Found {
 pub enum FindError {
     /// A folder on the way is one another user could change.
     #[error(
-        "{place} {}: {problem}: another user could put a model there that gtt would fly as \
-         yours; make it yours and private (chmod go-w), or leave it out of {SEARCH_PATH_VAR}",
+        "{place}: {} {problem}; another user could put a model there that gtt would fly as \
+         yours: make it yours and private (chmod go-w), or keep models elsewhere",
         dir.display()
     )]
     Refused {
@@ -273,7 +273,15 @@ fn list_in(places: &[Place]) -> Vec<Result<Found, FindError>> {
     for p in places {
         match p {
             Place::Bundled => v.extend(BUNDLED.iter().filter_map(|b| look(p, b.name).transpose())),
-            Place::Folder(_, dir) => {
+            Place::Folder(origin, dir) => {
+                // An entry refused: none of its folders is listed.
+                if *origin == Origin::SearchPath
+                    && dir.exists()
+                    && let Err(e) = refuse(p, dir)
+                {
+                    v.push(Err(e));
+                    continue;
+                }
                 let mut names: Vec<String> = std::fs::read_dir(dir)
                     .map(|d| {
                         d.flatten()
@@ -283,21 +291,7 @@ fn list_in(places: &[Place]) -> Vec<Result<Found, FindError>> {
                     })
                     .unwrap_or_default();
                 names.sort();
-                for n in names {
-                    match look(p, &n) {
-                        Ok(Some(f)) => v.push(Ok(f)),
-                        Ok(None) => {}
-                        Err(e) => {
-                            let whole = matches!(&e, FindError::Refused { dir: d, .. }
-                                if d.as_path() == dir.canonicalize().unwrap_or_default());
-                            v.push(Err(e));
-                            // The entry itself refused: its other folders too.
-                            if whole {
-                                break;
-                            }
-                        }
-                    }
-                }
+                v.extend(names.iter().filter_map(|n| look(p, n).transpose()));
             }
         }
     }
