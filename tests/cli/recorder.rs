@@ -181,9 +181,11 @@ fn check_envelope(envelopes: &[String], (rows, summary): &(Vec<LogRow>, Summary)
         .map(|(lo, hi)| lo.abs().max(hi.abs()))
         .fold(0.0, f64::max);
     let max = summary.surfaces.whole_run.aileron.unwrap().max_abs;
+    // The same samples, the same arithmetic: equal to the bit.
     assert_eq!(
-        peak, max,
-        "the envelope's aileron peak against the summary's"
+        peak.to_bits(),
+        max.to_bits(),
+        "the envelope's aileron peak {peak} against the summary's {max}"
     );
     for b in &buckets {
         let (lo, hi) = rows

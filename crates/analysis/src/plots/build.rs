@@ -6,7 +6,7 @@ use gtt_sim::records::summary::{Frame, Summary};
 use gtt_sim::records::surfaces::limits_of;
 
 use super::camera::CameraFigure;
-use super::colors::{GREEN, GREY, RED};
+use super::colors::{GREEN, PURPLE, RED};
 use super::columns::Column;
 use super::figure::Figure;
 use super::legs::LegSpan;
@@ -86,7 +86,7 @@ fn rules(rules: Rules, summary: &Summary) -> Vec<Rule> {
             });
             let linear = l.linear.map(|t| Rule {
                 label: format!("end of linear range ±{t}°"),
-                color: GREY,
+                color: PURPLE,
                 at: both(t),
                 vertical: false,
             });
@@ -95,7 +95,7 @@ fn rules(rules: Rules, summary: &Summary) -> Vec<Rule> {
         Rules::Convergence(bound) => {
             let c = &summary.convergence;
             let (v, unit) = match bound {
-                ErrorBound::Y1 => (c.y1_bound_m, "m"),
+                ErrorBound::Y1 => (c.y1_bound_m, " m"),
                 ErrorBound::PsiTilde => (c.psi_tilde_bound_rad.to_degrees(), "°"),
             };
             let at = c.time_s.map(|t| Rule {
@@ -106,11 +106,11 @@ fn rules(rules: Rules, summary: &Summary) -> Vec<Rule> {
             });
             let band = Rule {
                 label: format!(
-                    "bound ±{} {unit} (both errors, {} s)",
+                    "convergence bound ±{}{unit} (both errors, {} s)",
                     round(v),
                     round(c.hold_s)
                 ),
-                color: GREY,
+                color: PURPLE,
                 at: both(v),
                 vertical: false,
             };

@@ -11,19 +11,14 @@ pub(super) const ORANGE: RGBColor = RGBColor(255, 127, 14);
 pub(super) const GREEN: RGBColor = RGBColor(44, 160, 44);
 /// Red: the target, and on/off dots.
 pub(super) const RED: RGBColor = RGBColor(214, 39, 40);
+/// Purple: a reference line (a linear range's end, a convergence bound).
+pub(super) const PURPLE: RGBColor = RGBColor(148, 103, 189);
 /// Grey: what is context, not data (the circles, broken constraints).
 pub(super) const GREY: RGBColor = RGBColor(150, 150, 150);
 
 /// The colours of lines told apart by their index (runs, groups, legs):
 /// the k-th is `PALETTE[k % PALETTE.len()]`.
-pub(super) const PALETTE: [RGBColor; 6] = [
-    BLUE,
-    ORANGE,
-    GREEN,
-    RED,
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-];
+pub(super) const PALETTE: [RGBColor; 6] = [BLUE, ORANGE, GREEN, RED, PURPLE, RGBColor(140, 86, 75)];
 
 /// The colour of the `k`-th of several lines.
 pub(super) fn nth(k: usize) -> RGBColor {

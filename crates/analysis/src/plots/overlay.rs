@@ -159,14 +159,14 @@ mod tests {
     fn bins_fit_the_range_in_round_widths() {
         // ±5° in about 60 bins: 0.2° wide, not 10 bins of 1°.
         let b = Bins::fitted(-5.0, 5.0, 60);
-        assert_eq!(b.width, 0.2);
+        assert!((b.width - 0.2).abs() < 1e-12, "{b:?}");
         assert!((b.low + 5.0).abs() < 1e-9, "{b:?}");
         assert_eq!(b.count, 51);
         assert_eq!(b.of(-5.0), 0);
         assert_eq!(b.of(5.0), 50);
         assert_eq!(b.of(99.0), 50);
         // ±30° in 1° bins.
-        assert_eq!(Bins::fitted(-30.0, 30.0, 60).width, 1.0);
+        assert!((Bins::fitted(-30.0, 30.0, 60).width - 1.0).abs() < 1e-12);
         // One value: one bin.
         assert_eq!(Bins::fitted(2.0, 2.0, 60).count, 1);
     }

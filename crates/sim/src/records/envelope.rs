@@ -241,7 +241,8 @@ mod tests {
             .filter_map(|b| b.range_deg[0])
             .map(|(lo, hi)| lo.abs().max(hi.abs()))
             .fold(0.0, f64::max);
-        assert_eq!(peak, meter.figures().unwrap().max_abs);
+        // The same samples, the same arithmetic: equal to the bit.
+        assert_eq!(peak.to_bits(), meter.figures().unwrap().max_abs.to_bits());
         assert!(read.windows(2).all(|w| w[0].end_s < w[1].start_s));
         std::fs::write(&path, format!("{HEADER}\n0,1,2,,0,0,0,0\n")).unwrap();
         let e = super::read(&path).unwrap_err().to_string();

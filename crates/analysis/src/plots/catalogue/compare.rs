@@ -15,7 +15,7 @@ pub(super) const SPEC: OverlaySpec = OverlaySpec {
     timeseries: StackSpec {
         stem: "compare_timeseries",
         title: "surfaces and bank, runs overlaid",
-        x_label: "aligned t (s)",
+        x_label: "time, aligned (s)",
     },
     histograms: StackSpec {
         stem: "compare_histograms",
