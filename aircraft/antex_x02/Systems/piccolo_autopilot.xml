@@ -10,8 +10,9 @@
     ap/engage             1: the autopilot flies; 0: fcs/*-cmd-norm pass through
 
   Loops (gains and their tuning: aircraft/README.md):
-    bank:     bank error -> roll-rate command (PI, limited +-1 rad/s)
-              -> aileron (proportional on roll-rate error)
+    bank:     bank error -> roll-rate command (PI, limited +-1 rad/s, plus
+              the steady turn's own roll rate) -> aileron (proportional on
+              roll-rate error, plus the aileron a steady turn needs)
     yaw:      rudder from yaw-rate error against the coordinated-turn rate
               r_ref = g sin(phi) / V (yaw damper), plus a PI on the lateral
               load factor that centres the ball (turn coordinator: a
@@ -23,8 +24,18 @@
     airspeed: throttle feed-forward from the commanded airspeed (the
               level-flight throttle of this model, a quadratic through its
               trims at 18, 22 and 27 m/s: 0.371, 0.568, 0.981), plus a PI
-              on the indicated airspeed error with anti-windup (the
-              integrator stops while the throttle is at a limit)
+              on the indicated airspeed error
+
+  Anti-windup, on every integrator (each pid's trigger, channel by
+  channel below): an integrator is held while anything it drives sat at
+  its limit on the previous frame and the error pushes further into it
+  (its own clip, the command it feeds, the surface or the throttle
+  downstream), and reset while disengaged. The altitude's is also held
+  while the throttle is at full in a climb or idle in a descent: the
+  altitude error there is the motor's limit, not a trim. Each is tested
+  in plain JSBSim, the fault first seen on the unguarded loop
+  (tests/cli/native.rs: a saturating airspeed step and back, a roll
+  reversal held at the 25 deg limit, a climb beyond the motor's power).
 
   Model-based trim scheduling (the seed: the Piccolo "relies on a
   mathematical model parameterized by the aircraft geometric data"): when
@@ -201,20 +212,101 @@
       <input>ap/bank-ref-rad</input>
       <input>-attitude/phi-rad</input>
     </summer>
-    <pid name="ap/roll-rate-cmd-rps">
+    <fcs_function name="ap/aileron-turn-rad">
+      <description>The aileron a steady coordinated turn needs, fed forward:
+        the yaw rate of the turn, g sin(phi) / V, rolls the aircraft into
+        it (Clr 0.25: the outer wing is faster), and Clda 0.17 holds it,
+        -(Clr / Clda) b / (2 V) r = -1.47 b / (2 V) r (-1.3 deg at 25 deg
+        and 18 m/s). Without it the bank PI's integrator had to carry this
+        trim, and moving it from one turn to the other in a reversal left
+        the bank 3-7 deg past its reference for seconds.</description>
+      <function>
+        <product>
+          <value> -1.4706 </value>
+          <property>aero/bi2vel</property>
+          <property>ap/yaw-rate-ref-rps</property>
+        </product>
+      </function>
+    </fcs_function>
+    <fcs_function name="ap/bank-windup">
+      <description>The bank PI's anti-windup (the pid's trigger: non-zero
+        holds the integrator, negative resets it): -1 while disengaged; 1
+        while the roll-rate command (+-1 rad/s) or the aileron (+-20 deg
+        travel) sat at its limit last frame and the bank error pushes it
+        further, since the integral then grows without moving the aircraft
+        and unwinds afterwards as an overshoot; and 1 outside a 3 deg band
+        of the reference, since away from it the bank is being rolled to,
+        not trimmed (the integrator is there for the small steady residual
+        the turn feed-forward leaves, a few hundredths of a rad/s).</description>
+      <function>
+        <ifthen>
+          <lt> <property>ap/engage</property> <value> 0.5 </value> </lt>
+          <value> -1 </value>
+          <ifthen>
+            <or>
+              <and>
+                <gt> <product> <property>ap/bank-error-rad</property> <property>ap/roll-rate-cmd-rps</property> </product> <value> 0 </value> </gt>
+                <ge> <abs> <property>ap/roll-rate-cmd-rps</property> </abs> <value> 0.999 </value> </ge>
+              </and>
+              <and>
+                <gt> <product> <property>ap/bank-error-rad</property> <property>ap/aileron-unlimited-rad</property> </product> <value> 0 </value> </gt>
+                <ge> <abs> <property>ap/aileron-unlimited-rad</property> </abs> <value> 0.35 </value> </ge>
+              </and>
+              <gt> <abs> <property>ap/bank-error-rad</property> </abs> <value> 0.0524 </value> </gt>
+            </or>
+            <value> 1 </value>
+            <value> 0 </value>
+          </ifthen>
+        </ifthen>
+      </function>
+    </fcs_function>
+    <fcs_function name="ap/roll-rate-turn-rps">
+      <description>The body roll rate of a steady coordinated turn,
+        p = -psi_dot sin(theta) with psi_dot = g tan(phi) / V (-0.016 rad/s
+        at 25 deg, 18 m/s and the 3.7 deg cruise pitch): the kinematics of
+        a level turn, fed forward with the turn's aileron so that neither
+        is left to the integrator to build and, in a reversal, to unwind
+        from one side to the other.</description>
+      <function>
+        <quotient>
+          <product>
+            <value> -32.174 </value>
+            <tan><property>attitude/phi-rad</property></tan>
+            <sin><property>attitude/theta-rad</property></sin>
+          </product>
+          <max>
+            <property>velocities/vt-fps</property>
+            <value> 20 </value>
+          </max>
+        </quotient>
+      </function>
+    </fcs_function>
+    <pid name="ap/roll-rate-from-bank-rps">
       <input>ap/bank-error-rad</input>
       <kp>ap/gain/bank-kp</kp>
       <ki>ap/gain/bank-ki</ki>
-      <trigger>ap/not-engaged</trigger>
-      <clipto> <min> -1.0 </min> <max> 1.0 </max> </clipto>
+      <trigger>ap/bank-windup</trigger>
     </pid>
+    <summer name="ap/roll-rate-cmd-rps">
+      <input>ap/roll-rate-from-bank-rps</input>
+      <input>ap/roll-rate-turn-rps</input>
+      <clipto> <min> -1.0 </min> <max> 1.0 </max> </clipto>
+    </summer>
     <summer name="ap/roll-rate-error-rps">
       <input>ap/roll-rate-cmd-rps</input>
       <input>-velocities/p-rad_sec</input>
     </summer>
-    <pure_gain name="ap/aileron-rad">
+    <pure_gain name="ap/aileron-from-rate-rad">
       <input>ap/roll-rate-error-rps</input>
       <gain>ap/gain/roll-rate-kp</gain>
+    </pure_gain>
+    <summer name="ap/aileron-unlimited-rad">
+      <input>ap/aileron-from-rate-rad</input>
+      <input>ap/aileron-turn-rad</input>
+    </summer>
+    <pure_gain name="ap/aileron-rad">
+      <input>ap/aileron-unlimited-rad</input>
+      <gain>1</gain>
       <clipto> <min> -0.35 </min> <max> 0.35 </max> </clipto>
     </pure_gain>
   </channel>
@@ -235,6 +327,32 @@
         </quotient>
       </function>
     </fcs_function>
+    <fcs_function name="ap/rudder-windup">
+      <description>The ball-centring PI's anti-windup: -1 while disengaged;
+        1 while its own output (+-0.2 rad, the share of the rudder it may
+        take) or the rudder (+-20 deg travel) sat at its limit last frame
+        and the side force pushes it further.</description>
+      <function>
+        <ifthen>
+          <lt> <property>ap/engage</property> <value> 0.5 </value> </lt>
+          <value> -1 </value>
+          <ifthen>
+            <or>
+              <and>
+                <gt> <product> <property>accelerations/Ny</property> <property>ap/rudder-from-ny-rad</property> </product> <value> 0 </value> </gt>
+                <ge> <abs> <property>ap/rudder-from-ny-rad</property> </abs> <value> 0.1999 </value> </ge>
+              </and>
+              <and>
+                <gt> <product> <property>accelerations/Ny</property> <property>ap/rudder-unlimited-rad</property> </product> <value> 0 </value> </gt>
+                <ge> <abs> <property>ap/rudder-unlimited-rad</property> </abs> <value> 0.35 </value> </ge>
+              </and>
+            </or>
+            <value> 1 </value>
+            <value> 0 </value>
+          </ifthen>
+        </ifthen>
+      </function>
+    </fcs_function>
     <pid name="ap/rudder-from-ny-rad">
       <description>Ball centring: PI on the lateral load factor. A side
         force to the left (Ny &lt; 0) means the nose is left of the turn:
@@ -242,10 +360,10 @@
       <input>accelerations/Ny</input>
       <kp>ap/gain/lateral-accel-kp</kp>
       <ki>ap/gain/lateral-accel-ki</ki>
-      <trigger>ap/not-engaged</trigger>
+      <trigger>ap/rudder-windup</trigger>
       <clipto> <min> -0.2 </min> <max> 0.2 </max> </clipto>
     </pid>
-    <fcs_function name="ap/rudder-rad">
+    <fcs_function name="ap/rudder-unlimited-rad">
       <description>Rudder: yaw damper on the yaw-rate error (Cndr &lt; 0, so + rudder yaws left) plus ball centring</description>
       <function>
         <sum>
@@ -259,8 +377,12 @@
           <property>ap/rudder-from-ny-rad</property>
         </sum>
       </function>
-      <clipto> <min> -0.35 </min> <max> 0.35 </max> </clipto>
     </fcs_function>
+    <pure_gain name="ap/rudder-rad">
+      <input>ap/rudder-unlimited-rad</input>
+      <gain>1</gain>
+      <clipto> <min> -0.35 </min> <max> 0.35 </max> </clipto>
+    </pure_gain>
   </channel>
 
   <channel name="Altitude hold">
@@ -268,14 +390,57 @@
       <input>ap/altitude-cmd-m</input>
       <input>-ap/altitude-m</input>
     </summer>
+    <fcs_function name="ap/altitude-windup">
+      <description>The altitude PI's anti-windup: -1 while disengaged; 1
+        while anything between it and the aircraft's energy sat at a limit
+        last frame in the direction the altitude error pushes: its own
+        output (+-0.2 rad), the pitch command (+-15 deg), the elevator
+        (+-26 deg; nose up is elevator -), or the throttle (full in a climb,
+        idle in a descent: past these the motor cannot give the energy the
+        altitude needs, so the error is the power's limit, not a trim the
+        integrator should learn; integrated, a 60 m climb at 24 m/s wound
+        it so far that the aircraft overshot by 45 m).</description>
+      <function>
+        <ifthen>
+          <lt> <property>ap/engage</property> <value> 0.5 </value> </lt>
+          <value> -1 </value>
+          <ifthen>
+            <or>
+              <and>
+                <gt> <product> <property>ap/altitude-error-m</property> <property>ap/pitch-from-altitude-rad</property> </product> <value> 0 </value> </gt>
+                <ge> <abs> <property>ap/pitch-from-altitude-rad</property> </abs> <value> 0.1999 </value> </ge>
+              </and>
+              <and>
+                <gt> <product> <property>ap/altitude-error-m</property> <property>ap/pitch-cmd-unlimited-rad</property> </product> <value> 0 </value> </gt>
+                <ge> <abs> <property>ap/pitch-cmd-unlimited-rad</property> </abs> <value> 0.26 </value> </ge>
+              </and>
+              <and>
+                <lt> <product> <property>ap/altitude-error-m</property> <property>ap/elevator-unlimited-rad</property> </product> <value> 0 </value> </lt>
+                <ge> <abs> <property>ap/elevator-unlimited-rad</property> </abs> <value> 0.45 </value> </ge>
+              </and>
+              <and>
+                <gt> <property>ap/altitude-error-m</property> <value> 0 </value> </gt>
+                <ge> <property>ap/throttle-unlimited</property> <value> 1 </value> </ge>
+              </and>
+              <and>
+                <lt> <property>ap/altitude-error-m</property> <value> 0 </value> </lt>
+                <le> <property>ap/throttle-unlimited</property> <value> 0 </value> </le>
+              </and>
+            </or>
+            <value> 1 </value>
+            <value> 0 </value>
+          </ifthen>
+        </ifthen>
+      </function>
+    </fcs_function>
     <pid name="ap/pitch-from-altitude-rad">
       <input>ap/altitude-error-m</input>
       <kp>ap/gain/altitude-kp</kp>
       <ki>ap/gain/altitude-ki</ki>
-      <trigger>ap/not-engaged</trigger>
+      <trigger>ap/altitude-windup</trigger>
       <clipto> <min> -0.2 </min> <max> 0.2 </max> </clipto>
     </pid>
-    <fcs_function name="ap/pitch-cmd-rad">
+    <fcs_function name="ap/pitch-cmd-unlimited-rad">
       <function>
         <sum>
           <property>ap/trim/pitch-rad</property>
@@ -288,20 +453,50 @@
           </product>
         </sum>
       </function>
-      <clipto> <min> -0.26 </min> <max> 0.26 </max> </clipto>
     </fcs_function>
+    <pure_gain name="ap/pitch-cmd-rad">
+      <input>ap/pitch-cmd-unlimited-rad</input>
+      <gain>1</gain>
+      <clipto> <min> -0.26 </min> <max> 0.26 </max> </clipto>
+    </pure_gain>
     <summer name="ap/pitch-error-rad">
       <input>ap/pitch-cmd-rad</input>
       <input>-attitude/theta-rad</input>
     </summer>
+    <fcs_function name="ap/pitch-windup">
+      <description>The pitch PI's anti-windup: -1 while disengaged; 1 while
+        its own output or the elevator (both +-26 deg, the travel; nose up
+        is elevator -) sat at its limit last frame in the direction the
+        pitch error pushes.</description>
+      <function>
+        <ifthen>
+          <lt> <property>ap/engage</property> <value> 0.5 </value> </lt>
+          <value> -1 </value>
+          <ifthen>
+            <or>
+              <and>
+                <gt> <product> <property>ap/pitch-error-rad</property> <property>ap/elevator-from-pitch-rad</property> </product> <value> 0 </value> </gt>
+                <ge> <abs> <property>ap/elevator-from-pitch-rad</property> </abs> <value> 0.4499 </value> </ge>
+              </and>
+              <and>
+                <lt> <product> <property>ap/pitch-error-rad</property> <property>ap/elevator-unlimited-rad</property> </product> <value> 0 </value> </lt>
+                <ge> <abs> <property>ap/elevator-unlimited-rad</property> </abs> <value> 0.45 </value> </ge>
+              </and>
+            </or>
+            <value> 1 </value>
+            <value> 0 </value>
+          </ifthen>
+        </ifthen>
+      </function>
+    </fcs_function>
     <pid name="ap/elevator-from-pitch-rad">
       <input>ap/pitch-error-rad</input>
       <kp>ap/gain/pitch-kp</kp>
       <ki>ap/gain/pitch-ki</ki>
-      <trigger>ap/not-engaged</trigger>
+      <trigger>ap/pitch-windup</trigger>
       <clipto> <min> -0.45 </min> <max> 0.45 </max> </clipto>
     </pid>
-    <fcs_function name="ap/elevator-rad">
+    <fcs_function name="ap/elevator-unlimited-rad">
       <description>Elevator: + is nose down, so pitch-up demand enters negative</description>
       <function>
         <sum>
@@ -334,8 +529,12 @@
           </product>
         </sum>
       </function>
-      <clipto> <min> -0.45 </min> <max> 0.45 </max> </clipto>
     </fcs_function>
+    <pure_gain name="ap/elevator-rad">
+      <input>ap/elevator-unlimited-rad</input>
+      <gain>1</gain>
+      <clipto> <min> -0.45 </min> <max> 0.45 </max> </clipto>
+    </pure_gain>
   </channel>
 
   <channel name="Airspeed hold">
@@ -344,7 +543,15 @@
       <input>-ap/airspeed-mps</input>
     </summer>
     <fcs_function name="ap/throttle-windup">
-      <description>Non-zero while the throttle sat at a limit last frame and the error pushes it further; -1 while disengaged</description>
+      <description>The airspeed PI's anti-windup: -1 while disengaged; 1 while
+        the autopilot's own throttle demand (trim + feed-forward + PI,
+        before its 0-1 clip) sat at a limit last frame and the error pushes
+        it further. Not fcs/throttle-pos-norm: JSBSim sets that from the
+        manual throttle command at the start of every frame, before the
+        mode switch writes this loop's value, so a test on it saw the
+        manual 0.36 and never held the integrator (a 30 m/s command wound
+        it from 0.6 to 9.2 in 55 s, and back at 18 m/s the throttle stayed
+        full 17 s more).</description>
       <function>
         <ifthen>
           <lt> <property>ap/engage</property> <value> 0.5 </value> </lt>
@@ -352,12 +559,12 @@
           <ifthen>
             <or>
               <and>
-                <ge> <property>fcs/throttle-pos-norm</property> <value> 0.999 </value> </ge>
                 <gt> <property>ap/airspeed-error-mps</property> <value> 0 </value> </gt>
+                <ge> <property>ap/throttle-unlimited</property> <value> 1 </value> </ge>
               </and>
               <and>
-                <le> <property>fcs/throttle-pos-norm</property> <value> 0.001 </value> </le>
                 <lt> <property>ap/airspeed-error-mps</property> <value> 0 </value> </lt>
+                <le> <property>ap/throttle-unlimited</property> <value> 0 </value> </le>
               </and>
             </or>
             <value> 1 </value>
