@@ -83,7 +83,7 @@ fn fidelity_smoke_suite_passes_and_reports_markdown_and_junit() {
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     // Both kinds of bound, counted apart.
     assert!(
-        md.contains("16 physical bounds (0 failed), 2 regression bounds (0 failed)"),
+        md.contains("18 physical bounds (0 failed), 2 regression bounds (0 failed)"),
         "{md}"
     );
     assert!(

@@ -39,6 +39,16 @@ impl Output {
         Self { names, rows }
     }
 
+    /// (t, `name` × `scale`) at every row.
+    fn series(&self, name: &str, scale: f64) -> Vec<(f64, f64)> {
+        let k = self
+            .names
+            .iter()
+            .position(|n| n == name)
+            .unwrap_or_else(|| panic!("no column {name}: {:?}", self.names));
+        self.rows.iter().map(|r| (r[0], r[k] * scale)).collect()
+    }
+
     /// (min, mean, max) of `name` × `scale` over `from..=to` s.
     fn window(&self, name: &str, scale: f64, from: f64, to: f64) -> (f64, f64, f64) {
         let k = self
@@ -62,22 +72,19 @@ impl Output {
     }
 }
 
-#[test]
-fn antex_x02_flies_its_orbit_and_airspeed_step_in_plain_jsbsim() {
+/// Runs the pinned package's `jsbsim` command on `script` (a path from the
+/// repository root) and reads the CSV it names `csv` in `dir`.
+fn run_jsbsim(dir: &TempDir, script: &std::path::Path, csv: &str) -> Output {
     let bin = gtt_jsbsim::runtime::runtime()
         .unwrap()
         .env
         .root
         .join("bin/jsbsim");
-    let dir = TempDir::new("native");
     let o = Command::new(&bin)
         .current_dir(repo())
-        .args([
-            "--root",
-            ".",
-            "--script",
-            "aircraft/antex_x02/jsbsim_orbit.xml",
-        ])
+        .args(["--root", "."])
+        .arg("--script")
+        .arg(script)
         .arg("--outputpath")
         .arg(dir.path())
         .output()
@@ -89,7 +96,17 @@ fn antex_x02_flies_its_orbit_and_airspeed_step_in_plain_jsbsim() {
         String::from_utf8_lossy(&o.stderr)
     );
     assert!(log.contains("Trim successful"), "{log}");
-    let out = Output::read(&dir.path().join("jsbsim_orbit.csv"));
+    Output::read(&dir.path().join(csv))
+}
+
+#[test]
+fn antex_x02_flies_its_orbit_and_airspeed_step_in_plain_jsbsim() {
+    let dir = TempDir::new("native");
+    let out = run_jsbsim(
+        &dir,
+        std::path::Path::new("aircraft/antex_x02/jsbsim_orbit.xml"),
+        "jsbsim_orbit.csv",
+    );
     let (kts, ft) = (0.514_444, 0.3048);
     // Engaged at 2.5 s without a bump: level at the trimmed 18 m/s and
     // 200 m from the first frame (with the trims gtt used to write and a
@@ -130,5 +147,201 @@ fn antex_x02_flies_its_orbit_and_airspeed_step_in_plain_jsbsim() {
     assert!(
         (lo - 18.0).abs() < 0.05 && (hi - lo).abs() < 1e-12,
         "trim {lo}–{hi}"
+    );
+}
+
+/// A plain-JSBSim script for antex_x02 as `jsbsim_orbit.xml` starts it
+/// (propeller spin-up, trim at 2.5 s, engaged through the four contract
+/// properties at 18 m/s and 200 m), then `events`: at each time, the
+/// contract properties to write. Written into `dir` as `NAME.xml`; the
+/// run writes `NAME.csv` at 10 Hz.
+fn limits_script(
+    dir: &TempDir,
+    name: &str,
+    events: &[(f64, &[(&str, f64)])],
+    end: f64,
+) -> std::path::PathBuf {
+    let mut ev = String::new();
+    for (i, (t, sets)) in events.iter().enumerate() {
+        ev.push_str(&format!(
+            "<event name=\"step {i}\"><condition> simulation/sim-time-sec ge {t} </condition>\n"
+        ));
+        for (prop, v) in *sets {
+            ev.push_str(&format!("<set name=\"{prop}\" value=\"{v}\"/>\n"));
+        }
+        ev.push_str("</event>\n");
+    }
+    let xml = format!(
+        r#"<?xml version="1.0"?>
+<runscript name="{name}">
+  <use aircraft="antex_x02" initialize="reset_orbit"/>
+  <run start="0.0" end="{end}" dt="0.0083333333333333">
+    <event name="spin-up"><condition> simulation/sim-time-sec ge 0.0 </condition>
+      <set name="fcs/throttle-cmd-norm" value="0.4" action="FG_RAMP" tc="2.0"/></event>
+    <event name="trim and engage"><condition> simulation/sim-time-sec ge 2.5 </condition>
+      <set name="simulation/do_simple_trim" value="0"/>
+      <set name="ap/altitude-cmd-m" value="200.0"/>
+      <set name="ap/airspeed-cmd-mps" value="18.0"/>
+      <set name="ap/bank-cmd-rad" value="0.0"/>
+      <set name="ap/engage" value="1"/></event>
+    {ev}
+  </run>
+  <output name="{name}.csv" type="CSV" rate="10">
+    <property> attitude/phi-rad </property>
+    <property> velocities/vc-kts </property>
+    <property> position/h-agl-ft </property>
+    <property> fcs/throttle-pos-norm </property>
+    <property> ap/airspeed-ref-mps </property>
+  </output>
+</runscript>
+"#
+    );
+    let path = dir.path().join(format!("{name}.xml"));
+    std::fs::write(&path, xml).unwrap();
+    path
+}
+
+/// The airspeed loop's own 2 % settling time, 4 τ, with τ the closed
+/// loop's time constant m / (kp ∂T/∂δ + ∂D/∂V): 10 kg, the throttle PI's
+/// kp 0.4 /(m/s) (piccolo_autopilot.xml), ≈ 20 N of thrust per unit
+/// throttle (aircraft/README.md) and ∂D/∂V ≈ 2 D / V = 2 × 10.9 N / 18 m/s
+/// for the parasite-dominated drag at cruise: τ = 1.09 s, 4.3 s.
+fn airspeed_settling_s() -> f64 {
+    let tau = 10.0 / (0.4 * 20.0 + 2.0 * 10.9 / 18.0);
+    4.0 * tau
+}
+
+/// The last time at or after `from` the throttle sat at full.
+fn last_full_throttle(out: &Output, from: f64) -> f64 {
+    out.series("fcs/throttle-pos-norm", 1.0)
+        .into_iter()
+        .filter(|&(t, v)| t >= from && v >= 0.999)
+        .map(|(t, _)| t)
+        .fold(from, f64::max)
+}
+
+/// The last time at or after `from` the airspeed was 0.5 m/s or more off
+/// `target` (`from` when it never was).
+fn last_off_airspeed(out: &Output, from: f64, target: f64) -> f64 {
+    out.series("velocities/vc-kts", KTS)
+        .into_iter()
+        .filter(|&(t, v)| t >= from && (v - target).abs() >= 0.5)
+        .map(|(t, _)| t)
+        .fold(from, f64::max)
+}
+
+const KTS: f64 = 0.514_444;
+
+/// A command the motor cannot reach (30 m/s against its 27.3 m/s at full
+/// throttle) holds the throttle at full; its PI must not wind up there.
+/// Back at 18 m/s the airspeed is within 0.5 m/s of it no later, after
+/// the throttle leaves full, than the reference's own 1 m/s² slew from
+/// the speed then plus the loop's settling time. Before the anti-windup
+/// tested the autopilot's own demand (it tested fcs/throttle-pos-norm,
+/// which JSBSim rewrites from the manual command each frame), the
+/// throttle stayed full 16.3 s after the command and the airspeed took
+/// 24.1 s more against a 13.6 s bound.
+#[test]
+fn antex_x02_airspeed_recovers_from_a_saturating_step_in_plain_jsbsim() {
+    let dir = TempDir::new("native-airspeed");
+    let script = limits_script(
+        &dir,
+        "airspeed_limits",
+        &[
+            (10.0, &[("ap/airspeed-cmd-mps", 30.0)]),
+            (70.0, &[("ap/airspeed-cmd-mps", 18.0)]),
+        ],
+        120.0,
+    );
+    let out = run_jsbsim(&dir, &script, "airspeed_limits.csv");
+    let (_, _, top) = out.window("velocities/vc-kts", KTS, 50.0, 70.0);
+    assert!(top < 28.0, "30 m/s is out of reach: {top:.2} m/s");
+    let (_, full, _) = out.window("fcs/throttle-pos-norm", 1.0, 40.0, 70.0);
+    assert!(full > 0.999, "the throttle saturates: mean {full:.3}");
+    let leave = last_full_throttle(&out, 70.0);
+    let v_leave = out.window("velocities/vc-kts", KTS, leave, leave + 1.5).1;
+    // The reference slews at 1 m/s² (piccolo_autopilot.xml, References).
+    let slew_mps2 = 1.0;
+    let bound = (v_leave - 18.0) / slew_mps2 + airspeed_settling_s();
+    let settled = last_off_airspeed(&out, 70.0, 18.0);
+    assert!(
+        settled - leave <= bound,
+        "18 m/s within 0.5 m/s {:.1} s after the throttle left full at {leave:.1} s \
+         ({v_leave:.2} m/s): bound {bound:.1} s",
+        settled - leave
+    );
+}
+
+/// A bank command held at the 25° limit through roll-ins and reversals:
+/// the bank never more than 1° past it. Without anti-windup on the bank
+/// PI (and with the turn's own aileron and roll rate left to its
+/// integrator) the reversal overshot to 32.1° and the roll-in to 27.9°.
+#[test]
+fn antex_x02_bank_stays_within_its_limit_in_a_roll_reversal_in_plain_jsbsim() {
+    let dir = TempDir::new("native-bank");
+    let limit = 25f64.to_radians();
+    let script = limits_script(
+        &dir,
+        "bank_limits",
+        &[
+            (5.0, &[("ap/bank-cmd-rad", limit)]),
+            (35.0, &[("ap/bank-cmd-rad", -limit)]),
+            // Beyond the limit: the autopilot clips it to 25°.
+            (65.0, &[("ap/bank-cmd-rad", 0.6)]),
+        ],
+        95.0,
+    );
+    let out = run_jsbsim(&dir, &script, "bank_limits.csv");
+    let (lo, _, hi) = out.window("attitude/phi-rad", 1f64.to_degrees(), 2.5, 95.0);
+    assert!(
+        hi <= 26.0 && lo >= -26.0,
+        "bank {lo:.2}..{hi:.2} deg against the ±25° limit (1° allowed)"
+    );
+    let (lo, _, _) = out.window("attitude/phi-rad", 1f64.to_degrees(), 55.0, 65.0);
+    assert!(lo < -24.0, "the reversal reached the limit: {lo:.2}");
+}
+
+/// A 60 m climb at 24 m/s needs more power than the motor has: the
+/// throttle sits at full and the airspeed sags. The altitude's and the
+/// throttle's integrators must not wind up there: the climb ends within
+/// 5 % of the step (3 m), and the airspeed is back within 0.5 m/s of 24
+/// m/s within the loop's settling time after the throttle leaves full.
+/// Before, the altitude overshot by 45 m and the speed by 5 m/s.
+#[test]
+fn antex_x02_altitude_hold_survives_a_climb_beyond_its_power_in_plain_jsbsim() {
+    let dir = TempDir::new("native-climb");
+    let script = limits_script(
+        &dir,
+        "climb_limits",
+        &[
+            (3.0, &[("ap/airspeed-cmd-mps", 24.0)]),
+            (33.0, &[("ap/altitude-cmd-m", 260.0)]),
+        ],
+        130.0,
+    );
+    let out = run_jsbsim(&dir, &script, "climb_limits.csv");
+    let (_, full, _) = out.window("fcs/throttle-pos-norm", 1.0, 36.0, 50.0);
+    assert!(
+        full > 0.999,
+        "the climb saturates the throttle: mean {full:.3}"
+    );
+    let (_, _, top) = out.window("position/h-agl-ft", 0.3048, 33.0, 130.0);
+    assert!(
+        top - 260.0 <= 3.0,
+        "climb overshoot {:.1} m (3 m allowed)",
+        top - 260.0
+    );
+    let leave = last_full_throttle(&out, 36.0);
+    let settled = last_off_airspeed(&out, leave, 24.0);
+    let bound = airspeed_settling_s();
+    assert!(
+        settled - leave <= bound,
+        "24 m/s within 0.5 m/s {:.1} s after the throttle left full at {leave:.1} s: bound {bound:.1} s",
+        settled - leave
+    );
+    let (lo, _, hi) = out.window("velocities/vc-kts", KTS, leave + bound, 130.0);
+    assert!(
+        lo > 23.5 && hi < 24.5,
+        "24 m/s after the climb: {lo:.2}..{hi:.2}"
     );
 }

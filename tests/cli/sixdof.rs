@@ -162,3 +162,53 @@ fn six_dof_runs_are_deterministic() {
     assert_eq!(lines, 1 + rows, "log of {} bytes", a.len());
     assert!(a == b, "two 6-DOF runs of the same script and seed differ");
 }
+
+/// The log's true wind is the air mass the aircraft flew in, turbulence
+/// included: the ground velocity minus the air-relative velocity (heading
+/// × true airspeed, as logged) is the logged wind within what heading ×
+/// TAS leaves out of the air-relative velocity: the sideslip β and, in a
+/// bank, the angle of attack's share of the velocity's direction, α sin φ,
+/// V (|β| + α |sin φ|) = 18 m/s × (2° + 3.7° × sin 25°) = 1.12 m/s with
+/// the turn coordinator's 2° of slip in moderate turbulence, the cruise
+/// α of 3.7° and the 25° limit, as the RMS bound (twice it for the
+/// maximum). The logged wind was the scripted steady wind alone: against
+/// it the same flight's residual is the turbulence itself (RMS 2.1 m/s,
+/// max 4.4 m/s over these 100 s).
+#[test]
+fn six_dof_logged_wind_includes_the_turbulence() {
+    let mut s = load(&script("moderate_turbulence.toml")).unwrap();
+    s.duration_s = 120.0;
+    let (_, log) = fly(&s);
+    let rows: Vec<_> = log.0.iter().filter(|r| r.t_s >= 20.0).collect();
+    let miss: Vec<f64> = rows
+        .iter()
+        .map(|r| {
+            let dn = r.ground_speed_mps * r.course_rad.cos()
+                - r.airspeed_tas_mps * r.heading_rad.cos()
+                - r.wind_n_mps;
+            let de = r.ground_speed_mps * r.course_rad.sin()
+                - r.airspeed_tas_mps * r.heading_rad.sin()
+                - r.wind_e_mps;
+            dn.hypot(de)
+        })
+        .collect();
+    let worst = miss.iter().copied().fold(0.0, f64::max);
+    let rms = (miss.iter().map(|m| m * m).sum::<f64>() / miss.len() as f64).sqrt();
+    let bound = 18.0 * (2f64.to_radians() + 3.7f64.to_radians() * 25f64.to_radians().sin());
+    assert!(
+        rms <= bound && worst <= 2.0 * bound,
+        "ground − air velocity against the logged wind: RMS {rms:.2} m/s, max {worst:.2} (bound {bound:.2}, 2× for the max)"
+    );
+    // And it moves with the gusts (Milspec moderate: σ ≈ 1–2 m/s).
+    let mean = rows.iter().map(|r| r.wind_n_mps).sum::<f64>() / rows.len() as f64;
+    let sd = (rows
+        .iter()
+        .map(|r| (r.wind_n_mps - mean).powi(2))
+        .sum::<f64>()
+        / rows.len() as f64)
+        .sqrt();
+    assert!(
+        sd > 0.3,
+        "the logged north wind barely moves: σ {sd:.2} m/s"
+    );
+}

@@ -179,6 +179,7 @@ pub(crate) fn test_limits() -> Limits {
         linear: Some(15.0),
         travel: Some(travel),
         rate: None,
+        beyond: None,
     };
     [
         s(20.0),
@@ -188,6 +189,7 @@ pub(crate) fn test_limits() -> Limits {
             linear: None,
             travel: Some(25.0),
             rate: None,
+            beyond: Some(26.0),
         },
         ChannelLimits::default(),
     ]

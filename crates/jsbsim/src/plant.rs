@@ -83,7 +83,7 @@ pub const START_TOLERANCE_M: f64 = 0.5;
 pub const START_TOLERANCE_RAD: f64 = 0.008_726_646_259_971_648;
 
 /// State properties every JSBSim model has, then the adaptor's surfaces.
-const STATE: [&str; 10] = [
+const STATE: [&str; 12] = [
     "position/lat-geod-rad",
     "position/long-gc-rad",
     "position/h-agl-ft",
@@ -94,16 +94,20 @@ const STATE: [&str; 10] = [
     "velocities/vc-kts",
     "velocities/vt-fps",
     "attitude/theta-rad",
+    // The air mass's velocity with the turbulence JSBSim adds to the
+    // steady wind: the log's true wind.
+    "atmosphere/total-wind-north-fps",
+    "atmosphere/total-wind-east-fps",
 ];
 const N_PROPS: usize = STATE.len() + 4;
 
 /// The properties read after every step, as indices into the plant's
 /// properties: bank, then aileron, elevator, rudder and throttle.
-const PER_STEP: [usize; 5] = [6, 10, 11, 12, 13];
+const PER_STEP: [usize; 5] = [6, 12, 13, 14, 15];
 
 /// The properties read once at the end of an advance, as indices: every
 /// one not in [`PER_STEP`] (those the last step's reading gives).
-const PER_ADVANCE: [usize; N_PROPS - PER_STEP.len()] = [0, 1, 2, 3, 4, 5, 7, 8, 9];
+const PER_ADVANCE: [usize; N_PROPS - PER_STEP.len()] = [0, 1, 2, 3, 4, 5, 7, 8, 9, 10, 11];
 
 /// The JSBSim plant.
 pub struct JsbsimPlant {
@@ -349,6 +353,8 @@ impl JsbsimPlant {
             vc,
             vt,
             theta,
+            wind_n,
+            wind_e,
             ail,
             elev,
             rud,
@@ -369,6 +375,7 @@ impl JsbsimPlant {
             bank_rad: phi,
             pitch_rad: theta,
             air_velocity_ne_mps: [vt * psi.cos(), vt * psi.sin()],
+            air_mass_ne_mps: Some([wind_n, wind_e]),
             surfaces: Some(Surfaces {
                 aileron_rad: ail,
                 elevator_rad: elev,

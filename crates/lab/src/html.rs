@@ -210,7 +210,17 @@ pub fn run_report(dir: &Path, summary: &Summary) -> String {
             l.after_convergence.as_ref(),
         ));
     }
-    b.push_str("</table>\n<h2>Surfaces (every plant step)</h2>");
+    b.push_str("</table>\n");
+    if let Some([level, frac, longest, sat]) = crate::report::bank_beyond(summary) {
+        let _ = writeln!(
+            b,
+            "<p>Bank beyond its limit (|φ| &gt; {level:.1}°): {:.2} % of the time, longest \
+             {longest:.1} s; the bank reference at its limit {:.1} % (whole run).</p>",
+            100.0 * frac,
+            100.0 * sat
+        );
+    }
+    b.push_str("<h2>Surfaces (every plant step)</h2>");
     b.push_str(&surfaces_table(&summary.surfaces.whole_run));
     if let Some(c) = &summary.camera {
         b.push_str(&camera_table(c));

@@ -24,6 +24,33 @@ fn stats_line(s: &ErrorStats) -> String {
     )
 }
 
+/// The attitude beside the command, over the whole run: the level the bank
+/// counts as beyond its limit at (the script's limit plus
+/// [`gtt_sim::records::surfaces::BANK_LIMIT_TOLERANCE_DEG`], deg), the
+/// fraction of the time and the longest stretch (s) past it, and the
+/// fraction of samples with the bank reference at its limit; `None` for a
+/// summary without the bank's figures (written before gtt measured them).
+pub fn bank_beyond(s: &Summary) -> Option<[f64; 4]> {
+    let b = s.surfaces.whole_run.bank.as_ref()?;
+    Some([
+        s.frame.bank_limit_deg + gtt_sim::records::surfaces::BANK_LIMIT_TOLERANCE_DEG,
+        b.beyond_limit_fraction?,
+        b.beyond_limit_longest_s?,
+        s.whole_run
+            .as_ref()
+            .map_or(0.0, |w| w.bank_saturation_fraction),
+    ])
+}
+
+fn bank_line(s: &Summary) -> Option<String> {
+    let [level, frac, longest, sat] = bank_beyond(s)?;
+    Some(format!(
+        "|phi| > {level:.1} deg {:.2} % of the time, longest {longest:.1} s | reference at the limit {:.1} % (whole run)",
+        100.0 * frac,
+        100.0 * sat
+    ))
+}
+
 /// The camera's line: after convergence if the tracking converged, else
 /// over the whole run.
 fn camera_line(c: &gtt_sim::records::camera::CameraSummary) -> String {
@@ -81,6 +108,9 @@ pub fn table(s: &Summary) -> String {
     }
     if let Some(w) = &s.whole_run {
         let _ = writeln!(o, "whole run  {}", stats_line(w));
+    }
+    if let Some(b) = bank_line(s) {
+        let _ = writeln!(o, "bank       {b}");
     }
     let acted: Vec<String> = s
         .guards
@@ -170,7 +200,14 @@ mod tests {
     fn the_table_has_a_line_per_part() {
         let s = Summary::example();
         let t = table(&s);
-        for head in ["scenario ", "simulated ", "converged ", "guards ", "link "] {
+        for head in [
+            "scenario ",
+            "simulated ",
+            "converged ",
+            "bank ",
+            "guards ",
+            "link ",
+        ] {
             assert!(t.lines().any(|l| l.starts_with(head)), "{head} in\n{t}");
         }
         assert_eq!(shown(s.whole_run.as_ref().unwrap()).len(), 6);

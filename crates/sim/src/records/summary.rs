@@ -394,6 +394,8 @@ fn example_surfaces() -> SurfaceSummary {
         at_limit_s: Some(0.0),
         at_rate_limit_fraction: Some(0.0),
         integral: 0.0,
+        beyond_limit_fraction: Some(0.0),
+        beyond_limit_longest_s: Some(0.0),
     });
     let channels = ChannelSet {
         aileron: figures,

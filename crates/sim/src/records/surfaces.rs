@@ -32,6 +32,13 @@ pub const AT_LIMIT_MARGIN: f64 = 0.1;
 /// exactly, so this only absorbs rounding.
 pub const AT_RATE_LIMIT: f64 = 0.95;
 
+/// How far past the bank limit (deg) the bank must go to count as beyond
+/// it: the inner loop's own bound (antex_x02's autopilot holds the bank
+/// within 1° of its limit through roll reversals, tests/cli/native.rs), so
+/// that a flight is judged by what the loop promises, not by the tenths of
+/// a degree a roll-in settles through.
+pub const BANK_LIMIT_TOLERANCE_DEG: f64 = 1.0;
+
 /// A channel of the figures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -121,6 +128,10 @@ pub struct ChannelLimits {
     /// The servo's slew-rate limit, per second (surfaces whose model
     /// states one).
     pub rate: Option<f64>,
+    /// The level past which the channel counts as beyond its limit, with
+    /// the stretches it spends there (the bank: its limit plus
+    /// [`BANK_LIMIT_TOLERANCE_DEG`]).
+    pub beyond: Option<f64>,
 }
 
 /// The thresholds of every channel of [`SurfaceChannel::ALL`], in its order.
@@ -134,6 +145,7 @@ pub fn limits_of(frame: &crate::records::frame::Frame) -> Limits {
             linear: None,
             travel: Some(frame.bank_limit_deg),
             rate: None,
+            beyond: Some(frame.bank_limit_deg + BANK_LIMIT_TOLERANCE_DEG),
         },
         SurfaceChannel::Throttle => ChannelLimits::default(),
         surface => frame
@@ -143,6 +155,7 @@ pub fn limits_of(frame: &crate::records::frame::Frame) -> Limits {
                 linear: Some(l.linear_deg),
                 travel: Some(l.travel_deg),
                 rate: l.rate_deg_s,
+                beyond: None,
             })
             .unwrap_or_default(),
     })
@@ -183,6 +196,15 @@ pub struct ChannelFigures {
     pub at_rate_limit_fraction: Option<f64>,
     /// ∫ δ dt (trapezoidal): for throttle, throttle·seconds.
     pub integral: f64,
+    /// Fraction of the time beyond the channel's limit by more than its
+    /// tolerance (the bank: |φ| > limit + [`BANK_LIMIT_TOLERANCE_DEG`]),
+    /// where it has one: what the aircraft did, beside the bank
+    /// reference's saturation, which counts only what it was asked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beyond_limit_fraction: Option<f64>,
+    /// The longest such stretch, s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beyond_limit_longest_s: Option<f64>,
 }
 
 impl ChannelFigures {
@@ -201,12 +223,14 @@ impl ChannelFigures {
             "at_limit_s" => return self.at_limit_s,
             "at_rate_limit_fraction" => return self.at_rate_limit_fraction,
             "integral" => self.integral,
+            "beyond_limit_fraction" => return self.beyond_limit_fraction,
+            "beyond_limit_longest_s" => return self.beyond_limit_longest_s,
             _ => return None,
         })
     }
 
     /// The names [`Self::get`] knows, in report order.
-    pub const NAMES: [&'static str; 12] = [
+    pub const NAMES: [&'static str; 14] = [
         "samples",
         "duration_s",
         "max_abs",
@@ -219,6 +243,8 @@ impl ChannelFigures {
         "at_limit_s",
         "at_rate_limit_fraction",
         "integral",
+        "beyond_limit_fraction",
+        "beyond_limit_longest_s",
     ];
 }
 
@@ -241,6 +267,11 @@ pub struct ChannelMeter {
     at_limit_s: f64,
     at_rate_s: f64,
     duration_s: f64,
+    /// Time beyond `limits.beyond`, the current stretch there and the
+    /// longest, s.
+    past_s: f64,
+    past_run_s: f64,
+    past_longest_s: f64,
 }
 
 impl ChannelMeter {
@@ -261,6 +292,9 @@ impl ChannelMeter {
             at_limit_s: 0.0,
             at_rate_s: 0.0,
             duration_s: 0.0,
+            past_s: 0.0,
+            past_run_s: 0.0,
+            past_longest_s: 0.0,
         }
     }
 
@@ -305,10 +339,25 @@ impl ChannelMeter {
             {
                 self.at_rate_s += dt;
             }
+            if let Some(b) = self.limits.beyond {
+                self.past(v0.abs() > b, dt);
+            }
             self.duration_s += dt;
         }
         if self.last.is_none_or(|(t0, _)| t_s > t0) {
             self.last = Some((t_s, v));
+        }
+    }
+
+    /// Counts an interval of `dt` beyond the limit (`beyond`) or not: a
+    /// stretch ends at the first interval inside it.
+    fn past(&mut self, beyond: bool, dt: f64) {
+        if beyond {
+            self.past_s += dt;
+            self.past_run_s += dt;
+            self.past_longest_s = self.past_longest_s.max(self.past_run_s);
+        } else {
+            self.past_run_s = 0.0;
         }
     }
 
@@ -331,6 +380,8 @@ impl ChannelMeter {
             at_limit_s: self.limits.travel.map(|_| self.at_limit_s),
             at_rate_limit_fraction: self.limits.rate.map(|_| self.at_rate_s / dur),
             integral: self.integral,
+            beyond_limit_fraction: self.limits.beyond.map(|_| self.past_s / dur),
+            beyond_limit_longest_s: self.limits.beyond.map(|_| self.past_longest_s),
         })
     }
 }
@@ -496,6 +547,7 @@ mod tests {
             linear,
             travel,
             rate: None,
+            beyond: None,
         }
     }
 
@@ -544,6 +596,45 @@ mod tests {
         assert!(figures(&[0.0], &[1.0], lim(None, None)).is_none());
     }
 
+    /// A bank that passes limit + tolerance in two stretches of known
+    /// length: the fraction is their sum over the span and the longest is
+    /// the longer, each interval judged by its opening sample.
+    #[test]
+    fn the_stretches_beyond_the_bank_limit() {
+        let limits = ChannelLimits {
+            travel: Some(25.0),
+            beyond: Some(25.0 + BANK_LIMIT_TOLERANCE_DEG),
+            ..ChannelLimits::default()
+        };
+        // 100 s at 10 Hz: 26.5 deg over 10-13 s, -27 deg over 50-58 s, 25.9
+        // (inside the tolerance) over 70-90 s, 20 deg elsewhere.
+        let t: Vec<f64> = (0..=1000).map(|k| f64::from(k) * 0.1).collect();
+        let v: Vec<f64> = t
+            .iter()
+            .map(|&t| match t {
+                t if (10.0..13.0 - 1e-9).contains(&t) => 26.5,
+                t if (50.0..58.0 - 1e-9).contains(&t) => -27.0,
+                t if (70.0..90.0).contains(&t) => 25.9,
+                _ => 20.0,
+            })
+            .collect();
+        let m = figures(&t, &v, limits).unwrap();
+        assert!(
+            (m.beyond_limit_fraction.unwrap() - 0.11).abs() < 1e-9,
+            "{m:?}"
+        );
+        assert!(
+            (m.beyond_limit_longest_s.unwrap() - 8.0).abs() < 1e-9,
+            "{m:?}"
+        );
+        // A channel without the limit reports neither.
+        let m = figures(&t, &v, lim(None, Some(25.0))).unwrap();
+        assert_eq!(
+            (m.beyond_limit_fraction, m.beyond_limit_longest_s),
+            (None, None)
+        );
+    }
+
     /// Coarser sampling of the same signal understates its rate (why the
     /// runner measures every plant step): a sine of frequency f sampled at
     /// f_s has the finite-difference rate RMS (A/√2)·2f_s·sin(πf/f_s),
@@ -585,6 +676,7 @@ mod tests {
             linear: None,
             travel: None,
             rate: Some(200.0),
+            beyond: None,
         };
         let t: Vec<f64> = (0..=1200).map(|k| f64::from(k) * dt).collect();
         let v: Vec<f64> = t.iter().map(|t| tri(*t)).collect();

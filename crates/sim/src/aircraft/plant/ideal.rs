@@ -82,6 +82,7 @@ impl Plant for IdealPlant {
                 v * self.course.cos() - self.held.wind[0],
                 v * self.course.sin() - self.held.wind[1],
             ],
+            air_mass_ne_mps: None,
             surfaces: None,
         }
     }

@@ -122,6 +122,7 @@ impl Plant for KinematicPlant {
                 self.tas() * self.heading.cos(),
                 self.tas() * self.heading.sin(),
             ],
+            air_mass_ne_mps: None,
             surfaces: None,
         }
     }

@@ -74,6 +74,11 @@ pub struct PlantState {
     /// true airspeed), north and east, m/s: the onboard wind estimator
     /// subtracts it from the ground velocity.
     pub air_velocity_ne_mps: [f64; 2],
+    /// The velocity of the air mass the aircraft flew in, north and east,
+    /// m/s, where the plant makes its own (a 6-DOF model's turbulence on
+    /// top of the scripted wind); `None` where it flies exactly the
+    /// environment's wind. What the log's true wind is.
+    pub air_mass_ne_mps: Option<[f64; 2]>,
     /// Surfaces, if the plant models them.
     pub surfaces: Option<Surfaces>,
 }

@@ -307,6 +307,7 @@ mod tests {
             bank_rad: bank_deg.to_radians(),
             pitch_rad: 0.0,
             air_velocity_ne_mps: [18.0, 0.0],
+            air_mass_ne_mps: None,
             surfaces: None,
         }
     }

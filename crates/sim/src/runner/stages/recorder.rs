@@ -61,8 +61,11 @@ impl<'a> Recorder<'a> {
         r.target_e_m = truth.e_m;
         r.target_speed_mps = truth.speed_mps;
         r.target_course_rad = truth.course_rad;
-        r.wind_n_mps = board.wind[0];
-        r.wind_e_mps = board.wind[1];
+        // The air mass as the plant flew in it (with its turbulence),
+        // else the scripted wind it was given.
+        let wind = p.air_mass_ne_mps.unwrap_or([board.wind[0], board.wind[1]]);
+        r.wind_n_mps = wind[0];
+        r.wind_e_mps = wind[1];
         r.y1_m = errors.map(|e| e.0);
         r.psi_tilde_rad = errors.map(|e| e.1);
         r.link_latency_s = o.applied_latency_s;
