@@ -112,16 +112,23 @@ mod tests {
             speed_rate_mps2: 0.2,
             course_rate_rps: 0.01,
         };
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
         let on = road.project(k);
-        assert!(on.n_m == 40.0 && on.e_m == 0.0, "{on:?}");
-        assert!(on.vn_mps == 8.0 && on.ve_mps == 0.0, "{on:?}");
-        assert!(on.speed_rate_mps2 == 0.2 && on.course_rate_rps == 0.01);
+        assert!(close(on.n_m, 40.0) && close(on.e_m, 0.0), "{on:?}");
+        assert!(close(on.vn_mps, 8.0) && close(on.ve_mps, 0.0), "{on:?}");
+        assert!(close(on.speed_rate_mps2, 0.2) && close(on.course_rate_rps, 0.01));
         let corner = road.project(TargetKinematics {
             n_m: 104.0,
             e_m: 30.0,
             ..k
         });
-        assert!(corner.n_m == 100.0 && corner.e_m == 30.0, "{corner:?}");
-        assert!(corner.vn_mps == 0.0 && corner.ve_mps == 1.0, "{corner:?}");
+        assert!(
+            close(corner.n_m, 100.0) && close(corner.e_m, 30.0),
+            "{corner:?}"
+        );
+        assert!(
+            close(corner.vn_mps, 0.0) && close(corner.ve_mps, 1.0),
+            "{corner:?}"
+        );
     }
 }
