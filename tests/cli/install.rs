@@ -233,13 +233,19 @@ fn a_model_is_found_beside_the_script_then_in_the_search_path_then_built_in() {
     .unwrap();
     let o = run_fly(&g, "builtin", &[]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(aileron_travel(&g.path("work/builtin")), 20.0);
+    assert_eq!(
+        aileron_travel(&g.path("work/builtin")).to_bits(),
+        20.0f64.to_bits()
+    );
 
     let models = g.path("models");
     antex_21(&models);
     let o = run_fly(&g, "searched", &[("GTT_AIRCRAFT_PATH", &models)]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(aileron_travel(&g.path("work/searched")), 21.0);
+    assert_eq!(
+        aileron_travel(&g.path("work/searched")).to_bits(),
+        21.0f64.to_bits()
+    );
     let o = g.run(&["aircraft", "list"], &[("GTT_AIRCRAFT_PATH", &models)]);
     let out = stdout(&o);
     let first = out.lines().find(|l| l.starts_with("antex_x02")).unwrap();
@@ -263,7 +269,10 @@ fn a_model_is_found_beside_the_script_then_in_the_search_path_then_built_in() {
     .unwrap();
     let o = run_fly(&g, "beside", &[("GTT_AIRCRAFT_PATH", &models)]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(aileron_travel(&g.path("work/beside")), 22.0);
+    assert_eq!(
+        aileron_travel(&g.path("work/beside")).to_bits(),
+        22.0f64.to_bits()
+    );
 }
 
 /// A GTT_AIRCRAFT_PATH entry another user could change (group-writable, or
