@@ -58,13 +58,27 @@ fn examples(help: &str) -> Vec<String> {
 /// Whether a line starts a TOML example: a table header or `key = value`.
 fn tomlish(line: &str) -> bool {
     let l = line.trim();
-    let key = l.split_once('=').map(|(k, _)| k.trim());
-    l.starts_with('[')
+    // `key = value` as the examples write it (a shell's `VAR=1 gtt env` is
+    // not TOML).
+    let key = l.split_once(" = ").map(|(k, _)| k.trim());
+    // `[table]` or `[[array]]` (an option's `[default: …]` is not one).
+    let header = l.split('#').next().unwrap_or_default().trim();
+    let name = header.trim_start_matches('[').trim_end_matches(']');
+    let table = header.starts_with('[')
+        && header.ends_with(']')
+        && !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c));
+    // A key, and a value TOML reads (`W_t = w_x cos ψ` in a derivation is
+    // not one).
+    let value = l.split_once(" = ").map(|(_, v)| v);
+    table
         || key.is_some_and(|k| {
             !k.is_empty()
                 && k.chars()
                     .all(|c| c.is_ascii_alphanumeric() || "_-.\"[]".contains(c))
-        })
+        }) && value.is_some_and(|v| toml::from_str::<toml::Table>(&format!("v = {v}")).is_ok())
 }
 
 /// The TOML examples of a help: indented blocks whose first line is
@@ -237,6 +251,7 @@ fn run_example(example: &str, dir: &Path, bin: &Path, under_way: Duration) -> Ou
         }
         let _ = Command::new("kill")
             .args(["-INT", &child.id().to_string()])
+            .stderr(std::process::Stdio::null())
             .status();
     }
     child.wait_with_output().unwrap()

@@ -7,11 +7,11 @@ use gtt_lab::compare::{Options, compare_runs, parse_align, write_golden};
 
 use crate::exit;
 
-pub const HELP: &str = "Examples (the last after `gtt fly scripts/paper_flight_test.toml`):
+pub const HELP: &str = "Examples (the last two after `gtt fly scripts/paper_flight_test.toml`):
   gtt fly scripts/paper_flight_test.toml --plant kinematic --out runs/paper_kinematic
   gtt fly scripts/crosswind_8mps.toml --plant kinematic --out runs/crosswind_kinematic
   gtt compare runs/paper_kinematic runs/crosswind_kinematic
-  gtt compare runs/paper_kinematic runs/crosswind_kinematic --align leg:1 --out runs/compare-leg1
+  gtt compare runs/paper_kinematic runs/paper_flight_test --align leg:2 --out runs/compare-leg2
   gtt compare runs/paper_flight_test --golden tests/golden/paper_flight_test --tolerance tests/golden/tolerance.toml
 
 Metrics per channel (aileron, elevator, rudder, bank; throttle): max |d|, RMS, p95 |d|, RMS of the

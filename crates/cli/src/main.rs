@@ -95,7 +95,9 @@ enum Command {
     Fly(fly::FlyArgs),
     /// Evaluate the moving-path law (or, with --law, any registered law) on
     /// JSON lines from stdin: golden vectors for ports of the law.
-    #[command(after_help = law_cmd::HELP)]
+    // Not wrapped: its examples are single lines longer than any terminal,
+    // which wrapped would no longer paste as one command.
+    #[command(after_help = law_cmd::HELP, term_width = 0)]
     Law(law_cmd::LawArgs),
     /// Show (provisioning it if needed) the Python environment with the
     /// pinned jsbsim that gtt embeds.
