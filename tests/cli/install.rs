@@ -201,10 +201,9 @@ fn antex_21(into: &Path) -> PathBuf {
     model
 }
 
-fn aileron_travel(run: &Path) -> f64 {
-    summary(run)["frame"]["surfaces"]["aileron"]["travel_deg"]
-        .as_f64()
-        .unwrap()
+/// The aileron travel a run's summary records, as written there.
+fn aileron_travel(run: &Path) -> String {
+    summary(run)["frame"]["surfaces"]["aileron"]["travel_deg"].to_string()
 }
 
 fn fly_args(out: &str) -> Vec<String> {
@@ -233,13 +232,13 @@ fn a_model_is_found_beside_the_script_then_in_the_search_path_then_built_in() {
     .unwrap();
     let o = run_fly(&g, "builtin", &[]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(aileron_travel(&g.path("work/builtin")), 20.0);
+    assert_eq!(aileron_travel(&g.path("work/builtin")), "20.0");
 
     let models = g.path("models");
     antex_21(&models);
     let o = run_fly(&g, "searched", &[("GTT_AIRCRAFT_PATH", &models)]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(aileron_travel(&g.path("work/searched")), 21.0);
+    assert_eq!(aileron_travel(&g.path("work/searched")), "21.0");
     let o = g.run(&["aircraft", "list"], &[("GTT_AIRCRAFT_PATH", &models)]);
     let out = stdout(&o);
     let first = out.lines().find(|l| l.starts_with("antex_x02")).unwrap();
@@ -263,7 +262,7 @@ fn a_model_is_found_beside_the_script_then_in_the_search_path_then_built_in() {
     .unwrap();
     let o = run_fly(&g, "beside", &[("GTT_AIRCRAFT_PATH", &models)]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(aileron_travel(&g.path("work/beside")), 22.0);
+    assert_eq!(aileron_travel(&g.path("work/beside")), "22.0");
 }
 
 /// A GTT_AIRCRAFT_PATH entry another user could change (group-writable, or

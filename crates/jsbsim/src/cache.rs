@@ -1,7 +1,7 @@
 //! gtt's private cache of composed models, under the user's cache
 //! directory: `$XDG_CACHE_HOME/gtt/models` (when set and absolute), else
 //! `$HOME/.cache/gtt/models`; and gtt's data folder, kept by the same
-//! rules ([`data_root`]).
+//! rules ([`data_home`], [`private_tree_at`]).
 //!
 //! A composed model is flown from here (see [`crate::aircraft`]), so what
 //! JSBSim reads must be what gtt wrote. The cache is made safe on a
