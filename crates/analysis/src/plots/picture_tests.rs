@@ -292,3 +292,44 @@ fn peak(panel: &Panel) -> f64 {
         .flat_map(|s| s.points.iter().map(|p| p.1.abs()))
         .fold(0.0, f64::max)
 }
+
+/// The errors figure marks the instant the run converged on each panel,
+/// with the criterion's bound, and has a close-up at ±50 m of data that
+/// goes beyond it.
+#[test]
+fn the_errors_figure_marks_the_convergence_and_has_a_close_up() {
+    let (_, summary, _) = flight();
+    let t = summary.convergence.time_s.expect("the flight converges");
+    let figs = figures();
+    let Some((_, Figure::Stack(stack), _)) = figs.iter().find(|f| f.0 == "fig10_errors") else {
+        panic!("no errors figure");
+    };
+    for p in &stack.panels {
+        let marks: Vec<f64> = p
+            .rules
+            .iter()
+            .filter(|r| r.vertical)
+            .flat_map(|r| r.at.iter().copied())
+            .collect();
+        assert_eq!(marks.len(), 1, "{}: {marks:?}", p.y_label);
+        assert!(
+            (marks[0] - t).abs() < 1e-9,
+            "{}: {marks:?} against {t}",
+            p.y_label
+        );
+        assert!(
+            p.rules
+                .iter()
+                .any(|r| r.label.starts_with("convergence bound ±")),
+            "{}",
+            p.y_label
+        );
+    }
+    let close = stack
+        .panels
+        .iter()
+        .find(|p| p.y_range == Some((-50.0, 50.0)))
+        .expect("a ±50 m close-up");
+    assert!(peak(close) > 50.0, "the close-up's data starts beyond it");
+    // Drawn, its line stays inside (`nothing_is_drawn_outside_the_plot_areas`).
+}
