@@ -150,18 +150,7 @@ pub fn physical(s: &Scenario) -> Vec<PhysicalBound> {
     if link == LinkRegime::NeverConverges {
         return out;
     }
-    let bank_limit = s.guidance.bank_limit_deg;
-    let steady = (v_a * (v_a + w + v_t) / (G0 * r)).atan().to_degrees();
-    if steady < bank_limit {
-        push(
-            "after_convergence.bank_saturation_fraction".into(),
-            0.05,
-            format!(
-                "steady tracking needs {steady:.1} deg of bank, under the {bank_limit} deg \
-                 limit: the limit is reached only in transients"
-            ),
-        );
-    }
+    bank(s, v_t, &mut push);
     let lp = Loop::of(s);
     let geometric = format!("the UAV stays within half the {r} m radius of the circle");
     let round = |vt: f64| lp.is_some() && vt + w < v_a;
@@ -198,20 +187,7 @@ pub fn physical(s: &Scenario) -> Vec<PhysicalBound> {
         ),
     }
     if leg_speeds.len() > 1 {
-        for (k, d) in derived_legs.iter().enumerate() {
-            let at = |f: &str| format!("legs[{k}].after_convergence.{f}");
-            match lp {
-                Some(lp) if *d => {
-                    push(at("y1_rms_m"), lp.y1_rms(), lp.words());
-                    push(at("y1_max_m"), lp.y1_max(), lp.words());
-                }
-                _ => push(
-                    at("y1_max_m"),
-                    r / 2.0,
-                    format!("V_T + W reaches V_a here or on the leg before: {geometric}"),
-                ),
-            }
-        }
+        legs(lp, &derived_legs, r / 2.0, &geometric, &mut push);
     }
     if let Some(lp) = lp.filter(|_| round(v_t) || derived_legs.iter().any(|d| *d)) {
         push(
@@ -221,6 +197,53 @@ pub fn physical(s: &Scenario) -> Vec<PhysicalBound> {
         );
     }
     out
+}
+
+/// The bank bound: where steady tracking of the fastest target in the wind
+/// needs less than the bank limit, the limit is reached in transients only.
+fn bank(s: &Scenario, v_t: f64, push: &mut impl FnMut(String, f64, String)) {
+    let (v_a, w, r) = (
+        s.aircraft.airspeed_mps,
+        s.wind.speed_mps,
+        s.guidance.radius_m,
+    );
+    let bank_limit = s.guidance.bank_limit_deg;
+    let steady = (v_a * (v_a + w + v_t) / (G0 * r)).atan().to_degrees();
+    if steady < bank_limit {
+        push(
+            "after_convergence.bank_saturation_fraction".into(),
+            0.05,
+            format!(
+                "steady tracking needs {steady:.1} deg of bank, under the {bank_limit} deg \
+                 limit: the limit is reached only in transients"
+            ),
+        );
+    }
+}
+
+/// Each leg's y₁ bounds: the linear loop's where it is `derived`, else
+/// the `geometric` one, `half_radius`.
+fn legs(
+    lp: Option<Loop>,
+    derived: &[bool],
+    half_radius: f64,
+    geometric: &str,
+    push: &mut impl FnMut(String, f64, String),
+) {
+    for (k, d) in derived.iter().enumerate() {
+        let at = |f: &str| format!("legs[{k}].after_convergence.{f}");
+        match lp {
+            Some(lp) if *d => {
+                push(at("y1_rms_m"), lp.y1_rms(), lp.words());
+                push(at("y1_max_m"), lp.y1_max(), lp.words());
+            }
+            _ => push(
+                at("y1_max_m"),
+                half_radius,
+                format!("V_T + W reaches V_a here or on the leg before: {geometric}"),
+            ),
+        }
+    }
 }
 
 /// What the link does to the loop: nothing the derivation misses, bursty
