@@ -171,8 +171,8 @@ mod tests {
         assert!(t.contains("held for"), "{t}");
         assert!(t.contains("downlink (aircraft -> ground)"), "{t}");
         assert!(
-            !t.lines().any(|l| l.starts_with("after ")),
-            "a bare `after`:\n{t}"
+            t.lines().any(|l| l.starts_with("after convergence ")),
+            "the span named whole, not a bare `after`:\n{t}"
         );
         assert_eq!(shown(s.whole_run.as_ref().unwrap()).len(), 6);
     }
