@@ -231,7 +231,6 @@ pub fn markdown_tables(md: &str) -> Vec<Vec<Vec<String>>> {
             Event::Start(Tag::Table(_)) => tables.push(Vec::new()),
             Event::Start(Tag::TableHead | Tag::TableRow) => {
                 let t = tables.last_mut().unwrap();
-                t.push(Vec::new());
                 let line = md[range].lines().next().unwrap_or_default();
                 let source = line.trim().trim_start_matches('|');
                 let cells = source_cells(source);
@@ -240,6 +239,7 @@ pub fn markdown_tables(md: &str) -> Vec<Vec<Vec<String>>> {
                     cells, head,
                     "a row of {cells} cells under {head}: {source}\n{md}"
                 );
+                t.push(Vec::new());
             }
             Event::Start(Tag::TableCell) => {
                 tables
