@@ -9,7 +9,7 @@ use crate::support::{TempDir, repo, stderr, stdout};
 
 /// check-jsonschema from `scripts/provision-test-tools.sh`, if provisioned
 /// (without it the checks skip with a message, except under CI).
-fn checker() -> Option<PathBuf> {
+pub(crate) fn checker() -> Option<PathBuf> {
     let bin = repo().join("target/test-tools/venv/bin/check-jsonschema");
     if bin.is_file() {
         return Some(bin);

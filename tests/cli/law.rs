@@ -213,7 +213,10 @@ fn named(name: &str, input: &str) -> std::process::Output {
 #[test]
 fn every_registered_law_commands_a_bank_within_its_limit() {
     let limit = 25f64.to_radians();
-    for name in gtt_sim::ground::laws::LawSpec::NAMES {
+    // The external law is a process flown in a flight, not a pure law
+    // `gtt law` evaluates (tests/cli/external_law.rs flies it).
+    let pure = |n: &&&str| **n != gtt_sim::ground::laws::external::NAME;
+    for name in gtt_sim::ground::laws::LawSpec::NAMES.iter().filter(pure) {
         let input = format!(
             "{{\"x_m\":200,\"y_m\":0,{STATE},\"radius_m\":200,\"direction\":\"cw\",\"bank_limit_deg\":25}}\n\
              {{\"x_m\":-500,\"y_m\":30,{STATE},\"radius_m\":200,\"bank_limit_deg\":25}}\n"

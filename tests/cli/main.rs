@@ -12,6 +12,7 @@ mod ci_examples;
 mod determinism;
 mod env;
 mod estimator;
+mod external_law;
 mod fallback;
 mod feasible;
 mod fidelity;

@@ -2,10 +2,12 @@
 //! the estimator on them, with the filters of [`estimators`]), located
 //! from the camera's pixels ([`geolocation`]), and the registry of laws
 //! that track it ([`laws`]) with their turn-direction [`commitment`];
-//! [`law_lines`] runs a law on JSON lines (`gtt law`).
+//! [`law_lines`] runs a law on JSON lines (`gtt law`); [`external`] runs
+//! a law in another program (`law = "external"`).
 
 pub mod commitment;
 pub mod estimators;
+pub mod external;
 pub mod geolocation;
 pub mod law_lines;
 pub mod laws;

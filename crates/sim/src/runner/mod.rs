@@ -108,7 +108,9 @@ pub fn preflight(s: &Scenario) -> Result<(), SetupError> {
         read_latency_trace(path)?;
     }
     target::build(&s.target)?;
-    s.guidance.factory().build(&s.guidance)?;
+    if s.guidance.factory().flown(&s.guidance).is_none() {
+        s.guidance.factory().build(&s.guidance)?;
+    }
     Ok(())
 }
 
@@ -145,8 +147,13 @@ pub fn run<'a>(
     let plant: &mut dyn Plant = plant;
     let mut log = Counted { sink: log, rows: 0 };
     let (stop, summary) = {
-        let mut schedule =
-            Schedule::build(s, clock, plant, commands, &mut log, opts.sensors, opts.law)?;
+        // The caller's law, else the script's own if it is not a pure
+        // law (`law = "external"`), flies in place of a built-in one.
+        let law = opts
+            .law
+            .take()
+            .or_else(|| s.guidance.factory().flown(&s.guidance));
+        let mut schedule = Schedule::build(s, clock, plant, commands, &mut log, opts.sensors, law)?;
         let (stop, end) = schedule.fly(clock.tick_at(s.duration_s), opts.interrupt, opts.progress);
         let stop = match (stop, schedule.flush()) {
             (Stop::Completed, Err(e)) => Stop::Failed {

@@ -45,6 +45,9 @@ pub fn parse_str(text: &str, file: &Path) -> Result<Scenario, LoadError> {
             *p = base.join(&*p);
         }
     }
+    if let crate::ground::laws::LawSpec::External(e) = &mut scenario.guidance.law {
+        base.clone_into(&mut e.folder);
+    }
     let mut issues = validate(&scenario);
     issues.extend(super::validate::given(&scenario, text));
     if !issues.is_empty() {

@@ -22,10 +22,12 @@
 //! name and the fields its `[guidance]` table would hold, read and checked
 //! as the script's would be.
 
+pub mod external;
 mod lgvf;
 mod moving_path;
 mod orbit;
 
+pub use external::ExternalSpec;
 pub use lgvf::LgvfSpec;
 pub use moving_path::MovingPathSpec;
 pub use orbit::OrbitSpec;
@@ -34,6 +36,7 @@ use gtt_guidance::{GroundSpeedModel, GuidanceError, TrackingLaw};
 use serde::Deserialize;
 
 use crate::located::{Quote, did_you_mean};
+use crate::runner::law::FlownLaw;
 use crate::scenario::Guidance as GuidanceTable;
 use crate::scenario::{Guidance, Issues};
 
@@ -49,6 +52,11 @@ pub trait LawFactory {
     /// the law itself says otherwise.
     fn yardstick_ground_speed(&self) -> GroundSpeedModel {
         GroundSpeedModel::Paper
+    }
+    /// A law that is not a pure [`TrackingLaw`] (a process gtt talks to)
+    /// flies as this in the script's flights, in place of [`Self::build`].
+    fn flown(&self, _shared: &Guidance) -> Option<Box<dyn FlownLaw>> {
+        None
     }
 }
 
@@ -111,6 +119,7 @@ register_laws! {
     "moving-path" => MovingPath(MovingPathSpec),
     "lgvf" => Lgvf(LgvfSpec),
     "orbit" => Orbit(OrbitSpec),
+    "external" => External(ExternalSpec),
 }
 
 /// The bound every course-steering law's course-error gain is held to:

@@ -80,7 +80,12 @@ fn out_of_range_and_missing_fields_are_refused_with_the_scripts_ranges() {
 #[test]
 fn every_law_builds_and_commands_a_finite_bank_within_its_limit() {
     let limit = 25f64.to_radians();
-    for name in LawSpec::NAMES {
+    // The external law is a process gtt starts for a flight, not a pure
+    // law to build here (tests/cli/external_law.rs flies it).
+    for name in LawSpec::NAMES
+        .iter()
+        .filter(|n| **n != super::external::NAME)
+    {
         let law = build_named(name, table("radius_m = 200.0\nbank_limit_deg = 25.0")).unwrap();
         assert_eq!(law.name(), *name);
         for (n, e, course) in [(-500.0, 0.0, 0.0), (200.0, 0.0, 1.5), (30.0, -40.0, 3.0)] {
