@@ -153,6 +153,9 @@ pub struct ExternalLaw {
     spec: ExternalSpec,
     hello: String,
     at: &'static str,
+    /// The script's bank limit, rad: a command beyond it is refused here,
+    /// with the process's stderr.
+    bank_limit_rad: f64,
     running: Option<Running>,
     /// What the program called itself in its handshake.
     accepted: Option<String>,
@@ -188,6 +191,7 @@ impl ExternalLaw {
             spec: spec.clone(),
             hello: serde_json::to_string(&hello).unwrap_or_default(),
             at: placement,
+            bank_limit_rad: shared.bank_limit_deg.to_radians(),
             running: None,
             accepted: None,
             seq: 0,
@@ -316,7 +320,7 @@ impl ExternalLaw {
             };
             guards.insert(guard);
         }
-        Ok(LawCommand {
+        let cmd = LawCommand {
             turn: TurnCommand {
                 psidot_cmd_rps: r.psidot_rps,
                 bank_cmd_rad: r.bank_rad,
@@ -324,7 +328,10 @@ impl ExternalLaw {
                 guards,
             },
             airspeed_mps: r.airspeed_mps,
-        })
+        };
+        crate::runner::law::check_command(&cmd, self.bank_limit_rad)
+            .map_err(|m| format!("{what}: {m}"))?;
+        Ok(cmd)
     }
 
     /// `message` with where the law is in the script and what the process
