@@ -17,6 +17,9 @@ use gtt_sim::scenario::{Placement, Scenario, load};
 
 use crate::support::{MemLog, script};
 
+/// What a test does to a law's answer.
+type Spoil = fn(&mut LawCommand) -> Result<(), String>;
+
 /// The seed's law as a caller's law, with something done to its answer
 /// from `from_s` on.
 struct Wrapped {
@@ -110,7 +113,7 @@ fn failure_of(spoil: fn(&mut LawCommand) -> Result<(), String>) -> (LawFailure, 
     else {
         panic!("the run did not stop on the law: {stop:?}");
     };
-    assert_eq!(t_s, f.t_s);
+    assert_eq!(t_s.to_bits(), f.t_s.to_bits());
     assert!(f.t_s >= 30.0 && f.t_s < 31.5, "{f:?}");
     assert_eq!(f.law, "my-law");
     assert!(
@@ -135,25 +138,40 @@ fn a_caller_s_law_that_fails_stops_the_flight_naming_it_and_keeps_the_log() {
 
 #[test]
 fn commands_that_are_not_numbers_in_range_are_refused_with_the_time_and_the_value() {
-    let cases: [(fn(&mut LawCommand) -> Result<(), String>, &str); 5] = [
+    let cases: [(Spoil, &str); 5] = [
         (
-            |c| Ok(c.turn.bank_cmd_rad = f64::NAN),
+            |c| {
+                c.turn.bank_cmd_rad = f64::NAN;
+                Ok(())
+            },
             "bank command NaN rad refused",
         ),
         (
-            |c| Ok(c.turn.bank_cmd_rad = f64::INFINITY),
+            |c| {
+                c.turn.bank_cmd_rad = f64::INFINITY;
+                Ok(())
+            },
             "bank command inf rad refused",
         ),
         (
-            |c| Ok(c.turn.bank_cmd_rad = -1.5),
+            |c| {
+                c.turn.bank_cmd_rad = -1.5;
+                Ok(())
+            },
             "bank command -1.5 rad refused",
         ),
         (
-            |c| Ok(c.turn.psidot_cmd_rps = f64::NAN),
+            |c| {
+                c.turn.psidot_cmd_rps = f64::NAN;
+                Ok(())
+            },
             "course-rate command NaN rad/s refused",
         ),
         (
-            |c| Ok(c.airspeed_mps = Some(120.25)),
+            |c| {
+                c.airspeed_mps = Some(120.25);
+                Ok(())
+            },
             "airspeed command 120.25 m/s refused",
         ),
     ];
@@ -168,11 +186,17 @@ fn a_caller_s_airspeed_command_reaches_the_inner_loop() {
     let s = paper(Placement::Onboard);
     let (rows, stop) = fly(
         &s,
-        Some(seed_law(&s, 20.0, |c| Ok(c.airspeed_mps = Some(21.5)))),
+        Some(seed_law(&s, 20.0, |c| {
+            c.airspeed_mps = Some(21.5);
+            Ok(())
+        })),
     );
     assert!(matches!(stop, Stop::Completed), "{stop:?}");
     let before = rows.iter().find(|r| r.t_s >= 10.0).unwrap();
     let after = rows.iter().find(|r| r.t_s >= 25.0).unwrap();
-    assert_eq!(before.airspeed_cmd_mps, s.aircraft.airspeed_mps);
-    assert_eq!(after.airspeed_cmd_mps, 21.5);
+    assert_eq!(
+        before.airspeed_cmd_mps.to_bits(),
+        s.aircraft.airspeed_mps.to_bits()
+    );
+    assert_eq!(after.airspeed_cmd_mps.to_bits(), 21.5f64.to_bits());
 }
