@@ -377,7 +377,7 @@ impl FlownLaw for ExternalLaw {
 
 impl Drop for ExternalLaw {
     /// The end of the flight: `bye`, stdin closed, the process given
-    /// [`EXIT_GRACE`] to exit, then killed; reaped either way.
+    /// two seconds to exit, then killed; reaped either way.
     fn drop(&mut self) {
         if let Some(mut r) = self.running.take() {
             if let Some(mut stdin) = r.stdin.take() {
