@@ -26,7 +26,7 @@ fn an_unknown_law_is_refused_with_the_nearest_name() {
         refusal("orbt", "radius_m = 200.0"),
         one(
             "law",
-            "unknown law `orbt` (did you mean \"orbit\"?); the laws are moving-path, lgvf, orbit"
+            "unknown law `orbt` (did you mean \"orbit\"?); the laws are moving-path, lgvf, orbit, external"
         )
     );
 }
