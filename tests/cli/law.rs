@@ -381,6 +381,6 @@ fn an_unknown_law_name_is_a_usage_error() {
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(
         stderr(&o),
-        "error: --law: unknown law `orbt` (did you mean \"orbit\"?); the laws are moving-path, lgvf, orbit\n"
+        "error: --law: unknown law `orbt` (did you mean \"orbit\"?); the laws are moving-path, lgvf, orbit, external\n"
     );
 }
