@@ -17,6 +17,9 @@ use gtt_sim::scenario::{Placement, Scenario, load};
 
 use crate::support::{MemLog, script};
 
+/// What a test does to a law's answer.
+type Spoil = fn(&mut LawCommand) -> Result<(), String>;
+
 /// The seed's law as a caller's law, with something done to its answer
 /// from `from_s` on.
 struct Wrapped {

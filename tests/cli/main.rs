@@ -13,6 +13,7 @@ mod determinism;
 mod docs;
 mod env;
 mod estimator;
+mod external_law;
 mod fallback;
 mod feasible;
 mod fidelity;

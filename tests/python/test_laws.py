@@ -16,6 +16,10 @@ PARAMS = {
     "moving-path": {"radius_m": 200.0, "g1": 0.25, "g2": 3e-5},
     "lgvf": {"radius_m": 200.0, "k_course_rps": 0.5},
     "orbit": {"radius_m": 200.0, "k_orbit": 2.0, "direction": "ccw"},
+    "npfg": {"radius_m": 200.0, "npfg_period": 10.0},
+    "npfg-moving": {"radius_m": 200.0, "npfg_damping": 0.7},
+    "l1": {"radius_m": 200.0, "navl1_period": 17.0},
+    "l1-moving": {"radius_m": 200.0, "navl1_damping": 0.75, "direction": "ccw"},
 }
 
 
@@ -40,7 +44,15 @@ def states(n: int = 40) -> dict[str, np.ndarray]:
 
 
 def test_the_law_names_are_the_registry_s():
-    assert laws.NAMES == ("moving-path", "lgvf", "orbit")
+    assert laws.NAMES == (
+        "moving-path",
+        "lgvf",
+        "orbit",
+        "npfg",
+        "npfg-moving",
+        "l1",
+        "l1-moving",
+    )
     assert set(PARAMS) == set(laws.NAMES)
 
 

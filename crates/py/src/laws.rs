@@ -144,8 +144,14 @@ pub fn state_fields() -> Vec<&'static str> {
     law_lines::state_fields().to_vec()
 }
 
-/// The registered laws' names, in registry order.
+/// The registered laws' names, in registry order: those a state can be
+/// evaluated by, so not `external` (a program flown over a pipe, not a
+/// pure function of the state).
 #[pyfunction]
 pub fn law_names() -> Vec<&'static str> {
-    gtt_sim::ground::laws::LawSpec::NAMES.to_vec()
+    gtt_sim::ground::laws::LawSpec::NAMES
+        .iter()
+        .copied()
+        .filter(|n| *n != gtt_sim::ground::laws::external::NAME)
+        .collect()
 }

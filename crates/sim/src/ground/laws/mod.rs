@@ -23,12 +23,14 @@
 //! as the script's would be.
 
 mod l1;
+pub mod external;
 mod lgvf;
 mod moving_path;
 mod npfg;
 mod orbit;
 
 pub use l1::L1Spec;
+pub use external::ExternalSpec;
 pub use lgvf::LgvfSpec;
 pub use moving_path::MovingPathSpec;
 pub use npfg::NpfgSpec;
@@ -38,6 +40,7 @@ use gtt_guidance::{GroundSpeedModel, GuidanceError, TrackingLaw};
 use serde::Deserialize;
 
 use crate::located::{Quote, did_you_mean};
+use crate::runner::law::FlownLaw;
 use crate::scenario::Guidance as GuidanceTable;
 use crate::scenario::{Guidance, Issues};
 
@@ -53,6 +56,11 @@ pub trait LawFactory {
     /// the law itself says otherwise.
     fn yardstick_ground_speed(&self) -> GroundSpeedModel {
         GroundSpeedModel::Paper
+    }
+    /// A law that is not a pure [`TrackingLaw`] (a process gtt talks to)
+    /// flies as this in the script's flights, in place of [`Self::build`].
+    fn flown(&self, _shared: &Guidance) -> Option<Box<dyn FlownLaw>> {
+        None
     }
 }
 
@@ -119,6 +127,7 @@ register_laws! {
     "npfg-moving" => NpfgMoving(NpfgSpec<true>),
     "l1" => L1(L1Spec<false>),
     "l1-moving" => L1Moving(L1Spec<true>),
+    "external" => External(ExternalSpec),
 }
 
 /// The bound every course-steering law's course-error gain is held to:
