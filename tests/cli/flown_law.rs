@@ -136,9 +136,6 @@ fn a_caller_s_law_that_fails_stops_the_flight_naming_it_and_keeps_the_log() {
     );
 }
 
-/// A change to the seed law's command, made to provoke a refusal.
-type Spoil = fn(&mut LawCommand) -> Result<(), String>;
-
 #[test]
 fn commands_that_are_not_numbers_in_range_are_refused_with_the_time_and_the_value() {
     let cases: [(Spoil, &str); 5] = [

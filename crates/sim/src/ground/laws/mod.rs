@@ -22,15 +22,15 @@
 //! name and the fields its `[guidance]` table would hold, read and checked
 //! as the script's would be.
 
-mod l1;
 pub mod external;
+mod l1;
 mod lgvf;
 mod moving_path;
 mod npfg;
 mod orbit;
 
-pub use l1::L1Spec;
 pub use external::ExternalSpec;
+pub use l1::L1Spec;
 pub use lgvf::LgvfSpec;
 pub use moving_path::MovingPathSpec;
 pub use npfg::NpfgSpec;
