@@ -44,9 +44,12 @@ fn aircraft_check_passes_antex_x02_and_writes_its_table() {
 }
 
 /// A model whose bank loop's proportional gain is 8× too low (a copy of
-/// antex_x02 named by its path, bank kp 2.5 → 0.3: its integrator then
-/// dominates) overshoots the bank step in every condition (measured 47–87 %
-/// against the 15 % bound): exit 1, each miss named.
+/// antex_x02 named by its path, bank kp 2.5 → 0.3) is slow to the bank
+/// step in every condition: its integrator runs only within 3° of the
+/// reference (the anti-windup of aircraft/antex_x02/Systems/
+/// piccolo_autopilot.xml), so the weak proportional path alone must bring
+/// the bank there (measured 6.8–7.7 s from 10 to 90 % against the 2.5 s
+/// bound): exit 1, each miss named.
 #[test]
 fn a_mistuned_bank_loop_is_named() {
     let dir = TempDir::new("acheck-slow");
@@ -63,7 +66,7 @@ fn a_mistuned_bank_loop_is_named() {
     let e = stderr(&o);
     for c in ["calm", "wind", "light turbulence"] {
         assert!(
-            e.contains(&format!("missed: bank step: overshoot (%) ({c})")),
+            e.contains(&format!("missed: bank step: 10–90 % rise (s) ({c})")),
             "{e}"
         );
     }

@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::ground::laws::LawSpec;
 use crate::records::frame::Frame;
+use crate::records::surfaces::BANK_LIMIT_TOLERANCE_DEG;
 use crate::scenario::{EstimatorKind, Scenario};
 use crate::world::atmosphere::G0;
 
@@ -316,8 +317,20 @@ fn altitude(s: &Scenario, link: LinkRegime, push: &mut impl FnMut(String, f64, S
 
 /// The surface bounds of the model's limits in `frame`: 1 % of the time
 /// beyond the linear range, 0.1 % at the travel stop, 1 % at the servo's
-/// rate limit (tests/fidelity/nightly.toml says why each).
+/// rate limit; and none of it with the bank more than
+/// [`BANK_LIMIT_TOLERANCE_DEG`] past its limit (tests/fidelity/nightly.toml
+/// says why each).
 fn surfaces(frame: &Frame, push: &mut impl FnMut(String, f64, String)) {
+    if !frame.surfaces.is_empty() {
+        let why = format!(
+            "the reference is clipped at the {} deg limit: the inner loop holds the bank \
+             within {BANK_LIMIT_TOLERANCE_DEG} deg of it",
+            frame.bank_limit_deg
+        );
+        for f in ["beyond_limit_fraction", "beyond_limit_longest_s"] {
+            push(format!("surfaces.whole_run.bank.{f}"), 0.0, why.clone());
+        }
+    }
     for (name, l) in &frame.surfaces {
         let at = |f: &str| format!("surfaces.whole_run.{name}.{f}");
         push(
