@@ -17,6 +17,7 @@ table{border-collapse:collapse;margin:0.5em 0 1.5em}\
 td,th{border:1px solid #bbb;padding:0.25em 0.6em;text-align:right}\
 th{background:#eef}td:first-child,th:first-child{text-align:left}\
 .fail{color:#b00;font-weight:bold}.pass{color:#070}\
+.verdicts td{white-space:nowrap}.verdicts td.why,.verdicts th:last-child{white-space:normal;text-align:left}\
 pre{background:#f6f6f6;padding:1em;overflow:auto}\
 figure{margin:1em 0}figure svg{max-width:100%;height:auto}";
 
@@ -181,14 +182,14 @@ fn bounds_section(judged: &[crate::verdict::Judged<'_>]) -> String {
         "<h2>Verdicts</h2><p>{met} of {} physical bounds of this scenario met: each derived \
          from the script's radius, speeds, wind, gains and GPS noise and the model's limits \
          (<code>physical</code> in summary.json; the derivation the fidelity suites' \
-         <code>[case.physical]</code> bounds come from).</p><table><tr><th>figure</th>\
+         <code>[case.physical]</code> bounds come from).</p><table class=\"verdicts\"><tr><th>figure</th>\
          <th>measured</th><th>bound</th><th>verdict</th><th>why this bound</th></tr>",
         judged.len()
     );
     for j in judged {
         let _ = write!(
             s,
-            "<tr><td>{}</td><td>{}</td><td>{}</td>{}<td>{}</td></tr>",
+            "<tr><td>{}</td><td>{}</td><td>{}</td>{}<td class=\"why\">{}</td></tr>",
             esc(&j.label()),
             esc(&j.shown()),
             esc(&j.bound_shown()),
@@ -215,7 +216,8 @@ fn figure_verdicts(stem: &str, judged: &[crate::verdict::Judged<'_>]) -> String 
         return String::new();
     }
     let mut s = String::from(
-        "<table><tr><th>figure</th><th>measured</th><th>bound</th><th>verdict</th></tr>",
+        "<table class=\"verdicts\"><tr><th>figure</th><th>measured</th><th>bound</th>\
+         <th>verdict</th></tr>",
     );
     for j in mine {
         let _ = write!(

@@ -84,6 +84,8 @@ fn unit(path: &str) -> (&str, &'static str, f64) {
         (f, "deg", 1f64.to_degrees())
     } else if let Some(f) = field.strip_suffix("_m") {
         (f, "m", 1.0)
+    } else if let Some(f) = field.strip_suffix("_s") {
+        (f, "s", 1.0)
     } else {
         (field, "", 1.0)
     }
@@ -102,6 +104,8 @@ fn label(path: &str) -> String {
         "beyond_linear" => "beyond its linear range".to_owned(),
         "at_limit" => "at its travel stop".to_owned(),
         "at_rate_limit" => "at its servo's rate limit".to_owned(),
+        "beyond_limit" => "beyond its limit".to_owned(),
+        "beyond_limit_longest" => "beyond its limit, longest stretch".to_owned(),
         f => f.replace('_', " "),
     };
     let mut parts = path.split('.');
@@ -112,7 +116,12 @@ fn label(path: &str) -> String {
         }
         Some("surfaces") => {
             let surface = parts.nth(1).unwrap_or_default();
-            format!("{surface} {what} (time)")
+            // A fraction is of the flight's time; a stretch is in seconds.
+            if path.ends_with("_fraction") {
+                format!("{surface} {what} (time)")
+            } else {
+                format!("{surface} {what}")
+            }
         }
         Some("after_convergence") => format!("{what} after convergence"),
         _ => what,
@@ -247,6 +256,24 @@ mod tests {
         assert_eq!(j[2].bound_shown(), "<= 1.00 %");
         assert_eq!(of_figure("fig08_surfaces", &j).len(), 1);
         assert_eq!(of_figure("fig10_errors", &j).len(), 3);
+    }
+
+    /// The bank's stretch beyond its limit is in seconds, not a share of
+    /// the time.
+    #[test]
+    fn the_bank_s_longest_stretch_reads_in_seconds() {
+        let b = bound("surfaces.whole_run.bank.beyond_limit_longest_s", 0.5);
+        let j = Judged {
+            bound: &b,
+            value: Some(0.25),
+        };
+        assert_eq!(j.label(), "bank beyond its limit, longest stretch");
+        assert_eq!(
+            (j.shown(), j.bound_shown()),
+            ("0.25 s".into(), "<= 0.50 s".into())
+        );
+        let f = bound("surfaces.whole_run.bank.beyond_limit_fraction", 0.0);
+        assert_eq!(label(&f.path), "bank beyond its limit (time)");
     }
 
     #[test]
