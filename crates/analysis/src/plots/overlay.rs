@@ -144,7 +144,10 @@ pub(super) fn overlay_panels(
             });
         }
         time_panels.push(Panel::new(label, ts));
-        let mut hist = Panel::new(format!("{}{label}", spec.hist_y_prefix), hs);
+        // The histogram's height is a share of the samples, no unit: the
+        // channel's unit belongs to the x axis.
+        let channel = label.split(" (").next().unwrap_or(label);
+        let mut hist = Panel::new(format!("{}{channel}", spec.hist_y_prefix), hs);
         hist.from_zero = true;
         hist_panels.push(hist);
     }

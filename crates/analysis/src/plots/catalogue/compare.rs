@@ -22,7 +22,7 @@ pub(super) const SPEC: OverlaySpec = OverlaySpec {
         title: "deflection histograms (bins fitted to the runs' range)",
         x_label: "deflection or bank (deg)",
     },
-    hist_y_prefix: "fraction, ",
+    hist_y_prefix: "share of samples, ",
     bins: 60,
     size: Size::Stacked {
         width: 1200,
