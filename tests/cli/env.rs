@@ -30,10 +30,13 @@ fn an_unusable_environment_with_the_opt_out_is_a_clear_error() {
         .env("GTT_NO_PROVISION", "1")
         .env("GTT_PROJECT_DIR", dir.path())
         .env("VIRTUAL_ENV", dir.path().join("nothing-here"))
+        // The user's own data folder may hold a provisioned environment
+        // (another test, or a real run, made it): an empty one here.
+        .env("XDG_DATA_HOME", dir.path().join("data"))
         .env_remove("GTT_PYTHON_ENV")
         .output()
         .unwrap();
-    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let e = stderr(&o);
     assert!(
         e.contains("no Python environment with jsbsim==1.3.3") && e.contains("GTT_NO_PROVISION"),
