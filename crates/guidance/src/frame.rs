@@ -31,6 +31,18 @@ pub enum CircleFrame {
     Moving,
 }
 
+impl CircleFrame {
+    /// `Moving` when `moving`, else `Loiter`: the form a registered law's
+    /// name chooses (`l1-moving` against `l1`).
+    pub const fn moving_if(moving: bool) -> Self {
+        if moving {
+            CircleFrame::Moving
+        } else {
+            CircleFrame::Loiter
+        }
+    }
+}
+
 /// The kinematics a loiter law consumes, in its frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrameKinematics {

@@ -50,11 +50,7 @@ impl<const MOVING: bool> LawFactory for L1Spec<MOVING> {
     }
 
     fn build(&self, shared: &Guidance) -> Result<Box<dyn TrackingLaw>, GuidanceError> {
-        let frame = if MOVING {
-            CircleFrame::Moving
-        } else {
-            CircleFrame::Loiter
-        };
+        let frame = CircleFrame::moving_if(MOVING);
         let mut p = L1Params::new(shared.radius_m, shared.direction, frame);
         p.bank_limit_rad = shared.bank_limit_deg.to_radians();
         p.period_s = self.navl1_period;
