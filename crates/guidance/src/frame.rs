@@ -14,7 +14,7 @@
 //! air mass (NPFG) is exact in the target's frame, where the target's
 //! velocity acts as a wind. Neither form uses the target's acceleration.
 
-use crate::law::{Guards, TrackingInput};
+use crate::law::{Guard, Guards, TrackingInput};
 use crate::steer::guarded_ground_speed;
 use crate::vec2::V2;
 
@@ -39,6 +39,16 @@ impl CircleFrame {
             CircleFrame::Moving
         } else {
             CircleFrame::Loiter
+        }
+    }
+
+    /// The guard a loiter law raises when the speed it steers with is too
+    /// low to steer by: the ground speed about a loiter centre, or, in the
+    /// target's frame, the speed relative to a target that outruns the UAV.
+    pub const fn slow_guard(self) -> Guard {
+        match self {
+            CircleFrame::Loiter => Guard::GroundSpeed,
+            CircleFrame::Moving => Guard::TargetOutruns,
         }
     }
 }

@@ -214,10 +214,7 @@ impl TrackingLaw for L1Law {
             guards.insert(Guard::OverTarget);
         }
         if k.ground_vel.norm() < 1.0 {
-            guards.insert(match p.frame {
-                CircleFrame::Loiter => Guard::GroundSpeed,
-                CircleFrame::Moving => Guard::TargetOutruns,
-            });
+            guards.insert(p.frame.slow_guard());
         }
         Ok(lateral_accel_command(
             t.lat_acc_mps2,

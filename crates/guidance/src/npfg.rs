@@ -405,10 +405,7 @@ impl TrackingLaw for NpfgLaw {
             guards.insert(Guard::OverTarget);
         }
         if t.feas * t.feas_on_track < 1.0 {
-            guards.insert(match p.frame {
-                CircleFrame::Loiter => Guard::GroundSpeed,
-                CircleFrame::Moving => Guard::TargetOutruns,
-            });
+            guards.insert(p.frame.slow_guard());
         }
         Ok(lateral_accel_command(
             t.lateral_accel_mps2,
