@@ -4,12 +4,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
 use gtt_sim::aircraft::plant::{Plant, PlantEntry, PlantError};
-use gtt_sim::files::{RowFile, write_atomic};
-use gtt_sim::records::log::{CsvCommands, CsvLog};
-use gtt_sim::runner::{self, RunOptions, SetupError, Stop};
+use gtt_sim::files::write_atomic;
+use gtt_sim::runner::{self, SetupError, Stop};
 use gtt_sim::scenario::{self, locate_field};
 
-use gtt_lab::plants;
+use gtt_lab::{flight, plants};
 // The files `fly` writes; `--force` replaces exactly these.
 use gtt_lab::rundir::{FLY_OUTPUTS as OUTPUTS, RunDir};
 use gtt_lab::signals::{self, Stops};
@@ -215,62 +214,39 @@ fn fly(args: FlyArgs) -> Result<u8, Fail> {
     let dir = open_dir(&args, &out)?;
     let mut plant = start(&args, &s, entry)?;
 
-    let mut log_file = RowFile::create(&dir.join("log.csv")).map_err(failed)?;
-    let mut commands_file = RowFile::create(&dir.join("commands.csv")).map_err(failed)?;
-    let mut log = CsvLog::new(&mut log_file).map_err(failed)?;
-    let mut commands = CsvCommands::new(&mut commands_file);
-
     let mut bar = crate::progress::Progress::new(s.duration_s);
     let mut on_tick = |t: f64| bar.update(t);
-    let report = runner::run(
-        &s,
-        plant.as_mut(),
-        &mut log,
-        RunOptions {
-            interrupt: Some(&stops.flag),
-            progress: Some(&mut on_tick),
-            commands: Some(&mut commands),
-            ..RunOptions::default()
-        },
-    );
-    let mut rows = log.rows();
-    // The runner flushed both already; a failure here shows as a cut file.
-    drop(log.into_inner());
-    drop(commands.into_inner());
-    // Whole rows only, under the final names, whatever happened.
-    let (log_path, log_cut) = finish_rows(log_file)?;
-    let (commands_path, commands_cut) = finish_rows(commands_file)?;
-    if let Some(whole) = log_cut {
-        rows = whole;
+    let hooks = flight::Hooks {
+        interrupt: Some(&stops.flag),
+        progress: Some(&mut on_tick),
+        law: None,
+    };
+    let flown = flight::stream(&dir, &s, plant.as_mut(), hooks).map_err(failed)?;
+    for file in [&flown.log, &flown.commands] {
+        warn_cut(file);
     }
-    let report = report.map_err(|e| bad(located_setup_error(&args.script, &s, e)))?;
+    let written = Written {
+        log: flown.log.path.clone(),
+        commands: flown.commands.path.clone(),
+        summary: flight::summary_path(dir.path()),
+        rows: flown.rows(),
+    };
+    let cut = flown.log.cut.is_some() || flown.commands.cut.is_some();
+    let report = flown
+        .report
+        .map_err(|e| bad(located_setup_error(&args.script, &s, e)))?;
     bar.finish();
 
     let (mut summary, stop) = (report.summary, report.stop);
-    // The surfaces at every plant step, for their figure; none for a plant
-    // without surfaces.
-    let envelope = report.envelope.to_csv();
     if let (Stop::Interrupted { t_s }, Some(sig)) = (&stop, stops.signal()) {
         summary.stop_reason = Some(format!(
             "interrupted by {} at t = {t_s:.2} s",
             signals::name(sig)
         ));
     }
-    let written = Written {
-        log: log_path,
-        commands: commands_path,
-        summary: dir.join("summary.json"),
-        rows,
-    };
-    let envelope = envelope.map(|text| (gtt_sim::records::envelope::FILE, text.into_bytes()));
-    plant
-        .files()
-        .into_iter()
-        .chain(envelope)
-        .try_for_each(|(name, bytes)| write_atomic(&dir.join(name), &bytes))
-        .and_then(|()| write_atomic(&written.summary, summary.to_json().as_bytes()))
+    flight::write_outcome(&dir, plant.as_ref(), &report.envelope, &summary.to_json())
         .map_err(|e| failed(anyhow!("{e}\nthe log is kept: {}", written.log.display())))?;
-    if log_cut.is_some() || commands_cut.is_some() {
+    if cut {
         return Err(failed(anyhow!(
             "a write failed during the run (see above); {}",
             written.kept()
@@ -359,33 +335,18 @@ fn conclude(
     }
 }
 
-/// Cuts a streamed file to whole rows and gives it its final name. Returns
-/// the name and, if rows had to be cut after a failed write, how many whole
-/// rows (after the header) it keeps.
-fn finish_rows(file: RowFile) -> Result<(PathBuf, Option<usize>), Fail> {
-    let (path, cut) = file.finish().map_err(failed)?;
-    if !cut {
-        return Ok((path, None));
-    }
-    let bytes = std::fs::read(&path)
-        .map_err(|e| failed(anyhow!("reading back {}: {e}", path.display())))?;
-    if bytes.is_empty() {
-        // Not even the header was whole: no file rather than an empty one.
-        let _ = std::fs::remove_file(&path);
-        eprintln!(
+/// Says on stderr that a failed write cut a streamed file back, and how
+/// much of it is kept.
+fn warn_cut(file: &flight::Streamed) {
+    match file.cut {
+        None => {}
+        Some(0) => eprintln!(
             "warning: nothing whole reached {} before a write failed; it is not kept",
-            path.display()
-        );
-        return Ok((path, Some(0)));
+            file.path.display()
+        ),
+        Some(whole) => eprintln!(
+            "warning: {} was cut back to its last whole row ({whole}) after a failed write",
+            file.path.display()
+        ),
     }
-    let whole = bytes
-        .iter()
-        .filter(|c| **c == b'\n')
-        .count()
-        .saturating_sub(1);
-    eprintln!(
-        "warning: {} was cut back to its last whole row ({whole}) after a failed write",
-        path.display()
-    );
-    Ok((path, Some(whole)))
 }

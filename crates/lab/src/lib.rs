@@ -27,6 +27,7 @@ pub mod compare;
 pub mod error;
 pub mod escape;
 pub mod fidelity;
+pub mod flight;
 pub mod history;
 pub mod html;
 pub mod junit;

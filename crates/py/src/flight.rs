@@ -7,12 +7,11 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use gtt_lab::plants;
 use gtt_lab::rundir::{FLY_OUTPUTS, RunDir};
+use gtt_lab::{flight, plants};
 use gtt_sim::aircraft::plant::{Plant, PlantEntry, PlantError};
-use gtt_sim::files::{RowFile, write_atomic};
-use gtt_sim::records::log::{CsvCommands, CsvLog};
-use gtt_sim::runner::{self, FlownLaw, RunFailure, RunOptions, Stop};
+use gtt_sim::files::write_atomic;
+use gtt_sim::runner::{FlownLaw, RunFailure, Stop};
 use gtt_sim::scenario::Scenario;
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
@@ -126,10 +125,6 @@ fn fly_into(
     law: Option<Box<dyn FlownLaw + '_>>,
 ) -> PyResult<Flown> {
     let failed = |e: &dyn std::fmt::Display| errors::flight_error(py, e.to_string());
-    let mut log_file = RowFile::create(&dir.join("log.csv")).map_err(|e| failed(&e))?;
-    let mut commands_file = RowFile::create(&dir.join("commands.csv")).map_err(|e| failed(&e))?;
-    let mut log = CsvLog::new(&mut log_file).map_err(|e| failed(&e))?;
-    let mut commands = CsvCommands::new(&mut commands_file);
     let stop_flag = AtomicBool::new(false);
     let mut signal: Option<PyErr> = None;
     // Python runs its signal handlers only when asked: at every event, so
@@ -143,23 +138,17 @@ fn fly_into(
             stop_flag.store(true, Ordering::Relaxed);
         }
     };
-    let report = runner::run(
-        s,
-        plant,
-        &mut log,
-        RunOptions {
-            interrupt: Some(&stop_flag),
-            progress: Some(&mut on_tick),
-            commands: Some(&mut commands),
-            law,
-            ..RunOptions::default()
-        },
-    );
-    drop(log.into_inner());
-    drop(commands.into_inner());
-    let (log_path, log_cut) = log_file.finish().map_err(|e| failed(&e))?;
-    let (commands_path, commands_cut) = commands_file.finish().map_err(|e| failed(&e))?;
-    let report = report.map_err(|e| setup_error(py, &script.path, s, e))?;
+    let hooks = flight::Hooks {
+        interrupt: Some(&stop_flag),
+        progress: Some(&mut on_tick),
+        law,
+    };
+    let flown = flight::stream(dir, s, plant, hooks).map_err(|e| failed(&e))?;
+    let (log_path, commands_path) = (flown.log.path, flown.commands.path);
+    let cut = flown.log.cut.is_some() || flown.commands.cut.is_some();
+    let report = flown
+        .report
+        .map_err(|e| setup_error(py, &script.path, s, e))?;
     let mut summary = report.summary;
     if let (Stop::Interrupted { t_s }, Some(e)) = (&report.stop, &signal) {
         summary.stop_reason = Some(format!(
@@ -168,18 +157,7 @@ fn fly_into(
         ));
     }
     let summary_json = summary.to_json();
-    // The surfaces at every plant step, for the surfaces figure, as
-    // `gtt fly` writes them (crates/cli/src/fly.rs).
-    let envelope = report
-        .envelope
-        .to_csv()
-        .map(|text| (gtt_sim::records::envelope::FILE, text.into_bytes()));
-    plant
-        .files()
-        .into_iter()
-        .chain(envelope)
-        .try_for_each(|(name, bytes)| write_atomic(&dir.join(name), &bytes))
-        .and_then(|()| write_atomic(&dir.join("summary.json"), summary_json.as_bytes()))
+    flight::write_outcome(dir, plant, &report.envelope, &summary_json)
         .map_err(|e| failed(&format!("{e}\nthe log is kept: {}", log_path.display())))?;
     let read = |p: &Path| {
         std::fs::read(p)
@@ -190,7 +168,7 @@ fn fly_into(
         log: read(&log_path)?,
         commands: read(&commands_path)?,
         stop: report.stop,
-        cut: log_cut || commands_cut,
+        cut,
         signal,
     })
 }
