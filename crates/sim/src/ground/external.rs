@@ -18,8 +18,7 @@
 use std::collections::VecDeque;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::PathBuf;
-use std::process::{Child, ChildStdin, Command, Stdio};
-use std::sync::mpsc::{Receiver, RecvTimeoutError};
+use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -129,19 +128,77 @@ struct Reply {
     airspeed_mps: Option<f64>,
 }
 
-/// What the stdout reader hands over.
+/// What one read of the process's stdout gives.
 enum Line {
     Text(String),
     TooLong,
     Closed,
     Failed(std::io::Error),
+    Late,
+}
+
+/// The process's stdout, read a line at a time with a deadline on the
+/// runner's own thread: a lockstep exchange then costs the two processes'
+/// own wake-ups and no third thread's (BENCHMARKS.md, "An external-process
+/// law's cost").
+struct Replies {
+    out: ChildStdout,
+    /// Bytes read past the last whole line.
+    buf: Vec<u8>,
+}
+
+impl Replies {
+    /// The next line without its end (`\n` or `\r\n`), waiting at most
+    /// `timeout` for it.
+    fn next(&mut self, timeout: Duration) -> Line {
+        let deadline = Instant::now() + timeout;
+        let mut chunk = [0u8; 8192];
+        loop {
+            if let Some(end) = self.buf.iter().position(|c| *c == b'\n') {
+                if end > MAX_REPLY_BYTES {
+                    return Line::TooLong;
+                }
+                let mut line: Vec<u8> = self.buf.drain(..=end).collect();
+                while line.last().is_some_and(|c| *c == b'\n' || *c == b'\r') {
+                    line.pop();
+                }
+                return Line::Text(String::from_utf8_lossy(&line).into_owned());
+            }
+            if self.buf.len() > MAX_REPLY_BYTES {
+                return Line::TooLong;
+            }
+            let left = deadline.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return Line::Late;
+            }
+            let wait = rustix::event::Timespec::try_from(left).ok();
+            let mut fds = [rustix::event::PollFd::new(
+                &self.out,
+                rustix::event::PollFlags::IN,
+            )];
+            match rustix::event::poll(&mut fds, wait.as_ref()) {
+                Ok(_) | Err(rustix::io::Errno::INTR) => {}
+                Err(e) => return Line::Failed(e.into()),
+            }
+            if fds[0].revents().is_empty() {
+                continue;
+            }
+            // Readable or closed: this read does not block.
+            match self.out.read(&mut chunk) {
+                Ok(0) => return Line::Closed,
+                Ok(n) => self.buf.extend_from_slice(&chunk[..n]),
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) => return Line::Failed(e),
+            }
+        }
+    }
 }
 
 /// The running process.
 struct Running {
     child: Child,
     stdin: Option<ChildStdin>,
-    lines: Receiver<Line>,
+    replies: Option<Replies>,
     stderr: Arc<Mutex<VecDeque<String>>>,
     stderr_reader: Option<std::thread::JoinHandle<()>>,
 }
@@ -219,14 +276,13 @@ impl ExternalLaw {
             let tail = Arc::clone(&tail);
             std::thread::spawn(move || keep_tail(e, &tail))
         });
-        let (tx, lines) = std::sync::mpsc::channel();
-        if let Some(out) = stdout {
-            std::thread::spawn(move || read_lines(out, &tx));
-        }
         self.running = Some(Running {
             child,
             stdin,
-            lines,
+            replies: stdout.map(|out| Replies {
+                out,
+                buf: Vec::new(),
+            }),
             stderr: tail,
             stderr_reader,
         });
@@ -273,16 +329,18 @@ impl ExternalLaw {
                 r.gone()
             ));
         }
-        match r.lines.recv_timeout(timeout) {
-            Ok(Line::Text(t)) => Ok(t),
-            Ok(Line::TooLong) => Err(format!(
+        let reply = match &mut r.replies {
+            Some(replies) => replies.next(timeout),
+            None => Line::Closed,
+        };
+        match reply {
+            Line::Text(t) => Ok(t),
+            Line::TooLong => Err(format!(
                 "{what}: the reply is longer than {MAX_REPLY_BYTES} bytes without a newline"
             )),
-            Ok(Line::Failed(e)) => Err(format!("{what}: reading the reply: {e}")),
-            Ok(Line::Closed) | Err(RecvTimeoutError::Disconnected) => {
-                Err(format!("{what}: no reply: {}", r.gone()))
-            }
-            Err(RecvTimeoutError::Timeout) => Err(format!(
+            Line::Failed(e) => Err(format!("{what}: reading the reply: {e}")),
+            Line::Closed => Err(format!("{what}: no reply: {}", r.gone())),
+            Line::Late => Err(format!(
                 "{what}: no reply within timeout_s = {} s",
                 self.spec.timeout_s
             )),
@@ -476,30 +534,6 @@ fn shown(line: &str) -> String {
         format!("{cut:?}…")
     } else {
         format!("{cut:?}")
-    }
-}
-
-/// Reads the process's stdout line by line into `tx` until it closes.
-fn read_lines(out: impl Read, tx: &std::sync::mpsc::Sender<Line>) {
-    let mut reader = BufReader::new(out);
-    loop {
-        let mut buf = Vec::new();
-        let limit = u64::try_from(MAX_REPLY_BYTES).unwrap_or(u64::MAX) + 1;
-        let line = match (&mut reader).take(limit).read_until(b'\n', &mut buf) {
-            Ok(0) => Line::Closed,
-            Ok(_) if buf.last() != Some(&b'\n') && buf.len() > MAX_REPLY_BYTES => Line::TooLong,
-            Ok(_) => {
-                while buf.last().is_some_and(|c| *c == b'\n' || *c == b'\r') {
-                    buf.pop();
-                }
-                Line::Text(String::from_utf8_lossy(&buf).into_owned())
-            }
-            Err(e) => Line::Failed(e),
-        };
-        let last = !matches!(line, Line::Text(_));
-        if tx.send(line).is_err() || last {
-            return;
-        }
     }
 }
 
