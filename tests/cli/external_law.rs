@@ -170,7 +170,7 @@ fn until_30s(then: &str) -> String {
 #[test]
 fn a_broken_external_law_stops_the_flight_naming_it_with_its_stderr_and_keeps_the_log() {
     let dir = TempDir::new("external-broken");
-    let cases: [(&str, String, &[&str]); 6] = [
+    let cases: [(&str, String, &[&str]); 7] = [
         (
             "raises",
             until_30s("raise RuntimeError('the law broke here')"),
@@ -202,6 +202,11 @@ fn a_broken_external_law_stops_the_flight_naming_it_with_its_stderr_and_keeps_th
                 "send({'type': 'command', 'seq': m['seq'], 'bank_rad': 1.25, 'psidot_rps': 0.0}); continue",
             ),
             &["bank command 1.25 rad refused"],
+        ),
+        (
+            "endless",
+            until_30s("sys.stdout.write('x' * 70000); sys.stdout.flush(); time.sleep(30)"),
+            &["the reply is longer than 65536 bytes without a newline"],
         ),
         (
             "version",
@@ -459,4 +464,36 @@ fn every_message_of_a_flight_is_the_schema_s() {
         !check(&[bad]).status.success(),
         "the schema took an unknown field"
     );
+}
+
+/// A reply may reach the pipe in pieces (a client that writes without a
+/// line buffer, or a long line split by the pipe): gtt reads up to the
+/// newline, however many reads that takes, and waits no longer than the
+/// timeout for the whole of it.
+#[test]
+fn a_reply_written_in_pieces_is_read_whole() {
+    let dir = TempDir::new("external-pieces");
+    let body = "accept()\n\
+         for line in sys.stdin:\n    \
+             m = json.loads(line)\n    \
+             if m['type'] == 'bye': break\n    \
+             reply = json.dumps({'type': 'command', 'seq': m['seq'], 'bank_rad': 0.1, 'psidot_rps': 0.05}) + '\\r\\n'\n    \
+             half = len(reply) // 2\n    \
+             sys.stdout.write(reply[:half]); sys.stdout.flush(); time.sleep(0.002)\n    \
+             sys.stdout.write(reply[half:]); sys.stdout.flush()\n";
+    let law = broken(dir.path(), "pieces", body);
+    let o = fly(dir.path(), "pieces", &paper_with(&law), "kinematic", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let commands = std::fs::read_to_string(dir.path().join("pieces").join("commands.csv")).unwrap();
+    let mut rows = commands.lines();
+    let header: Vec<&str> = rows.next().unwrap().split(',').collect();
+    let bank = header.iter().position(|h| *h == "bank_cmd_rad").unwrap();
+    let banks: Vec<f64> = rows
+        .map(|r| r.split(',').nth(bank).unwrap().parse().unwrap())
+        .collect();
+    // The references start level; from the first packet on they are the
+    // law's 0.1 rad, every reply having been parsed whole.
+    assert_eq!(banks.first(), Some(&0.0), "{commands}");
+    assert!(banks.len() > 1, "{commands}");
+    assert!(banks[1..].iter().all(|b| *b == 0.1), "{banks:?}");
 }
