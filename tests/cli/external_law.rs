@@ -493,7 +493,14 @@ fn a_reply_written_in_pieces_is_read_whole() {
         .collect();
     // The references start level; from the first packet on they are the
     // law's 0.1 rad, every reply having been parsed whole.
-    assert_eq!(banks.first(), Some(&0.0), "{commands}");
+    assert_eq!(
+        banks.first().map(|b| b.to_bits()),
+        Some(0.0f64.to_bits()),
+        "{commands}"
+    );
     assert!(banks.len() > 1, "{commands}");
-    assert!(banks[1..].iter().all(|b| *b == 0.1), "{banks:?}");
+    assert!(
+        banks[1..].iter().all(|b| b.to_bits() == 0.1f64.to_bits()),
+        "{banks:?}"
+    );
 }
