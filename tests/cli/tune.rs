@@ -379,11 +379,19 @@ fn a_terminated_tune_keeps_what_finished_and_goes_on() {
 /// The shipped tune files read and check (their flights are 6-DOF and
 /// minutes long: too long for the default run), and the check states
 /// their cost: the budget's candidates and the defaults' evaluation, each
-/// flown on every script with each of its seeds (one if none are given):
-/// 65 × 3, 65 × 6 and 49 × 1 flights.
+/// flown on every script with each of its seeds (one if none are given)
+/// in every training cell (the combinations of the `[[cell]]` values):
+/// 65 × 3, 65 × 6 and 49 × 1 flights, and the law map's tunes' 96 each.
 #[test]
 fn the_shipped_tune_files_check_and_state_their_flights() {
-    for f in ["paper_gains.toml", "paper_wear.toml", "camera_zoom.toml"] {
+    let mut files: Vec<String> = std::fs::read_dir(repo().join("scripts/tune"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|f| f.ends_with(".toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 11, "{files:?}");
+    for f in &files {
         let doc: toml_edit::DocumentMut =
             std::fs::read_to_string(repo().join("scripts/tune").join(f))
                 .unwrap()
@@ -400,7 +408,16 @@ fn the_shipped_tune_files_check_and_state_their_flights() {
                     .map_or(1, |a| a.len() as i64)
             })
             .sum();
-        let flights = evaluations * runs;
+        let cells: i64 = doc
+            .get("cell")
+            .and_then(|c| c.as_array_of_tables())
+            .map_or(1, |cells| {
+                cells
+                    .iter()
+                    .map(|c| c["values"].as_array().unwrap().len() as i64)
+                    .product()
+            });
+        let flights = evaluations * runs * cells;
         let o = gtt()
             .args(["tune", &format!("scripts/tune/{f}"), "--check"])
             .output()
@@ -534,5 +551,131 @@ fn seeds_fly_as_integers() {
         .unwrap();
         assert_eq!(s["seed"], seed);
         assert_eq!(s["complete"], true);
+    }
+}
+
+/// A script's `set` and a `[[cell]]` grid, each against the closed form:
+/// `set` stiffens g₂ fourfold for every flight (so ω = V√g₂ doubles, and
+/// with it the best g₁ = ω), and two cells start the UAV y₀ = 10 m and
+/// 20 m outside the circle. The RMS of each cell is y₀ √((1 + 4ζ²) /
+/// (4ζωT)), so the mean over the cells is least at ζ = ½ too, where it is
+/// (10 + 20)/2 / √(ωT). The simplex refines from the script's g₁ = 0.25
+/// (the swarm samples the flat bottom too coarsely in 30 evaluations). The
+/// cells are training conditions: the chosen script has the `set`, not a
+/// cell's start.
+#[test]
+fn a_tune_flies_every_cell_with_its_scripts_set() {
+    let g2 = 4.0 * G2;
+    let omega = V * g2.sqrt();
+    let dir = TempDir::new("tune-cells");
+    let f = tune_file(
+        dir.path(),
+        "budget = 30\nsolver = \"nelder-mead\"\n",
+        &format!(
+            "set = {{ \"guidance.g2\" = {g2:e} }}\n\n\
+             [[cell]]\nfield = \"aircraft.north_m\"\nvalues = [-210.0, -220.0]\n\n{G1_ONLY}"
+        ),
+    );
+    let out = dir.path().join("out");
+    let check = tune(&f, &out, &["--check"]);
+    assert!(
+        stdout(&check)
+            .contains("1 scripts x 2 training cells, 2 flights per evaluation; at most 62 flights"),
+        "{}{}",
+        stdout(&check),
+        stderr(&check)
+    );
+    let o = tune(&f, &out, &[]);
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    // The defaults' g₁ = 0.25 in each cell, as the closed form has it.
+    let zeta = 0.25 / (2.0 * omega);
+    let shape = ((1.0 + 4.0 * zeta * zeta) / (4.0 * zeta * omega * T)).sqrt();
+    for (cell, y0) in [("c00", 10.0), ("c01", 20.0)] {
+        let s: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join(format!(
+                "evals/defaults/tune_ideal_ise-{cell}-s1/summary.json"
+            )))
+            .unwrap(),
+        )
+        .unwrap();
+        let rms = s["whole_run"]["y1_rms_m"].as_f64().unwrap();
+        let predicted = y0 * shape;
+        assert!(
+            (rms - predicted).abs() / predicted < 0.02,
+            "{cell}: y1 RMS {rms}, the closed form's {predicted:.4}"
+        );
+    }
+    let b = best(&out);
+    let g1 = b["chosen"]["values"]["guidance.g1"].as_f64().unwrap();
+    assert!(
+        (g1 - omega).abs() / omega < 0.05,
+        "g1 = {g1}, the closed form's {omega:.4} (without the set: {:.4})",
+        V * G2.sqrt()
+    );
+    let mean = b["chosen"]["means"]["whole_run.y1_rms_m"].as_f64().unwrap();
+    let mean_star = 15.0 / (omega * T).sqrt();
+    assert!(
+        (mean - mean_star).abs() / mean_star < 0.02,
+        "mean y1 RMS {mean}, the closed form's {mean_star:.4}"
+    );
+    let chosen = std::fs::read_to_string(out.join("chosen/tune_ideal_ise.toml")).unwrap();
+    assert!(
+        chosen.contains(&format!("g1 = {g1}"))
+            && chosen.contains("g2 = 0.00012")
+            && chosen.contains("north_m = -210.0"),
+        "{chosen}"
+    );
+}
+
+/// A bad `set` or `[[cell]]` is named by file, line, column and field,
+/// with what is allowed; nothing is flown.
+#[test]
+fn a_bad_set_or_cell_gets_located_errors() {
+    let dir = TempDir::new("tune-bad-cells");
+    let cases: [(&str, &str); 6] = [
+        (
+            "[[cell]]\nfield = \"aircraft.north_m\"\nvalues = []\n",
+            "field `cell[0].values`: needs at least one value",
+        ),
+        (
+            "[[cell]]\nfield = \"wind.speed_mps\"\nvalues = [0.0, -3.0]\n",
+            "field `cell[0].values`: -3 (with wind.speed_mps = -3) refused in",
+        ),
+        (
+            "[[cell]]\nfields = \"wind.speed_mps\"\nvalues = [1.0]\n",
+            "unknown field `fields`",
+        ),
+        (
+            "set = { \"guidance.k_orbit\" = 2.0 }\n",
+            "field `script[0].set`: guidance.k_orbit = 2 refused in",
+        ),
+        (
+            "set = { \"guidance.law\" = [\"orbit\"] }\n",
+            "field `script[0].set`: `guidance.law`: a field is set to a number, a name or true/false",
+        ),
+        // The parameters are checked on the script with its set: g1 is
+        // the seed's law's, not the orbit follower's.
+        (
+            "set = { \"guidance.law\" = \"orbit\", \"guidance.g2\" = 1 }\n",
+            "field `script[0].set`: guidance.g2 = 1, guidance.law = orbit refused in",
+        ),
+    ];
+    for (k, (body, expected)) in cases.iter().enumerate() {
+        let case = dir.path().join(format!("c{k}"));
+        std::fs::create_dir_all(&case).unwrap();
+        let f = tune_file(&case, "budget = 40\n", &format!("{body}\n{G1_ONLY}"));
+        let out = case.join("out");
+        let o = tune(&f, &out, &[]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "case {k}: {err}");
+        assert!(
+            err.contains(expected),
+            "case {k}: expected {expected:?} in\n{err}"
+        );
+        assert!(
+            err.contains(&format!("{}:", f.display())),
+            "case {k}: the file is not named:\n{err}"
+        );
+        assert!(!out.join("evals").exists(), "case {k}: flights were flown");
     }
 }

@@ -24,6 +24,13 @@ pub const HELP: &str = "A tune file (TOML; paths relative to it):
   [[script]]               # several, so the gains are not fitted to one case
   path = \"../paper_flight_test.toml\"
   seeds = [1, 2]           # default: the script's own seed
+  # optional: fields every flight of it sets, kept in chosen/ (a law the
+  # script does not name, so that its own gains can be tuned)
+  set = { \"guidance.law\" = \"npfg\" }
+
+  [[cell]]                 # optional: training cells, every combination
+  field = \"wind.speed_mps\" #   of the values, each flown on every script
+  values = [1.8, 6.3]      #   and seed (never kept in chosen/)
 
   [[parameter]]
   field = \"guidance.g1\"    # any numeric script field, or a list set together
@@ -53,7 +60,8 @@ evaluation: parameters, cost, feasibility, metrics), best.json, front_wear.csv a
 front_energy.csv with front.png and front.svg (the defaults and the chosen point marked),
 chosen/SCRIPT.toml (each script with the chosen values), and compare/ (the first script flown
 with the defaults and with the chosen values, and `gtt compare` of the two). Each evaluation's
-flights are in DIR/evals/eNNNN/. Run the same command again to continue an interrupted or
+flights are in DIR/evals/eNNNN/ (SCRIPT-sSEED, or SCRIPT-cNN-sSEED for cell NN; tune-setup.json
+lists the cells' fields). Run the same command again to continue an interrupted or
 extended tune: finished evaluations are read back, not flown; --force starts over. Exit codes:
 0 done, 1 no candidate met the constraints or a flight of the defaults failed, 2 bad input,
 128+N stopped by signal N (what was finished is kept).

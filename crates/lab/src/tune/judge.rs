@@ -155,9 +155,8 @@ impl Judge {
         };
         if let Some(f) = record.flights.iter().find(|f| f.error.is_some()) {
             return failed(format!(
-                "failed: {} seed {}: {}",
-                f.script,
-                f.seed,
+                "failed: {}: {}",
+                f.what(),
                 f.error.as_deref().unwrap_or("")
             ));
         }
@@ -169,10 +168,7 @@ impl Judge {
         for k in judged {
             if let Some(f) = metrics.iter().position(|m| m[k].is_none()) {
                 let fl = &record.flights[f];
-                return failed(format!(
-                    "{} is missing in {} seed {}",
-                    self.metrics[k], fl.script, fl.seed
-                ));
+                return failed(format!("{} is missing in {}", self.metrics[k], fl.what()));
             }
         }
         let cost: f64 = self.terms.iter().map(|&(k, w, s)| w * means[k] / s).sum();
@@ -273,9 +269,8 @@ fn require(
             t,
             field,
             format!(
-                "`{m}` is not a number in the summary of {} seed {}{}",
-                flights[i].script,
-                flights[i].seed,
+                "`{m}` is not a number in the summary of {}{}",
+                flights[i].what(),
                 hint(&defaults[i], m)
             ),
         )),

@@ -15,6 +15,7 @@
 //! # }
 //! ```
 
+mod cells;
 mod front;
 mod judge;
 mod optim;

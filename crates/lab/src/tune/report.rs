@@ -10,7 +10,7 @@ use crate::error::{Context as _, Result};
 use super::front::{metric_words, nondominated};
 use super::judge::{Evaluation, Judge, all_failed, best};
 use super::optim::Ended;
-use super::spec::Tune;
+use super::spec::{Flight, Tune};
 use super::store::first_line;
 use crate::pool::{Job, Pool};
 
@@ -282,7 +282,11 @@ fn write_chosen(res: &Results<'_>, out: &Path, chosen: &Evaluation) -> Result<()
     let chosen_dir = out.join("chosen");
     std::fs::create_dir_all(&chosen_dir)?;
     for s in &t.scripts {
-        let text = t.script(s, values, None, None, &format!("{}_tuned", s.stem))?;
+        let at = Flight {
+            values,
+            ..Flight::default()
+        };
+        let text = t.script(s, at, &format!("{}_tuned", s.stem))?;
         let head = format!(
             "# {} with the values `gtt tune {}` chose ({}): {}\n",
             s.path.display(),
@@ -330,7 +334,7 @@ fn print_table(res: &Results<'_>, chosen: &Evaluation, how: &Ended, w: &mut dyn 
         "gtt tune: {} evaluations asked, {} distinct and the defaults ({reused} read back), of {} flights each, by {}; {}",
         res.asked,
         res.evals.len() - 1,
-        t.scripts.iter().map(|s| s.seeds.len()).sum::<usize>(),
+        t.flights_per_evaluation(),
         t.solver.name(),
         match how {
             Ended::BudgetSpent => "budget spent",
@@ -400,8 +404,9 @@ fn print_table(res: &Results<'_>, chosen: &Evaluation, how: &Ended, w: &mut dyn 
     }
 }
 
-/// The first script, first seed, flown with the defaults and the chosen
-/// values at its own log rate with figures, and `gtt compare` of the two.
+/// The first script, first cell, first seed, flown with the defaults and
+/// the chosen values at its own log rate with figures, and `gtt compare`
+/// of the two.
 fn compare(
     res: &Results<'_>,
     out: &Path,
@@ -423,7 +428,13 @@ fn compare(
         let run = dir.join(name);
         std::fs::create_dir_all(&run).with_context(|| format!("creating {}", run.display()))?;
         let script = run.join("script.toml");
-        let text = t.script(s, values, seed, None, &format!("{}_{name}", s.stem))?;
+        let at = Flight {
+            cell: t.cells.first(),
+            values,
+            seed,
+            log_rate_hz: None,
+        };
+        let text = t.script(s, at, &format!("{}_{name}", s.stem))?;
         gtt_sim::files::write_atomic(&script, text.as_bytes())?;
         flights.push(Job::fly(
             &script,

@@ -13,7 +13,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use super::judge::{Evaluation, Judge, best, judge};
 use super::optim::{self, Batch, Ended, SearchStop, Settings};
 use super::report::{Results, Status, finish, write_evaluations};
-use super::spec::{self, Tune};
+use super::spec::{self, Flight, Tune};
 use super::store::{Folder, Record, claim, key};
 use crate::pool::Pool;
 use crate::rundir::RunDir;
@@ -148,7 +148,7 @@ pub fn run(
     eprintln!(
         "gtt tune: {} parameters, {} flights per evaluation, {} evaluations by {}; {} finished evaluations in {}",
         t.params.len(),
-        t.scripts.iter().map(|s| s.seeds.len()).sum::<usize>(),
+        t.flights_per_evaluation(),
         t.budget,
         t.solver.name(),
         earlier.len(),
@@ -162,9 +162,8 @@ pub fn run(
     };
     if let Some(f) = defaults.flights.iter().find(|f| f.error.is_some()) {
         eprintln!(
-            "error: the scripts as they are do not fly: {} seed {}: {}; its folder is kept: {}",
-            f.script,
-            f.seed,
+            "error: the scripts as they are do not fly: {}: {}; its folder is kept: {}",
+            f.what(),
             f.error.as_deref().unwrap_or(""),
             out.join(&f.dir).display()
         );
@@ -314,7 +313,11 @@ fn scripts_as_they_are(t: &Tune) -> Vec<Option<Scenario>> {
 
 /// Script `s` with `values` (none: as it is), as the script checker reads it.
 fn derived_scenario(t: &Tune, s: &spec::ScriptRef, values: Option<&[f64]>) -> Option<Scenario> {
-    t.script(s, values, None, None, "defaults")
+    let at = Flight {
+        values,
+        ..Flight::default()
+    };
+    t.script(s, at, "defaults")
         .ok()
         .and_then(|text| gtt_sim::scenario::parse_str(&text, &s.path).ok())
 }

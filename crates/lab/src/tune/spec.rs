@@ -7,6 +7,7 @@ use crate::error::{Context, Result};
 use gtt_sim::field_path::FieldPath;
 use serde::Deserialize;
 
+use super::cells::{self, Cell, CellSpec};
 use super::optim::Solver;
 use crate::script::{PValue, check_flyable, derive_script};
 
@@ -26,6 +27,8 @@ struct TuneFile {
     #[serde(default = "one")]
     seed: u64,
     script: Vec<ScriptSpec>,
+    #[serde(default)]
+    cell: Vec<CellSpec>,
     parameter: Vec<ParamSpec>,
     objective: Vec<Term>,
     #[serde(default)]
@@ -44,6 +47,10 @@ struct ScriptSpec {
     path: PathBuf,
     #[serde(default)]
     seeds: Vec<u64>,
+    /// Fields every flight of the script sets (before a cell's and the
+    /// tuned parameters), kept in `chosen/`.
+    #[serde(default)]
+    set: toml::Table,
 }
 
 #[derive(Debug, Deserialize)]
@@ -119,6 +126,8 @@ pub struct ScriptRef {
     /// The file stem: names its flights' folders.
     pub stem: String,
     pub seeds: Vec<u64>,
+    /// Its `set`: fields every one of its flights sets.
+    pub set: Vec<(String, PValue)>,
 }
 
 /// One tuned parameter: the script fields it sets, its range and scale.
@@ -239,6 +248,8 @@ pub struct Tune {
     pub(crate) particles: usize,
     pub(crate) seed: u64,
     pub(crate) scripts: Vec<ScriptRef>,
+    /// The training cells (one that sets nothing without `[[cell]]`).
+    pub(crate) cells: Vec<Cell>,
     pub(crate) params: Vec<Param>,
     pub(crate) objective: Vec<ObjectiveTerm>,
     pub(crate) constraints: Vec<Constraint>,
@@ -249,9 +260,14 @@ impl Tune {
     /// What `gtt tune --check` says of it: its parameters and how much it
     /// would fly.
     pub fn check_line(&self) -> String {
-        let per = self.scripts.iter().map(|s| s.seeds.len()).sum::<usize>();
+        let per = self.flights_per_evaluation();
+        let cells = if self.cells.len() > 1 || !self.cells[0].sets.is_empty() {
+            format!(" x {} training cells", self.cells.len())
+        } else {
+            String::new()
+        };
         format!(
-            "{}: {} parameters ({}), {} scripts, {per} flights per evaluation; at most {} flights with the defaults, by {}",
+            "{}: {} parameters ({}), {} scripts{cells}, {per} flights per evaluation; at most {} flights with the defaults, by {}",
             self.file.display(),
             self.params.len(),
             self.params
@@ -265,34 +281,32 @@ impl Tune {
         )
     }
 
-    /// The script `s` with the parameters at `values` (none: the script as
-    /// it is), flown with `seed` and logging at `log_rate_hz` where given.
-    pub fn script(
-        &self,
-        s: &ScriptRef,
-        values: Option<&[f64]>,
-        seed: Option<u64>,
-        log_rate_hz: Option<f64>,
-        name: &str,
-    ) -> Result<String> {
-        let mut sets: Vec<(String, PValue)> = Vec::new();
-        if let Some(seed) = seed {
-            // An integer: the script's `seed` is one (a float is refused).
-            sets.push(("seed".into(), PValue::Int(seed_value(seed)?)));
-        }
-        if let Some(r) = log_rate_hz {
+    /// Flights of one evaluation: every script with each of its seeds in
+    /// every cell.
+    pub fn flights_per_evaluation(&self) -> usize {
+        self.cells.len() * self.scripts.iter().map(|s| s.seeds.len()).sum::<usize>()
+    }
+
+    /// The script `s` with its `set`, the fields of `cell` and the
+    /// parameters at `values` (none: the script as it is), flown with
+    /// `seed` and logging at `log_rate_hz` where given.
+    pub fn script(&self, s: &ScriptRef, at: Flight<'_>, name: &str) -> Result<String> {
+        let mut sets = flight_sets(s, at.cell, at.seed.map(seed_value).transpose()?);
+        if let Some(r) = at.log_rate_hz {
             sets.push(("log_rate_hz".into(), PValue::Num(r)));
         }
-        for (p, x) in self.params.iter().zip(values.unwrap_or(&[])) {
+        for (p, x) in self.params.iter().zip(at.values.unwrap_or(&[])) {
             sets.extend(p.fields.iter().map(|f| (f.clone(), PValue::Num(*x))));
         }
         Ok(derive_script(&s.text, &s.path, &sets, name)?.to_string())
     }
 
-    /// A parameter's value in the first script, if it sets it.
+    /// A parameter's value in the first script with its `set`, if it sets
+    /// it.
     pub fn first_script_value(&self, p: &Param) -> Option<f64> {
         let s = self.scripts.first()?;
-        let v: toml::Value = toml::from_str(&s.text).ok()?;
+        let text = self.script(s, Flight::default(), "defaults").ok()?;
+        let v: toml::Value = toml::from_str(&text).ok()?;
         let json = serde_json::to_value(v).ok()?;
         FieldPath::parse(p.fields.first()?)
             .ok()?
@@ -321,8 +335,29 @@ impl Tune {
     }
 }
 
-/// A tune file's problems: (field, message), located when reported.
-type Issues = Vec<(String, String)>;
+/// What a flight of a script sets besides the script's `set`: a cell's
+/// fields, the parameters' values (none: the script's own), its seed (none:
+/// the script's) and its log rate (none: the script's).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Flight<'a> {
+    pub cell: Option<&'a Cell>,
+    pub values: Option<&'a [f64]>,
+    pub seed: Option<u64>,
+    pub log_rate_hz: Option<f64>,
+}
+
+/// The fields a flight of `s` sets before the tuned parameters, in the
+/// order set: its seed, the script's `set`, the cell's fields.
+fn flight_sets(s: &ScriptRef, cell: Option<&Cell>, seed: Option<i64>) -> Vec<(String, PValue)> {
+    // The seed an integer: the script's `seed` is one (a float is refused).
+    seed.map(|n| ("seed".to_owned(), PValue::Int(n)))
+        .into_iter()
+        .chain(s.set.iter().cloned())
+        .chain(cell.into_iter().flat_map(|c| c.sets.iter().cloned()))
+        .collect()
+}
+
+use cells::Issues;
 
 /// The most evaluations a tune may ask for: each flies every script and
 /// seed, and the solver holds them all (the same bound as a sweep's runs,
@@ -395,8 +430,10 @@ fn check_search(f: &TuneFile, issues: &mut Issues) -> usize {
     particles
 }
 
-/// The scripts, read, each with its seeds (its own if none are given).
-fn read_scripts(f: &TuneFile, dir: &Path, issues: &mut Issues) -> Vec<ScriptRef> {
+/// The scripts, read, each with its seeds (its own if none are given) and
+/// its `set`; `tag` is the longest a cell adds to a flight's name.
+fn read_scripts(f: &TuneFile, dir: &Path, tag: &str, issues: &mut Issues) -> Vec<ScriptRef> {
+    let mut set_issues = Issues::new();
     let mut issue = |field: String, message: String| issues.push((field, message));
     let mut scripts = Vec::new();
     if f.script.is_empty() {
@@ -434,7 +471,7 @@ fn read_scripts(f: &TuneFile, dir: &Path, issues: &mut Issues) -> Vec<ScriptRef>
                     .file_stem()
                     .map(|x| x.to_string_lossy().into_owned())
                     .unwrap_or_else(|| format!("script{i}"));
-                if let Some(m) = stem_issue(&stem, &seeds) {
+                if let Some(m) = stem_issue(&stem, tag, &seeds) {
                     issue(format!("script[{i}].path"), m);
                 } else if scripts.iter().any(|r: &ScriptRef| r.stem == stem) {
                     issue(
@@ -444,15 +481,18 @@ fn read_scripts(f: &TuneFile, dir: &Path, issues: &mut Issues) -> Vec<ScriptRef>
                         ),
                     );
                 }
+                let set = cells::flatten_set(&s.set, &format!("script[{i}].set"), &mut set_issues);
                 scripts.push(ScriptRef {
                     path: p,
                     text,
                     stem,
                     seeds,
+                    set,
                 });
             }
         }
     }
+    issues.extend(set_issues);
 
     scripts
 }
@@ -462,12 +502,12 @@ fn read_scripts(f: &TuneFile, dir: &Path, issues: &mut Issues) -> Vec<ScriptRef>
 /// with the evaluation and seed, each flight's `name`, so both follow
 /// [`gtt_sim::paths::name_issue`] (the longest flight name is the
 /// defaults' with the largest seed).
-fn stem_issue(stem: &str, seeds: &[u64]) -> Option<String> {
+fn stem_issue(stem: &str, tag: &str, seeds: &[u64]) -> Option<String> {
     if let Some(m) = gtt_sim::paths::name_issue(stem) {
         return Some(format!("the file's stem {m}; rename the file"));
     }
     let seed = seeds.iter().max().copied().unwrap_or(0);
-    let longest = format!("defaults-{stem}-s{seed}");
+    let longest = format!("defaults-{stem}{tag}-s{seed}");
     (longest.len() > gtt_sim::paths::NAME_MAX).then(|| {
         format!(
             "the file's stem {stem:?} is too long: its flights' names ({longest:?}) would be \
@@ -625,7 +665,13 @@ fn seed_value(seed: u64) -> Result<i64> {
 /// anything flies. A field the schema takes only as an integer is refused
 /// as such: a tune searches a continuous range, so every value it tries
 /// there would fail.
-fn check_range_ends(f: &TuneFile, params: &[Param], scripts: &[ScriptRef], issues: &mut Issues) {
+fn check_range_ends(
+    f: &TuneFile,
+    params: &[Param],
+    scripts: &[ScriptRef],
+    cell: &Cell,
+    issues: &mut Issues,
+) {
     for (i, p) in params.iter().enumerate() {
         for s in scripts {
             // The ends, and a point between them that is no whole number:
@@ -634,12 +680,12 @@ fn check_range_ends(f: &TuneFile, params: &[Param], scripts: &[ScriptRef], issue
             // field that the search's first fractional value would fail.
             let inside = p.lo + (p.hi - p.lo) * 0.381_966;
             for end in [p.lo, p.hi, inside] {
-                let Err(e) = check_at(f, s, p, PValue::Num(end)) else {
+                let Err(e) = check_at(f, s, cell, p, PValue::Num(end)) else {
                     continue;
                 };
                 #[allow(clippy::cast_possible_truncation)]
-                let integer =
-                    end.abs() < 9e15 && check_at(f, s, p, PValue::Int(end.round() as i64)).is_ok();
+                let integer = end.abs() < 9e15
+                    && check_at(f, s, cell, p, PValue::Int(end.round() as i64)).is_ok();
                 let message = if integer {
                     format!(
                         "{} is an integer field in {}: a tune searches a continuous range, \
@@ -664,20 +710,65 @@ fn check_range_ends(f: &TuneFile, params: &[Param], scripts: &[ScriptRef], issue
     }
 }
 
-/// Script `s` with its first seed and parameter `p` at `value`, set in the
-/// order its flights set them ([`Tune::script`]: the parameters last),
-/// checked as `gtt fly` will take it: the plant and the track and law
-/// checks too, not the schema alone.
-fn check_at(f: &TuneFile, s: &ScriptRef, p: &Param, value: PValue) -> Result<()> {
-    let seed = s.seeds.first().and_then(|&n| seed_value(n).ok());
-    let sets: Vec<(String, PValue)> = seed
-        .map(|n| ("seed".to_owned(), PValue::Int(n)))
-        .into_iter()
-        .chain(p.fields.iter().map(|f| (f.clone(), value.clone())))
-        .collect();
-    let doc = derive_script(&s.text, &s.path, &sets, "check")?;
+/// Script `s` in `cell` with parameter `p` at `value`, set in the order
+/// its flights set them ([`Tune::script`]: the parameters last), checked
+/// as `gtt fly` will take it.
+fn check_at(f: &TuneFile, s: &ScriptRef, cell: &Cell, p: &Param, value: PValue) -> Result<()> {
+    let mut sets = flight_sets(s, Some(cell), first_seed(s));
+    sets.extend(p.fields.iter().map(|f| (f.clone(), value.clone())));
+    check_sets(f, s, &sets)
+}
+
+/// The first seed of `s` as a TOML integer, if it has one that is.
+fn first_seed(s: &ScriptRef) -> Option<i64> {
+    s.seeds.first().and_then(|&n| seed_value(n).ok())
+}
+
+/// Script `s` with `sets` set, checked as `gtt fly` will take it: the
+/// plant and the track and law checks too, not the schema alone.
+fn check_sets(f: &TuneFile, s: &ScriptRef, sets: &[(String, PValue)]) -> Result<()> {
+    let doc = derive_script(&s.text, &s.path, sets, "check")?;
     check_flyable(&doc.to_string(), &s.path, f.plant.as_deref(), f.duration_s)
         .map_err(crate::Error::msg)
+}
+
+/// Each script's `set` with its first seed, then each value of each
+/// `[[cell]]` entry on each script (the other entries at their first
+/// value), through the script checker: a field the script refuses is named
+/// by the entry that sets it, before anything flies.
+fn check_sets_and_cells(f: &TuneFile, scripts: &[ScriptRef], issues: &mut Issues) {
+    let said = |s: &ScriptRef, e: crate::Error| {
+        format!(
+            "refused in {}: {}",
+            s.path.display(),
+            e.chain().replace('\n', " ")
+        )
+    };
+    for (i, s) in scripts.iter().enumerate() {
+        if !s.set.is_empty()
+            && let Err(e) = check_sets(f, s, &flight_sets(s, None, first_seed(s)))
+        {
+            issues.push((
+                format!("script[{i}].set"),
+                format!("{} {}", cells::describe(&s.set), said(s, e)),
+            ));
+        }
+    }
+    if !issues.is_empty() {
+        return;
+    }
+    for (entry, value, cell) in cells::each_value(&f.cell) {
+        if let Some((s, e)) = scripts.iter().find_map(|s| {
+            check_sets(f, s, &flight_sets(s, Some(&cell), first_seed(s)))
+                .err()
+                .map(|e| (s, e))
+        }) {
+            issues.push((
+                format!("cell[{entry}].values"),
+                format!("{} (with {}) {}", value.cell(), cell.describe(), said(s, e)),
+            ));
+        }
+    }
 }
 
 /// Reads and checks a tune file: its scripts must load, every parameter
@@ -690,12 +781,17 @@ pub fn load(path: &Path) -> Result<Tune> {
     let dir = path.parent().unwrap_or(Path::new(""));
     let mut issues = Issues::new();
     let particles = check_search(&f, &mut issues);
-    let scripts = read_scripts(&f, dir, &mut issues);
+    let cells = cells::grid(&f.cell, &mut issues);
+    let tag = cells.last().map(Cell::tag).unwrap_or_default();
+    let scripts = read_scripts(&f, dir, &tag, &mut issues);
     let params = read_params(&f, &mut issues);
     check_objective(&f, &mut issues);
     let constraints = read_constraints(&f, &mut issues);
     if issues.is_empty() {
-        check_range_ends(&f, &params, &scripts, &mut issues);
+        check_sets_and_cells(&f, &scripts, &mut issues);
+    }
+    if issues.is_empty() {
+        check_range_ends(&f, &params, &scripts, &cells[0], &mut issues);
     }
     if !issues.is_empty() {
         return Err(gtt_sim::scenario::locate_issues(&text, path, issues).into());
@@ -710,6 +806,7 @@ pub fn load(path: &Path) -> Result<Tune> {
         particles,
         seed: f.seed,
         scripts,
+        cells,
         params,
         objective: f
             .objective

@@ -10,7 +10,7 @@ use gtt_sim::records::summary::Summary;
 use serde::{Deserialize, Serialize};
 
 use super::optim::SearchStop;
-use super::spec::Tune;
+use super::spec::{Flight, Tune};
 use crate::pool::{Job, Pool};
 use crate::signals::{self, Stops};
 
@@ -23,6 +23,9 @@ const TUNE_LOG_HZ: f64 = 1.0;
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub(super) struct FlightRecord {
     pub(super) script: String,
+    /// The training cell's label (none without `[[cell]]`).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub(super) cell: String,
     pub(super) seed: u64,
     /// Relative to the tune's folder.
     pub(super) dir: String,
@@ -44,6 +47,18 @@ pub(super) struct Folder<'a> {
     pub(super) out: &'a Path,
 }
 
+impl FlightRecord {
+    /// `SCRIPT seed N`, or `SCRIPT cell cNN seed N`: the flight in a
+    /// message.
+    pub(super) fn what(&self) -> String {
+        if self.cell.is_empty() {
+            format!("{} seed {}", self.script, self.seed)
+        } else {
+            format!("{} cell {} seed {}", self.script, self.cell, self.seed)
+        }
+    }
+}
+
 impl Folder<'_> {
     fn evals(&self) -> PathBuf {
         self.out.join("evals")
@@ -54,35 +69,40 @@ impl Folder<'_> {
     fn jobs(&self, id: &str, values: Option<&[f64]>) -> Result<(Vec<Job>, Record)> {
         let mut jobs = Vec::new();
         let mut flights = Vec::new();
-        for s in &self.tune.scripts {
-            for &seed in &s.seeds {
-                let rel = format!("evals/{id}/{}-s{seed}", s.stem);
-                let dir = self.out.join(&rel);
-                std::fs::create_dir_all(&dir)
-                    .with_context(|| format!("creating {}", dir.display()))?;
-                let text = self.tune.script(
-                    s,
-                    values,
-                    Some(seed),
-                    Some(TUNE_LOG_HZ),
-                    &format!("{id}-{}-s{seed}", s.stem),
-                )?;
-                let script = dir.join("script.toml");
-                gtt_sim::files::write_atomic(&script, text.as_bytes())?;
-                jobs.push(Job::fly(
-                    &script,
-                    dir,
-                    self.tune.plant.as_deref(),
-                    self.tune.duration_s,
-                    false,
-                ));
-                flights.push(FlightRecord {
-                    script: s.stem.clone(),
-                    seed,
-                    dir: rel,
-                    error: None,
-                });
-            }
+        let cases = self.tune.scripts.iter().flat_map(|s| {
+            self.tune
+                .cells
+                .iter()
+                .flat_map(move |c| s.seeds.iter().map(move |&seed| (s, c, seed)))
+        });
+        for (s, cell, seed) in cases {
+            let flight = format!("{}{}-s{seed}", s.stem, cell.tag());
+            let rel = format!("evals/{id}/{flight}");
+            let dir = self.out.join(&rel);
+            std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+            let at = Flight {
+                cell: Some(cell),
+                values,
+                seed: Some(seed),
+                log_rate_hz: Some(TUNE_LOG_HZ),
+            };
+            let text = self.tune.script(s, at, &format!("{id}-{flight}"))?;
+            let script = dir.join("script.toml");
+            gtt_sim::files::write_atomic(&script, text.as_bytes())?;
+            jobs.push(Job::fly(
+                &script,
+                dir,
+                self.tune.plant.as_deref(),
+                self.tune.duration_s,
+                false,
+            ));
+            flights.push(FlightRecord {
+                script: s.stem.clone(),
+                cell: cell.label.clone(),
+                seed,
+                dir: rel,
+                error: None,
+            });
         }
         let record = Record {
             id: id.to_owned(),
@@ -202,19 +222,44 @@ pub(super) fn key(values: Option<&[f64]>) -> Vec<u64> {
 
 /// What names the folder's flights: if it differs, what it holds was
 /// flown for another tune and cannot be reused.
+/// (A script's `set` and the cells are recorded only where the tune has
+/// them, so that a folder of a tune without them is still its own.)
 fn setup_of(t: &Tune) -> serde_json::Value {
-    serde_json::json!({
-        "scripts": t.scripts.iter().map(|s| serde_json::json!({
-            "path": s.path.display().to_string(),
-            "text": s.text,
-            "seeds": s.seeds,
-        })).collect::<Vec<_>>(),
+    let mut setup = serde_json::json!({
+        "scripts": t.scripts.iter().map(|s| {
+            let mut j = serde_json::json!({
+                "path": s.path.display().to_string(),
+                "text": s.text,
+                "seeds": s.seeds,
+            });
+            if !s.set.is_empty() {
+                j["set"] = sets_json(&s.set);
+            }
+            j
+        }).collect::<Vec<_>>(),
         "plant": t.plant,
         "duration_s": t.duration_s,
         "parameters": t.params.iter().map(|p| serde_json::json!({
             "name": p.name, "fields": p.fields,
         })).collect::<Vec<_>>(),
-    })
+    });
+    if t.cells.iter().any(|c| !c.sets.is_empty()) {
+        setup["cells"] = t
+            .cells
+            .iter()
+            .map(|c| (c.label.clone(), sets_json(&c.sets)))
+            .collect::<serde_json::Map<_, _>>()
+            .into();
+    }
+    setup
+}
+
+/// Fields and their values, as a JSON list of `[field, value]` (in order).
+fn sets_json(sets: &[(String, crate::script::PValue)]) -> serde_json::Value {
+    sets.iter()
+        .map(|(f, v)| serde_json::json!([f, v]))
+        .collect::<Vec<_>>()
+        .into()
 }
 
 /// Checks (or records) that `out` holds this tune's flights.
@@ -231,7 +276,7 @@ pub(super) fn claim(out: &Path, t: &Tune, force: bool) -> Result<()> {
         let old: serde_json::Value =
             serde_json::from_str(&text).with_context(|| format!("reading {}", file.display()))?;
         if old != setup {
-            let what: Vec<&str> = ["scripts", "plant", "duration_s", "parameters"]
+            let what: Vec<&str> = ["scripts", "cells", "plant", "duration_s", "parameters"]
                 .into_iter()
                 .filter(|k| old.get(k) != setup.get(k))
                 .collect();
