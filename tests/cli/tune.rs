@@ -679,3 +679,136 @@ fn a_bad_set_or_cell_gets_located_errors() {
         assert!(!out.join("evals").exists(), "case {k}: flights were flown");
     }
 }
+
+/// The tuned law map (`scripts/sweeps/law_map_tuned/`) flies exactly
+/// `law_map.toml`'s grid, a file per law of it (and the seed's law's wind
+/// options, as `law_map_seed_wind.toml`): each file's parameters are the
+/// map's with its one law, and its base is `law_map_base.toml` but for the
+/// law's own gains, the ones its tune (`scripts/tune/law_STEM.toml`, which
+/// names the same law and training cells none of the map's) may choose.
+#[test]
+fn the_tuned_law_map_flies_the_default_maps_grid_with_each_laws_gains() {
+    let sweeps = repo().join("scripts/sweeps");
+    let read = |p: &Path| -> toml::Table {
+        toml::from_str(&std::fs::read_to_string(p).unwrap())
+            .unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+    };
+    let map = read(&sweeps.join("law_map.toml"));
+    let params =
+        |t: &toml::Table| -> Vec<toml::Value> { t["parameter"].as_array().unwrap().clone() };
+    let (grid, laws): (Vec<_>, Vec<_>) = params(&map)
+        .into_iter()
+        .partition(|p| p["field"].as_str() != Some("guidance.law"));
+    let mut laws: Vec<String> = laws[0]["values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap().to_owned())
+        .collect();
+    laws.push("moving-path +wind".into());
+    let base = read(&sweeps.join("law_map_base.toml"));
+    let mut flown: Vec<String> = Vec::new();
+    for e in std::fs::read_dir(sweeps.join("law_map_tuned")).unwrap() {
+        let f = e.unwrap().path();
+        if f.extension().is_none_or(|x| x != "toml") {
+            continue;
+        }
+        let stem = f.file_stem().unwrap().to_string_lossy().into_owned();
+        gtt_lab::sweep::Sweep::load(&f).unwrap_or_else(|e| panic!("{stem}: {e}"));
+        let s = read(&f);
+        assert_eq!(s["plant"].as_str(), Some("kinematic"), "{stem}");
+        let (own_grid, own): (Vec<_>, Vec<_>) = params(&s).into_iter().partition(|p| {
+            !p["field"]
+                .as_str()
+                .is_some_and(|x| x.starts_with("guidance."))
+        });
+        assert_eq!(own_grid, grid, "{stem}: not law_map.toml's grid");
+        let one = |field: &str| -> Option<String> {
+            own.iter()
+                .find(|p| p["field"].as_str() == Some(field))
+                .map(|p| {
+                    p["values"].as_array().unwrap()[0]
+                        .as_str()
+                        .unwrap()
+                        .to_owned()
+                })
+        };
+        let law = one("guidance.law").unwrap();
+        let wind = one("guidance.ground_speed").is_some();
+        flown.push(if wind {
+            format!("{law} +wind")
+        } else {
+            law.clone()
+        });
+        // The base: law_map_base.toml's, but for its name, its law and
+        // the law's own gains.
+        let b = read(
+            &sweeps
+                .join("law_map_tuned")
+                .join(s["base"].as_str().unwrap()),
+        );
+        for (k, v) in &base {
+            if k != "name" && k != "guidance" {
+                assert_eq!(b.get(k), Some(v), "{stem}: base's {k}");
+            }
+        }
+        let tune = read(&repo().join(format!("scripts/tune/law_{stem}.toml")));
+        let set = tune["script"].as_array().unwrap()[0]["set"]
+            .as_table()
+            .unwrap();
+        assert_eq!(set["guidance.law"].as_str(), Some(law.as_str()), "{stem}");
+        let tuned: Vec<String> = tune["parameter"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| {
+                p["field"]
+                    .as_str()
+                    .unwrap()
+                    .trim_start_matches("guidance.")
+                    .to_owned()
+            })
+            .collect();
+        let g = b["guidance"].as_table().unwrap();
+        for (k, v) in base["guidance"].as_table().unwrap() {
+            if k != "law" {
+                assert_eq!(g.get(k), Some(v), "{stem}: guidance.{k}");
+            }
+        }
+        for k in g.keys() {
+            let shared = base["guidance"].as_table().unwrap().contains_key(k);
+            let fixed = set.contains_key(&format!("guidance.{k}"));
+            assert!(
+                shared || fixed || tuned.contains(k),
+                "{stem}: guidance.{k} is neither the map's, the tune's set nor tuned"
+            );
+        }
+        // Training cells none of the map's.
+        for c in tune["cell"].as_array().unwrap() {
+            let field = c["field"].clone();
+            let mapped = grid.iter().find(|p| p["field"] == field).unwrap();
+            for v in c["values"].as_array().unwrap() {
+                assert!(
+                    !mapped["values"].as_array().unwrap().contains(v),
+                    "{stem}: training value {v} of {field} is on the map"
+                );
+            }
+        }
+        let seeds = tune["script"].as_array().unwrap()[0]["seeds"]
+            .as_array()
+            .unwrap();
+        let mapped_seeds = grid
+            .iter()
+            .find(|p| p["field"].as_str() == Some("seed"))
+            .unwrap();
+        assert!(
+            seeds
+                .iter()
+                .all(|v| !mapped_seeds["values"].as_array().unwrap().contains(v)),
+            "{stem}: a training seed is on the map"
+        );
+    }
+    flown.sort();
+    laws.sort();
+    assert_eq!(flown, laws);
+}
