@@ -379,11 +379,19 @@ fn a_terminated_tune_keeps_what_finished_and_goes_on() {
 /// The shipped tune files read and check (their flights are 6-DOF and
 /// minutes long: too long for the default run), and the check states
 /// their cost: the budget's candidates and the defaults' evaluation, each
-/// flown on every script with each of its seeds (one if none are given):
-/// 65 × 3, 65 × 6 and 49 × 1 flights.
+/// flown on every script with each of its seeds (one if none are given)
+/// in every training cell (the combinations of the `[[cell]]` values):
+/// 65 × 3, 65 × 6 and 49 × 1 flights, and the law map's tunes' 96 each.
 #[test]
 fn the_shipped_tune_files_check_and_state_their_flights() {
-    for f in ["paper_gains.toml", "paper_wear.toml", "camera_zoom.toml"] {
+    let mut files: Vec<String> = std::fs::read_dir(repo().join("scripts/tune"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|f| f.ends_with(".toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 11, "{files:?}");
+    for f in &files {
         let doc: toml_edit::DocumentMut =
             std::fs::read_to_string(repo().join("scripts/tune").join(f))
                 .unwrap()
@@ -400,7 +408,16 @@ fn the_shipped_tune_files_check_and_state_their_flights() {
                     .map_or(1, |a| a.len() as i64)
             })
             .sum();
-        let flights = evaluations * runs;
+        let cells: i64 = doc
+            .get("cell")
+            .and_then(|c| c.as_array_of_tables())
+            .map_or(1, |cells| {
+                cells
+                    .iter()
+                    .map(|c| c["values"].as_array().unwrap().len() as i64)
+                    .product()
+            });
+        let flights = evaluations * runs * cells;
         let o = gtt()
             .args(["tune", &format!("scripts/tune/{f}"), "--check"])
             .output()
@@ -535,4 +552,263 @@ fn seeds_fly_as_integers() {
         assert_eq!(s["seed"], seed);
         assert_eq!(s["complete"], true);
     }
+}
+
+/// A script's `set` and a `[[cell]]` grid, each against the closed form:
+/// `set` stiffens g₂ fourfold for every flight (so ω = V√g₂ doubles, and
+/// with it the best g₁ = ω), and two cells start the UAV y₀ = 10 m and
+/// 20 m outside the circle. The RMS of each cell is y₀ √((1 + 4ζ²) /
+/// (4ζωT)), so the mean over the cells is least at ζ = ½ too, where it is
+/// (10 + 20)/2 / √(ωT). The simplex refines from the script's g₁ = 0.25
+/// (the swarm samples the flat bottom too coarsely in 30 evaluations). The
+/// cells are training conditions: the chosen script has the `set`, not a
+/// cell's start.
+#[test]
+fn a_tune_flies_every_cell_with_its_scripts_set() {
+    let g2 = 4.0 * G2;
+    let omega = V * g2.sqrt();
+    let dir = TempDir::new("tune-cells");
+    let f = tune_file(
+        dir.path(),
+        "budget = 30\nsolver = \"nelder-mead\"\n",
+        &format!(
+            "set = {{ \"guidance.g2\" = {g2:e} }}\n\n\
+             [[cell]]\nfield = \"aircraft.north_m\"\nvalues = [-210.0, -220.0]\n\n{G1_ONLY}"
+        ),
+    );
+    let out = dir.path().join("out");
+    let check = tune(&f, &out, &["--check"]);
+    assert!(
+        stdout(&check)
+            .contains("1 scripts x 2 training cells, 2 flights per evaluation; at most 62 flights"),
+        "{}{}",
+        stdout(&check),
+        stderr(&check)
+    );
+    let o = tune(&f, &out, &[]);
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    // The defaults' g₁ = 0.25 in each cell, as the closed form has it.
+    let zeta = 0.25 / (2.0 * omega);
+    let shape = ((1.0 + 4.0 * zeta * zeta) / (4.0 * zeta * omega * T)).sqrt();
+    for (cell, y0) in [("c00", 10.0), ("c01", 20.0)] {
+        let s: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join(format!(
+                "evals/defaults/tune_ideal_ise-{cell}-s1/summary.json"
+            )))
+            .unwrap(),
+        )
+        .unwrap();
+        let rms = s["whole_run"]["y1_rms_m"].as_f64().unwrap();
+        let predicted = y0 * shape;
+        assert!(
+            (rms - predicted).abs() / predicted < 0.02,
+            "{cell}: y1 RMS {rms}, the closed form's {predicted:.4}"
+        );
+    }
+    let b = best(&out);
+    let g1 = b["chosen"]["values"]["guidance.g1"].as_f64().unwrap();
+    assert!(
+        (g1 - omega).abs() / omega < 0.05,
+        "g1 = {g1}, the closed form's {omega:.4} (without the set: {:.4})",
+        V * G2.sqrt()
+    );
+    let mean = b["chosen"]["means"]["whole_run.y1_rms_m"].as_f64().unwrap();
+    let mean_star = 15.0 / (omega * T).sqrt();
+    assert!(
+        (mean - mean_star).abs() / mean_star < 0.02,
+        "mean y1 RMS {mean}, the closed form's {mean_star:.4}"
+    );
+    let chosen = std::fs::read_to_string(out.join("chosen/tune_ideal_ise.toml")).unwrap();
+    assert!(
+        chosen.contains(&format!("g1 = {g1}"))
+            && chosen.contains("g2 = 0.00012")
+            && chosen.contains("north_m = -210.0"),
+        "{chosen}"
+    );
+}
+
+/// A bad `set` or `[[cell]]` is named by file, line, column and field,
+/// with what is allowed; nothing is flown.
+#[test]
+fn a_bad_set_or_cell_gets_located_errors() {
+    let dir = TempDir::new("tune-bad-cells");
+    let cases: [(&str, &str); 6] = [
+        (
+            "[[cell]]\nfield = \"aircraft.north_m\"\nvalues = []\n",
+            "field `cell[0].values`: needs at least one value",
+        ),
+        (
+            "[[cell]]\nfield = \"wind.speed_mps\"\nvalues = [0.0, -3.0]\n",
+            "field `cell[0].values`: -3 (with wind.speed_mps = -3) refused in",
+        ),
+        (
+            "[[cell]]\nfields = \"wind.speed_mps\"\nvalues = [1.0]\n",
+            "unknown field `fields`",
+        ),
+        (
+            "set = { \"guidance.k_orbit\" = 2.0 }\n",
+            "field `script[0].set`: guidance.k_orbit = 2 refused in",
+        ),
+        (
+            "set = { \"guidance.law\" = [\"orbit\"] }\n",
+            "field `script[0].set`: `guidance.law`: a field is set to a number, a name or true/false",
+        ),
+        // The parameters are checked on the script with its set: g1 is
+        // the seed's law's, not the orbit follower's.
+        (
+            "set = { \"guidance.law\" = \"orbit\", \"guidance.g2\" = 1 }\n",
+            "field `script[0].set`: guidance.g2 = 1, guidance.law = orbit refused in",
+        ),
+    ];
+    for (k, (body, expected)) in cases.iter().enumerate() {
+        let case = dir.path().join(format!("c{k}"));
+        std::fs::create_dir_all(&case).unwrap();
+        let f = tune_file(&case, "budget = 40\n", &format!("{body}\n{G1_ONLY}"));
+        let out = case.join("out");
+        let o = tune(&f, &out, &[]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "case {k}: {err}");
+        assert!(
+            err.contains(expected),
+            "case {k}: expected {expected:?} in\n{err}"
+        );
+        assert!(
+            err.contains(&format!("{}:", f.display())),
+            "case {k}: the file is not named:\n{err}"
+        );
+        assert!(!out.join("evals").exists(), "case {k}: flights were flown");
+    }
+}
+
+/// The tuned law map (`scripts/sweeps/law_map_tuned/`) flies exactly
+/// `law_map.toml`'s grid, a file per law of it (and the seed's law's wind
+/// options, as `law_map_seed_wind.toml`): each file's parameters are the
+/// map's with its one law, and its base is `law_map_base.toml` but for the
+/// law's own gains, the ones its tune (`scripts/tune/law_STEM.toml`, which
+/// names the same law and training cells none of the map's) may choose.
+#[test]
+fn the_tuned_law_map_flies_the_default_maps_grid_with_each_laws_gains() {
+    let sweeps = repo().join("scripts/sweeps");
+    let read = |p: &Path| -> toml::Table {
+        toml::from_str(&std::fs::read_to_string(p).unwrap())
+            .unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+    };
+    let map = read(&sweeps.join("law_map.toml"));
+    let params =
+        |t: &toml::Table| -> Vec<toml::Value> { t["parameter"].as_array().unwrap().clone() };
+    let (grid, laws): (Vec<_>, Vec<_>) = params(&map)
+        .into_iter()
+        .partition(|p| p["field"].as_str() != Some("guidance.law"));
+    let mut laws: Vec<String> = laws[0]["values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap().to_owned())
+        .collect();
+    laws.push("moving-path +wind".into());
+    let base = read(&sweeps.join("law_map_base.toml"));
+    let mut flown: Vec<String> = Vec::new();
+    for e in std::fs::read_dir(sweeps.join("law_map_tuned")).unwrap() {
+        let f = e.unwrap().path();
+        if f.extension().is_none_or(|x| x != "toml") {
+            continue;
+        }
+        let stem = f.file_stem().unwrap().to_string_lossy().into_owned();
+        gtt_lab::sweep::Sweep::load(&f).unwrap_or_else(|e| panic!("{stem}: {e}"));
+        let s = read(&f);
+        assert_eq!(s["plant"].as_str(), Some("kinematic"), "{stem}");
+        let (own_grid, own): (Vec<_>, Vec<_>) = params(&s).into_iter().partition(|p| {
+            !p["field"]
+                .as_str()
+                .is_some_and(|x| x.starts_with("guidance."))
+        });
+        assert_eq!(own_grid, grid, "{stem}: not law_map.toml's grid");
+        let one = |field: &str| -> Option<String> {
+            own.iter()
+                .find(|p| p["field"].as_str() == Some(field))
+                .map(|p| {
+                    p["values"].as_array().unwrap()[0]
+                        .as_str()
+                        .unwrap()
+                        .to_owned()
+                })
+        };
+        let law = one("guidance.law").unwrap();
+        let wind = one("guidance.ground_speed").is_some();
+        flown.push(if wind {
+            format!("{law} +wind")
+        } else {
+            law.clone()
+        });
+        // The base: law_map_base.toml's, but for its name, its law and
+        // the law's own gains.
+        let b = read(
+            &sweeps
+                .join("law_map_tuned")
+                .join(s["base"].as_str().unwrap()),
+        );
+        for (k, v) in &base {
+            if k != "name" && k != "guidance" {
+                assert_eq!(b.get(k), Some(v), "{stem}: base's {k}");
+            }
+        }
+        let tune = read(&repo().join(format!("scripts/tune/law_{stem}.toml")));
+        let set = tune["script"].as_array().unwrap()[0]["set"]
+            .as_table()
+            .unwrap();
+        assert_eq!(set["guidance.law"].as_str(), Some(law.as_str()), "{stem}");
+        let tuned: Vec<String> = tune["parameter"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| {
+                p["field"]
+                    .as_str()
+                    .unwrap()
+                    .trim_start_matches("guidance.")
+                    .to_owned()
+            })
+            .collect();
+        let g = b["guidance"].as_table().unwrap();
+        for (k, v) in base["guidance"].as_table().unwrap() {
+            if k != "law" {
+                assert_eq!(g.get(k), Some(v), "{stem}: guidance.{k}");
+            }
+        }
+        for k in g.keys() {
+            let shared = base["guidance"].as_table().unwrap().contains_key(k);
+            let fixed = set.contains_key(&format!("guidance.{k}"));
+            assert!(
+                shared || fixed || tuned.contains(k),
+                "{stem}: guidance.{k} is neither the map's, the tune's set nor tuned"
+            );
+        }
+        // Training cells none of the map's.
+        for c in tune["cell"].as_array().unwrap() {
+            let field = c["field"].clone();
+            let mapped = grid.iter().find(|p| p["field"] == field).unwrap();
+            for v in c["values"].as_array().unwrap() {
+                assert!(
+                    !mapped["values"].as_array().unwrap().contains(v),
+                    "{stem}: training value {v} of {field} is on the map"
+                );
+            }
+        }
+        let seeds = tune["script"].as_array().unwrap()[0]["seeds"]
+            .as_array()
+            .unwrap();
+        let mapped_seeds = grid
+            .iter()
+            .find(|p| p["field"].as_str() == Some("seed"))
+            .unwrap();
+        assert!(
+            seeds
+                .iter()
+                .all(|v| !mapped_seeds["values"].as_array().unwrap().contains(v)),
+            "{stem}: a training seed is on the map"
+        );
+    }
+    flown.sort();
+    laws.sort();
+    assert_eq!(flown, laws);
 }
