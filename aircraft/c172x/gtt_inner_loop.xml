@@ -26,17 +26,43 @@
   Bank: bank error -> PI -> minus roll-rate damping -> the pilot's aileron
   command fcs/aileron-cmd-norm (c172ap writes ap/aileron_cmd itself every
   frame, so that input is not free). Altitude: altitude error (PI) minus
-  climb-rate feedback plus the pitch trim -> pitch command (+-10 deg);
-  pitch error (PI) minus pitch-rate damping plus turn compensation
-  k (1/cos(phi) - 1) -> the pilot's elevator command fcs/elevator-cmd-norm
-  (on top of the trim's fcs/pitch-trim-cmd-norm; the c172x's positive
-  elevator is nose down). Airspeed: throttle = trim + PI on the indicated
-  airspeed error, into fcs/throttle-cmd-norm. All pass the pilot's
-  commands through while disengaged, and sample their trims (pitch,
-  throttle) on the engage edge (bumpless). This system runs after the model's flight
-  control, so its commands act one 120 Hz frame later.
+  climb-rate feedback plus the pitch trim and the level-flight pitch
+  schedule -> pitch command (+-15 deg); pitch error (PI) minus pitch-rate
+  damping plus turn compensation k (1/cos(phi) - 1), scaled by the trim's
+  dynamic pressure over the present one -> the pilot's elevator command
+  fcs/elevator-cmd-norm (on top of the trim's fcs/pitch-trim-cmd-norm; the
+  c172x's positive elevator is nose down). Airspeed: the reference
+  slewed at 0.5 m/s^2, throttle = trim + level-flight feed-forward + PI
+  on the indicated airspeed error, into fcs/throttle-cmd-norm. All pass
+  the pilot's commands through while disengaged, and sample their trims
+  (pitch, throttle, airspeed, alpha) on the engage edge (bumpless). This
+  system runs after the model's flight control, so its commands act one
+  120 Hz frame later.
 
-  Gains: chosen with `gtt aircraft check c172x` (aircraft/README.md).
+  What each part is for (`gtt aircraft check c172x`, aircraft/README.md):
+  - Anti-windup on the airspeed, altitude and pitch integrators (each
+    pid's trigger: non-zero holds it, negative resets it): held while the
+    demand it feeds sat at its limit and the error pushes further. The
+    throttle PI had none: a 50 -> 55 m/s step saturated it at full and the
+    wound integrator took 27.7 s to settle, against the 17.8 s the
+    engine's full thrust plus 10 s allows.
+  - The pitch loop's gain scheduled on dynamic pressure: the elevator's
+    authority falls with V^2, so gains chosen at 50 m/s left the pitch
+    loop a fifth as stiff at 22 m/s; in the slow deceleration to the
+    stall the altitude sank the check's 5 m at alpha 10.6 deg, before the
+    model's CLmax, and the check measured the loop, not the stall.
+  - The level-flight pitch schedule: the model's level alpha goes as
+    -1.9 deg + 7125 / V^2 (V indicated, m/s; fitted to its slow
+    deceleration, 0.95 deg at 50 m/s, 9.5 deg at 25 m/s), so the pitch
+    reference follows the airspeed reference by that law, floored at
+    22 m/s, and the altitude integrator carries only the residual.
+  - The throttle feed-forward: 0.017 per m/s of reference above the trim
+    airspeed (the level-flight throttle from 0.74 at 50 m/s to full at
+    65 m/s), floored at 30 m/s where the drag curve turns up.
+
+  Gains: chosen with `gtt aircraft check c172x` (aircraft/README.md): bank
+  kp 4.0 and roll-rate 1.0 (3.0 and 0.7 overshot the bank step by 16 %
+  in light turbulence, the bound 15 %); airspeed kp 0.6, ki 0.1.
 -->
 <system name="gtt_inner_loop">
 
@@ -46,14 +72,17 @@
   <property value="500"> gtt/altitude-cmd-m </property>
   <property value="0.6"> gtt/trim/throttle-norm </property>
   <property value="0"> gtt/trim/pitch-rad </property>
+  <property value="50"> gtt/trim/airspeed-mps </property>
+  <property value="0"> gtt/trim/alpha-rad </property>
   <property value="0"> gtt/engaged-last </property>
 
   <property value="0.436332"> gtt/limit/bank-rad </property>
-  <property value="3.0"> gtt/gain/bank-kp </property>
+  <property value="4.0"> gtt/gain/bank-kp </property>
   <property value="0.3"> gtt/gain/bank-ki </property>
-  <property value="0.7"> gtt/gain/roll-rate-kd </property>
-  <property value="0.3"> gtt/gain/airspeed-kp </property>
-  <property value="0.08"> gtt/gain/airspeed-ki </property>
+  <property value="1.0"> gtt/gain/roll-rate-kd </property>
+  <property value="0.6"> gtt/gain/airspeed-kp </property>
+  <property value="0.1"> gtt/gain/airspeed-ki </property>
+  <property value="0.017"> gtt/gain/airspeed-ff </property>
   <property value="0.261799"> gtt/limit/pitch-rad </property>
   <property value="0.010"> gtt/gain/altitude-kp </property>
   <property value="0.001"> gtt/gain/altitude-ki </property>
@@ -62,6 +91,7 @@
   <property value="0.5"> gtt/gain/pitch-ki </property>
   <property value="0.5"> gtt/gain/pitch-rate-kd </property>
   <property value="0.3"> gtt/gain/turn-compensation </property>
+  <property value="0.0332"> gtt/gain/alpha-zero-lift-offset-rad </property>
 
   <channel name="gtt engagement">
     <fcs_function name="gtt/not-engaged">
@@ -95,6 +125,64 @@
         gtt/engaged-last LT 0.5
       </test>
     </switch>
+    <switch name="gtt/trim/airspeed-mps">
+      <default value="gtt/trim/airspeed-mps"/>
+      <test logic="AND" value="gtt/airspeed-mps">
+        gtt/engage GE 0.5
+        gtt/engaged-last LT 0.5
+      </test>
+    </switch>
+    <switch name="gtt/trim/alpha-rad">
+      <default value="gtt/trim/alpha-rad"/>
+      <test logic="AND" value="aero/alpha-rad">
+        gtt/engage GE 0.5
+        gtt/engaged-last LT 0.5
+      </test>
+    </switch>
+    <fcs_function name="gtt/q-schedule">
+      <description>Dynamic pressure at the trim over the dynamic pressure now</description>
+      <function>
+        <quotient>
+          <product> <property>gtt/trim/airspeed-mps</property> <property>gtt/trim/airspeed-mps</property> </product>
+          <product>
+            <max> <property>gtt/airspeed-mps</property> <value> 18 </value> </max>
+            <max> <property>gtt/airspeed-mps</property> <value> 18 </value> </max>
+          </product>
+        </quotient>
+      </function>
+      <clipto> <min> 0.5 </min> <max> 8 </max> </clipto>
+    </fcs_function>
+  </channel>
+
+  <channel name="gtt references">
+    <actuator name="gtt/airspeed-ref-mps">
+      <description>The airspeed reference, slewed at 0.5 m/s^2 (the c172x
+        accelerates at about 0.6 m/s^2 at full throttle from 50 m/s, so a
+        faster reference only winds the loop up); initialised to the
+        command by the trim</description>
+      <input>gtt/airspeed-cmd-mps</input>
+      <rate_limit> 0.5 </rate_limit>
+    </actuator>
+    <fcs_function name="gtt/pitch-schedule-rad">
+      <description>Level-flight alpha at the airspeed reference minus at the
+        trim: (alpha_trim + 1.9 deg) ((V_trim / V_ref)^2 - 1), from the
+        model's level alpha -1.9 deg + 7125 / V^2</description>
+      <function>
+        <product>
+          <sum> <property>gtt/trim/alpha-rad</property> <property>gtt/gain/alpha-zero-lift-offset-rad</property> </sum>
+          <difference>
+            <quotient>
+              <product> <property>gtt/trim/airspeed-mps</property> <property>gtt/trim/airspeed-mps</property> </product>
+              <product>
+                <max> <property>gtt/airspeed-ref-mps</property> <value> 22 </value> </max>
+                <max> <property>gtt/airspeed-ref-mps</property> <value> 22 </value> </max>
+              </product>
+            </quotient>
+            <value> 1 </value>
+          </difference>
+        </product>
+      </function>
+    </fcs_function>
   </channel>
 
   <channel name="gtt bank hold">
@@ -142,20 +230,58 @@
 
   <channel name="gtt airspeed hold">
     <summer name="gtt/airspeed-error-mps">
-      <input>gtt/airspeed-cmd-mps</input>
+      <input>gtt/airspeed-ref-mps</input>
       <input>-gtt/airspeed-mps</input>
     </summer>
+    <fcs_function name="gtt/throttle-windup">
+      <function>
+        <ifthen>
+          <lt> <property>gtt/engage</property> <value> 0.5 </value> </lt>
+          <value> -1 </value>
+          <ifthen>
+            <or>
+              <and>
+                <gt> <property>gtt/airspeed-error-mps</property> <value> 0 </value> </gt>
+                <ge> <property>gtt/throttle-unlimited</property> <value> 1 </value> </ge>
+              </and>
+              <and>
+                <lt> <property>gtt/airspeed-error-mps</property> <value> 0 </value> </lt>
+                <le> <property>gtt/throttle-unlimited</property> <value> 0 </value> </le>
+              </and>
+            </or>
+            <value> 1 </value>
+            <value> 0 </value>
+          </ifthen>
+        </ifthen>
+      </function>
+    </fcs_function>
     <pid name="gtt/airspeed-pi">
       <input>gtt/airspeed-error-mps</input>
       <kp>gtt/gain/airspeed-kp</kp>
       <ki>gtt/gain/airspeed-ki</ki>
-      <trigger>gtt/not-engaged</trigger>
+      <trigger>gtt/throttle-windup</trigger>
     </pid>
-    <summer name="gtt/throttle-demand-norm">
+    <fcs_function name="gtt/throttle-feedforward">
+      <function>
+        <product>
+          <property>gtt/gain/airspeed-ff</property>
+          <difference>
+            <max> <property>gtt/airspeed-ref-mps</property> <value> 30 </value> </max>
+            <property>gtt/trim/airspeed-mps</property>
+          </difference>
+        </product>
+      </function>
+    </fcs_function>
+    <summer name="gtt/throttle-unlimited">
       <input>gtt/trim/throttle-norm</input>
+      <input>gtt/throttle-feedforward</input>
       <input>gtt/airspeed-pi</input>
-      <clipto> <min> 0 </min> <max> 1 </max> </clipto>
     </summer>
+    <pure_gain name="gtt/throttle-demand-norm">
+      <input>gtt/throttle-unlimited</input>
+      <gain>1</gain>
+      <clipto> <min> 0 </min> <max> 1 </max> </clipto>
+    </pure_gain>
     <switch name="gtt/throttle-out-norm">
       <default value="fcs/throttle-cmd-norm"/>
       <test value="gtt/throttle-demand-norm">
@@ -175,16 +301,45 @@
       </function>
       <clipto> <min> -50 </min> <max> 50 </max> </clipto>
     </fcs_function>
+    <fcs_function name="gtt/altitude-windup">
+      <function>
+        <ifthen>
+          <lt> <property>gtt/engage</property> <value> 0.5 </value> </lt>
+          <value> -1 </value>
+          <ifthen>
+            <or>
+              <and>
+                <gt> <property>gtt/altitude-error-m</property> <value> 0 </value> </gt>
+                <or>
+                  <ge> <property>gtt/pitch-cmd-unlimited-rad</property> <property>gtt/limit/pitch-rad</property> </ge>
+                  <le> <property>gtt/elevator-unlimited-norm</property> <value> -1 </value> </le>
+                </or>
+              </and>
+              <and>
+                <lt> <property>gtt/altitude-error-m</property> <value> 0 </value> </lt>
+                <or>
+                  <le> <property>gtt/pitch-cmd-unlimited-rad</property> <product> <value> -1 </value> <property>gtt/limit/pitch-rad</property> </product> </le>
+                  <ge> <property>gtt/elevator-unlimited-norm</property> <value> 1 </value> </ge>
+                </or>
+              </and>
+            </or>
+            <value> 1 </value>
+            <value> 0 </value>
+          </ifthen>
+        </ifthen>
+      </function>
+    </fcs_function>
     <pid name="gtt/altitude-pi">
       <input>gtt/altitude-error-m</input>
       <kp>gtt/gain/altitude-kp</kp>
       <ki>gtt/gain/altitude-ki</ki>
-      <trigger>gtt/not-engaged</trigger>
+      <trigger>gtt/altitude-windup</trigger>
     </pid>
-    <fcs_function name="gtt/pitch-cmd-rad">
+    <fcs_function name="gtt/pitch-cmd-unlimited-rad">
       <function>
         <sum>
           <property>gtt/trim/pitch-rad</property>
+          <property>gtt/pitch-schedule-rad</property>
           <property>gtt/altitude-pi</property>
           <product>
             <value> -0.3048 </value>
@@ -193,23 +348,50 @@
           </product>
         </sum>
       </function>
-      <clipto> <min> -0.261799 </min> <max> 0.261799 </max> </clipto>
     </fcs_function>
+    <pure_gain name="gtt/pitch-cmd-rad">
+      <input>gtt/pitch-cmd-unlimited-rad</input>
+      <gain>1</gain>
+      <clipto> <min> -0.261799 </min> <max> 0.261799 </max> </clipto>
+    </pure_gain>
     <summer name="gtt/pitch-error-rad">
       <input>gtt/pitch-cmd-rad</input>
       <input>-attitude/theta-rad</input>
     </summer>
+    <fcs_function name="gtt/pitch-windup">
+      <function>
+        <ifthen>
+          <lt> <property>gtt/engage</property> <value> 0.5 </value> </lt>
+          <value> -1 </value>
+          <ifthen>
+            <or>
+              <and>
+                <gt> <property>gtt/pitch-error-rad</property> <value> 0 </value> </gt>
+                <le> <property>gtt/elevator-unlimited-norm</property> <value> -1 </value> </le>
+              </and>
+              <and>
+                <lt> <property>gtt/pitch-error-rad</property> <value> 0 </value> </lt>
+                <ge> <property>gtt/elevator-unlimited-norm</property> <value> 1 </value> </ge>
+              </and>
+            </or>
+            <value> 1 </value>
+            <value> 0 </value>
+          </ifthen>
+        </ifthen>
+      </function>
+    </fcs_function>
     <pid name="gtt/pitch-pi">
       <input>gtt/pitch-error-rad</input>
       <kp>gtt/gain/pitch-kp</kp>
       <ki>gtt/gain/pitch-ki</ki>
-      <trigger>gtt/not-engaged</trigger>
+      <trigger>gtt/pitch-windup</trigger>
     </pid>
-    <fcs_function name="gtt/elevator-demand-norm">
+    <fcs_function name="gtt/elevator-unlimited-norm">
       <description>Nose up is negative on the c172x</description>
       <function>
         <product>
           <value> -1 </value>
+          <property>gtt/q-schedule</property>
           <sum>
             <property>gtt/pitch-pi</property>
             <product>
@@ -227,8 +409,12 @@
           </sum>
         </product>
       </function>
-      <clipto> <min> -1 </min> <max> 1 </max> </clipto>
     </fcs_function>
+    <pure_gain name="gtt/elevator-demand-norm">
+      <input>gtt/elevator-unlimited-norm</input>
+      <gain>1</gain>
+      <clipto> <min> -1 </min> <max> 1 </max> </clipto>
+    </pure_gain>
     <switch name="gtt/elevator-out-norm">
       <default value="fcs/elevator-cmd-norm"/>
       <test value="gtt/elevator-demand-norm">
