@@ -1,0 +1,219 @@
+//! JSBSim's own c172x (the pinned package's `aircraft/c172x`) through
+//! `aircraft/c172x/gtt.toml` and the inner loop it attaches,
+//! `gtt_inner_loop.xml`.
+//!
+//! - Flown as a JSBSim user flies it, without gtt's start: the package's
+//!   model alone, trimmed level at decreasing speeds (its own stall, the
+//!   adaptor's `stall_mps`); then the composed copy gtt flies (the model
+//!   plus the attached loop), initial conditions, JSBSim's trim and the
+//!   four contract properties only (`gtt/altitude-cmd-m`,
+//!   `gtt/airspeed-cmd-mps`, `gtt/bank-cmd-rad`, `gtt/engage = 1`): an
+//!   airspeed step, and a slow deceleration to the stall.
+//! - `gtt aircraft check c172x`'s flights ([`gtt_jsbsim::validation`]),
+//!   judged by the adaptor's design figures; the table is printed
+//!   (`--nocapture`) for aircraft/README.md.
+
+#![allow(clippy::unwrap_used, missing_docs)]
+
+use gtt_jsbsim::aircraft::vehicle_paths;
+use gtt_jsbsim::fdm::{Fdm, FdmPaths, InitialConditions, TrimMode};
+use gtt_jsbsim::validation::{Condition, check};
+use gtt_sim::aircraft::adaptor::Vehicle;
+
+/// The check's altitude and cruise (`aircraft/c172x/gtt.toml [validation]`).
+fn design() -> (f64, f64) {
+    let v = Vehicle::resolve("c172x").unwrap();
+    let d = v.adaptor.validation.clone().unwrap();
+    (d.altitude_m, d.cruise_mps)
+}
+
+fn ic(altitude_m: f64, airspeed_mps: f64) -> InitialConditions {
+    InitialConditions {
+        latitude_rad: 38.83f64.to_radians(),
+        longitude_rad: -9.34f64.to_radians(),
+        terrain_elevation_m: 0.0,
+        altitude_msl_m: altitude_m,
+        calibrated_airspeed_mps: airspeed_mps,
+        heading_rad: 0.0,
+    }
+}
+
+/// `paths`' c172x at `airspeed_mps`, engine running, trimmed level; the
+/// trim's outcome.
+fn trimmed(paths: FdmPaths, altitude_m: f64, airspeed_mps: f64) -> (Fdm, bool) {
+    let mut fdm = Fdm::new(paths).unwrap();
+    fdm.load_model("c172x").unwrap();
+    fdm.set_initial(&ic(altitude_m, airspeed_mps)).unwrap();
+    fdm.property("propulsion/set-running")
+        .unwrap()
+        .set(-1.0)
+        .unwrap();
+    fdm.run_ic().unwrap();
+    let ok = fdm.trim(TrimMode::Longitudinal).is_ok();
+    (fdm, ok)
+}
+
+/// The design stall speed the adaptor states, and the model's own: the
+/// package's c172x (no gtt system) trims level at `stall_mps` and not
+/// 0.5 m/s below it (its elevator runs out), so its 1-g minimum speed is
+/// that figure, 18 % under the 25.5 m/s of a real 172's POH: its lift is
+/// its CLwbh table plus a second lift-curve term, CLalpha, in the same
+/// axis (2.58 at the minimum speed against the table's 1.45).
+#[test]
+fn c172x_trims_level_down_to_its_stated_stall_speed_in_plain_jsbsim() {
+    let rt = gtt_jsbsim::runtime::runtime().unwrap();
+    let stock = FdmPaths::standard(rt.stock_root_dir().unwrap());
+    let v = Vehicle::resolve("c172x").unwrap();
+    let d = v.adaptor.validation.clone().unwrap();
+    let (fdm, ok) = trimmed(stock.clone(), d.altitude_m, d.stall_mps);
+    assert!(ok, "the package's c172x trims level at {} m/s", d.stall_mps);
+    let p = |n: &str| fdm.property(n).unwrap().get().unwrap();
+    let elevator = p("fcs/elevator-pos-rad").to_degrees();
+    let alpha = p("aero/alpha-rad").to_degrees();
+    let qs = p("aero/qbar-area");
+    let (cl_table, cl_alpha) = (
+        p("aero/coefficient/CLwbh") / qs,
+        p("aero/coefficient/CLalpha") / qs,
+    );
+    eprintln!(
+        "{} m/s: alpha {alpha:.2} deg, elevator {elevator:.2} deg, CLwbh {cl_table:.2} + \
+         CLalpha {cl_alpha:.2}",
+        d.stall_mps
+    );
+    // Past the POH's 10 % band below 25.5 m/s, and at a high angle of attack.
+    assert!(
+        d.stall_mps < 0.9 * 25.5 && alpha > d.stall_alpha_deg,
+        "{alpha}"
+    );
+    let (_, below) = trimmed(stock, d.altitude_m, d.stall_mps - 0.5);
+    assert!(!below, "{} m/s trims too", d.stall_mps - 0.5);
+}
+
+/// One 10 Hz sample: time since the engagement, indicated airspeed (m/s),
+/// height above the ground (m), alpha (deg).
+type Sample = (f64, f64, f64, f64);
+
+/// The composed c172x (the package's model with `gtt_inner_loop.xml`)
+/// trimmed at the check's altitude and cruise and engaged with the four
+/// contract properties, then flown `seconds` with `airspeed(t)` written
+/// into `gtt/airspeed-cmd-mps` before each 10 Hz sample.
+fn engaged_flight(seconds: f64, airspeed: impl Fn(f64) -> f64) -> Vec<Sample> {
+    let v = Vehicle::resolve("c172x").unwrap();
+    let (alt, cruise) = design();
+    let (fdm, ok) = trimmed(vehicle_paths(&v).unwrap(), alt, cruise);
+    assert!(ok);
+    let p = |n: &str| fdm.property(n).unwrap();
+    let (h, vc, alpha) = (
+        p("position/h-agl-ft"),
+        p("velocities/vc-kts"),
+        p("aero/alpha-rad"),
+    );
+    p("gtt/altitude-cmd-m").set(h.get().unwrap()).unwrap();
+    p("gtt/airspeed-cmd-mps").set(vc.get().unwrap()).unwrap();
+    p("gtt/bank-cmd-rad").set(0.0).unwrap();
+    p("gtt/engage").set(1.0).unwrap();
+    let cmd = p("gtt/airspeed-cmd-mps");
+    let per = (0.1 / fdm.dt().unwrap()).round() as u32;
+    (0..(seconds * 10.0) as usize)
+        .map(|i| {
+            let t = i as f64 / 10.0;
+            cmd.set(airspeed(t)).unwrap();
+            fdm.step(per).unwrap();
+            (
+                t + 0.1,
+                vc.get().unwrap(),
+                h.get().unwrap(),
+                alpha.get().unwrap().to_degrees(),
+            )
+        })
+        .collect()
+}
+
+/// The first time from which the airspeed stays within 0.5 m/s of `to`.
+fn settled(s: &[Sample], to: f64) -> Option<f64> {
+    (0..s.len())
+        .find(|&i| s[i..].iter().all(|x| (x.1 - to).abs() <= 0.5))
+        .map(|i| s[i].0)
+}
+
+/// A 50 → 55 m/s step settles within 0.5 m/s no later than the engine's
+/// full thrust gets there plus 10 s (the check's bound; full thrust
+/// measured in the same flight with an unreachable command). Before the
+/// throttle PI had anti-windup, a reference slew and a feed-forward, it
+/// saturated at full and settled at 27.7 s against 17.8 s.
+#[test]
+fn c172x_airspeed_step_settles_within_its_engines_allowance_in_plain_jsbsim() {
+    let (_, cruise) = design();
+    let to = cruise + 5.0;
+    let full = engaged_flight(40.0, |_| 3.0 * to);
+    let t_full = full.iter().find(|x| x.1 >= to - 0.5).unwrap().0;
+    let step = engaged_flight(40.0, |_| to);
+    let t = settled(&step, to).unwrap();
+    eprintln!("full thrust {t_full:.1} s, settled {t:.1} s");
+    assert!(
+        t <= t_full + 10.0,
+        "settled {t:.1} s, bound {:.1} s",
+        t_full + 10.0
+    );
+}
+
+/// The check's slow deceleration to the stall (0.25 m/s² of airspeed
+/// command, altitude held): the altitude within 5 m of its reference
+/// until alpha reaches the adaptor's stall alpha, so that the break the
+/// check sees is the airframe's, not the loop's. Before the pitch loop was
+/// scheduled on dynamic pressure and followed the level-flight pitch, it
+/// sank 5 m at alpha 10.6 deg (24.0 m/s).
+#[test]
+fn c172x_holds_its_altitude_down_to_the_stall_alpha_in_plain_jsbsim() {
+    let v = Vehicle::resolve("c172x").unwrap();
+    let d = v.adaptor.validation.clone().unwrap();
+    let s = engaged_flight(60.0 * d.cruise_mps / 18.0, |t| {
+        (d.cruise_mps - 0.25 * t).max(0.6 * d.stall_mps)
+    });
+    let h0 = s[0].2;
+    let brk = s.iter().position(|x| x.2 < h0 - 5.0).unwrap_or(s.len());
+    let alpha = s[..brk]
+        .iter()
+        .map(|x| x.3)
+        .fold(f64::NEG_INFINITY, f64::max);
+    eprintln!(
+        "5 m below at {:.1} s, alpha {alpha:.2} deg",
+        s.get(brk).map_or(f64::NAN, |x| x.0)
+    );
+    assert!(
+        alpha >= d.stall_alpha_deg,
+        "alpha {alpha:.2} deg at the break"
+    );
+}
+
+/// The checks not met today, each a goal and an honest figure in
+/// aircraft/README.md, never a bound: in light turbulence the raw airspeed
+/// of the bank step and the 2 s mean of the orbit's. When one is met the
+/// test says so, to take it off the list.
+const NOT_MET: [&str; 2] = [
+    "bank step: |Δv| (m/s)",
+    "orbit: |Δv| (m/s; 2 s mean in turbulence)",
+];
+
+#[test]
+fn c172x_passes_its_validation_flights_but_two_turbulent_airspeed_holds() {
+    let report = check(&Vehicle::resolve("c172x").unwrap()).unwrap();
+    eprintln!("{}", report.markdown());
+    assert_eq!(report.checks.len(), 58);
+    for c in &report.checks {
+        let known = c.condition == Condition::LightTurbulence && NOT_MET.contains(&&*c.metric);
+        assert!(
+            c.pass != known,
+            "{} ({}): {:?} against {}{}",
+            c.metric,
+            c.condition.name(),
+            c.value,
+            c.bound,
+            if known {
+                ": now met, take it off NOT_MET"
+            } else {
+                ""
+            }
+        );
+    }
+}
