@@ -89,6 +89,47 @@ fn c172x_trims_level_down_to_its_stated_stall_speed_in_plain_jsbsim() {
     assert!(!below, "{} m/s trims too", d.stall_mps - 0.5);
 }
 
+/// The engine behind the two turbulent airspeed holds the check still
+/// misses (aircraft/README.md): the package's c172x alone, trimmed at the
+/// check's cruise, its throttle stepped to full. Its thrust reaches 63 %
+/// of the change only after more than a second (1.47 s: the fixed-pitch
+/// propeller has to spin up), so a throttle hold answers a gust that
+/// turns in a second about a second late; with that lag even an ideal
+/// throttle-only hold misses the bounds.
+#[test]
+fn c172x_thrust_lags_its_throttle_by_over_a_second_in_plain_jsbsim() {
+    let rt = gtt_jsbsim::runtime::runtime().unwrap();
+    let (alt, cruise) = design();
+    let (fdm, ok) = trimmed(
+        FdmPaths::standard(rt.stock_root_dir().unwrap()),
+        alt,
+        cruise,
+    );
+    assert!(ok);
+    let thrust = fdm.property("propulsion/engine/thrust-lbs").unwrap();
+    let t0 = thrust.get().unwrap();
+    fdm.property("fcs/throttle-cmd-norm")
+        .unwrap()
+        .set(1.0)
+        .unwrap();
+    let dt = fdm.dt().unwrap();
+    let series: Vec<f64> = (0..(4.0 / dt) as usize)
+        .map(|_| {
+            fdm.step(1).unwrap();
+            thrust.get().unwrap()
+        })
+        .collect();
+    let end = *series.last().unwrap();
+    let t63 = series
+        .iter()
+        .position(|x| x - t0 >= 0.63 * (end - t0))
+        .unwrap() as f64
+        * dt;
+    eprintln!("thrust {t0:.0} -> {end:.0} lbf, 63 % at {t63:.2} s");
+    assert!(end > 1.5 * t0, "full throttle adds thrust: {t0} -> {end}");
+    assert!(t63 > 1.0, "63 % at {t63:.2} s");
+}
+
 /// One 10 Hz sample: time since the engagement, indicated airspeed (m/s),
 /// height above the ground (m), alpha (deg).
 type Sample = (f64, f64, f64, f64);
@@ -188,8 +229,11 @@ fn c172x_holds_its_altitude_down_to_the_stall_alpha_in_plain_jsbsim() {
 
 /// The checks not met today, each a goal and an honest figure in
 /// aircraft/README.md, never a bound: in light turbulence the raw airspeed
-/// of the bank step and the 2 s mean of the orbit's. When one is met the
-/// test says so, to take it off the list.
+/// of the bank step and the 2 s mean of the orbit's (the gusts turn within
+/// a second and the thrust follows the throttle in 1.5 s: with that lag an
+/// ideal throttle-only hold misses both, and trading altitude for them
+/// broke the altitude bounds). When one is met the test says so, to take
+/// it off the list.
 const NOT_MET: [&str; 2] = [
     "bank step: |Δv| (m/s)",
     "orbit: |Δv| (m/s; 2 s mean in turbulence)",
