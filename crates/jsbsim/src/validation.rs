@@ -4,7 +4,8 @@
 //! ([`gtt_sim::aircraft::adaptor::Validation`]) is flown, through the same start as
 //! `gtt fly`, calm, in a 3 m/s wind (from 200°, brought in after the trim)
 //! and in light Milspec turbulence (MIL-F-8785C below 1000 ft: 15 kt at
-//! 20 ft, index 3, seed 11), and judged:
+//! 20 ft, index 3, seed 11; a design altitude above 1000 ft is refused,
+//! [`TURBULENCE_CEILING_M`]), and judged:
 //!
 //! - **Trim** at the cruise airspeed: α, elevator and throttle within the
 //!   model's design ranges.
@@ -67,6 +68,15 @@ impl Condition {
         }
     }
 }
+
+/// The highest the flights are flown, m above the ground: 1000 ft. The
+/// light turbulence is MIL-F-8785C's low-altitude model, and the bound on
+/// the raw airspeed in it, 1 + 3σ_u, takes σ_u from that model; above
+/// 1000 ft JSBSim blends into the medium-altitude model, whose gusts at
+/// 500 m measured 1.42–1.63 m/s RMS against the 0.77 m/s the bound
+/// assumes, so a model flown there would be judged against a turbulence
+/// it is not flown in.
+pub const TURBULENCE_CEILING_M: f64 = 304.8;
 
 /// The wind at 20 ft of light turbulence, m/s (15 kt).
 const LIGHT_W20_MPS: f64 = 15.0 * 1852.0 / 3600.0;
@@ -185,6 +195,19 @@ pub enum ValidationError {
     NoDesign {
         /// The adaptor file.
         file: std::path::PathBuf,
+    },
+    /// The design altitude is above the light turbulence's model.
+    #[error(
+        "{}: validation.altitude_m = {altitude_m} m: at most {TURBULENCE_CEILING_M} m \
+         (1000 ft), the ceiling of the check's light turbulence (MIL-F-8785C's \
+         low-altitude model, which its airspeed bound assumes)",
+        file.display()
+    )]
+    AboveTurbulenceCeiling {
+        /// The adaptor file.
+        file: std::path::PathBuf,
+        /// The altitude it asks for, m.
+        altitude_m: f64,
     },
     /// A flight could not be started or flown.
     #[error("{flight} ({condition}): {source}")]
@@ -376,6 +399,12 @@ pub fn check(vehicle: &Vehicle) -> Result<Report, ValidationError> {
         .ok_or_else(|| ValidationError::NoDesign {
             file: vehicle.adaptor_path.clone(),
         })?;
+    if d.altitude_m > TURBULENCE_CEILING_M {
+        return Err(ValidationError::AboveTurbulenceCeiling {
+            file: vehicle.adaptor_path.clone(),
+            altitude_m: d.altitude_m,
+        });
+    }
     let mut checks = Vec::new();
     let flights: [(&'static str, FlightFn); 5] = [
         ("trim", trim),

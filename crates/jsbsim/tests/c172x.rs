@@ -227,6 +227,42 @@ fn c172x_holds_its_altitude_down_to_the_stall_alpha_in_plain_jsbsim() {
     );
 }
 
+/// A design altitude above 1000 ft is refused before any flight, naming
+/// the adaptor and the field: the check's light turbulence and its
+/// airspeed bound are the low-altitude model's, and at 500 m (where this
+/// adaptor first flew it) JSBSim's gusts are twice as strong.
+#[test]
+fn a_validation_above_1000_ft_is_refused() {
+    let dir = std::env::temp_dir().join(format!("gtt-c172x-ceiling-{}", std::process::id()));
+    let model = dir.join("c172x");
+    std::fs::create_dir_all(&model).unwrap();
+    let shipped = Vehicle::resolve("c172x").unwrap();
+    for f in ["gtt.toml", "gtt_inner_loop.xml"] {
+        let text = shipped.adaptor_text().unwrap();
+        let text = if f == "gtt.toml" {
+            let high = text.replace("altitude_m = 300.0", "altitude_m = 500.0");
+            assert_ne!(high, text);
+            high
+        } else {
+            std::fs::read_to_string(repo_aircraft().join(f)).unwrap()
+        };
+        std::fs::write(model.join(f), text).unwrap();
+    }
+    let v = Vehicle::resolve_from("./c172x", &dir).unwrap();
+    let e = check(&v).err().unwrap().to_string();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(
+        e.contains("gtt.toml")
+            && e.contains("validation.altitude_m = 500 m: at most 304.8 m (1000 ft)"),
+        "{e}"
+    );
+}
+
+/// The repository's `aircraft/c172x`.
+fn repo_aircraft() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../aircraft/c172x")
+}
+
 /// The checks not met today, each a goal and an honest figure in
 /// aircraft/README.md, never a bound: in light turbulence the raw airspeed
 /// of the bank step and the 2 s mean of the orbit's (the gusts turn within

@@ -434,15 +434,6 @@ fn attach_problem(path: &Path) -> Option<String> {
     }
 }
 
-/// The highest a model's validation flies, m: 1000 ft. The check's light
-/// turbulence is MIL-F-8785C's low-altitude model (15 kt at 20 ft), and its
-/// bound on the raw airspeed in it, 1 + 3σ_u, takes σ_u from that model;
-/// above 1000 ft JSBSim blends into the medium-altitude model, whose gusts
-/// at 500 m measured 1.42–1.63 m/s RMS against the 0.77 the bound assumes
-/// (crates/jsbsim/src/validation.rs), so a flight there would be judged
-/// against a turbulence it is not flown in.
-pub const LIGHT_TURBULENCE_CEILING_M: f64 = 304.8;
-
 impl Validation {
     /// Each design figure in its range, the trims' ranges well formed, and
     /// the cruise between the stall and the maximum speed.
@@ -481,17 +472,6 @@ impl Validation {
                     format!("= [{lo}, {hi}]: [min, max] with min ≤ max, within ±{max}"),
                 );
             }
-        }
-        if self.altitude_m > LIGHT_TURBULENCE_CEILING_M && self.altitude_m <= 10_000.0 {
-            v.push(
-                "validation.altitude_m",
-                format!(
-                    "= {} m: at most {LIGHT_TURBULENCE_CEILING_M} m (1000 ft), the ceiling of the \
-                     check's light turbulence (MIL-F-8785C's low-altitude model, which its \
-                     airspeed bound assumes)",
-                    self.altitude_m
-                ),
-            );
         }
         if self.stall_mps >= self.cruise_mps || self.cruise_mps >= self.max_level_mps {
             v.push(
@@ -661,23 +641,6 @@ mod tests {
         )
         .unwrap();
         let e = Adaptor::load(&p).unwrap_err().to_string();
-        assert!(
-            !e.contains("validation.altitude_m"),
-            "the shipped altitude is within the check's turbulence: {e}"
-        );
-        // Above 1000 ft the check's light turbulence is not the one flown.
-        std::fs::write(
-            &p,
-            shipped.replace("altitude_m = 200.0", "altitude_m = 500.0"),
-        )
-        .unwrap();
-        let e = Adaptor::load(&p).unwrap_err().to_string();
-        assert!(
-            e.contains("gtt.toml:")
-                && e.contains("validation.altitude_m")
-                && e.contains("= 500 m: at most 304.8 m (1000 ft)"),
-            "{e}"
-        );
         assert!(
             e.contains("validation.cruise_mps")
                 && e.contains("between stall_mps (12) and max_level_mps (27.8)"),
