@@ -23,6 +23,7 @@ mod geodesy;
 mod install;
 mod latency;
 mod law;
+mod law_map;
 mod links;
 mod logfile;
 mod markdown;

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use gtt_lab::signals::{self, Stops};
-use gtt_lab::sweep::{Shard, Sweep, merge};
+use gtt_lab::sweep::{Keep, MapOptions, Shard, Sweep, merge};
 use gtt_lab::{Pool, Result};
 
 use crate::exit;
@@ -66,6 +66,11 @@ pub struct SweepArgs {
     /// (SLURM_ARRAY_TASK_ID within SLURM_ARRAY_TASK_MIN..MAX).
     #[arg(long, value_name = "K/N|slurm")]
     shard: Option<String>,
+    /// What each run keeps once flown: `all` (the default) or `summary`
+    /// (its log, commands, surfaces and replay file removed as soon as it
+    /// has succeeded: what `gtt sweep merge` reads stays).
+    #[arg(long, value_name = "all|summary", default_value = "all", value_parser = Keep::parse)]
+    keep: Keep,
 }
 
 #[derive(clap::Subcommand)]
@@ -75,6 +80,15 @@ enum SweepCommand {
         /// Sweep output folders.
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
+        /// The metric the best-law map ranks the laws by (a column of
+        /// merged.csv: lower is better).
+        #[arg(long, value_name = "METRIC", default_value = "after_settling.y1_p95_m")]
+        best_by: String,
+        /// The law the map sets against the best of the others in each
+        /// cell (every law whose label starts with it: its forms with
+        /// options too).
+        #[arg(long, value_name = "LAW", default_value = "moving-path")]
+        versus: String,
     },
 }
 
@@ -82,7 +96,20 @@ enum SweepCommand {
 /// 2 bad input, 128+N stopped by signal N.
 pub fn run(a: SweepArgs) -> u8 {
     let result = match (&a.merge, &a.file) {
-        (Some(SweepCommand::Merge { dirs }), _) => merged(dirs),
+        (
+            Some(SweepCommand::Merge {
+                dirs,
+                best_by,
+                versus,
+            }),
+            _,
+        ) => merged(
+            dirs,
+            &MapOptions {
+                best_by: best_by.clone(),
+                versus: versus.clone(),
+            },
+        ),
         (None, Some(file)) => sweep(&a, file),
         (None, None) => Ok(exit::USAGE),
     };
@@ -97,7 +124,8 @@ fn sweep(a: &SweepArgs, file: &std::path::Path) -> Result<u8> {
     // Handlers before the first child: a signal from here on stops the
     // sweep, passed on to every flight.
     let stops = Stops::install();
-    let batch = s.prepare(&a.out, Shard { k, n })?;
+    let mut batch = s.prepare(&a.out, Shard { k, n })?;
+    batch.keep(a.keep);
     eprintln!(
         "gtt sweep: {} runs in all; shard {k}/{n}: {} to fly, {} already done; {} at a time",
         batch.total,
@@ -142,14 +170,19 @@ fn sweep(a: &SweepArgs, file: &std::path::Path) -> Result<u8> {
 }
 
 /// `gtt sweep merge DIR…`.
-fn merged(dirs: &[PathBuf]) -> Result<u8> {
-    let m = merge(dirs)?;
+fn merged(dirs: &[PathBuf], map: &MapOptions) -> Result<u8> {
+    let m = merge(dirs, map)?;
     outln!(
-        "merged {} runs ({} failed) into {} and {} plot files",
+        "merged {} runs ({} failed) into {} and {} plot files{}",
         m.runs,
         m.failed,
         m.table.display(),
-        m.plot_files
+        m.plot_files,
+        if m.map_files > 0 {
+            format!("; the law map: {} files (law_map_*)", m.map_files)
+        } else {
+            String::new()
+        }
     );
     Ok(exit::OK)
 }

@@ -17,6 +17,10 @@ pub struct Job {
     pub out: PathBuf,
     /// The arguments of the `gtt` binary.
     pub args: Vec<String>,
+    /// Files of `out` removed once the job succeeded (a sweep that keeps
+    /// only what its merge reads: [`crate::sweep::Keep::Summary`]), each
+    /// as its flight ends, so the disk holds at most `parallel` logs.
+    pub prune: Vec<&'static str>,
 }
 
 impl Job {
@@ -45,8 +49,27 @@ impl Job {
         if !figures {
             args.push("--no-figures".into());
         }
-        Self { out, args }
+        Self {
+            out,
+            args,
+            prune: Vec::new(),
+        }
     }
+}
+
+/// `files` of `dir` removed (one already absent is no error); the first
+/// that cannot be removed is named.
+fn prune(dir: &Path, files: &[&str]) -> Result<(), String> {
+    for f in files {
+        let path = dir.join(f);
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(format!("removing {}: {e}", path.display()));
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// How one job ended: `Ok` or gtt's message, and its wall time.
@@ -276,6 +299,7 @@ fn spawn(
     drop(registry);
     let live = Arc::clone(live);
     let started = Instant::now();
+    let (out, pruned) = (job.out.clone(), job.prune.clone());
     std::thread::spawn(move || {
         let mut said = Vec::new();
         if let Some(mut err) = child.stderr.take() {
@@ -293,7 +317,8 @@ fn spawn(
                 String::from_utf8_lossy(&said).trim()
             )),
             Err(e) => Err(e.to_string()),
-        };
+        }
+        .and_then(|()| prune(&out, &pruned));
         let _ = done.send((
             index,
             Outcome {
@@ -345,6 +370,7 @@ mod tests {
         let job = |secs: &str| Job {
             out: PathBuf::from(secs),
             args: vec![secs.to_owned()],
+            prune: Vec::new(),
         };
         let pool = Pool::new("sleep", 2);
         let o = pool.run(&[job("0.3"), job("0"), job("x")]);
@@ -372,6 +398,7 @@ mod tests {
             .map(|i| Job {
                 out: PathBuf::from(format!("j{i}")),
                 args: vec!["30".to_owned()],
+                prune: Vec::new(),
             })
             .collect();
         let raise = std::thread::spawn(|| {

@@ -7,6 +7,7 @@ use plotters::prelude::*;
 use super::camera::{CameraFigure, draw_camera};
 use super::front::{Fronts, draw_fronts};
 use super::geometry::Layout;
+use super::grid::{GridFigure, draw_grid};
 use super::stack::{Stack, draw_stack};
 use super::tracks::{Tracks, draw_tracks};
 
@@ -21,6 +22,8 @@ pub(super) enum Figure {
     /// The camera's image with the target's pixel track, and the in-view
     /// fraction per leg.
     Camera(CameraFigure),
+    /// Maps over two swept fields, a panel per law.
+    Grid(GridFigure),
 }
 
 impl Figure {
@@ -30,6 +33,7 @@ impl Figure {
         match self {
             Self::Stack(s) => s.panels.len(),
             Self::Fronts(f) => f.panels.len(),
+            Self::Grid(g) => g.panels.len(),
             Self::Tracks(_) | Self::Camera(_) => 1,
         }
     }
@@ -52,6 +56,7 @@ where
         Figure::Tracks(t) => draw_tracks(root, t, l)?,
         Figure::Fronts(f) => draw_fronts(root, f, l)?,
         Figure::Camera(c) => draw_camera(root, c, l)?,
+        Figure::Grid(g) => draw_grid(root, g, l)?,
     }
     root.present().map_err(e)?;
     Ok(layout)

@@ -15,7 +15,8 @@
 //!
 //! and the figures whose data the caller gives: stacked (x, y) panels
 //! ([`write_xy`]: sweeps, fidelity history) and trade-off fronts
-//! ([`write_fronts`]: `gtt tune`).
+//! ([`write_fronts`]: `gtt tune`) and maps over two swept fields
+//! ([`write_grid`]: `gtt sweep merge`'s heat maps and best-law map).
 //!
 //! Built as an engine and a catalogue. The catalogue (`catalogue/`) holds
 //! each figure as a specification, data: which log columns, axes, labels,
@@ -40,6 +41,7 @@ mod figure;
 mod font;
 mod front;
 mod geometry;
+mod grid;
 mod joins;
 mod legend;
 mod legs;
@@ -63,6 +65,7 @@ use gtt_sim::records::summary::Summary;
 pub use error::PlotError;
 pub use font::{FontSource, font_source};
 pub use front::FrontPanel;
+pub use grid::{Fill, GridCell, GridFigure, GridPanel, Scale, short};
 pub use run_data::MAX_TRACK_POINTS;
 
 use colors::nth;
@@ -172,4 +175,12 @@ pub fn write_fronts(
         panels,
     });
     render(&fig, stem, catalogue::FRONTS.pixels(fig.panels()))
+}
+
+/// Maps over two swept fields, a panel per law (`gtt sweep merge`), as
+/// `stem`.png and `stem`.svg.
+pub fn write_grid(stem: &Path, fig: GridFigure) -> Result<Vec<PathBuf>, PlotError> {
+    ensure_font()?;
+    let size = fig.pixels();
+    render(&Figure::Grid(fig), stem, size)
 }

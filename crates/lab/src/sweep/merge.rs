@@ -11,14 +11,24 @@ use gtt_sim::records::summary::Summary;
 use crate::error::{Context, Error, Result, bail};
 use crate::script::PValue;
 
-const METRICS: [(&str, &str); 6] = [
+use super::map::{MapOptions, write_map};
+
+const METRICS: [(&str, &str); 7] = [
     ("after_settling.y1_rms_m", "y1 RMS (m)"),
+    ("after_settling.y1_p95_m", "y1 p95 (m)"),
     ("after_settling.y1_max_m", "y1 max (m)"),
     ("after_settling.psi_tilde_rms_rad", "psi~ RMS (rad)"),
     ("after_settling.psi_tilde_max_rad", "psi~ max (rad)"),
     ("after_settling.bank_saturation_fraction", "bank saturation"),
     ("convergence.time_s", "convergence (s)"),
 ];
+
+/// The aileron's wear, merged for runs that have an aileron (a 6-DOF
+/// plant; the kinematic one has no surfaces).
+const AILERON_METRICS: [(&str, &str); 1] = [(
+    "surfaces.whole_run.aileron.tv_per_min",
+    "aileron TV (deg/min)",
+)];
 
 /// What the camera got, merged for runs with one (the settled window, as
 /// the tracking's).
@@ -41,21 +51,24 @@ const CAMERA_METRICS: [(&str, &str); 5] = [
 
 /// One run of a merge: id, parameters, summary (as JSON, for lookups by
 /// path), whether it completed, error.
-type MergedRun = (
+pub(super) type MergedRun = (
     String,
     BTreeMap<String, PValue>,
     Option<(serde_json::Value, bool)>,
     Option<String>,
 );
 
-/// The metrics a merge tabulates: the tracking's, and the camera's when
-/// any run had one.
+/// The metrics a merge tabulates: the tracking's, the aileron's when any
+/// run had one, and the camera's when any run had one.
 fn merged_metrics(rows: &[MergedRun]) -> Vec<(&'static str, &'static str)> {
-    let with_camera = rows
-        .iter()
-        .any(|r| r.2.as_ref().is_some_and(|(s, _)| !s["camera"].is_null()));
+    let any = |f: &dyn Fn(&serde_json::Value) -> bool| {
+        rows.iter().any(|r| r.2.as_ref().is_some_and(|(s, _)| f(s)))
+    };
+    let with_camera = any(&|s| !s["camera"].is_null());
+    let with_aileron = any(&|s| s["surfaces"]["whole_run"]["aileron"].is_object());
     METRICS
         .iter()
+        .chain(AILERON_METRICS.iter().filter(|_| with_aileron))
         .chain(CAMERA_METRICS.iter().filter(|_| with_camera))
         .copied()
         .collect()
@@ -113,6 +126,9 @@ pub struct Merged {
     pub table: PathBuf,
     /// Plot files written.
     pub plot_files: usize,
+    /// Files of the map of which law wins where (none unless the sweep
+    /// varies the law, the seed and two numeric fields).
+    pub map_files: usize,
 }
 
 /// The merge's rows and what is read of each.
@@ -134,9 +150,16 @@ impl Table {
 /// Every run of the shards `dirs` into `DIR₁/merged.csv`, and one plot per
 /// numeric parameter of every metric against it, a line per law (or per
 /// value of the first text parameter).
-pub fn merge(dirs: &[PathBuf]) -> Result<Merged> {
+pub fn merge(dirs: &[PathBuf], map: &MapOptions) -> Result<Merged> {
     let rows = read_runs(dirs)?;
-    let pnames: Vec<String> = rows[0].1.keys().cloned().collect();
+    // Every run's fields: shards of different sweeps (a law with options
+    // the others refuse) merge into one table.
+    let pnames: Vec<String> = rows
+        .iter()
+        .flat_map(|r| r.1.keys().cloned())
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .collect();
     let metrics = merged_metrics(&rows);
     let paths: Vec<FieldPath> = metrics
         .iter()
@@ -152,6 +175,14 @@ pub fn merge(dirs: &[PathBuf]) -> Result<Merged> {
     let merged = out.join("merged.csv");
     write_table(&t, &merged)?;
     let plot_files = write_plots(&t, out)?;
+    let first_script = out.join("runs").join(&t.rows[0].0).join("script.toml");
+    let map_files = write_map(
+        &t.rows,
+        &field_order(dirs, &t.pnames),
+        map,
+        out,
+        &first_script,
+    )?;
     Ok(Merged {
         runs: t.rows.len(),
         failed: t
@@ -161,7 +192,33 @@ pub fn merge(dirs: &[PathBuf]) -> Result<Merged> {
             .count(),
         table: merged,
         plot_files,
+        map_files,
     })
+}
+
+/// The swept fields in the sweep files' order (each shard's
+/// `parameters.json`, the first folder's first, then any field of a later
+/// one it lacks), then any other in name order: a folder from before
+/// parameters.json was written has only the latter.
+fn field_order(dirs: &[PathBuf], pnames: &[String]) -> Vec<String> {
+    let mut order: Vec<String> = Vec::new();
+    for d in dirs {
+        let listed: Vec<String> = std::fs::read_to_string(d.join(super::PARAMETERS))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .unwrap_or_default();
+        for p in listed {
+            if pnames.contains(&p) && !order.contains(&p) {
+                order.push(p);
+            }
+        }
+    }
+    for p in pnames {
+        if !order.contains(p) {
+            order.push(p.clone());
+        }
+    }
+    order
 }
 
 /// A run's status, from its own outputs: a complete summary (which `gtt
@@ -284,7 +341,9 @@ mod tests {
     fn no_runs_is_an_error_naming_the_folders() {
         let dir = std::env::temp_dir().join(format!("gtt-lab-merge-{}", std::process::id()));
         std::fs::create_dir_all(dir.join("runs")).unwrap();
-        let e = merge(std::slice::from_ref(&dir)).unwrap_err().to_string();
+        let e = merge(std::slice::from_ref(&dir), &MapOptions::default())
+            .unwrap_err()
+            .to_string();
         assert!(
             e.starts_with("no runs found under ") && e.contains("runs"),
             "{e}"

@@ -16,6 +16,7 @@
 //! # }
 //! ```
 
+mod map;
 mod merge;
 mod shard;
 
@@ -27,6 +28,7 @@ use gtt_sim::records::summary::Summary;
 use gtt_sim::rng::Rng;
 use serde::Deserialize;
 
+pub use map::MapOptions;
 pub use merge::{Merged, merge};
 pub use shard::Shard;
 
@@ -93,6 +95,10 @@ impl Parameter {
         self.fields().last().cloned().unwrap_or_default()
     }
 }
+
+/// The file in a sweep's folder that lists its swept fields in the sweep
+/// file's order.
+const PARAMETERS: &str = "parameters.json";
 
 /// The most runs a sweep may have (a grid's combinations, or `samples`):
 /// each is a process and a folder, and the design is held in memory
@@ -366,6 +372,36 @@ pub struct Sweep {
     base_text: String,
 }
 
+/// What a sweep keeps of each run once it has flown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Keep {
+    /// Everything `gtt fly` writes (the default): any run can be plotted
+    /// or replayed later.
+    #[default]
+    All,
+    /// Only what `gtt sweep merge` reads (the script, params.json, the
+    /// summary, the report): each run's log, commands, surfaces and replay
+    /// file are removed as soon as its flight has succeeded, which keeps
+    /// a map of thousands of runs in megabytes where its logs take
+    /// gigabytes (3 MB a 600 s kinematic flight).
+    Summary,
+}
+
+impl Keep {
+    /// The files a run's folder loses once its flight succeeded.
+    pub const PRUNED: [&'static str; 4] =
+        ["log.csv", "commands.csv", "surfaces.csv", "replay.json"];
+
+    /// `all` or `summary`; anything else is refused naming both.
+    pub fn parse(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "all" => Ok(Self::All),
+            "summary" => Ok(Self::Summary),
+            _ => Err(format!("{s:?}: --keep takes all or summary")),
+        }
+    }
+}
+
 /// A shard's flights, their folders made and scripts written, the sweep's
 /// folder held for the shard: ready to [`Batch::run`].
 pub struct Batch {
@@ -426,6 +462,14 @@ impl Sweep {
     pub fn prepare(&self, out: &Path, shard: Shard) -> Result<Batch> {
         let planned = self.plan(out, shard)?;
         let held = RunDir::hold(out, &Self::lock_name(shard))?;
+        // The fields in the sweep file's order, which each run's
+        // params.json (a map) does not keep: the merge takes the map's
+        // axes from it. Every shard writes the same bytes.
+        let order: Vec<String> = self.file.parameter.iter().map(Parameter::name).collect();
+        write_atomic(
+            &out.join(PARAMETERS),
+            serde_json::to_string_pretty(&order)?.as_bytes(),
+        )?;
         let mut jobs = Vec::new();
         let mut skipped = 0;
         for (i, values, doc) in planned {
@@ -553,6 +597,17 @@ impl Batch {
     /// Flights to fly.
     pub fn flights(&self) -> usize {
         self.jobs.len()
+    }
+
+    /// Keeps `keep` of each run once it has flown.
+    pub fn keep(&mut self, keep: Keep) {
+        let pruned = match keep {
+            Keep::All => Vec::new(),
+            Keep::Summary => Keep::PRUNED.to_vec(),
+        };
+        for j in &mut self.jobs {
+            j.prune.clone_from(&pruned);
+        }
     }
 
     /// Flies the batch in `pool` until done or stopped by `stops` (the
