@@ -36,6 +36,16 @@ failing run leaves error.txt and does not stop the sweep. --shard K/N runs every
 the K-th, so GNU parallel can spread shards over machines; --shard slurm takes K and N from the
 Slurm job array it runs in (`sbatch --array=0-7 …`, see the README); `gtt sweep
 merge DIR...` joins them into DIR/merged.csv and plots each metric against each parameter.
+--keep summary removes each run's log.csv, commands.csv, surfaces.csv and replay.json as soon
+as it has flown (the script, params.json, summary and report stay: all the merge reads), for a
+map of thousands of runs whose logs would take gigabytes; the default, --keep all, keeps them.
+When the sweep varies guidance.law, the seed and two numeric fields, the merge also draws the
+map of which law wins where over the first two numeric fields in the sweep file's order (the
+others, the seed among them, are replicates, paired across laws): DIR/law_map_METRIC.png, a heat
+map per law of each metric's mean; law_map_best.png/.csv/.md, the best law per cell by
+--best-by (y1 p95 after settling) with the runner-up's paired difference and its 95 % bootstrap
+interval, \"tie\" where it holds 0; law_map_versus.*, each form of --versus (moving-path) against
+the best other law. A law that could not fly a cell's run is marked there, not dropped.
 Every run's script is checked as `gtt fly` checks it before the first flies (a refused value is
 located in the sweep file); values are set as written (2 an integer, 2.0 a float). Exit codes:
 0 done, 1 a run or a write failed, 2 bad input (the same shard already running in DIR too),
@@ -44,7 +54,8 @@ located in the sweep file); values are set as written (2 an integer, 2.0 a float
 Examples:
   gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio --jobs 2
   gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio --shard 3/8
-  gtt sweep merge runs/ratio";
+  gtt sweep merge runs/ratio
+  gtt sweep scripts/sweeps/law_map.toml --out runs/law_map --jobs 2 --keep summary";
 
 // The arguments of `gtt sweep` (no doc comment: the subcommand's is its
 // help).
