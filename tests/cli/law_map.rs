@@ -198,7 +198,7 @@ fn the_best_law_map_matches_a_hand_computation_shows_failures_and_ties() {
     assert_eq!(best.len(), 4);
     for row in &best {
         assert_eq!(row["verdict"], "tie", "{row:?}");
-        assert_eq!(num(&row["difference"]), 0.0, "{row:?}");
+        assert_eq!(row["difference"], "0.0000", "{row:?}");
     }
 }
 

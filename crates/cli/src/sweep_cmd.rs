@@ -55,7 +55,7 @@ Examples:
   gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio --jobs 2
   gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio --shard 3/8
   gtt sweep merge runs/ratio
-  gtt sweep scripts/sweeps/law_map.toml --out runs/law_map --jobs 2 --keep summary";
+  gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio_lean --jobs 2 --keep summary";
 
 // The arguments of `gtt sweep` (no doc comment: the subcommand's is its
 // help).

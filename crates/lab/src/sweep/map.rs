@@ -524,18 +524,13 @@ fn write_table_pair(
 }
 
 impl Design {
-    /// An axis (`field`, its values): its label and ticks, a speed's also
-    /// as a fraction of the airspeed.
+    /// An axis (`field`, its values): its label and ticks; a speed's as
+    /// fractions of the airspeed V (the tables keep m/s).
     fn axis(&self, field: &str, vs: &[f64]) -> (String, Vec<String>) {
         match self.airspeed.filter(|_| field.ends_with("speed_mps")) {
             Some(v) => (
-                format!(
-                    "{field} (m/s; in brackets, the fraction of the {} m/s airspeed)",
-                    short(v)
-                ),
-                vs.iter()
-                    .map(|x| format!("{} ({:.2})", short(*x), x / v))
-                    .collect(),
+                format!("{field} / V (V = {} m/s)", short(v)),
+                vs.iter().map(|x| format!("{:.2}", x / v)).collect(),
             ),
             None => (field.to_owned(), vs.iter().map(|v| short(*v)).collect()),
         }
