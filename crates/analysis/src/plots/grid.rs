@@ -402,6 +402,15 @@ mod tests {
         assert_eq!(ink(viridis(1.0)), BLACK);
     }
 
+    /// A value that rounds to zero has no sign; others keep theirs.
+    #[test]
+    fn short_numbers_drop_a_sign_that_rounds_away() {
+        assert_eq!(short(-1e-17), "0.000");
+        assert_eq!(short(-0.5), "-0.50");
+        assert_eq!(short(-37.72), "-37.7");
+        assert_eq!(short(1234.4), "1234");
+    }
+
     #[test]
     fn a_log_scale_places_the_geometric_middle_halfway() {
         let s = Scale::Values {

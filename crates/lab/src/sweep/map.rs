@@ -454,10 +454,10 @@ fn write_versus(
     let nx = d.xs.len() as u32;
     let fig = GridFigure {
         title: format!(
-            "{prefix} against the best other law in each cell by {}, over {} paired",
+            "{prefix} against the best other law in each cell by {}\nover {} paired; rival minus law (positive: the law is better), 95 % bootstrap interval; faded: a tie",
             opts.best_by,
             over(d)
-        ) + "\nrival minus law (positive: the law is better), 95 % bootstrap interval; faded: a tie (the interval holds 0)",
+        ),
         x: d.axes().0,
         y: d.axes().1,
         panels,
@@ -635,9 +635,9 @@ fn best_figure(d: &Design, bests: &[Best], by: &str, stem: &Path) -> Result<usiz
         .collect();
     let fig = GridFigure {
         title: format!(
-            "the best law in each cell by {by} (lower is better), over {} paired; runner-up minus best, 95 % bootstrap interval",
+            "the best law in each cell by {by} (lower is better)\nover {} paired; runner-up minus best, 95 % bootstrap interval; faded: a tie (it holds 0); x N: N laws could not fly some runs",
             over(d)
-        ) + "\ntie (faded): the interval holds 0; x N: laws that could not fly some of the cell's runs",
+        ),
         x: d.axes().0,
         y: d.axes().1,
         panels: vec![GridPanel {
