@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use gtt_lab::signals::{self, Stops};
-use gtt_lab::sweep::{Shard, Sweep, merge};
+use gtt_lab::sweep::{Keep, MapOptions, Shard, Sweep, merge};
 use gtt_lab::{Pool, Result};
 
 use crate::exit;
@@ -36,6 +36,16 @@ failing run leaves error.txt and does not stop the sweep. --shard K/N runs every
 the K-th, so GNU parallel can spread shards over machines; --shard slurm takes K and N from the
 Slurm job array it runs in (`sbatch --array=0-7 …`, see the README); `gtt sweep
 merge DIR...` joins them into DIR/merged.csv and plots each metric against each parameter.
+--keep summary removes each run's log.csv, commands.csv, surfaces.csv and replay.json as soon
+as it has flown (the script, params.json, summary and report stay: all the merge reads), for a
+map of thousands of runs whose logs would take gigabytes; the default, --keep all, keeps them.
+When the sweep varies guidance.law, the seed and two numeric fields, the merge also draws the
+map of which law wins where over the first two numeric fields in the sweep file's order (the
+others, the seed among them, are replicates, paired across laws): DIR/law_map_METRIC.png, a heat
+map per law of each metric's mean; law_map_best.png/.csv/.md, the best law per cell by
+--best-by (y1 p95 after settling) with the runner-up's paired difference and its 95 % bootstrap
+interval, \"tie\" where it holds 0; law_map_versus.*, each form of --versus (moving-path) against
+the best other law. A law that could not fly a cell's run is marked there, not dropped.
 Every run's script is checked as `gtt fly` checks it before the first flies (a refused value is
 located in the sweep file); values are set as written (2 an integer, 2.0 a float). Exit codes:
 0 done, 1 a run or a write failed, 2 bad input (the same shard already running in DIR too),
@@ -44,7 +54,8 @@ located in the sweep file); values are set as written (2 an integer, 2.0 a float
 Examples:
   gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio --jobs 2
   gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio --shard 3/8
-  gtt sweep merge runs/ratio";
+  gtt sweep merge runs/ratio
+  gtt sweep scripts/sweeps/speed_ratio.toml --out runs/ratio_lean --jobs 2 --keep summary";
 
 // The arguments of `gtt sweep` (no doc comment: the subcommand's is its
 // help).
@@ -66,6 +77,11 @@ pub struct SweepArgs {
     /// (SLURM_ARRAY_TASK_ID within SLURM_ARRAY_TASK_MIN..MAX).
     #[arg(long, value_name = "K/N|slurm")]
     shard: Option<String>,
+    /// What each run keeps once flown: `all` (the default) or `summary`
+    /// (its log, commands, surfaces and replay file removed as soon as it
+    /// has succeeded: what `gtt sweep merge` reads stays).
+    #[arg(long, value_name = "all|summary", default_value = "all", value_parser = Keep::parse)]
+    keep: Keep,
 }
 
 #[derive(clap::Subcommand)]
@@ -75,6 +91,15 @@ enum SweepCommand {
         /// Sweep output folders.
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
+        /// The metric the best-law map ranks the laws by (a column of
+        /// merged.csv: lower is better).
+        #[arg(long, value_name = "METRIC", default_value = "after_settling.y1_p95_m")]
+        best_by: String,
+        /// The law the map sets against the best of the others in each
+        /// cell (every law whose label starts with it: its forms with
+        /// options too).
+        #[arg(long, value_name = "LAW", default_value = "moving-path")]
+        versus: String,
     },
 }
 
@@ -82,7 +107,20 @@ enum SweepCommand {
 /// 2 bad input, 128+N stopped by signal N.
 pub fn run(a: SweepArgs) -> u8 {
     let result = match (&a.merge, &a.file) {
-        (Some(SweepCommand::Merge { dirs }), _) => merged(dirs),
+        (
+            Some(SweepCommand::Merge {
+                dirs,
+                best_by,
+                versus,
+            }),
+            _,
+        ) => merged(
+            dirs,
+            &MapOptions {
+                best_by: best_by.clone(),
+                versus: versus.clone(),
+            },
+        ),
         (None, Some(file)) => sweep(&a, file),
         (None, None) => Ok(exit::USAGE),
     };
@@ -97,7 +135,8 @@ fn sweep(a: &SweepArgs, file: &std::path::Path) -> Result<u8> {
     // Handlers before the first child: a signal from here on stops the
     // sweep, passed on to every flight.
     let stops = Stops::install();
-    let batch = s.prepare(&a.out, Shard { k, n })?;
+    let mut batch = s.prepare(&a.out, Shard { k, n })?;
+    batch.keep(a.keep);
     eprintln!(
         "gtt sweep: {} runs in all; shard {k}/{n}: {} to fly, {} already done; {} at a time",
         batch.total,
@@ -142,14 +181,19 @@ fn sweep(a: &SweepArgs, file: &std::path::Path) -> Result<u8> {
 }
 
 /// `gtt sweep merge DIR…`.
-fn merged(dirs: &[PathBuf]) -> Result<u8> {
-    let m = merge(dirs)?;
+fn merged(dirs: &[PathBuf], map: &MapOptions) -> Result<u8> {
+    let m = merge(dirs, map)?;
     outln!(
-        "merged {} runs ({} failed) into {} and {} plot files",
+        "merged {} runs ({} failed) into {} and {} plot files{}",
         m.runs,
         m.failed,
         m.table.display(),
-        m.plot_files
+        m.plot_files,
+        if m.map_files > 0 {
+            format!("; the law map: {} files (law_map_*)", m.map_files)
+        } else {
+            String::new()
+        }
     );
     Ok(exit::OK)
 }
