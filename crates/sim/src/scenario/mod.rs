@@ -438,12 +438,15 @@ pub struct Estimator {
     #[serde(default = "defaults::accel_psd")]
     pub accel_psd: f64,
     /// `car`, the speed-change model: the acceleration's correlation
-    /// time, s, in (0, 60]; default 1.5: how long the acceleration it
+    /// time, s, in (0, 60]; default 2: how long the acceleration it
     /// sees is expected to last beyond the last fix. A pull-away to
     /// 14 m/s at 2.5 m/s² lasts 5.6 s, but predicted across a 1 s GPS
     /// delay and a 1 Hz link a held acceleration overshoots the speed
-    /// reached; 1.5 s kept the overshoot within 10 % where 2 s gave 9–11 %
-    /// (`crates/sim/src/ground/car.rs`, the tests against the truth).
+    /// reached (8.8 % at 2 s, 10.0 % at 2.5 s: `crates/sim/src/ground/car.rs`,
+    /// the tests against the truth), and one that dies out too soon lags
+    /// every pull-away and stop: 1.5 s left `scripts/stop_and_go.toml`
+    /// (kinematic, seeds 1–4) at y₁ 41.1 m RMS after settling, 2 s at
+    /// 36.9 m (`crates/sim/tests/car_estimator.rs`).
     #[serde(default = "defaults::accel_tau_s")]
     pub accel_tau_s: f64,
     /// `car`, the turning model: white turn-acceleration PSD, rad²/s³, in
@@ -827,7 +830,7 @@ pub(crate) mod defaults {
         2.0
     }
     pub fn accel_tau_s() -> f64 {
-        1.5
+        2.0
     }
     pub fn turn_rate_psd() -> f64 {
         0.005
