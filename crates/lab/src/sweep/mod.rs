@@ -10,7 +10,7 @@
 //! let stops = Stops::install();
 //! let batch = s.prepare(Path::new("runs/ratio"), sweep::Shard::WHOLE)?;
 //! let flown = batch.run(&Pool::this_binary(2), &stops)?;
-//! let merged = sweep::merge(&[Path::new("runs/ratio").to_owned()])?;
+//! let merged = sweep::merge(&[Path::new("runs/ratio").to_owned()], &sweep::MapOptions::default())?;
 //! println!("{} failed; {}", flown.failed.len(), merged.table.display());
 //! # Ok(())
 //! # }
