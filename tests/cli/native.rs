@@ -192,6 +192,8 @@ fn limits_script(
     <property> position/h-agl-ft </property>
     <property> fcs/throttle-pos-norm </property>
     <property> ap/airspeed-ref-mps </property>
+    <property> ap/bank-ref-rad </property>
+    <property> fcs/left-aileron-pos-rad </property>
   </output>
 </runscript>
 "#
@@ -344,4 +346,105 @@ fn antex_x02_altitude_hold_survives_a_climb_beyond_its_power_in_plain_jsbsim() {
         lo > 23.5 && hi < 24.5,
         "24 m/s after the climb: {lo:.2}..{hi:.2}"
     );
+}
+
+/// The bank reference shaping of antex_x02's adaptor
+/// (aircraft/antex_x02/gtt.toml `[autopilot.bank_ref]`, the same values
+/// piccolo_autopilot.xml holds for a plain JSBSim user): its rate limit
+/// (rad/s) and each stage's time constant (s).
+fn bank_ref_shaping() -> (f64, f64) {
+    let v = gtt_sim::aircraft::adaptor::Vehicle::resolve("antex_x02").unwrap();
+    let b = v.adaptor.autopilot.bank_ref.unwrap();
+    (b.rate_limit_dps.to_radians(), b.tau_s)
+}
+
+/// A 25° bank step, as a 1 Hz command from the ground arrives: the
+/// reference the loop flies moves no faster than the adaptor's rate
+/// limit, never past the command, and is within 1 % of it no later than
+/// the rate-limited slew plus seven time constants (two stages: 99 % of
+/// their step response by 6.6 τ; measured 1.65 s against 2.23 s). Unshaped,
+/// the reference was the step itself (25° in one sample) and the aileron
+/// reached 13.6°; shaped it reaches 5.1°, under the 7.5° allowed: the
+/// deflection a steady roll at the rate limit needs (30/110 of the 20°
+/// travel, ≈ 5.5°: the airframe rolls about 110°/s at full aileron)
+/// plus 2° for the loop to regulate with.
+#[test]
+fn antex_x02_bank_reference_is_shaped_in_plain_jsbsim() {
+    let dir = TempDir::new("native-bank-ref");
+    let (rate, tau) = bank_ref_shaping();
+    let step = 25f64.to_radians();
+    let t0 = 5.0;
+    let script = limits_script(
+        &dir,
+        "bank_ref",
+        &[(t0, &[("ap/bank-cmd-rad", step)])],
+        15.0,
+    );
+    let out = run_jsbsim(&dir, &script, "bank_ref.csv");
+    let r = out.series("ap/bank-ref-rad", 1.0);
+    let fastest = r
+        .windows(2)
+        .map(|w| (w[1].1 - w[0].1) / (w[1].0 - w[0].0))
+        .fold(0.0, f64::max);
+    assert!(
+        fastest <= rate * 1.001,
+        "reference rate {:.1} deg/s against the limit {:.1}",
+        fastest.to_degrees(),
+        rate.to_degrees()
+    );
+    let top = r.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        top <= step + 1e-9,
+        "reference {:.3} deg past the command",
+        (top - step).to_degrees()
+    );
+    let reached = r
+        .iter()
+        .find(|p| p.1 >= 0.99 * step)
+        .map_or(f64::INFINITY, |p| p.0 - t0);
+    let bound = step / rate + 7.0 * tau;
+    assert!(
+        reached <= bound,
+        "within 1 % of the command {reached:.2} s after it: bound {bound:.2} s"
+    );
+    let (lo, _, hi) = out.window("fcs/left-aileron-pos-rad", 1f64.to_degrees(), t0, 15.0);
+    assert!(
+        lo.abs().max(hi.abs()) < 7.5,
+        "aileron {lo:.2}..{hi:.2} deg in a shaped 25 deg step"
+    );
+}
+
+/// A roll-in ramped by 1 Hz commands at 2.5°/s up to the 25° limit (as
+/// the law rolls into a long turn, target_at_ground_speed), a reversal to
+/// −25° and a ramp back: the bank never more than 1° past the limit. The
+/// loop lagged a moving reference, its integrator learned the lag as a
+/// trim and carried the bank past the limit where the ramp stopped: 26.02°
+/// before the shaped reference's rate was fed forward.
+#[test]
+fn antex_x02_bank_stays_within_its_limit_after_a_ramped_roll_in_in_plain_jsbsim() {
+    let dir = TempDir::new("native-bank-ramp");
+    let deg = |d: f64| d.to_radians();
+    let cmds: Vec<(f64, f64)> = (0..=10)
+        .map(|k| (5.0 + f64::from(k), deg(2.5 * f64::from(k))))
+        .chain([(40.0, deg(-25.0))])
+        .chain((0..=20).map(|k| (70.0 + f64::from(k), deg(-25.0 + 2.5 * f64::from(k)))))
+        .collect();
+    let sets: Vec<[(&str, f64); 1]> = cmds
+        .iter()
+        .map(|&(_, b)| [("ap/bank-cmd-rad", b)])
+        .collect();
+    let events: Vec<(f64, &[(&str, f64)])> = cmds
+        .iter()
+        .zip(&sets)
+        .map(|(&(t, _), s)| (t, s.as_slice()))
+        .collect();
+    let script = limits_script(&dir, "bank_ramp", &events, 110.0);
+    let out = run_jsbsim(&dir, &script, "bank_ramp.csv");
+    let (lo, _, hi) = out.window("attitude/phi-rad", 1f64.to_degrees(), 2.5, 110.0);
+    assert!(
+        hi <= 26.0 && lo >= -26.0,
+        "bank {lo:.2}..{hi:.2} deg against the ±25° limit (1° allowed)"
+    );
+    let (_, _, hi) = out.window("attitude/phi-rad", 1f64.to_degrees(), 15.0, 40.0);
+    assert!(hi > 24.0, "the ramp reached the limit: {hi:.2}");
 }

@@ -85,6 +85,13 @@
 
   <!-- Gains (see aircraft/README.md for how they were chosen). -->
   <property value="0.436332"> ap/limit/bank-rad </property>
+  <!-- The bank reference's shaping (channel Bank hold, ap/bank-ref-rad):
+       30 deg/s, two stages of 0.2 s. gtt writes its adaptor's values here
+       at the start (aircraft/antex_x02/gtt.toml [autopilot.bank_ref],
+       which says why these); the same values stand here for a plain
+       JSBSim user. -->
+  <property value="0.523599"> ap/bank-ref/rate-limit-rps </property>
+  <property value="0.2"> ap/bank-ref/tau-s </property>
   <property value="2.5"> ap/gain/bank-kp </property>
   <property value="0.30"> ap/gain/bank-ki </property>
   <property value="0.45"> ap/gain/roll-rate-kp </property>
@@ -194,7 +201,7 @@
   </channel>
 
   <channel name="Bank hold">
-    <fcs_function name="ap/bank-ref-rad">
+    <fcs_function name="ap/bank-cmd-limited-rad">
       <function>
         <min>
           <property>ap/limit/bank-rad</property>
@@ -206,6 +213,114 @@
             <property>ap/bank-cmd-rad</property>
           </max>
         </min>
+      </function>
+    </fcs_function>
+    <fcs_function name="ap/bank-ref-filter-step-rad">
+      <description>The bank reference is shaped, as a Piccolo's onboard
+        computer shapes each new command it takes from the ground, by two
+        equal first-order stages (each ap/bank-ref/tau-s, exact per frame:
+        1 - exp(-dt / tau) of the way), the first rate-limited to
+        ap/bank-ref/rate-limit-rps. A 1 Hz command arrives as a step, and
+        unshaped each step reached the aileron at the servo's full rate
+        (13-14 deg on the paper flight, against the 15 deg linear range).
+        Two stages, not one, so that the reference's rate, fed forward
+        below, is continuous: a single stage's rate jumps at each new
+        command and would put the step back into the aileron. This is
+        the first stage's step this frame (none while disengaged).</description>
+      <function>
+        <ifthen>
+          <lt> <property>ap/engage</property> <value> 0.5 </value> </lt>
+          <value> 0 </value>
+          <min>
+            <product> <property>ap/bank-ref/rate-limit-rps</property> <property>simulation/dt</property> </product>
+            <max>
+              <product> <value> -1 </value> <property>ap/bank-ref/rate-limit-rps</property> <property>simulation/dt</property> </product>
+              <product>
+                <difference>
+                  <value> 1 </value>
+                  <exp>
+                    <quotient>
+                      <product> <value> -1 </value> <property>simulation/dt</property> </product>
+                      <max> <property>ap/bank-ref/tau-s</property> <value> 1e-6 </value> </max>
+                    </quotient>
+                  </exp>
+                </difference>
+                <difference>
+                  <property>ap/bank-cmd-limited-rad</property>
+                  <property>ap/bank-ref-filter-rad</property>
+                </difference>
+              </product>
+            </max>
+          </min>
+        </ifthen>
+      </function>
+    </fcs_function>
+    <fcs_function name="ap/bank-ref-filter-rad">
+      <description>The first stage: its own last value (its state) plus
+        this frame's step; while disengaged the limited command itself, so
+        that it engages from where the command is.</description>
+      <function>
+        <ifthen>
+          <lt> <property>ap/engage</property> <value> 0.5 </value> </lt>
+          <property>ap/bank-cmd-limited-rad</property>
+          <sum>
+            <property>ap/bank-ref-filter-rad</property>
+            <property>ap/bank-ref-filter-step-rad</property>
+          </sum>
+        </ifthen>
+      </function>
+    </fcs_function>
+    <fcs_function name="ap/bank-ref-step-rad">
+      <description>The second stage's step this frame.</description>
+      <function>
+        <ifthen>
+          <lt> <property>ap/engage</property> <value> 0.5 </value> </lt>
+          <value> 0 </value>
+          <product>
+                <difference>
+                  <value> 1 </value>
+                  <exp>
+                    <quotient>
+                      <product> <value> -1 </value> <property>simulation/dt</property> </product>
+                      <max> <property>ap/bank-ref/tau-s</property> <value> 1e-6 </value> </max>
+                    </quotient>
+                  </exp>
+                </difference>
+                <difference>
+                  <property>ap/bank-ref-filter-rad</property>
+                  <property>ap/bank-ref-rad</property>
+                </difference>
+              </product>
+        </ifthen>
+      </function>
+    </fcs_function>
+    <fcs_function name="ap/bank-ref-rad">
+      <description>The shaped bank reference the loop flies: the second
+        stage's state plus its step; while disengaged the limited
+        command.</description>
+      <function>
+        <ifthen>
+          <lt> <property>ap/engage</property> <value> 0.5 </value> </lt>
+          <property>ap/bank-cmd-limited-rad</property>
+          <sum>
+            <property>ap/bank-ref-rad</property>
+            <property>ap/bank-ref-step-rad</property>
+          </sum>
+        </ifthen>
+      </function>
+    </fcs_function>
+    <fcs_function name="ap/roll-rate-ref-rps">
+      <description>The shaped reference's own rate, fed forward into the
+        roll-rate command: without it the bank PI lagged a reference
+        moving at a few deg/s, its integrator learned the lag as if it
+        were a trim, and where the reference stopped at the 25 deg limit
+        carried the bank a degree past it (26.0 deg in a roll-in ramped
+        at 2.5 deg/s, target_at_ground_speed).</description>
+      <function>
+        <quotient>
+          <property>ap/bank-ref-step-rad</property>
+          <max> <property>simulation/dt</property> <value> 1e-6 </value> </max>
+        </quotient>
       </function>
     </fcs_function>
     <summer name="ap/bank-error-rad">
@@ -290,6 +405,7 @@
     <summer name="ap/roll-rate-cmd-rps">
       <input>ap/roll-rate-from-bank-rps</input>
       <input>ap/roll-rate-turn-rps</input>
+      <input>ap/roll-rate-ref-rps</input>
       <clipto> <min> -1.0 </min> <max> 1.0 </max> </clipto>
     </summer>
     <summer name="ap/roll-rate-error-rps">

@@ -271,6 +271,18 @@ pub struct Started {
     pub autopilot: Autopilot,
 }
 
+/// Writes the adaptor's bank-reference shaping, if it has one, into the
+/// model's shaper (`autopilot.bank_ref`): before the engagement, so that
+/// the first command the autopilot takes is shaped as every later one.
+fn write_bank_ref_shaping(fdm: &Fdm, a: &Adaptor) -> Result<(), BridgeError> {
+    if let Some(b) = &a.autopilot.bank_ref {
+        fdm.property(&b.rate_limit_property)?
+            .set(b.rate_limit_dps.to_radians())?;
+        fdm.property(&b.tau_property)?.set(b.tau_s)?;
+    }
+    Ok(())
+}
+
 /// Loads `vehicle`'s model and starts it as the module docs say.
 pub fn start(vehicle: &Vehicle, opts: &StartOptions) -> Result<Started, BridgeError> {
     let a = &vehicle.adaptor;
@@ -302,6 +314,7 @@ pub fn start(vehicle: &Vehicle, opts: &StartOptions) -> Result<Started, BridgeEr
     ap.altitude_cmd.set(read("position/h-agl-ft")?)?;
     ap.airspeed_cmd.set(airspeed)?;
     ap.bank_cmd.set(0.0)?;
+    write_bank_ref_shaping(&fdm, a)?;
     ap.engage.set(1.0)?;
     if opts.wind_ned_mps.iter().any(|w| *w != 0.0) {
         let wind = crate::wind::WindControl::new(&fdm)?;

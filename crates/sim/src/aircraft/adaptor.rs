@@ -116,7 +116,7 @@ pub struct Validation {
 }
 
 /// The property names of the reference contract.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AutopilotProperties {
     /// Bank reference.
@@ -127,6 +127,35 @@ pub struct AutopilotProperties {
     pub altitude_cmd: String,
     /// 1: the autopilot flies the aircraft.
     pub engage: String,
+    /// How the model's inner loop shapes each new bank command, where its
+    /// FCS has a shaper: written into it at the start. None: the model's
+    /// own values (or none) stand.
+    #[serde(default)]
+    pub bank_ref: Option<BankRefShaping>,
+}
+
+/// The shaping of each new bank command onboard, as a Piccolo-class
+/// autopilot shapes the references it takes from the ground (a 1 Hz
+/// command otherwise arrives as a step, and reaches the aileron at the
+/// servo's rate): the parameters of the model's own shaper, each with the
+/// FCS property gtt writes it into at the start (its unit from its
+/// suffix, as every property here). The shaper itself is the model's
+/// (antex_x02: `Systems/piccolo_autopilot.xml`, channel "Bank hold").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BankRefShaping {
+    /// The reference's rate limit, deg/s, in (0, 180]: no fixed-wing
+    /// airframe of this class rolls faster (antex_x02 rolls about
+    /// 110 deg/s at full aileron), so a larger one shapes nothing.
+    pub rate_limit_dps: f64,
+    /// The property the rate limit is written into.
+    pub rate_limit_property: String,
+    /// The shaper's time constant, s, in [0, 2]: 0 passes the command
+    /// through; beyond 2 s the reference lags as much as the heading's
+    /// own ≈ 4 s response to bank that the guidance steers by.
+    pub tau_s: f64,
+    /// The property the time constant is written into.
+    pub tau_property: String,
 }
 
 /// One control surface.
@@ -387,6 +416,25 @@ impl Adaptor {
             "surfaces.throttle.property",
             &self.surfaces.throttle.property,
         );
+        if let Some(b) = &a.bank_ref {
+            let p = "autopilot.bank_ref";
+            v.range(
+                format!("{p}.rate_limit_dps"),
+                b.rate_limit_dps,
+                End::Open(0.0),
+                End::Closed(180.0),
+                "deg/s",
+            );
+            v.range(
+                format!("{p}.tau_s"),
+                b.tau_s,
+                End::Closed(0.0),
+                End::Closed(2.0),
+                "s",
+            );
+            v.property(format!("{p}.rate_limit_property"), &b.rate_limit_property);
+            v.property(format!("{p}.tau_property"), &b.tau_property);
+        }
     }
 
     /// `[model]`: a package model's name, the attached files' names.
@@ -648,6 +696,22 @@ mod tests {
         );
         assert!(
             e.contains("model.attach[0]") && e.contains("no such file beside the adaptor"),
+            "{e}"
+        );
+        // A bank-reference shaping beyond the airframe's: each field named
+        // with what is allowed.
+        let shaping = shipped
+            .replace("rate_limit_dps = 30.0", "rate_limit_dps = 400.0")
+            .replace("tau_s = 0.2", "tau_s = -0.1");
+        assert_ne!(shaping, shipped);
+        std::fs::write(&p, shaping).unwrap();
+        let e = Adaptor::load(&p).unwrap_err().to_string();
+        assert!(
+            e.contains("autopilot.bank_ref.rate_limit_dps") && e.contains("(0, 180] deg/s"),
+            "{e}"
+        );
+        assert!(
+            e.contains("autopilot.bank_ref.tau_s") && e.contains("[0, 2] s"),
             "{e}"
         );
         // One property for two references: refused at the second.
