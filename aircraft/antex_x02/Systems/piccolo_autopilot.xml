@@ -86,12 +86,12 @@
   <!-- Gains (see aircraft/README.md for how they were chosen). -->
   <property value="0.436332"> ap/limit/bank-rad </property>
   <!-- The bank reference's shaping (channel Bank hold, ap/bank-ref-rad):
-       30 deg/s, two stages of 0.2 s. gtt writes its adaptor's values here
+       30 deg/s, two stages of 0.15 s. gtt writes its adaptor's values here
        at the start (aircraft/antex_x02/gtt.toml [autopilot.bank_ref],
        which says why these); the same values stand here for a plain
        JSBSim user. -->
   <property value="0.523599"> ap/bank-ref/rate-limit-rps </property>
-  <property value="0.2"> ap/bank-ref/tau-s </property>
+  <property value="0.15"> ap/bank-ref/tau-s </property>
   <property value="2.5"> ap/gain/bank-kp </property>
   <property value="0.30"> ap/gain/bank-ki </property>
   <property value="0.45"> ap/gain/roll-rate-kp </property>

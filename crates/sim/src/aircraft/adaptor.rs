@@ -702,7 +702,7 @@ mod tests {
         // with what is allowed.
         let shaping = shipped
             .replace("rate_limit_dps = 30.0", "rate_limit_dps = 400.0")
-            .replace("tau_s = 0.2", "tau_s = -0.1");
+            .replace("tau_s = 0.15", "tau_s = -0.1");
         assert_ne!(shaping, shipped);
         std::fs::write(&p, shaping).unwrap();
         let e = Adaptor::load(&p).unwrap_err().to_string();
