@@ -104,7 +104,11 @@ fn six_dof_log_rate_changes_nothing() {
 /// figures to the bit; measured from the 120 Hz log (every plant step) by
 /// `gtt compare`'s meter they are the summary's exactly, and from the
 /// 10 Hz log they understate the aileron's wear (why the summary measures
-/// at every step). The surfaces' envelope, which the surfaces figure
+/// at every step): its rate RMS by more than a tenth (2.39 against 3.07
+/// °/s), its total variation never overstated (63.7 against 65.7 °/min:
+/// with the bank reference shaped onboard the aileron is smooth enough
+/// that 10 Hz misses little of its travel; unshaped, the 1 Hz steps made
+/// it 2.5 times the 10 Hz figure). The surfaces' envelope, which the surfaces figure
 /// draws, is the same at every log rate, peaks at the summary's maximum,
 /// and its buckets hold the 120 Hz log's extremes.
 #[test]
@@ -153,7 +157,7 @@ fn surface_figures_do_not_depend_on_the_log_rate() {
         .aileron
         .unwrap();
     assert!(
-        coarse.tv_per_min < 0.9 * aileron.tv_per_min && coarse.rate_rms < 0.9 * aileron.rate_rms,
+        coarse.tv_per_min <= aileron.tv_per_min && coarse.rate_rms < 0.9 * aileron.rate_rms,
         "10 Hz log: TV {:.1} vs {:.1} deg/min, rate RMS {:.2} vs {:.2} deg/s",
         coarse.tv_per_min,
         aileron.tv_per_min,
