@@ -32,12 +32,39 @@ fn predicted_target_fallback_holds_the_circle_within_its_horizon_only() {
         "long",
         &with_lost_comm("mode = \"predicted-target\"\nhorizon_s = 60.0\n"),
     );
-    let max = |s: &serde_json::Value| s["whole_run"]["y1_max_m"].as_f64().unwrap();
     let after_outage = |s: &serde_json::Value| s["after_convergence"]["y1_max_m"].as_f64().unwrap();
+    // Every reference written before the outage ends (310 s; the first
+    // packet after it arrives 0.4 s later) is the fixed point's, bit for
+    // bit: through the hold and the lost-comm loiter the 1 s horizon has
+    // nothing young enough to predict from. After it the two differ by
+    // design: the first packet back brings a fresh target, which the
+    // predicted mode flies while the watchdog is still recovering. (The
+    // whole run's y1 maximum compared equal only while it fell in the
+    // approach; with the shaped bank reference it falls after the outage.)
+    let commands = |name: &str| -> Vec<String> {
+        std::fs::read_to_string(dir.path().join(name).join("commands.csv"))
+            .unwrap()
+            .lines()
+            .filter(|l| {
+                l.split(',')
+                    .next()
+                    .and_then(|t| t.parse::<f64>().ok())
+                    .is_some_and(|t| t < 310.0)
+            })
+            .map(str::to_owned)
+            .collect()
+    };
+    let (fixed_refs, short_refs) = (commands("fixed"), commands("short"));
+    // The loiter's own references are among them (lost-comm from 305 s).
+    let t_of = |l: &String| l.split(',').next().unwrap().parse::<f64>().unwrap();
+    assert!(
+        fixed_refs.iter().any(|l| t_of(l) >= 305.0),
+        "no reference in the lost-comm span"
+    );
+    assert_eq!(short_refs, fixed_refs, "a 1 s horizon is the fixed point");
     assert_eq!(
-        max(&short).to_bits(),
-        max(&fixed).to_bits(),
-        "a 1 s horizon is the fixed point"
+        fixed["link"]["lost_comm_entries"],
+        short["link"]["lost_comm_entries"]
     );
     assert_eq!(
         fixed["link"]["lost_comm_entries"],
