@@ -115,6 +115,24 @@ struct Law<'py> {
     raised: Option<std::rc::Rc<std::cell::RefCell<Option<PyErr>>>>,
 }
 
+impl<'py> Law<'py> {
+    /// The script's law (`None`), or `f` flown in its place.
+    fn new(f: Option<Bound<'py, PyAny>>, bank_limit_rad: f64) -> PyResult<Self> {
+        let Some(f) = f else {
+            return Ok(Self {
+                flown: None,
+                raised: None,
+            });
+        };
+        let f = PyLaw::new(f, bank_limit_rad)?;
+        let raised = std::rc::Rc::clone(&f.raised);
+        Ok(Self {
+            flown: Some(Box::new(f)),
+            raised: Some(raised),
+        })
+    }
+}
+
 /// Flies `s` on `plant` into `dir`; see the module docs.
 fn fly_into(
     py: Python<'_>,
@@ -204,20 +222,7 @@ pub fn fly<'py>(
         s.seed = seed;
     }
     let entry = plant_entry(py, script, plant)?;
-    let law = match law {
-        Some(f) => {
-            let f = PyLaw::new(f, s.guidance.bank_limit_deg.to_radians())?;
-            let raised = std::rc::Rc::clone(&f.raised);
-            Law {
-                flown: Some(Box::new(f)),
-                raised: Some(raised),
-            }
-        }
-        None => Law {
-            flown: None,
-            raised: None,
-        },
-    };
+    let law = Law::new(law, s.guidance.bank_limit_deg.to_radians())?;
     if !entry.turbulence && s.wind.turbulence.is_some() {
         let msg = format!(
             "wind.turbulence applies to the jsbsim plant only; the {} plant ignores it",

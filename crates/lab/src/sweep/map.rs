@@ -410,7 +410,6 @@ fn write_versus(
         "95 % hi",
         "verdict",
     ];
-    let num = |v: Option<f64>| v.map(|v| format!("{v:.4}")).unwrap_or_default();
     let mut rows: Vec<Vec<String>> = Vec::new();
     let mut panels: Vec<GridPanel> = Vec::new();
     for &li in &forms {
@@ -419,18 +418,7 @@ fn write_versus(
             let mut line = Vec::new();
             for (xi, cell) in row.iter().enumerate() {
                 let v = versus(d, li, cell, prefix)?;
-                rows.push(vec![
-                    d.xs[xi].to_string(),
-                    d.ys[yi].to_string(),
-                    d.laws[li].clone(),
-                    num(v.mean),
-                    v.rival.as_ref().map(|r| r.0.clone()).unwrap_or_default(),
-                    num(v.rival.as_ref().map(|r| r.1)),
-                    num(v.difference.map(|i| i.mean)),
-                    num(v.difference.map(|i| i.lo)),
-                    num(v.difference.map(|i| i.hi)),
-                    v.verdict.into(),
-                ]);
+                rows.push(versus_row(d, (xi, yi), li, &v));
                 line.push(versus_cell(&v));
             }
             grid.push(line);
@@ -466,6 +454,23 @@ fn write_versus(
         scale: Scale::Categories(vec!["the law wins".into(), "the law loses".into()]),
     };
     Ok(2 + write_grid(&out.join("law_map_versus"), fig)?.len())
+}
+
+/// The versus table's row of law `li` in the cell at `(xi, yi)`.
+fn versus_row(d: &Design, (xi, yi): (usize, usize), li: usize, v: &Versus) -> Vec<String> {
+    let num = |v: Option<f64>| v.map(|v| format!("{v:.4}")).unwrap_or_default();
+    vec![
+        d.xs[xi].to_string(),
+        d.ys[yi].to_string(),
+        d.laws[li].clone(),
+        num(v.mean),
+        v.rival.as_ref().map(|r| r.0.clone()).unwrap_or_default(),
+        num(v.rival.as_ref().map(|r| r.1)),
+        num(v.difference.map(|i| i.mean)),
+        num(v.difference.map(|i| i.lo)),
+        num(v.difference.map(|i| i.hi)),
+        v.verdict.into(),
+    ]
 }
 
 /// A cell of the versus map: blue where the law wins, orange where it
