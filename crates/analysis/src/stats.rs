@@ -34,7 +34,23 @@ impl Interval {
     pub fn spans_zero(&self) -> bool {
         self.lo <= 0.0 && self.hi >= 0.0
     }
+
+    /// Whether the seeds leave the two laws undecided: the interval holds
+    /// zero, or lies within [`RESOLUTION`] of `scale` (the metric's own
+    /// size) of it. Two forms of one law that coincide (the seed's law
+    /// with and without its wind options, in still air) fly different
+    /// arithmetic to the same flight, and their runs differ only in the
+    /// last bits: a paired interval of such differences can lie wholly on
+    /// one side of zero, 10⁻¹⁴ m wide, and that is rounding, not a win.
+    pub fn ties(&self, scale: f64) -> bool {
+        self.spans_zero() || self.lo.abs().max(self.hi.abs()) <= RESOLUTION * scale.abs()
+    }
 }
+
+/// The relative size below which a difference between two laws' metrics is
+/// taken for rounding ([`Interval::ties`]): far above f64's 2·10⁻¹⁶, far
+/// below anything a flight can show (a nanometre in a metre of y₁).
+pub const RESOLUTION: f64 = 1e-9;
 
 /// Why no interval could be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -109,6 +125,22 @@ fn percentile(v: &[f64], q: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rounding_is_a_tie_and_a_nanometre_more_is_not() {
+        // Two forms of one law in still air: the same flights to the last
+        // few bits, one always a hair ahead.
+        let b = [7.690_4, 8.1, 12.0, 5.5];
+        let a: Vec<f64> = b.iter().map(|v| v + 4.0e-14).collect();
+        let i = paired_bootstrap(&a, &b, 2000, 1).unwrap();
+        assert!(!i.spans_zero(), "{i:?}");
+        assert!(i.ties(8.3), "{i:?}");
+        // A difference a flight can show decides, however small the
+        // spread.
+        let a: Vec<f64> = b.iter().map(|v| v + 1.0e-6).collect();
+        let i = paired_bootstrap(&a, &b, 2000, 1).unwrap();
+        assert!(!i.ties(8.3), "{i:?}");
+    }
 
     #[test]
     fn a_constant_difference_has_a_point_interval() {

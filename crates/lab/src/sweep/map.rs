@@ -267,10 +267,17 @@ fn best(d: &Design, (x, y): (f64, f64), cell: &[Runs]) -> Result<Best> {
         ),
         _ => None,
     };
+    // The size of the two laws' metric, against which a difference is
+    // rounding.
+    let scale = ok
+        .iter()
+        .take(2)
+        .map(|(_, v)| mean(v).abs())
+        .fold(0.0, f64::max);
     let verdict = match (ok.len(), difference) {
         (0, _) => "no law flew",
         (1, _) => "only law flown",
-        (_, Some(i)) if i.spans_zero() => "tie",
+        (_, Some(i)) if i.ties(scale) => "tie",
         _ => "best",
     };
     Ok(Best {
@@ -367,10 +374,15 @@ fn versus(d: &Design, li: usize, cell: &[Runs], prefix: &str) -> Result<Versus> 
         ),
         _ => None,
     };
+    let scale = mine
+        .iter()
+        .chain(rival.iter().map(|r| &r.1))
+        .map(|v| mean(v).abs())
+        .fold(0.0, f64::max);
     let verdict = match (&mine, &rival, difference) {
         (None, ..) => "could not fly",
         (_, None, _) => "no rival flew",
-        (_, _, Some(i)) if i.spans_zero() => "tie",
+        (_, _, Some(i)) if i.ties(scale) => "tie",
         (_, _, Some(i)) if i.mean > 0.0 => "wins",
         _ => "loses",
     };
