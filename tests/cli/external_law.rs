@@ -170,7 +170,7 @@ fn until_30s(then: &str) -> String {
 #[test]
 fn a_broken_external_law_stops_the_flight_naming_it_with_its_stderr_and_keeps_the_log() {
     let dir = TempDir::new("external-broken");
-    let cases: [(&str, String, &[&str]); 7] = [
+    let cases: [(&str, String, &[&str]); 8] = [
         (
             "raises",
             until_30s("raise RuntimeError('the law broke here')"),
@@ -202,6 +202,13 @@ fn a_broken_external_law_stops_the_flight_naming_it_with_its_stderr_and_keeps_th
                 "send({'type': 'command', 'seq': m['seq'], 'bank_rad': 1.25, 'psidot_rps': 0.0}); continue",
             ),
             &["bank command 1.25 rad refused"],
+        ),
+        (
+            // A last line cut short by the process's exit is judged as
+            // what it is, not lost as "no reply".
+            "unterminated",
+            until_30s("sys.stdout.write('goodbye there'); sys.stdout.flush(); sys.exit(0)"),
+            &["not the protocol's", "\"goodbye there\""],
         ),
         (
             "endless",

@@ -109,9 +109,9 @@ fn finish(file: RowFile) -> Result<Streamed, WriteError> {
     if !cut {
         return Ok(Streamed { path, cut: None });
     }
-    let bytes = std::fs::read(&path).map_err(|reason| WriteError {
+    let bytes = std::fs::read(&path).map_err(|e| WriteError {
         path: path.clone(),
-        reason,
+        reason: std::io::Error::new(e.kind(), format!("reading it back after the cut: {e}")),
     })?;
     if bytes.is_empty() {
         // Not even the header was whole: no file rather than an empty one.

@@ -177,9 +177,11 @@ fn fly_into(
     let summary_json = summary.to_json();
     flight::write_outcome(dir, plant, &report.envelope, &summary_json)
         .map_err(|e| failed(&format!("{e}\nthe log is kept: {}", log_path.display())))?;
-    let read = |p: &Path| {
-        std::fs::read(p)
-            .map_err(|e| PyOSError::new_err(format!("reading back {}: {e}", p.display())))
+    // A file a failed write left without one whole line is removed
+    // (crates/lab/src/flight.rs): its bytes are none, and the run is cut.
+    let read = |p: &Path| match std::fs::read(p) {
+        Err(e) if cut && e.kind() == std::io::ErrorKind::NotFound => Ok(Vec::new()),
+        r => r.map_err(|e| PyOSError::new_err(format!("reading back {}: {e}", p.display()))),
     };
     Ok(Flown {
         summary: summary_json,

@@ -12,7 +12,9 @@
 //! (`law_map_METRIC.png`, a panel per law on one colour scale); and the
 //! best law per cell by one metric (`law_map_best.png`, `.csv`, `.md`) with
 //! the paired difference to the runner-up and its 95 % bootstrap interval
-//! ([`gtt_analysis::stats::paired_bootstrap`]), "tie" where it holds zero.
+//! ([`gtt_analysis::stats::paired_bootstrap`]), "tie" where it holds zero
+//! or differs from it only by rounding
+//! ([`gtt_analysis::stats::Interval::ties`]).
 //! A law that could not fly a replicate of a cell (the run failed, or its
 //! summary has no value) is marked there, never dropped: its heat-map cell
 //! says how many of its runs failed, and the best-law table names it.
@@ -652,7 +654,7 @@ fn best_figure(d: &Design, bests: &[Best], by: &str, stem: &Path) -> Result<usiz
         .collect();
     let fig = GridFigure {
         title: format!(
-            "the best law in each cell by {by} (lower is better)\nover {} paired; runner-up minus best, 95 % bootstrap interval; faded: a tie (it holds 0); x N: N laws could not fly some runs",
+            "the best law in each cell by {by} (lower is better)\nover {} paired; runner-up minus best, 95 % bootstrap interval; faded: a tie (it holds 0, or differs by rounding); x N: N laws could not fly some runs",
             over(d)
         ),
         x: d.axes().0,

@@ -185,7 +185,17 @@ impl Replies {
             }
             // Readable or closed: this read does not block.
             match self.out.read(&mut chunk) {
-                Ok(0) => return Line::Closed,
+                // A last line without its newline is still the process's
+                // reply (to be judged as any other); nothing at all is a
+                // closed pipe.
+                Ok(0) if self.buf.is_empty() => return Line::Closed,
+                Ok(0) => {
+                    let mut line = std::mem::take(&mut self.buf);
+                    while line.last() == Some(&b'\r') {
+                        line.pop();
+                    }
+                    return Line::Text(String::from_utf8_lossy(&line).into_owned());
+                }
                 Ok(n) => self.buf.extend_from_slice(&chunk[..n]),
                 Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
                 Err(e) => return Line::Failed(e),
