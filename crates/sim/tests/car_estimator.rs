@@ -6,39 +6,18 @@
 
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use std::path::{Path, PathBuf};
-
-use gtt_sim::aircraft::plant::KinematicPlant;
-use gtt_sim::records::log::NullLog;
-use gtt_sim::runner::{RunOptions, Stop, run};
-use gtt_sim::scenario::parse_str;
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod support;
 
 /// The mean over seeds 1–4 of y₁ RMS after settling and of the bank's
 /// saturation there, `stop_and_go.toml` flown with estimator `kind`.
 fn stop_and_go(kind: &str) -> (f64, f64) {
-    let path = repo().join("scripts/stop_and_go.toml");
-    let text = std::fs::read_to_string(&path).unwrap();
     let (mut y1, mut sat) = (0.0, 0.0);
     let seeds = [1u64, 2, 3, 4];
     for seed in seeds {
-        let mut doc: toml_edit::DocumentMut = text.parse().unwrap();
-        doc["seed"] = toml_edit::value(i64::try_from(seed).unwrap());
-        doc["target"]["estimator"]["kind"] = toml_edit::value(kind);
-        let s = parse_str(&doc.to_string(), &path).unwrap();
-        let mut plant = KinematicPlant::new(&s);
-        let report = run(
-            &s,
-            &mut plant,
-            &mut NullLog::default(),
-            RunOptions::default(),
-        )
-        .unwrap();
-        assert!(matches!(report.stop, Stop::Completed), "{:?}", report.stop);
-        let e = report.summary.after_settling.expect("settled window");
+        let e = support::fly_edited("stop_and_go.toml", |doc| {
+            doc["seed"] = toml_edit::value(i64::try_from(seed).unwrap());
+            doc["target"]["estimator"]["kind"] = toml_edit::value(kind);
+        });
         y1 += e.y1_rms_m;
         sat += e.bank_saturation_fraction;
     }

@@ -8,40 +8,20 @@
 
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use std::path::{Path, PathBuf};
+mod support;
 
-use gtt_sim::aircraft::plant::KinematicPlant;
-use gtt_sim::records::log::NullLog;
 use gtt_sim::records::summary::ErrorStats;
-use gtt_sim::runner::{RunOptions, Stop, run};
-use gtt_sim::scenario::parse_str;
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// The errors after settling of `script` flown kinematically with
 /// `law = name`.
 fn fly(script: &str, name: &str, link_hz: f64) -> ErrorStats {
-    let path = repo().join("scripts").join(script);
-    let text = std::fs::read_to_string(&path).unwrap();
-    let mut doc: toml_edit::DocumentMut = text.parse().unwrap();
-    doc["guidance"]["law"] = toml_edit::value(name);
-    if doc.get("link").is_none() {
-        doc["link"] = toml_edit::table();
-    }
-    doc["link"]["rate_hz"] = toml_edit::value(link_hz);
-    let s = parse_str(&doc.to_string(), &path).unwrap();
-    let mut plant = KinematicPlant::new(&s);
-    let report = run(
-        &s,
-        &mut plant,
-        &mut NullLog::default(),
-        RunOptions::default(),
-    )
-    .unwrap();
-    assert!(matches!(report.stop, Stop::Completed), "{:?}", report.stop);
-    let e = report.summary.after_settling.expect("settled window");
+    let e = support::fly_edited(script, |doc| {
+        doc["guidance"]["law"] = toml_edit::value(name);
+        if doc.get("link").is_none() {
+            doc["link"] = toml_edit::table();
+        }
+        doc["link"]["rate_hz"] = toml_edit::value(link_hz);
+    });
     eprintln!(
         "{script} {name} {link_hz} Hz: y1 rms {:.2} m, p95 {:.2} m, max {:.2} m, bank saturated {:.3}",
         e.y1_rms_m, e.y1_p95_m, e.y1_max_m, e.bank_saturation_fraction
