@@ -83,7 +83,11 @@ if ! check "$kml/ogckml22.xsd" ab927b9e105985a4c414bab8bcb7ff92332559b95dedda023
 fi
 venv=target/test-tools/venv
 stamp="$venv/requirements-test-tools.txt"
-if ! cmp -s requirements-test-tools.txt "$stamp"; then
+# Made again when the lock changed, or when its tools no longer run: a venv
+# holds its own absolute path, so a checkout (or its target/) moved to
+# another folder keeps a venv whose scripts point at the old one.
+if ! cmp -s requirements-test-tools.txt "$stamp" \
+  || ! "$venv/bin/check-jsonschema" --version >/dev/null 2>&1; then
   python3 -I -m venv --clear "$venv"
   "$venv/bin/python" -I -m pip install --quiet --disable-pip-version-check \
     --require-hashes --only-binary=:all: -r requirements-test-tools.txt
