@@ -66,6 +66,24 @@ fn best(out: &Path) -> serde_json::Value {
 
 /// Both solvers find the damping the closed form predicts, and the least
 /// RMS it gives.
+/// Tunes `f` into `out` and checks it is refused before anything flies
+/// (exit 2) with `expected` and the file's own name in the message; the
+/// message, for the caller's further checks.
+fn refused_located(k: usize, f: &Path, out: &Path, expected: &str) -> String {
+    let o = tune(f, out, &[]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "case {k}: {err}");
+    assert!(
+        err.contains(expected),
+        "case {k}: expected {expected:?} in\n{err}"
+    );
+    assert!(
+        err.contains(&format!("{}:", f.display())),
+        "case {k}: the file is not named:\n{err}"
+    );
+    err
+}
+
 #[test]
 fn tune_finds_the_closed_form_best_damping_on_the_ideal_plant() {
     let g1_star = V * G2.sqrt();
@@ -496,17 +514,7 @@ fn a_bad_tune_file_gets_located_errors() {
         std::fs::create_dir_all(&case).unwrap();
         let f = tune_file(&case, head, body);
         let out = case.join("out");
-        let o = tune(&f, &out, &[]);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "case {k}: {err}");
-        assert!(
-            err.contains(expected),
-            "case {k}: expected {expected:?} in\n{err}"
-        );
-        assert!(
-            err.contains(&format!("{}:", f.display())),
-            "case {k}: the file is not named:\n{err}"
-        );
+        let err = refused_located(k, &f, &out, expected);
         assert!(!err.contains("panicked"), "case {k}: {err}");
         // Only the metric check needs a flight: the defaults.
         let evals = out.join("evals");
@@ -665,17 +673,7 @@ fn a_bad_set_or_cell_gets_located_errors() {
         std::fs::create_dir_all(&case).unwrap();
         let f = tune_file(&case, "budget = 40\n", &format!("{body}\n{G1_ONLY}"));
         let out = case.join("out");
-        let o = tune(&f, &out, &[]);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "case {k}: {err}");
-        assert!(
-            err.contains(expected),
-            "case {k}: expected {expected:?} in\n{err}"
-        );
-        assert!(
-            err.contains(&format!("{}:", f.display())),
-            "case {k}: the file is not named:\n{err}"
-        );
+        refused_located(k, &f, &out, expected);
         assert!(!out.join("evals").exists(), "case {k}: flights were flown");
     }
 }
