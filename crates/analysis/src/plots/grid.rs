@@ -64,7 +64,8 @@ pub enum Scale {
 /// A figure of panels over the same two axes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GridFigure {
-    /// The title, one line (a second after a newline).
+    /// The title: its first line large, the lines after a newline
+    /// smaller; each wrapped at spaces to the figure's width.
     pub title: String,
     /// The x axis's label and its columns' ticks.
     pub x: (String, Vec<String>),
@@ -82,19 +83,68 @@ pub struct GridFigure {
 
 /// Width of the strip beside the panels that explains the colours.
 const KEY_W: u32 = 250;
-/// Height of the figure's title.
+/// Height of the figure's title when it takes two lines or fewer.
 const TITLE_H: u32 = 64;
+/// The pitch of the title's lines after the first.
+const SUBTITLE_PITCH: u32 = 22;
+/// The title's left margin, and the least left free at its right.
+const TITLE_MARGIN: u32 = 12;
 
 impl GridFigure {
     /// The figure's size in pixels.
     pub(super) fn pixels(&self) -> (u32, u32) {
         let cols = self.columns.clamp(1, self.panels.len().max(1)) as u32;
         let rows = self.panels.len().div_ceil(cols as usize).max(1) as u32;
+        let width = self.panel_px.0 * cols + KEY_W;
         (
-            self.panel_px.0 * cols + KEY_W,
-            self.panel_px.1 * rows + TITLE_H,
+            width,
+            self.panel_px.1 * rows + title_height(&self.title, width),
         )
     }
+}
+
+/// The title's lines as drawn on a figure `width` pixels wide, each with
+/// its font size: every line of `title` wrapped at spaces so that none
+/// runs past the right edge (a word wider than the figure keeps its own
+/// line), where an unwrapped subtitle was cut off on a narrow map.
+fn title_lines(title: &str, width: u32) -> Vec<(String, u32)> {
+    let room = width.saturating_sub(2 * TITLE_MARGIN);
+    let mut out = Vec::new();
+    for (k, line) in title.lines().enumerate() {
+        let size = if k == 0 { 20 } else { 15 };
+        let font = ("sans-serif", size).into_font();
+        let fits = |s: &str| font.box_size(s).map_or(true, |(w, _)| w <= room);
+        let mut current = String::new();
+        for word in line.split(' ') {
+            let joined = if current.is_empty() {
+                word.to_owned()
+            } else {
+                format!("{current} {word}")
+            };
+            if fits(&joined) || current.is_empty() {
+                current = joined;
+            } else {
+                out.push((std::mem::replace(&mut current, word.to_owned()), size));
+            }
+        }
+        out.push((current, size));
+    }
+    out
+}
+
+/// Where the title's line `k` sits below the figure's top edge.
+fn title_line_y(k: usize) -> i32 {
+    match k {
+        0 => 8,
+        k => 36 + (SUBTITLE_PITCH * (k as u32 - 1)) as i32,
+    }
+}
+
+/// The title's height on a figure `width` pixels wide: [`TITLE_H`] for
+/// two lines, one pitch more for each line after.
+fn title_height(title: &str, width: u32) -> u32 {
+    let n = title_lines(title, width).len() as u32;
+    TITLE_H + SUBTITLE_PITCH * n.saturating_sub(2)
 }
 
 /// The categories' colours: matplotlib's "tab10", enough for ten laws.
@@ -184,13 +234,13 @@ where
     DB::ErrorType: 'static,
 {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
-    let (title, rest) = root.split_vertically(TITLE_H);
-    for (k, line) in fig.title.lines().take(2).enumerate() {
-        let size = if k == 0 { 20 } else { 15 };
+    let (width, _) = root.dim_in_pixel();
+    let (title, rest) = root.split_vertically(title_height(&fig.title, width));
+    for (k, (line, size)) in title_lines(&fig.title, width).into_iter().enumerate() {
         title
             .draw(&Text::new(
-                line.to_owned(),
-                (12, 8 + 28 * k as i32),
+                line,
+                (TITLE_MARGIN as i32, title_line_y(k)),
                 ("sans-serif", size).into_font(),
             ))
             .map_err(e)?;
@@ -409,6 +459,27 @@ mod tests {
         assert_eq!(short(-0.5), "-0.50");
         assert_eq!(short(-37.72), "-37.7");
         assert_eq!(short(1234.4), "1234");
+    }
+
+    /// A subtitle wider than a narrow figure is wrapped at its spaces,
+    /// every line within the width, and the title grows to hold them; a
+    /// title that fits keeps its two lines and its height.
+    #[test]
+    fn a_title_wider_than_the_figure_wraps_within_it() {
+        super::super::font::ensure_font().expect("the embedded font");
+        let words = "faded: a tie (it holds 0, or differs by rounding); x N: N laws could not fly some runs";
+        let title = format!("the best law\nover seed paired; {words}");
+        let narrow = title_lines(&title, 420);
+        assert!(narrow.len() > 2, "{narrow:?}");
+        for (line, size) in &narrow {
+            let (w, _) = ("sans-serif", *size).into_font().box_size(line).unwrap();
+            assert!(w + 2 * TITLE_MARGIN <= 420, "{line:?} is {w} px wide");
+        }
+        let joined: Vec<&str> = narrow.iter().skip(1).map(|(l, _)| l.as_str()).collect();
+        assert_eq!(joined.join(" "), format!("over seed paired; {words}"));
+        assert!(title_height(&title, 420) > TITLE_H);
+        assert_eq!(title_lines(&title, 4000).len(), 2);
+        assert_eq!(title_height(&title, 4000), TITLE_H);
     }
 
     #[test]
