@@ -17,7 +17,7 @@
 
 use gtt_jsbsim::aircraft::vehicle_paths;
 use gtt_jsbsim::fdm::{Fdm, FdmPaths, InitialConditions, TrimMode};
-use gtt_jsbsim::validation::{Condition, check};
+use gtt_jsbsim::validation::check;
 use gtt_sim::aircraft::adaptor::Vehicle;
 
 /// The check's altitude and cruise (`aircraft/c172x/gtt.toml [validation]`).
@@ -89,13 +89,14 @@ fn c172x_trims_level_down_to_its_stated_stall_speed_in_plain_jsbsim() {
     assert!(!below, "{} m/s trims too", d.stall_mps - 0.5);
 }
 
-/// The engine behind the two turbulent airspeed holds the check still
-/// misses (aircraft/README.md): the package's c172x alone, trimmed at the
+/// The engine behind the two turbulent airspeed holds a throttle alone
+/// missed (aircraft/README.md): the package's c172x alone, trimmed at the
 /// check's cruise, its throttle stepped to full. Its thrust reaches 63 %
 /// of the change only after more than a second (1.47 s: the fixed-pitch
 /// propeller has to spin up), so a throttle hold answers a gust that
 /// turns in a second about a second late; with that lag even an ideal
-/// throttle-only hold misses the bounds.
+/// throttle-only hold misses the bounds, and the inner loop's pitch
+/// trades altitude for the airspeed meanwhile.
 #[test]
 fn c172x_thrust_lags_its_throttle_by_over_a_second_in_plain_jsbsim() {
     let rt = gtt_jsbsim::runtime::runtime().unwrap();
@@ -263,37 +264,28 @@ fn repo_aircraft() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../aircraft/c172x")
 }
 
-/// The checks not met today, each a goal and an honest figure in
-/// aircraft/README.md, never a bound: in light turbulence the raw airspeed
-/// of the bank step and the 2 s mean of the orbit's (the gusts turn within
-/// a second and the thrust follows the throttle in 1.5 s: with that lag an
-/// ideal throttle-only hold misses both, and trading altitude for them
-/// broke the altitude bounds). When one is met the test says so, to take
-/// it off the list.
-const NOT_MET: [&str; 2] = [
-    "bank step: |Δv| (m/s)",
-    "orbit: |Δv| (m/s; 2 s mean in turbulence)",
-];
-
+/// Every one of the 58 checks met, the two turbulent airspeed holds
+/// included (the raw airspeed of the bank step, the 2 s mean of the
+/// orbit's): the loop's energy sharing trades altitude for the gusts the
+/// engine answers 1.5 s late (aircraft/c172x/gtt_inner_loop.xml). Before
+/// it, the throttle-only airspeed hold missed those two (3.28 and
+/// 1.86 m/s against 1.5 and 1).
 #[test]
-fn c172x_passes_its_validation_flights_but_two_turbulent_airspeed_holds() {
+fn c172x_passes_all_its_validation_flights() {
     let report = check(&Vehicle::resolve("c172x").unwrap()).unwrap();
     eprintln!("{}", report.markdown());
     assert_eq!(report.checks.len(), 58);
-    for c in &report.checks {
-        let known = c.condition == Condition::LightTurbulence && NOT_MET.contains(&&*c.metric);
-        assert!(
-            c.pass != known,
-            "{} ({}): {:?} against {}{}",
-            c.metric,
-            c.condition.name(),
-            c.value,
-            c.bound,
-            if known {
-                ": now met, take it off NOT_MET"
-            } else {
-                ""
-            }
-        );
-    }
+    let missed: Vec<String> = report
+        .failed()
+        .map(|c| {
+            format!(
+                "{} ({}): {:?} against {}",
+                c.metric,
+                c.condition.name(),
+                c.value,
+                c.bound
+            )
+        })
+        .collect();
+    assert!(missed.is_empty(), "{missed:#?}");
 }
