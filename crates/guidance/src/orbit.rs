@@ -29,7 +29,7 @@
 //! - R. W. Beard, T. W. McLain, "Small Unmanned Aircraft: Theory and
 //!   Practice", Princeton University Press, 2012, §10.2 (orbit following).
 
-use core::f64::consts::FRAC_PI_2;
+use core::f64::consts::{FRAC_PI_2, TAU};
 
 use crate::angle::wrap_pi;
 use crate::error::{GuidanceError, positive};
@@ -58,6 +58,15 @@ pub struct OrbitParams {
     pub bank_limit_rad: f64,
     /// Gravitational acceleration, m/s² (> 0).
     pub gravity_mps2: f64,
+    /// Whether a course error beyond 90° (the commanded course behind the
+    /// aircraft) is turned through in the orbit's direction rather than
+    /// the shorter way. A loiter entered from afar then joins its circle
+    /// already turning the way it goes, whichever way the aircraft happened
+    /// to be heading, instead of reversing the turn when the shorter way is
+    /// the other one; the detour is at most 180° of turn. The onboard
+    /// lost-comm loiter sets it (crates/sim/src/runner/stages/onboard.rs);
+    /// the rival law `orbit` keeps Beard and McLain's shorter turn.
+    pub join_in_direction: bool,
 }
 
 impl OrbitParams {
@@ -75,6 +84,7 @@ impl OrbitParams {
             k_course_rps: Self::DEFAULT_K_COURSE_RPS,
             bank_limit_rad: 25.0_f64.to_radians(),
             gravity_mps2: STANDARD_GRAVITY_MPS2,
+            join_in_direction: false,
         }
     }
 }
@@ -124,7 +134,11 @@ impl TrackingLaw for OrbitFollower {
         let chi_c =
             lambda + d * (FRAC_PI_2 + libm::atan(p.k_orbit * (rho - p.radius_m) / p.radius_m));
         let v_g = guarded_ground_speed(input, &mut guards);
-        let psidot = p.k_course_rps * wrap_pi(chi_c - input.course_rad) + d * v_g / p.radius_m;
+        let mut course_error = wrap_pi(chi_c - input.course_rad);
+        if p.join_in_direction && d * course_error < -FRAC_PI_2 {
+            course_error += d * TAU;
+        }
+        let psidot = p.k_course_rps * course_error + d * v_g / p.radius_m;
         let (bank, saturated) =
             bank_for_course_rate(psidot, input, p.gravity_mps2, p.bank_limit_rad, &mut guards);
         Ok(TurnCommand {
@@ -133,5 +147,45 @@ impl TrackingLaw for OrbitFollower {
             bank_saturated: saturated,
             guards,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 1.2 km east of a cw loiter's point, heading north: the commanded
+    /// course is about 262° (toward the point, offset to join cw), 98° to
+    /// the left of the course, and 262° to the right.
+    fn heading_away(course_deg: f64, join: bool) -> f64 {
+        let law = OrbitFollower::new(OrbitParams {
+            join_in_direction: join,
+            ..OrbitParams::new(150.0, Direction::Cw)
+        })
+        .unwrap();
+        let input = TrackingInput {
+            uav_e_m: 1200.0,
+            course_rad: course_deg.to_radians(),
+            airspeed_mps: 18.0,
+            ..Default::default()
+        };
+        law.command(&input).unwrap().bank_cmd_rad
+    }
+
+    #[test]
+    fn the_shorter_turn_is_kept_unless_the_loiter_joins_in_its_direction() {
+        let limit = 25.0_f64.to_radians();
+        // Heading north, the point behind and to the left: Beard and
+        // McLain's law turns left (ccw), against the orbit; joining turns
+        // right, the orbit's way, at the limit either way.
+        assert!((heading_away(0.0, false) + limit).abs() < 1e-12);
+        assert!((heading_away(0.0, true) - limit).abs() < 1e-12);
+        // Within 90° of the commanded course the shorter turn stands.
+        let near = -30.0;
+        assert_eq!(
+            heading_away(near, true).to_bits(),
+            heading_away(near, false).to_bits()
+        );
+        assert!(heading_away(near, true) < 0.0);
     }
 }

@@ -86,8 +86,13 @@ impl<'a> Onboard<'a> {
     ) -> Result<(Self, OnboardOut), gtt_guidance::GuidanceError> {
         let adaptor = &s.vehicle().adaptor.onboard;
         let lc = &s.link.lost_comm;
+        // The loiter joins its circle turning the way it goes (a lost link
+        // found the aircraft heading away from the point: the turn is not
+        // left to which way is shorter by a few degrees):
+        // crates/sim/tests/lost_comm_entry.rs.
         let loiter = OrbitFollower::new(OrbitParams {
             bank_limit_rad: s.guidance.bank_limit_deg.to_radians(),
+            join_in_direction: true,
             ..OrbitParams::new(lc.radius_m, lc.direction)
         })?;
         let nominal = Self::nominal(s);
