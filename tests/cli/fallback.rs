@@ -55,10 +55,15 @@ fn predicted_target_fallback_holds_the_circle_within_its_horizon_only() {
             .collect()
     };
     let (fixed_refs, short_refs) = (commands("fixed"), commands("short"));
-    // The loiter's own references are among them (lost-comm from 305 s).
+    // The loiter's own references are among them: lost-comm begins 5 s
+    // after the last packet before the outage (about 304.9 s), and every
+    // reference written after 301 s and before 310 s is the loiter's (the
+    // packets sent before 300 s have all arrived by 300.5 s, and the hold
+    // writes none). The loiter may write a single one: it joins its
+    // circle at the bank limit, turning the circle's way.
     let t_of = |l: &String| l.split(',').next().unwrap().parse::<f64>().unwrap();
     assert!(
-        fixed_refs.iter().any(|l| t_of(l) >= 305.0),
+        fixed_refs.iter().any(|l| t_of(l) >= 301.0),
         "no reference in the lost-comm span"
     );
     assert_eq!(short_refs, fixed_refs, "a 1 s horizon is the fixed point");
