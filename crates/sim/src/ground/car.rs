@@ -24,6 +24,8 @@
 //! as an extended Kalman filter, its Jacobian taken by central
 //! differences of the same transition (exact for the linear models).
 
+use std::collections::VecDeque;
+
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 
 /// The shared state: north, east, their velocities and accelerations,
@@ -53,6 +55,27 @@ const TURN_PRIOR_RPS: f64 = 0.2;
 /// acceleration is bounded by the larger of its limits in any direction,
 /// and its turn rate is not estimated (a car turns only as it rolls).
 const MIN_SPEED_MPS: f64 = 0.5;
+/// How far back the look-back for a turn's onset seeks it, s: at 1 Hz
+/// and 2 m a 6°/s turn at 8 m/s has left the straight by 6.7 m at its
+/// fourth fix (3σ of a fix) and 10.5 m at its fifth, so an onset the
+/// look-back can tell is within the last six seconds.
+const LOOK_BACK_S: f64 = 6.0;
+/// How long a straight the look-back holds the fixes before an onset to,
+/// s: a line through 20 s of 1 Hz, 2 m fixes has its velocity to about
+/// 0.1 m/s, and that is what makes a turn's first fixes tell. Measured
+/// on the tests against the truth: 12 s took a 6°/s turn's rate to 79.5 %
+/// of the truth at 5 s, 20 s to 91 %.
+const HISTORY_S: f64 = 20.0;
+/// At most this many fixes are kept for it (at a fast GPS, the last ones
+/// within [`HISTORY_S`]).
+const LOOK_BACK_FIXES: usize = 32;
+/// Below this speed, m/s, the look-back does not seek a turn: a still or
+/// creeping car's 2 m fixes give it a speed of 1–5 m/s and any course.
+const LOOK_BACK_MIN_SPEED_MPS: f64 = 2.0;
+/// The noise of the look-back's hypotheses (a straight held exactly, an
+/// arc at one rate), m²/s³ and rad²/s³: a billionth, so that the filter's
+/// covariance stays positive.
+const RIGID_PSD: f64 = 1e-9;
 
 /// What a car can do: bounds every estimate is held within (the
 /// estimate's projection onto its constraints: Simon, *Optimal State
@@ -155,6 +178,22 @@ pub struct Car {
     mu: [f64; 3],
     /// Time of the last fix, s.
     t_s: f64,
+    /// The last fixes, each with the estimate as it stood just after it:
+    /// where the look-back for a turn's onset starts from.
+    kept: VecDeque<Kept>,
+    /// Since when the IMM has believed a cruise, s: where the look-back's
+    /// straight may start.
+    straight_from_s: f64,
+}
+
+/// One fix the look-back keeps, and the estimate just after it: every
+/// model blended, each given the turn model's rate (what the IMM believes
+/// of the position, the velocity and the turn rate at `t_s`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Kept {
+    t_s: f64,
+    z: Vector2<f64>,
+    after: ModelFilter,
 }
 
 /// One axis of a Singer acceleration over `dt` with rate `alpha` = 1/τ:
@@ -333,6 +372,12 @@ impl Car {
             filters: [f; 3],
             mu: [c / sum, sc / sum, t / sum],
             t_s,
+            kept: VecDeque::from([Kept {
+                t_s,
+                z: Vector2::new(n_m, e_m),
+                after: f,
+            }]),
+            straight_from_s: t_s,
         }
     }
 
@@ -389,11 +434,9 @@ impl Car {
                 mix(&old, &w)
             };
             if dt > 0.0 {
-                let jac = model.jacobian(&f.x, dt, &self.settings);
-                f.x = model.propagate(&f.x, dt, &self.settings);
-                f.p = jac * f.p * jac.transpose() + model.noise(dt, &self.settings);
+                f.predict(*model, dt, &self.settings);
             }
-            likelihood[j] = f.update(Vector2::new(n_m, e_m), self.r);
+            likelihood[j] = f.update(Vector2::new(n_m, e_m), self.r).exp();
             if *model == Model::Turn {
                 // The update moves ω and v; the turn's acceleration stays
                 // their product.
@@ -413,6 +456,203 @@ impl Car {
             c
         };
         self.t_s = self.t_s.max(t_s);
+        self.look_back(t_s, Vector2::new(n_m, e_m));
+    }
+
+    /// The look-back for a turn's onset, after the fix `z` at `t_s` is
+    /// folded in. A turn's first fixes barely move the IMM's turn
+    /// probability: each is a few tenths of a metre off the straight
+    /// against 2 m of noise, and the cruise, which lets the velocity wander
+    /// (`straight_accel_psd`), knows it only to about 0.6 m/s, enough to
+    /// explain most of a bend's first seconds as a drift. Held to one
+    /// straight, the fixes of the last [`HISTORY_S`] pin the velocity to
+    /// about 0.1 m/s, and then a 6°/s turn at 8 m/s, 6.7 m off that straight
+    /// at its fourth fix and 10.5 m at its fifth, leaves no doubt. So the
+    /// look-back asks of each fix of the last [`LOOK_BACK_S`] whether a
+    /// turn began just after it: the fixes kept are filtered as one
+    /// straight at constant velocity, and as that straight up to the fix
+    /// and an arc at a constant, fresh rate after it (anything a car can
+    /// begin, 0 ± 0.2 rad/s), both from the estimate as it stood at the
+    /// first. Their likelihood ratio times the prior odds of a turn
+    /// beginning in that interval (a cruise's switching into one) is the
+    /// posterior odds of the turn; where the best is above even, the turn
+    /// model takes that probability and the fresh rate filtered on from
+    /// the fix (with its own noise). A fresh rate pays for its spread (a
+    /// broad prior's likelihood is lower where nothing turned), so on a
+    /// straight with GPS noise the look-back seldom acts. It is asked only
+    /// while the IMM believes a cruise: once it believes a turn or a speed
+    /// change (neither of which a straight at constant velocity is) the
+    /// straight starts again after it.
+    ///
+    /// A second, weaker search ([`Self::seek_rate`]) asks the same of the
+    /// estimate itself, without the straight, so that it also acts in a
+    /// speed change (a bend taken braking or pulling away). Alone it took
+    /// the turn's rate no sooner at 5 s (52.5 % against 53 %) but flew the
+    /// paper flight onboard better (kinematic, seeds 1–4, y₁ 7.6 against
+    /// 9.6 m); the straight's search alone reached 91 % at 5 s and 9.2 m
+    /// there; the two together 91 % and 7.7 m (README, the target
+    /// estimate).
+    fn look_back(&mut self, t_s: f64, z: Vector2<f64>) {
+        if self.mu[1] < 0.5 && self.mu[2] < 0.5 {
+            self.seek_onset(t_s, z);
+        }
+        if self.mu[2] < 0.5 {
+            self.seek_rate(t_s, z);
+        }
+        if self.mu[1] >= 0.5 || self.mu[2] >= 0.5 {
+            // A manoeuvre believed: the straight starts after it.
+            self.straight_from_s = t_s;
+        }
+        let after = ModelFilter::blended(&self.filters, &self.mu);
+        self.kept.push_back(Kept { t_s, z, after });
+        while self.kept.len() > LOOK_BACK_FIXES
+            || self.kept.front().is_some_and(|k| t_s - k.t_s > HISTORY_S)
+        {
+            self.kept.pop_front();
+        }
+    }
+
+    /// The search of [`Self::look_back`] for a turn's onset after a
+    /// straight, over the kept fixes since [`Car::straight_from_s`] and the
+    /// fix `z` at `t_s`, and the turn model given what it finds.
+    fn seek_onset(&mut self, t_s: f64, z: Vector2<f64>) {
+        let Some(start) = self
+            .kept
+            .iter()
+            .find(|k| k.t_s >= self.straight_from_s)
+            .copied()
+        else {
+            return;
+        };
+        if start.after.x[VN].hypot(start.after.x[VE]) < LOOK_BACK_MIN_SPEED_MPS {
+            return;
+        }
+        let rigid = CarSettings {
+            cruise_psd: RIGID_PSD,
+            turn_rate_psd: RIGID_PSD,
+            ..self.settings
+        };
+        let fixes: Vec<(f64, Vector2<f64>)> = self
+            .kept
+            .iter()
+            .filter(|k| k.t_s > start.t_s)
+            .map(|k| (k.t_s, k.z))
+            .chain(std::iter::once((t_s, z)))
+            .collect();
+        let (_, straight) = self.refilter(&rigid, Model::Cruise, start.after, start.t_s, &fixes);
+        // The straight up to the candidate onset, and its log-likelihood.
+        let (mut before, mut before_log_l, mut t_before) = (start.after, 0.0, start.t_s);
+        let mut best: Option<(f64, ModelFilter, f64, usize)> = None;
+        for i in 0..fixes.len() {
+            if i > 0 {
+                let (f, log_l) =
+                    self.refilter(&rigid, Model::Cruise, before, t_before, &fixes[i - 1..i]);
+                (before, before_log_l, t_before) = (f, before_log_l + log_l, fixes[i - 1].0);
+            }
+            if t_s - t_before > LOOK_BACK_S {
+                continue;
+            }
+            let fresh = before.fresh_turn_rate();
+            let (_, turned) = self.refilter(&rigid, Model::Turn, fresh, t_before, &fixes[i..]);
+            let begin = self.switching(fixes[i].0 - t_before)[0][2];
+            let log_odds = before_log_l + turned - straight + (begin / (1.0 - begin)).ln();
+            if log_odds > 0.0 && best.as_ref().is_none_or(|b| log_odds > b.0) {
+                best = Some((log_odds, fresh, t_before, i));
+            }
+        }
+        let Some((log_odds, fresh, t_onset, i)) = best else {
+            return;
+        };
+        // Above even, so above the turn's probability (below even here).
+        let share = 1.0 / (1.0 + (-log_odds).exp());
+        let rest = (1.0 - share) / (1.0 - self.mu[2]);
+        self.mu = [self.mu[0] * rest, self.mu[1] * rest, share];
+        self.filters[2] = self
+            .refilter(&self.settings, Model::Turn, fresh, t_onset, &fixes[i..])
+            .0;
+    }
+
+    /// For each kept fix of the last [`LOOK_BACK_S`], whether a turn began
+    /// just after it, judged from the estimate as it stood then: the fixes
+    /// since filtered by the cruise and by the turn model with a fresh
+    /// rate (each with its own noise), their likelihood ratio times the
+    /// prior odds of a turn beginning in that interval. Where the best is
+    /// above even and above the turn's probability, the turn takes it, and
+    /// the fresh rate too where it explains the fixes better than the turn
+    /// model's own rate held from then.
+    fn seek_rate(&mut self, t_s: f64, z: Vector2<f64>) {
+        let mut best: Option<(f64, ModelFilter, bool)> = None;
+        let kept: Vec<Kept> = self
+            .kept
+            .iter()
+            .filter(|k| t_s - k.t_s <= LOOK_BACK_S)
+            .copied()
+            .collect();
+        for (j, from) in kept.iter().enumerate() {
+            if from.t_s >= t_s {
+                continue;
+            }
+            let since: Vec<(f64, Vector2<f64>)> = kept
+                .iter()
+                .skip(j + 1)
+                .map(|k| (k.t_s, k.z))
+                .chain(std::iter::once((t_s, z)))
+                .collect();
+            let st = &self.settings;
+            let (_, straight) = self.refilter(st, Model::Cruise, from.after, from.t_s, &since);
+            let (_, held) = self.refilter(st, Model::Turn, from.after, from.t_s, &since);
+            let (fresh, turned) = self.refilter(
+                st,
+                Model::Turn,
+                from.after.fresh_turn_rate(),
+                from.t_s,
+                &since,
+            );
+            let begin = self.switching(since[0].0 - from.t_s)[0][2];
+            let log_odds = turned - straight + (begin / (1.0 - begin)).ln();
+            if log_odds > 0.0 && best.as_ref().is_none_or(|b| log_odds > b.0) {
+                best = Some((log_odds, fresh, turned > held));
+            }
+        }
+        let Some((log_odds, fresh, better)) = best else {
+            return;
+        };
+        let share = 1.0 / (1.0 + (-log_odds).exp());
+        if share > self.mu[2] {
+            let rest = (1.0 - share) / (1.0 - self.mu[2]);
+            self.mu = [self.mu[0] * rest, self.mu[1] * rest, share];
+            if better {
+                self.filters[2] = fresh;
+            }
+        }
+    }
+
+    /// `f` at `t0_s` carried through `fixes` (in time order) by `model`
+    /// with `settings`: the filter after the last, and the log-likelihood
+    /// of them all.
+    fn refilter(
+        &self,
+        settings: &CarSettings,
+        model: Model,
+        mut f: ModelFilter,
+        t0_s: f64,
+        fixes: &[(f64, Vector2<f64>)],
+    ) -> (ModelFilter, f64) {
+        let (mut t, mut log_l) = (t0_s, 0.0);
+        for &(t_fix, z) in fixes {
+            let dt = (t_fix - t).max(0.0);
+            if dt > 0.0 {
+                f.predict(model, dt, settings);
+            }
+            log_l += f.update(z, self.r);
+            if model == Model::Turn {
+                f.x[AN] = -f.x[W] * f.x[VE];
+                f.x[AE] = f.x[W] * f.x[VN];
+            }
+            self.settings.limits.clamp(&mut f.x);
+            t = t_fix;
+        }
+        (f, log_l)
     }
 
     /// The combined state predicted to `t_s` (each model's mean moved
@@ -463,12 +703,36 @@ fn mix(old: &[ModelFilter; 3], w: &[f64; 3]) -> ModelFilter {
 }
 
 impl ModelFilter {
+    /// Moved over `dt` by `model` (its mean, and its covariance through
+    /// the transition's Jacobian plus the model's noise).
+    fn predict(&mut self, model: Model, dt: f64, settings: &CarSettings) {
+        let jac = model.jacobian(&self.x, dt, settings);
+        self.x = model.propagate(&self.x, dt, settings);
+        self.p = jac * self.p * jac.transpose() + model.noise(dt, settings);
+    }
+
+    /// The filters blended with weights `mu`, each given the turn model's
+    /// rate: the IMM's estimate with the turn rate it believes.
+    fn blended(filters: &[ModelFilter; 3], mu: &[f64; 3]) -> Self {
+        mix(&lend_turn_rate(filters), mu)
+    }
+
+    /// The same estimate with the turn rate forgotten: anything a car
+    /// could begin (0 ± [`TURN_PRIOR_RPS`]), uncorrelated with the rest.
+    fn fresh_turn_rate(mut self) -> Self {
+        self.x[W] = 0.0;
+        self.p.set_row(W, &SMatrix::<f64, 1, 7>::zeros());
+        self.p.set_column(W, &State::zeros());
+        self.p[(W, W)] = TURN_PRIOR_RPS.powi(2);
+        self
+    }
+
     /// Folds in a position fix `z` of variance `r` on each axis; returns
-    /// its likelihood.
+    /// the log of its likelihood.
     fn update(&mut self, z: Vector2<f64>, r: f64) -> f64 {
         let s: Matrix2<f64> = self.p.fixed_view::<2, 2>(0, 0) + Matrix2::identity() * r;
         let Some(s_inv) = s.try_inverse() else {
-            return 0.0;
+            return f64::NEG_INFINITY;
         };
         let nu = z - Vector2::new(self.x[N], self.x[E]);
         let pht: SMatrix<f64, 7, 2> = self.p.fixed_columns::<2>(0).into_owned();
@@ -478,7 +742,7 @@ impl ModelFilter {
         self.p -= k * s * k.transpose();
         self.p = (self.p + self.p.transpose()) * 0.5;
         let m = (nu.transpose() * s_inv * nu)[0];
-        (-0.5 * m).exp() / (2.0 * std::f64::consts::PI * s.determinant().sqrt())
+        -0.5 * m - (2.0 * std::f64::consts::PI).ln() - 0.5 * s.determinant().ln()
     }
 }
 
@@ -657,15 +921,11 @@ mod against_truth {
 
     /// The goal: a 6°/s turn's rate at 80 % of the truth within 5 s of the
     /// onset (five 2 m fixes of a turn whose path has left the straight by
-    /// 10 m at the fifth). **Not met**: 53 % at 5 s, 90 % at 6 s. Tuning
-    /// reaches it (a cruise of 0.002 m²/s³ every 30 s, turns of 120 s whose
-    /// rate wanders at 0.05 rad²/s³: 83 % at 5 s) but the rate it then
-    /// holds through a turn falls from 89 % to 56 % and the paper flight
-    /// flown onboard on it tracks worse (kinematic, seeds 1–4: y₁ 13.2 m
-    /// against 10.8 m), so the defaults keep the turn as it was. Run with
-    /// `--ignored` to see the figure.
+    /// 10 m at the fifth). Measured 91 % at 5 s with the look-back for a
+    /// turn's onset (`Car::look_back`), 53 % without it (80 % at 6 s): the
+    /// IMM alone lets the velocity wander on a straight and explains a
+    /// bend's first fixes as that.
     #[test]
-    #[ignore = "goal not met: 53 % of the rate at 5 s (README, the target estimate)"]
     fn a_turn_rate_is_taken_up_within_five_seconds() {
         let car = turn_taken_up_s(EstimatorKind::Car);
         assert!(car.is_some_and(|t| t <= 5.0), "car: {car:?} s");
@@ -699,8 +959,10 @@ mod against_truth {
     }
 
     /// The pull-away: never more than 10 % over the true speed (measured
-    /// 8.8 % with the speed change's 2 s correlation time, 7 % with 1.5 s,
-    /// 10.0 % with 2.5 s); today's `imm` carries the acceleration on across
+    /// 7.4 % with the speed change's 2 s correlation time and the look-back
+    /// for a turn's onset, 8.8 % without it, 7 % with 1.5 s, 10.0 % with
+    /// 2.5 s; the look-back's straight, sought during the speed change too,
+    /// took it to 13.4 %); today's `imm` carries the acceleration on across
     /// the delay to 27 % over.
     #[test]
     fn a_pull_away_is_not_overshot() {
@@ -724,8 +986,8 @@ mod against_truth {
     }
 
     /// On a straight the three models cost nothing: the velocity error is
-    /// no worse than today's `imm`'s on the same seeds (measured 0.68
-    /// against 0.74 m/s).
+    /// no worse than today's `imm`'s on the same seeds (measured 0.733
+    /// against 0.742 m/s; 0.707 without the look-back for a turn's onset).
     #[test]
     fn a_straight_is_as_quiet_as_the_imm_s() {
         let car = straight_velocity_rms(EstimatorKind::Car);
