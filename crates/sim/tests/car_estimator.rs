@@ -30,7 +30,8 @@ fn stop_and_go(kind: &str) -> (f64, f64) {
     (y1 / n, sat / n)
 }
 
-/// y₁ within twice the true target's (measured 36.9 against 20.1 m; the
+/// y₁ within twice the true target's (measured 36.6 against 20.1 m, 36.9
+/// before the look-back for a turn's onset in `car.rs`; the
 /// speed change's acceleration dying out in 1.5 s, not 2, lagged every
 /// pull-away and stop: 41.1 m). The saturation goal (≤ 5 %) is not met
 /// by any estimate on this script: the true target's flights saturate
