@@ -564,12 +564,24 @@ impl Car {
             return;
         };
         // Above even, so above the turn's probability (below even here).
+        if self.raise_turn(log_odds) {
+            self.filters[2] = self
+                .refilter(&self.settings, Model::Turn, fresh, t_onset, &fixes[i..])
+                .0;
+        }
+    }
+
+    /// The turn's probability raised to the posterior of `log_odds` where
+    /// that is higher (the other two scaled to keep their ratio); whether
+    /// it was.
+    fn raise_turn(&mut self, log_odds: f64) -> bool {
         let share = 1.0 / (1.0 + (-log_odds).exp());
+        if share <= self.mu[2] {
+            return false;
+        }
         let rest = (1.0 - share) / (1.0 - self.mu[2]);
         self.mu = [self.mu[0] * rest, self.mu[1] * rest, share];
-        self.filters[2] = self
-            .refilter(&self.settings, Model::Turn, fresh, t_onset, &fixes[i..])
-            .0;
+        true
     }
 
     /// For each kept fix of the last [`LOOK_BACK_S`], whether a turn began
@@ -617,13 +629,8 @@ impl Car {
         let Some((log_odds, fresh, better)) = best else {
             return;
         };
-        let share = 1.0 / (1.0 + (-log_odds).exp());
-        if share > self.mu[2] {
-            let rest = (1.0 - share) / (1.0 - self.mu[2]);
-            self.mu = [self.mu[0] * rest, self.mu[1] * rest, share];
-            if better {
-                self.filters[2] = fresh;
-            }
+        if self.raise_turn(log_odds) && better {
+            self.filters[2] = fresh;
         }
     }
 
