@@ -515,11 +515,12 @@ pub fn for_scenario(s: &crate::scenario::Scenario) -> Option<Geolocation> {
             EstimatorKind::Imm => {
                 GeoModel::Imm(crate::ground::sensing::imm_settings(&s.target.estimator))
             }
-            // `car` is refused with a camera source; with `gps` the
+            // `car` and `imm-turn` are refused with a camera source; with `gps` the
             // camera's own figures come from the single filter on jerk_psd.
-            EstimatorKind::Kalman | EstimatorKind::Truth | EstimatorKind::Car => {
-                GeoModel::ConstantAcceleration
-            }
+            EstimatorKind::Kalman
+            | EstimatorKind::Truth
+            | EstimatorKind::Car
+            | EstimatorKind::ImmTurn => GeoModel::ConstantAcceleration,
         },
     }))
 }

@@ -16,3 +16,4 @@ pub mod law_lines;
 pub mod laws;
 pub mod road;
 pub mod sensing;
+pub mod turning;

@@ -8,6 +8,7 @@ use gtt_guidance::TargetKinematics;
 
 use crate::ground::car::{Car, CarSettings, VehicleLimits};
 use crate::ground::estimators::{AxisFilter, Imm, ImmSettings, Motion};
+use crate::ground::turning::{TurnImm, TurnSettings};
 
 use crate::rng::Rng;
 use crate::scenario::{EstimatorKind, Target as TargetSpec};
@@ -133,6 +134,19 @@ pub(crate) fn imm_settings(e: &crate::scenario::Estimator) -> ImmSettings {
     }
 }
 
+/// The turning IMM's models as the script's `[target.estimator]` sets
+/// them (its straight model is `imm`'s).
+pub(crate) fn turn_settings(e: &crate::scenario::Estimator) -> TurnSettings {
+    TurnSettings {
+        straight_psd: e.straight_accel_psd,
+        turn_accel_psd: e.turning_accel_psd,
+        turn_rate_psd: e.turning_rate_psd,
+        speed_rate_psd: e.turning_speed_psd,
+        straight_s: e.straight_s,
+        manoeuvre_s: e.turning_s,
+    }
+}
+
 /// The car's models and limits as the script's `[target.estimator]` sets
 /// them (its cruise and speed change last as the IMM's straight and
 /// manoeuvre models).
@@ -167,6 +181,15 @@ pub enum TargetEstimator {
         r: f64,
         /// Its state, once a fix arrived.
         state: Option<Box<Imm>>,
+    },
+    /// The straight-or-turning IMM ([`crate::ground::turning`]).
+    ImmTurn {
+        /// Its models.
+        settings: TurnSettings,
+        /// Measurement variance, m².
+        r: f64,
+        /// Its state, once a fix arrived.
+        state: Option<Box<TurnImm>>,
     },
     /// The road vehicle's three-model IMM ([`crate::ground::car`]).
     Car {
@@ -215,6 +238,11 @@ impl TargetEstimator {
                 r,
                 state: None,
             },
+            EstimatorKind::ImmTurn => TargetEstimator::ImmTurn {
+                settings: turn_settings(e),
+                r,
+                state: None,
+            },
             EstimatorKind::Car => TargetEstimator::Car {
                 settings: car_settings(e),
                 r,
@@ -235,6 +263,16 @@ impl TargetEstimator {
             match state {
                 None => *state = Some(Box::new(Car::new(*settings, *r, fix.t_s, fix.n_m, fix.e_m))),
                 Some(car) => car.update(fix.t_s, fix.n_m, fix.e_m),
+            }
+        }
+        if let TargetEstimator::ImmTurn { settings, r, state } = self {
+            match state {
+                None => {
+                    *state = Some(Box::new(TurnImm::new(
+                        *settings, *r, fix.t_s, fix.n_m, fix.e_m,
+                    )));
+                }
+                Some(imm) => imm.update(fix.t_s, fix.n_m, fix.e_m),
             }
         }
         if let TargetEstimator::Imm { settings, r, state } = self {
@@ -275,6 +313,9 @@ impl TargetEstimator {
             TargetEstimator::Imm {
                 state: Some(imm), ..
             } => Some(imm.manoeuvre_probability()),
+            TargetEstimator::ImmTurn {
+                state: Some(imm), ..
+            } => Some(imm.manoeuvre_probability()),
             _ => None,
         }
     }
@@ -294,6 +335,10 @@ impl TargetEstimator {
             TargetEstimator::Imm { state, .. } => state.as_ref().map(|imm| {
                 let (n, e) = imm.predicted(t_s);
                 kinematics(n[0], e[0], n[1], e[1], n[2], e[2])
+            }),
+            TargetEstimator::ImmTurn { state, .. } => state.as_ref().map(|imm| {
+                let x = imm.predicted(t_s);
+                kinematics(x[0], x[1], x[2], x[3], x[4], x[5])
             }),
             TargetEstimator::Car { state, .. } => state.as_ref().map(|car| {
                 let x = car.predicted(t_s);

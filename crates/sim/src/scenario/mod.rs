@@ -372,6 +372,12 @@ pub enum EstimatorKind {
     /// state), every estimate held within a car's acceleration, braking
     /// and lateral limits ([`crate::ground::car`]).
     Car,
+    /// `imm` with its manoeuvre a coordinated turn that changes speed (the
+    /// turn rate and the speed's rate states, where `imm`'s manoeuvre is a
+    /// white-jerk acceleration), predicted along the arc
+    /// ([`crate::ground::turning`]).
+    #[serde(rename = "imm-turn")]
+    ImmTurn,
 }
 
 /// What the ground station locates the target with.
@@ -393,7 +399,7 @@ pub enum EstimateSource {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Estimator {
-    /// `imm` (default), `kalman`, `car` or `truth`.
+    /// `imm` (default), `imm-turn`, `kalman`, `car` or `truth`.
     #[serde(default)]
     pub kind: EstimatorKind,
     /// `gps` (default), `camera` or `fused`: what the law's estimate is
@@ -484,6 +490,29 @@ pub struct Estimator {
     /// car's 10–11 m turning circle): bounds the turn rate at low speed.
     #[serde(default = "defaults::min_turn_radius_m")]
     pub min_turn_radius_m: f64,
+    /// `imm-turn`, the turn: the turn rate's random-walk PSD, rad²/s³, in
+    /// (0, 1]; default 0.005: a 6°/s (0.1 rad/s) turn's rate taken up
+    /// within 2 s (0.1²/2).
+    #[serde(default = "defaults::turning_rate_psd")]
+    pub turning_rate_psd: f64,
+    /// `imm-turn`, the turn: the speed rate's random-walk PSD, m²/s⁵, in
+    /// (0, 100]; default 0.002: a 0.5 m/s² speed change taken up over
+    /// about 2 min of the turn (0.5²/120); a larger one lets the fixes'
+    /// noise into the speed rate (0.1 left the paper flight onboard at
+    /// y₁ 8.9 m against 5.4 m, kinematic: README, "Where the law runs").
+    #[serde(default = "defaults::turning_speed_psd")]
+    pub turning_speed_psd: f64,
+    /// `imm-turn`, the turn: white-acceleration PSD on each axis beside
+    /// the turn, m²/s³, in (0, 10]; default 0.2: what the turn and the
+    /// speed rate leave out (0.05 and 0.2 track within 0.3 m).
+    #[serde(default = "defaults::turning_accel_psd")]
+    pub turning_accel_psd: f64,
+    /// `imm-turn`: mean length of a turn, s, in (0, 600]; default 30:
+    /// longer than a 90° bend at 6°/s (15 s), so a turn once believed is
+    /// held through it (10 s left the paper flight onboard at y₁ 7.4 m
+    /// against 5.4 m, kinematic).
+    #[serde(default = "defaults::turning_s")]
+    pub turning_s: f64,
     /// Whether the target keeps to a road: the estimate's position is put
     /// on the nearest point of the road and its velocity along it. The
     /// road is the target's `track_csv` or its waypoints (from its start);
@@ -511,6 +540,10 @@ impl Default for Estimator {
             brake_limit_mps2: defaults::brake_limit_mps2(),
             lateral_limit_mps2: defaults::lateral_limit_mps2(),
             min_turn_radius_m: defaults::min_turn_radius_m(),
+            turning_rate_psd: defaults::turning_rate_psd(),
+            turning_speed_psd: defaults::turning_speed_psd(),
+            turning_accel_psd: defaults::turning_accel_psd(),
+            turning_s: defaults::turning_s(),
             road: false,
         }
     }
@@ -849,6 +882,18 @@ pub(crate) mod defaults {
     }
     pub fn min_turn_radius_m() -> f64 {
         5.0
+    }
+    pub fn turning_rate_psd() -> f64 {
+        0.005
+    }
+    pub fn turning_speed_psd() -> f64 {
+        0.002
+    }
+    pub fn turning_accel_psd() -> f64 {
+        0.2
+    }
+    pub fn turning_s() -> f64 {
+        30.0
     }
     pub fn latency_s() -> f64 {
         0.2

@@ -32,11 +32,16 @@ fn camera(s: &Scenario, v: &mut Issues) {
             "puts the GPS estimate on the road, which source = \"camera\" or \"fused\" does not fly on: set road = false, or source = \"gps\"",
         );
     }
-    if e.kind == super::EstimatorKind::Car {
-        v.push(
-            "target.estimator.kind",
-            "= \"car\" estimates from the GPS fixes; the geolocation filter of source = \"camera\" or \"fused\" has the models kind = \"imm\" or \"kalman\"",
-        );
+    for (kind, name) in [
+        (super::EstimatorKind::Car, "car"),
+        (super::EstimatorKind::ImmTurn, "imm-turn"),
+    ] {
+        if e.kind == kind {
+            v.push(
+                "target.estimator.kind",
+                format!("= \"{name}\" estimates from the GPS fixes; the geolocation filter of source = \"camera\" or \"fused\" has the models kind = \"imm\" or \"kalman\""),
+            );
+        }
     }
     if e.kind == super::EstimatorKind::Truth {
         v.push(
@@ -394,10 +399,14 @@ fn target_sensing(s: &Scenario, v: &mut Issues) {
     car_estimator(t, v);
 }
 
-/// The `car` estimator's models and limits, and the road.
+/// The `car` and `imm-turn` estimators' models and limits, and the road.
 fn car_estimator(t: &Target, v: &mut Issues) {
     let e = &t.estimator;
     for (field, value, hi, unit) in [
+        ("turning_rate_psd", e.turning_rate_psd, 1.0, "rad²/s³"),
+        ("turning_speed_psd", e.turning_speed_psd, 100.0, "m²/s⁵"),
+        ("turning_accel_psd", e.turning_accel_psd, 10.0, "m²/s³"),
+        ("turning_s", e.turning_s, 600.0, "s"),
         ("accel_psd", e.accel_psd, 100.0, "m²/s⁵"),
         ("accel_tau_s", e.accel_tau_s, 60.0, "s"),
         ("turn_rate_psd", e.turn_rate_psd, 1.0, "rad²/s³"),
@@ -710,22 +719,49 @@ fn target_unused(s: &Scenario, unused: &mut impl FnMut(&[&str], &str, &str)) {
         "lateral_limit_mps2",
         "min_turn_radius_m",
     ];
+    let turning = [
+        "turning_rate_psd",
+        "turning_speed_psd",
+        "turning_accel_psd",
+        "turning_s",
+    ];
     let e = "target.estimator";
+    let theirs = "(they are kind = \"imm-turn\"'s)";
     match t.estimator.kind {
         EstimatorKind::Truth => {
             unused(&imm, e, "by kind = \"truth\" (it knows the target)");
             unused(&car, e, "by kind = \"truth\" (it knows the target)");
+            unused(&turning, e, "by kind = \"truth\" (it knows the target)");
         }
         EstimatorKind::Kalman => {
             unused(&imm, e, "by kind = \"kalman\" (they are kind = \"imm\"'s)");
             unused(&car, e, "by kind = \"kalman\" (they are kind = \"car\"'s)");
+            unused(&turning, e, &format!("by kind = \"kalman\" {theirs}"));
         }
-        EstimatorKind::Imm => unused(&car, e, "by kind = \"imm\" (they are kind = \"car\"'s)"),
-        EstimatorKind::Car => unused(
-            &["manoeuvre_jerk_psd"],
-            e,
-            "by kind = \"car\" (its speed change has accel_psd and accel_tau_s; manoeuvre_jerk_psd is kind = \"imm\"'s)",
-        ),
+        EstimatorKind::Imm => {
+            unused(&car, e, "by kind = \"imm\" (they are kind = \"car\"'s)");
+            unused(&turning, e, &format!("by kind = \"imm\" {theirs}"));
+        }
+        EstimatorKind::ImmTurn => {
+            unused(
+                &car,
+                e,
+                "by kind = \"imm-turn\" (they are kind = \"car\"'s)",
+            );
+            unused(
+                &["manoeuvre_jerk_psd", "manoeuvre_s"],
+                e,
+                "by kind = \"imm-turn\" (its manoeuvre is a turn, set by the turning_ fields; manoeuvre_jerk_psd and manoeuvre_s are kind = \"imm\"'s)",
+            );
+        }
+        EstimatorKind::Car => {
+            unused(
+                &["manoeuvre_jerk_psd"],
+                e,
+                "by kind = \"car\" (its speed change has accel_psd and accel_tau_s; manoeuvre_jerk_psd is kind = \"imm\"'s)",
+            );
+            unused(&turning, e, &format!("by kind = \"car\" {theirs}"));
+        }
     }
     // The camera's geolocation filter reads jerk_psd whatever the kind.
     if s.camera.is_none() {
@@ -744,6 +780,11 @@ fn target_unused(s: &Scenario, unused: &mut impl FnMut(&[&str], &str, &str)) {
                 &["jerk_psd"],
                 e,
                 "by kind = \"imm\" (it has straight_accel_psd and manoeuvre_jerk_psd; jerk_psd is kind = \"kalman\"'s and a [camera]'s)",
+            ),
+            EstimatorKind::ImmTurn => unused(
+                &["jerk_psd"],
+                e,
+                "by kind = \"imm-turn\" (jerk_psd is kind = \"kalman\"'s and a [camera]'s)",
             ),
             EstimatorKind::Kalman => {}
         }
