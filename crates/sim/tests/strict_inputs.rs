@@ -295,6 +295,54 @@ fn angles_and_event_times_have_ranges() {
     assert_names(&e, &["field `target.leg[0].duration_s`", "(0, 86400] s"]);
 }
 
+/// Each of an estimator's `fields` (key, range) in `base`: 1.0 accepted;
+/// out of its range refused by name with the range allowed; set for each
+/// of the `other` kinds refused as unused, naming the kind.
+fn estimator_fields(base: &str, fields: &[(&str, &str)], other: &[&str]) {
+    for (key, range) in fields {
+        parse(&set(base, "target.estimator", key, "1.0")).expect(key);
+        for bad in ["0.0", "-1.0", "1e3"] {
+            let e = refused(&set(base, "target.estimator", key, bad));
+            assert_names(&e, &[&format!("target.estimator.{key}"), range]);
+        }
+        for kind in other {
+            let edited = set(base, "target.estimator", "kind", kind);
+            let e = refused(&set(&edited, "target.estimator", key, "1.0"));
+            assert_names(&e, &[&format!("field `target.estimator.{key}`"), kind]);
+        }
+    }
+}
+
+/// `kind = "imm-turn"`'s fields: each out of its range refused by name
+/// with the range allowed, each set for another kind refused as unused;
+/// `imm`'s manoeuvre fields refused with it (its manoeuvre is the turn),
+/// and so is a camera's estimate on it (the geolocation filter has its
+/// own models).
+#[test]
+fn the_turning_estimator_is_checked() {
+    let paper = shipped("paper_flight_test.toml");
+    let base = set(&paper, "target.estimator", "kind", "\"imm-turn\"");
+    parse(&base).expect("imm-turn on the paper flight");
+    let fields = [
+        ("turning_rate_psd", "(0, 1] rad²/s³"),
+        ("turning_speed_psd", "(0, 100] m²/s⁵"),
+        ("turning_accel_psd", "(0, 10] m²/s³"),
+        ("turning_s", "(0, 600] s"),
+    ];
+    let other = ["\"imm\"", "\"kalman\"", "\"truth\"", "\"car\""];
+    estimator_fields(&base, &fields, &other);
+    for key in ["manoeuvre_jerk_psd", "manoeuvre_s"] {
+        let e = refused(&set(&base, "target.estimator", key, "1.0"));
+        assert_names(
+            &e,
+            &[&format!("field `target.estimator.{key}`"), "\"imm-turn\""],
+        );
+    }
+    let camera = shipped("paper_camera_flown.toml");
+    let e = refused(&set(&camera, "target.estimator", "kind", "\"imm-turn\""));
+    assert_names(&e, &["target.estimator.kind", "\"imm-turn\""]);
+}
+
 /// The `car` estimator's fields: each out of its range is refused by name
 /// with the range allowed; each set for another kind is refused as unused;
 /// the road is refused where there is none (legs) or nothing flies on it
@@ -313,18 +361,7 @@ fn the_car_estimator_and_the_road_are_checked() {
         ("lateral_limit_mps2", "(0, 20] m/s²"),
         ("min_turn_radius_m", "(0, 100] m"),
     ];
-    for (key, range) in fields {
-        parse(&set(&base, "target.estimator", key, "1.0")).expect(key);
-        for bad in ["0.0", "-1.0", "1e3"] {
-            let e = refused(&set(&base, "target.estimator", key, bad));
-            assert_names(&e, &[&format!("target.estimator.{key}"), range]);
-        }
-        for other in ["\"imm\"", "\"kalman\"", "\"truth\""] {
-            let kind = set(&base, "target.estimator", "kind", other);
-            let e = refused(&set(&kind, "target.estimator", key, "1.0"));
-            assert_names(&e, &[&format!("field `target.estimator.{key}`"), other]);
-        }
-    }
+    estimator_fields(&base, &fields, &["\"imm\"", "\"kalman\"", "\"truth\""]);
     let e = refused(&set(&base, "target.estimator", "manoeuvre_jerk_psd", "0.5"));
     assert_names(
         &e,

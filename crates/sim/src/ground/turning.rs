@@ -283,3 +283,51 @@ impl TurnImm {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The turn is flown along its circle: 2 s at 6°/s and 8 m/s from
+    /// heading north ends where the closed form puts it, and a speed rate
+    /// alone is the straight line's ½at².
+    #[test]
+    fn the_turn_is_flown_along_its_arc() {
+        let (v, w, dt) = (8.0, 6f64.to_radians(), 2.0);
+        let x = motion(&State::new(0.0, 0.0, v, 0.0, w, 0.0), dt, true);
+        let r = v / w;
+        assert!((x[0] - r * (w * dt).sin()).abs() < 1e-6, "north {}", x[0]);
+        assert!(
+            (x[1] - r * (1.0 - (w * dt).cos())).abs() < 1e-6,
+            "east {}",
+            x[1]
+        );
+        assert!((x[2] - v * (w * dt).cos()).abs() < 1e-6);
+        assert!((x[3] - v * (w * dt).sin()).abs() < 1e-6);
+        let y = motion(&State::new(0.0, 0.0, v, 0.0, 0.0, 0.5), dt, true);
+        assert!(
+            (y[0] - (v * dt + 0.25 * dt * dt)).abs() < 1e-9,
+            "north {}",
+            y[0]
+        );
+        assert!((y[2] - (v + 0.5 * dt)).abs() < 1e-9);
+        let z = motion(&State::new(0.0, 0.0, v, 0.0, w, 0.5), dt, false);
+        assert_eq!((z[0], z[1], z[4], z[5]), (v * dt, 0.0, 0.0, 0.0));
+    }
+
+    /// The Jacobian of the turn is the closed form's: ∂n/∂ω of the arc.
+    #[test]
+    fn the_jacobian_is_the_arc_s() {
+        let (v, w, dt) = (8.0, 0.1, 1.0);
+        let f = jacobian(&State::new(0.0, 0.0, v, 0.0, w, 0.0), dt, true);
+        // n = (v/ω) sin ωt: ∂n/∂ω = v (t cos ωt / ω − sin ωt / ω²).
+        let dn_dw = v * (dt * (w * dt).cos() / w - (w * dt).sin() / (w * w));
+        assert!(
+            (f[(0, 4)] - dn_dw).abs() < 1e-5,
+            "{} against {dn_dw}",
+            f[(0, 4)]
+        );
+        // The position carries itself over; differencing leaves rounding.
+        assert!((f[(0, 0)] - 1.0).abs() < 1e-6, "{}", f[(0, 0)]);
+    }
+}

@@ -491,15 +491,20 @@ pub struct Estimator {
     #[serde(default = "defaults::min_turn_radius_m")]
     pub min_turn_radius_m: f64,
     /// `imm-turn`, the turn: the turn rate's random-walk PSD, rad²/s³, in
-    /// (0, 1]; default 0.005: a 6°/s (0.1 rad/s) turn's rate taken up
-    /// within 2 s (0.1²/2).
+    /// (0, 1]; default 0.004: a 6°/s (0.1 rad/s) turn's rate taken up
+    /// within 2–3 s (0.1²/2.5). On the paper flight in 6-DOF (seeds 1–4)
+    /// 0.005 tracks best as scripted and 0.002 compensated: 0.004 is the
+    /// largest that meets the compensated flight's goal (README, "Where
+    /// the law runs"), and 0.003 takes a turn's rate up in 6 s, not 5.
     #[serde(default = "defaults::turning_rate_psd")]
     pub turning_rate_psd: f64,
     /// `imm-turn`, the turn: the speed rate's random-walk PSD, m²/s⁵, in
-    /// (0, 100]; default 0.002: a 0.5 m/s² speed change taken up over
-    /// about 2 min of the turn (0.5²/120); a larger one lets the fixes'
-    /// noise into the speed rate (0.1 left the paper flight onboard at
-    /// y₁ 8.9 m against 5.4 m, kinematic: README, "Where the law runs").
+    /// (0, 100]; default 0.003: a 0.5 m/s² speed change taken up over
+    /// about a minute and a half of manoeuvre (0.5²/80); a larger one lets
+    /// the fixes' noise into the speed rate (0.1 left the paper flight
+    /// onboard at y₁ 8.9 m against 5.4 m, kinematic), and a target that
+    /// pulls away at 2–3 m/s² is lagged (`scripts/stop_and_go.toml`:
+    /// README, "Where the law runs").
     #[serde(default = "defaults::turning_speed_psd")]
     pub turning_speed_psd: f64,
     /// `imm-turn`, the turn: white-acceleration PSD on each axis beside
@@ -884,10 +889,10 @@ pub(crate) mod defaults {
         5.0
     }
     pub fn turning_rate_psd() -> f64 {
-        0.005
+        0.004
     }
     pub fn turning_speed_psd() -> f64 {
-        0.002
+        0.003
     }
     pub fn turning_accel_psd() -> f64 {
         0.2
