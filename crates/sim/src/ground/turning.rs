@@ -207,7 +207,10 @@ impl TurnImm {
 
     /// Each model's start: the blend of both, weighted by the probability
     /// that the target was in each given that it is now in this one; and
-    /// the models' predicted probabilities.
+    /// the models' predicted probabilities. The straight model's zero
+    /// rates mix in as zeros: carrying the turning model's rates through
+    /// it instead (as `car` does) left the paper flight onboard at y₁
+    /// 7.3 m against 5.5 m (kinematic, seeds 1–4).
     fn mixed(&self, dt: f64) -> ([ModeFilter; 2], [f64; 2]) {
         let pi = self.switching(dt);
         let c = [
