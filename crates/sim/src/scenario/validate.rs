@@ -703,6 +703,12 @@ fn target_unused(s: &Scenario, unused: &mut impl FnMut(&[&str], &str, &str)) {
             "by [[target.leg]] motion (it is a [[target.waypoint]]'s)",
         );
     }
+    estimator_unused(s, unused);
+}
+
+/// The estimator's fields that its kind never reads.
+fn estimator_unused(s: &Scenario, unused: &mut impl FnMut(&[&str], &str, &str)) {
+    let t = &s.target;
     let imm = [
         "straight_accel_psd",
         "manoeuvre_jerk_psd",
@@ -763,6 +769,13 @@ fn target_unused(s: &Scenario, unused: &mut impl FnMut(&[&str], &str, &str)) {
             unused(&turning, e, &format!("by kind = \"car\" {theirs}"));
         }
     }
+    jerk_psd_unused(s, unused);
+}
+
+/// `jerk_psd`, where neither the estimator nor a camera reads it.
+fn jerk_psd_unused(s: &Scenario, unused: &mut impl FnMut(&[&str], &str, &str)) {
+    let t = &s.target;
+    let e = "target.estimator";
     // The camera's geolocation filter reads jerk_psd whatever the kind.
     if s.camera.is_none() {
         match t.estimator.kind {
