@@ -106,6 +106,70 @@ impl AxisFilter {
     }
 }
 
+/// The straight-or-manoeuvre Markov chain of the two-model IMMs (`Imm`
+/// here, `TurnImm` in crates/sim/src/ground/turning.rs): each model left
+/// at the rate its mean duration says.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct TwoModes {
+    /// Mean time in the straight model, s.
+    pub(crate) straight_s: f64,
+    /// Mean time in the manoeuvre, s.
+    pub(crate) manoeuvre_s: f64,
+}
+
+impl TwoModes {
+    /// Each model's long-run probability: where a filter starts.
+    pub(crate) fn long_run(self) -> [f64; 2] {
+        let straight = self.straight_s / (self.straight_s + self.manoeuvre_s);
+        [straight, 1.0 - straight]
+    }
+
+    /// The model-switching probabilities over `dt`: `p[i][j]` from i to j.
+    pub(crate) fn switching(self, dt: f64) -> [[f64; 2]; 2] {
+        let leave_straight = 1.0 - (-dt / self.straight_s).exp();
+        let leave_manoeuvre = 1.0 - (-dt / self.manoeuvre_s).exp();
+        [
+            [1.0 - leave_straight, leave_straight],
+            [leave_manoeuvre, 1.0 - leave_manoeuvre],
+        ]
+    }
+
+    /// The switching over `dt`, and the models' probabilities `mu` carried
+    /// across it.
+    pub(crate) fn predicted(self, mu: [f64; 2], dt: f64) -> ([[f64; 2]; 2], [f64; 2]) {
+        let pi = self.switching(dt);
+        let c = [
+            pi[0][0] * mu[0] + pi[1][0] * mu[1],
+            pi[0][1] * mu[0] + pi[1][1] * mu[1],
+        ];
+        (pi, c)
+    }
+}
+
+/// The weights model `j` starts from: the probability that the target was
+/// in each model given that it is now in `j` (`pi` and `c` from
+/// [`TwoModes::predicted`] of `mu`); even where `j` has no weight left.
+pub(crate) fn mixing_weights(pi: &[[f64; 2]; 2], mu: [f64; 2], c: [f64; 2], j: usize) -> [f64; 2] {
+    if c[j] > 0.0 {
+        [pi[0][j] * mu[0] / c[j], pi[1][j] * mu[1] / c[j]]
+    } else {
+        [0.5, 0.5]
+    }
+}
+
+/// The models' probabilities after a fix each explained with `likelihood`,
+/// from their predicted `c`. A fix so far off that neither model explains
+/// it (both likelihoods underflow) keeps the prior weights.
+pub(crate) fn reweighed(likelihood: [f64; 2], c: [f64; 2]) -> [f64; 2] {
+    let weighted = [likelihood[0] * c[0], likelihood[1] * c[1]];
+    let total = weighted[0] + weighted[1];
+    if total > 0.0 && total.is_finite() {
+        [weighted[0] / total, weighted[1] / total]
+    } else {
+        c
+    }
+}
+
 /// The IMM's two models and how long each lasts.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ImmSettings {
@@ -149,24 +213,22 @@ impl Imm {
             n: AxisFilter::new(n_m),
             e: AxisFilter::new(e_m),
         };
-        let straight = settings.straight_s / (settings.straight_s + settings.manoeuvre_s);
+        let mu = Self::chain(&settings).long_run();
         Self {
             settings,
             r,
             modes: [f, f],
-            mu: [straight, 1.0 - straight],
+            mu,
             t_s,
         }
     }
 
-    /// The model-switching probabilities over `dt`: `p[i][j]` from i to j.
-    fn switching(&self, dt: f64) -> [[f64; 2]; 2] {
-        let leave_straight = 1.0 - (-dt / self.settings.straight_s).exp();
-        let leave_manoeuvre = 1.0 - (-dt / self.settings.manoeuvre_s).exp();
-        [
-            [1.0 - leave_straight, leave_straight],
-            [leave_manoeuvre, 1.0 - leave_manoeuvre],
-        ]
+    /// The models' switching, from their mean durations.
+    fn chain(settings: &ImmSettings) -> TwoModes {
+        TwoModes {
+            straight_s: settings.straight_s,
+            manoeuvre_s: settings.manoeuvre_s,
+        }
     }
 
     fn q(&self, k: usize) -> f64 {
@@ -191,21 +253,13 @@ impl Imm {
     pub fn update_with(&mut self, t_s: f64, z: [f64; 2], r: [f64; 2]) {
         let [n_m, e_m] = z;
         let dt = t_s - self.t_s;
-        let pi = self.switching(dt.max(0.0));
         // Mixing: each model starts from the blend of both, weighted by
         // the probability that the target was in each given it is now in
         // this one.
-        let c = [
-            pi[0][0] * self.mu[0] + pi[1][0] * self.mu[1],
-            pi[0][1] * self.mu[0] + pi[1][1] * self.mu[1],
-        ];
+        let (pi, c) = Self::chain(&self.settings).predicted(self.mu, dt.max(0.0));
         let old = self.modes;
         let mix_axis = |j: usize, pick: fn(&ModeFilters) -> &AxisFilter| -> AxisFilter {
-            let w: [f64; 2] = if c[j] > 0.0 {
-                [pi[0][j] * self.mu[0] / c[j], pi[1][j] * self.mu[1] / c[j]]
-            } else {
-                [0.5, 0.5]
-            };
+            let w = mixing_weights(&pi, self.mu, c, j);
             let x = pick(&old[0]).x * w[0] + pick(&old[1]).x * w[1];
             let mut p = Matrix3::zeros();
             for (i, wi) in w.iter().enumerate() {
@@ -231,15 +285,7 @@ impl Imm {
                 / (2.0 * std::f64::consts::PI * (s_n * s_e).sqrt());
             self.modes[j] = f;
         }
-        let weighted = [likelihood[0] * c[0], likelihood[1] * c[1]];
-        let total = weighted[0] + weighted[1];
-        // A fix so far off that neither model explains it (both
-        // likelihoods underflow) keeps the prior weights.
-        self.mu = if total > 0.0 && total.is_finite() {
-            [weighted[0] / total, weighted[1] / total]
-        } else {
-            c
-        };
+        self.mu = reweighed(likelihood, c);
         self.t_s = self.t_s.max(t_s);
     }
 
@@ -251,11 +297,7 @@ impl Imm {
     /// The combined north and east (p, v, a) predicted to `t_s`.
     pub fn predicted(&self, t_s: f64) -> (Vector3<f64>, Vector3<f64>) {
         let dt = (t_s - self.t_s).max(0.0);
-        let pi = self.switching(dt);
-        let mu = [
-            pi[0][0] * self.mu[0] + pi[1][0] * self.mu[1],
-            pi[0][1] * self.mu[0] + pi[1][1] * self.mu[1],
-        ];
+        let (_, mu) = Self::chain(&self.settings).predicted(self.mu, dt);
         let mut n = Vector3::zeros();
         let mut e = Vector3::zeros();
         for (k, m) in self.modes.iter().enumerate() {

@@ -24,6 +24,8 @@
 
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 
+use super::estimators::{TwoModes, mixing_weights, reweighed};
+
 type State = SVector<f64, 6>;
 type Cov = SMatrix<f64, 6, 6>;
 
@@ -185,24 +187,22 @@ impl TurnImm {
             x: State::new(n_m, e_m, 0.0, 0.0, 0.0, 0.0),
             p,
         };
-        let straight = settings.straight_s / (settings.straight_s + settings.manoeuvre_s);
+        let mu = Self::chain(&settings).long_run();
         Self {
             settings,
             r,
             modes: [f, f],
-            mu: [straight, 1.0 - straight],
+            mu,
             t_s,
         }
     }
 
-    /// The model-switching probabilities over `dt`: `p[i][j]` from i to j.
-    fn switching(&self, dt: f64) -> [[f64; 2]; 2] {
-        let leave_straight = 1.0 - (-dt / self.settings.straight_s).exp();
-        let leave_turn = 1.0 - (-dt / self.settings.manoeuvre_s).exp();
-        [
-            [1.0 - leave_straight, leave_straight],
-            [leave_turn, 1.0 - leave_turn],
-        ]
+    /// The models' switching, from their mean durations.
+    fn chain(settings: &TurnSettings) -> TwoModes {
+        TwoModes {
+            straight_s: settings.straight_s,
+            manoeuvre_s: settings.manoeuvre_s,
+        }
     }
 
     /// Each model's start: the blend of both, weighted by the probability
@@ -212,17 +212,9 @@ impl TurnImm {
     /// it instead (as `car` does) left the paper flight onboard at y₁
     /// 7.3 m against 5.5 m (kinematic, seeds 1–4).
     fn mixed(&self, dt: f64) -> ([ModeFilter; 2], [f64; 2]) {
-        let pi = self.switching(dt);
-        let c = [
-            pi[0][0] * self.mu[0] + pi[1][0] * self.mu[1],
-            pi[0][1] * self.mu[0] + pi[1][1] * self.mu[1],
-        ];
+        let (pi, c) = Self::chain(&self.settings).predicted(self.mu, dt);
         let mix = |j: usize| {
-            let w = if c[j] > 0.0 {
-                [pi[0][j] * self.mu[0] / c[j], pi[1][j] * self.mu[1] / c[j]]
-            } else {
-                [0.5, 0.5]
-            };
+            let w = mixing_weights(&pi, self.mu, c, j);
             let x = self.modes[0].x * w[0] + self.modes[1].x * w[1];
             let mut p = Cov::zeros();
             for (m, wi) in self.modes.iter().zip(w) {
@@ -247,15 +239,7 @@ impl TurnImm {
             likelihood[j] = f.update(Vector2::new(n_m, e_m), [self.r, self.r]);
         }
         self.modes = modes;
-        let weighted = [likelihood[0] * c[0], likelihood[1] * c[1]];
-        let total = weighted[0] + weighted[1];
-        // A fix so far off that neither model explains it keeps the prior
-        // weights.
-        self.mu = if total > 0.0 && total.is_finite() {
-            [weighted[0] / total, weighted[1] / total]
-        } else {
-            c
-        };
+        self.mu = reweighed(likelihood, c);
         self.t_s = self.t_s.max(t_s);
     }
 
@@ -270,11 +254,7 @@ impl TurnImm {
     /// on by its own motion, weighted by its predicted probability.
     pub fn predicted(&self, t_s: f64) -> [f64; 6] {
         let dt = (t_s - self.t_s).max(0.0);
-        let pi = self.switching(dt);
-        let mu = [
-            pi[0][0] * self.mu[0] + pi[1][0] * self.mu[1],
-            pi[0][1] * self.mu[0] + pi[1][1] * self.mu[1],
-        ];
+        let (_, mu) = Self::chain(&self.settings).predicted(self.mu, dt);
         let mut out = [0.0; 6];
         for (k, m) in self.modes.iter().enumerate() {
             let x = motion(&m.x, dt, TURNING[k]);
