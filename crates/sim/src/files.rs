@@ -67,7 +67,16 @@ pub fn create_fresh(path: &Path) -> io::Result<File> {
 
 /// Writes `bytes` to `path` whole or not at all.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
-    let tmp = partial_path(path);
+    write_atomic_via(&partial_path(path), path, bytes)
+}
+
+/// [`write_atomic`] under the temporary name `tmp` (in `path`'s folder),
+/// for a file that several processes write at once (the shards of one
+/// sweep each write its `parameters.json`): each under a name of its own,
+/// since one writer's [`create_fresh`] of a shared temporary name removes
+/// the other's, whose rename then fails.
+pub fn write_atomic_via(tmp: &Path, path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    let tmp = tmp.to_owned();
     let result = create_fresh(&tmp)
         .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_data()))
         .and_then(|()| std::fs::rename(&tmp, path));
@@ -175,6 +184,16 @@ mod tests {
         let bad = dir.join("missing/b.json");
         let e = write_atomic(&bad, b"x").unwrap_err();
         assert!(e.to_string().contains("missing/b.json"), "{e}");
+
+        // Two writers of one file, each under its own temporary name:
+        // one's write leaves the other's half-written file alone (under
+        // one shared name, `create_fresh` would have removed it).
+        let shared = dir.join("shared.json");
+        let other = partial_path(&shared);
+        std::fs::write(&other, b"half").unwrap();
+        write_atomic_via(&dir.join(".shared.2-of-2.partial.json"), &shared, b"[]").unwrap();
+        assert_eq!(std::fs::read(&shared).unwrap(), b"[]");
+        assert_eq!(std::fs::read(&other).unwrap(), b"half");
 
         let log = dir.join("log.csv");
         let mut f = RowFile::create(&log).unwrap();

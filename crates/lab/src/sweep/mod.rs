@@ -32,7 +32,7 @@ pub use map::MapOptions;
 pub use merge::{Merged, merge};
 pub use shard::Shard;
 
-use gtt_sim::files::write_atomic;
+use gtt_sim::files::{write_atomic, write_atomic_via};
 
 use crate::error::{Context, Result, output};
 use crate::pool::{Job, Pool};
@@ -464,9 +464,16 @@ impl Sweep {
         let held = RunDir::hold(out, &Self::lock_name(shard))?;
         // The fields in the sweep file's order, which each run's
         // params.json (a map) does not keep: the merge takes the map's
-        // axes from it. Every shard writes the same bytes.
+        // axes from it. Every shard writes the same bytes, each under a
+        // temporary name of its own (shards start side by side in a Slurm
+        // array: a shared one raced, one shard's rename finding the file
+        // gone).
         let order: Vec<String> = self.file.parameter.iter().map(Parameter::name).collect();
-        write_atomic(
+        write_atomic_via(
+            &out.join(format!(
+                ".parameters.{}-of-{}.partial.json",
+                shard.k, shard.n
+            )),
             &out.join(PARAMETERS),
             serde_json::to_string_pretty(&order)?.as_bytes(),
         )?;
