@@ -134,6 +134,15 @@ pub(crate) fn imm_settings(e: &crate::scenario::Estimator) -> ImmSettings {
     }
 }
 
+/// An estimator's state on a fix: made from the first with `start`, fed
+/// each later one with `feed`.
+fn start_or_feed<T>(state: &mut Option<T>, start: impl FnOnce() -> T, feed: impl FnOnce(&mut T)) {
+    match state {
+        None => *state = Some(start()),
+        Some(s) => feed(s),
+    }
+}
+
 /// The turning IMM's models as the script's `[target.estimator]` sets
 /// them (its straight model is `imm`'s).
 pub(crate) fn turn_settings(e: &crate::scenario::Estimator) -> TurnSettings {
@@ -259,50 +268,44 @@ impl TargetEstimator {
     /// Feeds one fix (in time order), at the time it was taken: the
     /// estimate is predicted from there to whenever it is asked for.
     pub fn update(&mut self, fix: &Fix) {
-        if let TargetEstimator::Car { settings, r, state } = self {
-            match state {
-                None => *state = Some(Box::new(Car::new(*settings, *r, fix.t_s, fix.n_m, fix.e_m))),
-                Some(car) => car.update(fix.t_s, fix.n_m, fix.e_m),
-            }
-        }
-        if let TargetEstimator::ImmTurn { settings, r, state } = self {
-            match state {
-                None => {
-                    *state = Some(Box::new(TurnImm::new(
-                        *settings, *r, fix.t_s, fix.n_m, fix.e_m,
-                    )));
-                }
-                Some(imm) => imm.update(fix.t_s, fix.n_m, fix.e_m),
-            }
-        }
-        if let TargetEstimator::Imm { settings, r, state } = self {
-            match state {
-                None => *state = Some(Box::new(Imm::new(*settings, *r, fix.t_s, fix.n_m, fix.e_m))),
-                Some(imm) => imm.update(fix.t_s, fix.n_m, fix.e_m),
-            }
-        }
-        if let TargetEstimator::Kalman { q, r, state } = self {
-            match state {
-                None => {
-                    *state = Some((
-                        fix.t_s,
-                        Box::new(AxisPair {
-                            n: AxisFilter::new(fix.n_m),
-                            e: AxisFilter::new(fix.e_m),
-                        }),
-                    ));
-                }
-                Some((t, f)) => {
-                    let dt = fix.t_s - *t;
+        let (t, n, e) = (fix.t_s, fix.n_m, fix.e_m);
+        match self {
+            TargetEstimator::Car { settings, r, state } => start_or_feed(
+                state,
+                || Box::new(Car::new(*settings, *r, t, n, e)),
+                |c| c.update(t, n, e),
+            ),
+            TargetEstimator::ImmTurn { settings, r, state } => start_or_feed(
+                state,
+                || Box::new(TurnImm::new(*settings, *r, t, n, e)),
+                |i| i.update(t, n, e),
+            ),
+            TargetEstimator::Imm { settings, r, state } => start_or_feed(
+                state,
+                || Box::new(Imm::new(*settings, *r, t, n, e)),
+                |i| i.update(t, n, e),
+            ),
+            TargetEstimator::Kalman { q, r, state } => start_or_feed(
+                state,
+                || {
+                    let f = AxisPair {
+                        n: AxisFilter::new(n),
+                        e: AxisFilter::new(e),
+                    };
+                    (t, Box::new(f))
+                },
+                |(last, f)| {
+                    let dt = t - *last;
                     if dt > 0.0 {
                         f.n.predict(dt, *q, Motion::Acceleration);
                         f.e.predict(dt, *q, Motion::Acceleration);
                     }
-                    f.n.update(fix.n_m, *r);
-                    f.e.update(fix.e_m, *r);
-                    *t = fix.t_s.max(*t);
-                }
-            }
+                    f.n.update(n, *r);
+                    f.e.update(e, *r);
+                    *last = t.max(*last);
+                },
+            ),
+            TargetEstimator::Truth => {}
         }
     }
 
