@@ -433,17 +433,9 @@ impl Car {
             } else {
                 mix(&old, &w)
             };
-            if dt > 0.0 {
-                f.predict(*model, dt, &self.settings);
-            }
-            likelihood[j] = f.update(Vector2::new(n_m, e_m), self.r).exp();
-            if *model == Model::Turn {
-                // The update moves ω and v; the turn's acceleration stays
-                // their product.
-                f.x[AN] = -f.x[W] * f.x[VE];
-                f.x[AE] = f.x[W] * f.x[VN];
-            }
-            self.settings.limits.clamp(&mut f.x);
+            likelihood[j] = f
+                .step(*model, dt, Vector2::new(n_m, e_m), self.r, &self.settings)
+                .exp();
             self.filters[j] = f;
         }
         let weighted: [f64; 3] = std::array::from_fn(|j| likelihood[j] * c[j]);
@@ -647,16 +639,7 @@ impl Car {
     ) -> (ModelFilter, f64) {
         let (mut t, mut log_l) = (t0_s, 0.0);
         for &(t_fix, z) in fixes {
-            let dt = (t_fix - t).max(0.0);
-            if dt > 0.0 {
-                f.predict(model, dt, settings);
-            }
-            log_l += f.update(z, self.r);
-            if model == Model::Turn {
-                f.x[AN] = -f.x[W] * f.x[VE];
-                f.x[AE] = f.x[W] * f.x[VN];
-            }
-            self.settings.limits.clamp(&mut f.x);
+            log_l += f.step(model, (t_fix - t).max(0.0), z, self.r, settings);
             t = t_fix;
         }
         (f, log_l)
@@ -716,6 +699,30 @@ impl ModelFilter {
         let jac = model.jacobian(&self.x, dt, settings);
         self.x = model.propagate(&self.x, dt, settings);
         self.p = jac * self.p * jac.transpose() + model.noise(dt, settings);
+    }
+
+    /// One fix `z` of variance `r` on each axis, `dt` after the last, by
+    /// `model`: predicted, updated, the turn's acceleration kept the
+    /// product of its rate and velocity (the update moves ω and v), and
+    /// held within the car's limits; returns the fix's log-likelihood.
+    fn step(
+        &mut self,
+        model: Model,
+        dt: f64,
+        z: Vector2<f64>,
+        r: f64,
+        settings: &CarSettings,
+    ) -> f64 {
+        if dt > 0.0 {
+            self.predict(model, dt, settings);
+        }
+        let log_l = self.update(z, r);
+        if model == Model::Turn {
+            self.x[AN] = -self.x[W] * self.x[VE];
+            self.x[AE] = self.x[W] * self.x[VN];
+        }
+        settings.limits.clamp(&mut self.x);
+        log_l
     }
 
     /// The filters blended with weights `mu`, each given the turn model's
