@@ -28,6 +28,8 @@ use std::collections::VecDeque;
 
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 
+use super::estimators::central_jacobian;
+
 /// The shared state: north, east, their velocities and accelerations,
 /// and the turn rate (rad/s, positive turning right: course increasing).
 pub type State = SVector<f64, 7>;
@@ -271,17 +273,7 @@ impl Model {
     /// the linear models; for the turn, steps of 1e-6 in each unit keep
     /// the error far below the filter's noise).
     fn jacobian(self, x: &State, dt: f64, settings: &CarSettings) -> Cov {
-        let mut f = Cov::zeros();
-        for j in 0..7 {
-            let h = 1e-6 * x[j].abs().max(1.0);
-            let (mut hi, mut lo) = (*x, *x);
-            hi[j] += h;
-            lo[j] -= h;
-            let d =
-                (self.propagate(&hi, dt, settings) - self.propagate(&lo, dt, settings)) / (2.0 * h);
-            f.set_column(j, &d);
-        }
-        f
+        central_jacobian(x, |y| self.propagate(y, dt, settings))
     }
 
     /// The discrete process noise over `dt`.

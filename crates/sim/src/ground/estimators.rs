@@ -19,7 +19,7 @@
 //! with Applications to Tracking and Navigation*, 2001, §11.6: the
 //! mixing, mode-matched filtering and combination steps used here).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 /// A Kalman filter on one axis: state (p, v, a), position measured.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,6 +104,26 @@ impl AxisFilter {
         self.p -= k * self.p.row(0);
         (nu, s)
     }
+}
+
+/// The Jacobian of `motion` at `x` by central differences, each state's
+/// step a millionth of its size (at least 10⁻⁶): how the nonlinear
+/// estimators (`car`'s models, crates/sim/src/ground/car.rs; `imm-turn`'s
+/// turn, crates/sim/src/ground/turning.rs) carry their covariance through
+/// their own transition.
+pub(crate) fn central_jacobian<const D: usize>(
+    x: &SVector<f64, D>,
+    motion: impl Fn(&SVector<f64, D>) -> SVector<f64, D>,
+) -> SMatrix<f64, D, D> {
+    let mut f = SMatrix::<f64, D, D>::zeros();
+    for j in 0..D {
+        let h = 1e-6 * x[j].abs().max(1.0);
+        let (mut hi, mut lo) = (*x, *x);
+        hi[j] += h;
+        lo[j] -= h;
+        f.set_column(j, &((motion(&hi) - motion(&lo)) / (2.0 * h)));
+    }
+    f
 }
 
 /// The straight-or-manoeuvre Markov chain of the two-model IMMs (`Imm`

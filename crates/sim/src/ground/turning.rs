@@ -24,7 +24,7 @@
 
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 
-use super::estimators::{TwoModes, mixing_weights, reweighed};
+use super::estimators::{TwoModes, central_jacobian, mixing_weights, reweighed};
 
 type State = SVector<f64, 6>;
 type Cov = SMatrix<f64, 6, 6>;
@@ -87,17 +87,7 @@ fn motion(x: &State, dt: f64, turning: bool) -> State {
 
 /// The Jacobian of [`motion`] at `x`, by central differences.
 fn jacobian(x: &State, dt: f64, turning: bool) -> Cov {
-    let mut f = Cov::zeros();
-    for j in 0..6 {
-        let eps = 1e-6 * x[j].abs().max(1.0);
-        let mut up = *x;
-        let mut down = *x;
-        up[j] += eps;
-        down[j] -= eps;
-        let col = (motion(&up, dt, turning) - motion(&down, dt, turning)) / (2.0 * eps);
-        f.set_column(j, &col);
-    }
-    f
+    central_jacobian(x, |y| motion(y, dt, turning))
 }
 
 /// One model's filter.
