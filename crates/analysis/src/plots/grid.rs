@@ -143,8 +143,12 @@ fn title_line_y(k: usize) -> i32 {
 /// The title's height on a figure `width` pixels wide: [`TITLE_H`] for
 /// two lines, one pitch more for each line after.
 fn title_height(title: &str, width: u32) -> u32 {
-    let n = title_lines(title, width).len() as u32;
-    TITLE_H + SUBTITLE_PITCH * n.saturating_sub(2)
+    lines_height(title_lines(title, width).len())
+}
+
+/// The height of a title of `n` lines.
+fn lines_height(n: usize) -> u32 {
+    TITLE_H + SUBTITLE_PITCH * (n as u32).saturating_sub(2)
 }
 
 /// The categories' colours: matplotlib's "tab10", enough for ten laws.
@@ -235,8 +239,9 @@ where
 {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
     let (width, _) = root.dim_in_pixel();
-    let (title, rest) = root.split_vertically(title_height(&fig.title, width));
-    for (k, (line, size)) in title_lines(&fig.title, width).into_iter().enumerate() {
+    let lines = title_lines(&fig.title, width);
+    let (title, rest) = root.split_vertically(lines_height(lines.len()));
+    for (k, (line, size)) in lines.into_iter().enumerate() {
         title
             .draw(&Text::new(
                 line,
