@@ -9,7 +9,7 @@ use std::path::Path;
 
 use gtt_analysis::stats::paired_bootstrap;
 
-use crate::support::{TempDir, copy_dir, repo, run, stderr, stdout};
+use crate::support::{TempDir, copy_dir, repo, run, stderr, stdout, sweep_into};
 
 /// The tiny map's sweep file in `dir`: the wind's speed swept before the
 /// target's, so that the map's axes must follow the file's order.
@@ -210,14 +210,7 @@ fn keep_summary_leaves_what_the_merge_reads() {
     let dir = TempDir::new("keep");
     let f = write_map_sweep(dir.path());
     let out = dir.path().join("out");
-    let o = run(&[
-        "sweep",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--keep",
-        "summary",
-    ]);
+    let o = sweep_into(&f, &out, &["--keep", "summary"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let r = out.join("runs/r0000");
     for kept in ["summary.json", "params.json", "script.toml"] {
@@ -233,28 +226,14 @@ fn keep_summary_leaves_what_the_merge_reads() {
     assert!(merged.iter().all(|r| r["status"] == "ok"));
 
     let all = dir.path().join("all");
-    let o = run(&[
-        "sweep",
-        f.to_str().unwrap(),
-        "--out",
-        all.to_str().unwrap(),
-        "--shard",
-        "1/24",
-    ]);
+    let o = sweep_into(&f, &all, &["--shard", "1/24"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
         all.join("runs/r0000/log.csv").is_file(),
         "the default keeps the log"
     );
 
-    let o = run(&[
-        "sweep",
-        f.to_str().unwrap(),
-        "--out",
-        all.to_str().unwrap(),
-        "--keep",
-        "logs",
-    ]);
+    let o = sweep_into(&f, &all, &["--keep", "logs"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
         stderr(&o).contains("--keep takes all or summary"),

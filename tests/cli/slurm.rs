@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use crate::support::{TempDir, repo, run, stderr, stdout};
+use crate::support::{TempDir, repo, run, stderr, stdout, sweep_into};
 
 const TOOLS: [&str; 6] = ["munged", "slurmctld", "slurmd", "sbatch", "squeue", "sinfo"];
 
@@ -264,14 +264,7 @@ fn the_headline_sweep_as_a_slurm_job_array_matches_the_unsharded_sweep() {
     let o = run(&["sweep", "merge", sharded.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let unsharded = tmp.path().join("unsharded");
-    let o = run(&[
-        "sweep",
-        sweep.to_str().unwrap(),
-        "--out",
-        unsharded.to_str().unwrap(),
-        "--jobs",
-        "2",
-    ]);
+    let o = sweep_into(&sweep, &unsharded, &["--jobs", "2"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let o = run(&["sweep", "merge", unsharded.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -62,6 +62,13 @@ pub fn run(args: &[&str]) -> Output {
     gtt().args(args).output().unwrap()
 }
 
+/// `gtt sweep F --out OUT` with `extra` arguments after.
+pub fn sweep_into(f: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec!["sweep", f.to_str().unwrap(), "--out", out.to_str().unwrap()];
+    args.extend(extra);
+    run(&args)
+}
+
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }

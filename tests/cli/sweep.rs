@@ -1,9 +1,8 @@
 //! `gtt sweep`: shards, restart, failures, merge.
 
 use std::path::{Path, PathBuf};
-use std::process::Output;
 
-use crate::support::{TempDir, repo, run, stderr, stdout};
+use crate::support::{TempDir, repo, run, stderr, stdout, sweep_into};
 
 fn write_sweep(dir: &std::path::Path, values: &str) -> std::path::PathBuf {
     let base = repo().join("scripts/sweeps/ratio_base.toml");
@@ -30,14 +29,7 @@ fn sweep_shards_restart_record_failures_and_merge() {
     for r in ["r0004", "r0005"] {
         std::fs::create_dir_all(out.join("runs").join(r).join("log.csv")).unwrap();
     }
-    let o = run(&[
-        "sweep",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--shard",
-        "1/2",
-    ]);
+    let o = sweep_into(&f, &out, &["--shard", "1/2"]);
     // Shard 1 of 2 holds runs 0, 2, 4: r0004 (4.5 m/s, moving-path) fails.
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(
@@ -49,14 +41,7 @@ fn sweep_shards_restart_record_failures_and_merge() {
     assert!(err.contains("log.csv"), "{err}");
     // Shard 2 of 2 into the same folder; then the whole sweep again: only
     // the failed runs fly again.
-    let o = run(&[
-        "sweep",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--shard",
-        "2/2",
-    ]);
+    let o = sweep_into(&f, &out, &["--shard", "2/2"]);
     assert!(
         stdout(&o).contains("2 flown, 0 skipped (done before), 1 failed"),
         "{}",
@@ -100,12 +85,7 @@ fn a_malformed_sweep_names_file_line_and_field() {
         "base = \"nope.toml\"\ndesign = \"random\"\n[[parameter]]\nfield = \"a\"\n",
     )
     .unwrap();
-    let o = run(&[
-        "sweep",
-        f.to_str().unwrap(),
-        "--out",
-        dir.path().join("o").to_str().unwrap(),
-    ]);
+    let o = sweep_into(&f, &dir.path().join("o"), &[]);
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
     assert!(
@@ -179,14 +159,7 @@ fn a_freed_slot_is_refilled_at_once() {
     )
     .unwrap();
     let out = dir.path().join("out");
-    let o = run(&[
-        "sweep",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--jobs",
-        "2",
-    ]);
+    let o = sweep_into(&f, &out, &["--jobs", "2"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let done = |run: &str| {
         std::fs::metadata(out.join("runs").join(run).join("summary.json"))
@@ -229,12 +202,6 @@ fn sweep_file(dir: &Path, base: &Path, body: &str) -> PathBuf {
     )
     .unwrap();
     f
-}
-
-fn sweep_into(f: &Path, out: &Path, extra: &[&str]) -> Output {
-    let mut args = vec!["sweep", f.to_str().unwrap(), "--out", out.to_str().unwrap()];
-    args.extend(extra);
-    run(&args)
 }
 
 /// Integers swept stay integers: a seed and a packet count the base does
